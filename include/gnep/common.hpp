@@ -1,0 +1,99 @@
+// Common vocabulary of gnep: sizes, errors returned at setup, and small numeric helpers.
+// Units everywhere are SI: m, s, rad, m/s, m/s^2, m/s^3.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <utility>
+
+namespace gnep {
+
+using Vec2 = Eigen::Vector2d;
+
+// Compile-time maximum number of agents in one game (the API takes 2..kMaxAgents).
+inline constexpr int kMaxAgents = 8;
+
+// Why a setup call (construction, validation, parsing) refused its input.
+enum class Errc : std::uint8_t {
+  kOk = 0,
+  kNonFinite,         // a NaN or infinite number
+  kNonPositive,       // a size, time step or limit that must be > 0
+  kOutOfRange,        // a value outside its documented range
+  kCapacityExceeded,  // more than the workspace was sized for
+  kEmptyGrid,         // a strategy grid with no strategy
+  kOffRoad,           // a start or path off the drivable area
+  kInvalidArgument,   // anything else that is malformed
+};
+
+const char* to_string(Errc code) noexcept;
+
+struct Error {
+  Errc code = Errc::kOk;
+  std::string message;  // names the offending field, e.g. "agents[1].initial.v: must be finite"
+};
+
+// Minimal expected<T, Error> for setup calls (C++17 has none). Never used on the hot path.
+template <class T>
+class Expected {
+ public:
+  Expected(T value) : value_(std::move(value)), ok_(true) {}  // NOLINT(implicit)
+  Expected(Error error) : error_(std::move(error)), ok_(false) {}  // NOLINT(implicit)
+  bool ok() const noexcept { return ok_; }
+  explicit operator bool() const noexcept { return ok_; }
+  T& value() & { return value_; }
+  const T& value() const& { return value_; }
+  T&& value() && { return std::move(value_); }
+  T* operator->() { return &value_; }
+  const T* operator->() const { return &value_; }
+  T& operator*() & { return value_; }
+  const Error& error() const noexcept { return error_; }
+
+ private:
+  T value_{};
+  Error error_{};
+  bool ok_ = false;
+};
+
+inline Error make_error(Errc code, std::string message) { return Error{code, std::move(message)}; }
+
+inline bool all_finite() { return true; }
+template <class... Rest>
+bool all_finite(double x, Rest... rest) {
+  return std::isfinite(x) && all_finite(rest...);
+}
+
+// Quintic smootherstep S(u) = 6u^5 - 15u^4 + 10u^3 on [0,1], clamped outside; C2 with zero
+// first and second derivatives at both ends.
+inline double smootherstep(double u) noexcept {
+  if (u <= 0.0) return 0.0;
+  if (u >= 1.0) return 1.0;
+  return u * u * u * (u * (6.0 * u - 15.0) + 10.0);
+}
+inline double smootherstep_d1(double u) noexcept {
+  if (u <= 0.0 || u >= 1.0) return 0.0;
+  const double w = u * (1.0 - u);
+  return 30.0 * w * w;
+}
+inline double smootherstep_d2(double u) noexcept {
+  if (u <= 0.0 || u >= 1.0) return 0.0;
+  return 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u);
+}
+
+inline double wrap_angle(double a) noexcept {  // to (-pi, pi]
+  constexpr double kTwoPi = 6.283185307179586;
+  a = std::fmod(a + 3.141592653589793, kTwoPi);
+  if (a < 0.0) a += kTwoPi;
+  return a - 3.141592653589793;
+}
+
+}  // namespace gnep
+
+namespace gnep {
+// A strategy profile: the chosen strategy index of each agent (entries past the game's agent
+// count are unused and kept at 0).
+using Profile = std::array<int, kMaxAgents>;
+}  // namespace gnep

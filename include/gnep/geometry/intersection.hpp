@@ -1,0 +1,82 @@
+// A 4-way unsignalized intersection: one lane per direction, right-hand traffic, arms with any
+// headings. Builds the reference path of every manoeuvre and answers drivable-area queries.
+#pragma once
+
+#include "gnep/common.hpp"
+#include "gnep/geometry/reference_path.hpp"
+
+#include <array>
+#include <vector>
+
+namespace gnep {
+
+struct ArmSpec {
+  double heading = 0.0;     // direction from the centre out along the arm [rad]
+  double length = 60.0;     // from the centre to the arm's end [m]
+  double turn_start = 0.0;  // distance from the centre where turns begin [m]; 0: 2 lane widths
+};
+
+struct IntersectionSpec {
+  double lane_width = 3.15;  // [m]; the road of each arm is two lanes wide
+  // Arms in counter-clockwise order. Default: the paper's track, arms to NE, NW, SW, SE.
+  std::array<ArmSpec, 4> arms{{{0.7853981633974483}, {2.356194490192345}, {3.9269908169872414}, {5.497787143782138}}};
+  double path_ds = 0.05;  // spacing of the reference paths' arc-length tables [m]
+};
+
+enum class Manoeuvre : std::uint8_t { kLeft = 0, kStraight = 1, kRight = 2 };
+const char* to_string(Manoeuvre m) noexcept;
+
+struct Route {
+  int from_arm = 0;  // arm the vehicle arrives on (index into IntersectionSpec::arms)
+  Manoeuvre manoeuvre = Manoeuvre::kLeft;
+};
+
+// Where two reference paths come closer than the sum of their half corridor widths.
+struct ConflictZone {
+  bool exists = false;
+  double a_enter = 0.0, a_exit = 0.0;  // arc-length interval on path A [m]
+  double b_enter = 0.0, b_exit = 0.0;  // arc-length interval on path B [m]
+  double min_distance = 0.0;           // closest approach of the two centre lines [m]
+  Vec2 point{0.0, 0.0};                // midpoint of the closest approach
+};
+
+class Intersection {
+ public:
+  Intersection() = default;
+  static Expected<Intersection> create(const IntersectionSpec& spec);
+
+  const IntersectionSpec& spec() const noexcept { return spec_; }
+  double lane_width() const noexcept { return spec_.lane_width; }
+
+  // Arm a route leaves on, and its reference path (approach, turn, exit), with the path's
+  // landmarks (turn begin/end, centre) set. Curvature is continuous, zero at both joins.
+  int exit_arm(const Route& route) const noexcept;
+  Expected<ReferencePath> reference_path(const Route& route) const;
+
+  // Signed distance to the road boundary [m]: > 0 on the road. O(1): a raster near the centre,
+  // exact strip distances on the arms. Accurate to about 1 cm.
+  double road_margin(const Vec2& p) const noexcept;
+  bool on_road(const Vec2& p) const noexcept { return road_margin(p) >= 0.0; }
+  // Exact signed distance to the boundary polygon (slow: for tests and setup checks).
+  double road_margin_exact(const Vec2& p) const noexcept;
+
+  ConflictZone conflict_zone(const ReferencePath& a, double half_width_a, const ReferencePath& b,
+                             double half_width_b) const;
+
+  // Boundary polygon (counter-clockwise) of the drivable area, for drawing and tests.
+  const std::vector<Vec2>& boundary() const noexcept { return boundary_; }
+  double turn_start(int arm) const noexcept { return turn_start_[arm]; }
+
+ private:
+  double strip_margin(const Vec2& p) const noexcept;
+
+  IntersectionSpec spec_;
+  std::array<double, 4> turn_start_{};
+  std::vector<Vec2> boundary_;
+  // Raster of road_margin_exact over the square [-half, half]^2 at resolution cell_.
+  std::vector<float> raster_;
+  int raster_n_ = 0;
+  double raster_half_ = 0.0, cell_ = 0.1;
+};
+
+}  // namespace gnep

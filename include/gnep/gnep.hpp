@@ -1,0 +1,15 @@
+// gnep: Generalized Nash equilibria of intersection trajectory games, in real time.
+// The one header to include.
+#pragma once
+
+#include "gnep/common.hpp"
+#include "gnep/geometry/ellipse.hpp"
+#include "gnep/geometry/intersection.hpp"
+#include "gnep/geometry/reference_path.hpp"
+#include "gnep/model/cost.hpp"
+#include "gnep/model/game.hpp"
+#include "gnep/model/scenarios.hpp"
+#include "gnep/model/strategy.hpp"
+#include "gnep/model/vehicle.hpp"
+#include "gnep/verify/fcl_check.hpp"
+#include "gnep/version.hpp"

@@ -1,0 +1,71 @@
+// Strategies of one agent: a lateral-offset path relative to its reference path and a speed
+// profile; and the finite strategy grid the game is played on.
+#pragma once
+
+#include "gnep/common.hpp"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace gnep {
+
+inline constexpr int kPathKnots = 3;  // lateral-offset control points per path
+
+// Lateral offsets [m] (> 0 left) at the knots of the agent's route (see AgentSpec::knots), joined
+// by quintic smootherstep blends: C2 with zero slope at every knot.
+struct PathParams {
+  std::array<double, kPathKnots> offsets{{0.0, 0.0, 0.0}};
+};
+
+// Speed [m/s] along the driven path: from the current speed v0 and acceleration a0 to v_target at
+// t_reach [s], then constant: v(t) = v0 + (v_target - v0) S(u) + a0 t_reach u (1-u)^3, u = t/t_reach,
+// S the quintic smootherstep. Acceleration is continuous (a(0) = a0), jerk too; v is clamped at 0.
+struct SpeedParams {
+  double v_target = 5.0;
+  double t_reach = 3.0;
+};
+
+struct Strategy {
+  PathParams path;
+  SpeedParams speed;
+};
+
+// Speed profile state at time t [s] from the start: speed [m/s], acceleration [m/s^2], jerk [m/s^3].
+struct SpeedSample {
+  double v = 0.0, a = 0.0, j = 0.0;
+};
+SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double t) noexcept;
+
+// A product grid over path amplitude x target speed x reach time. Path control points are
+// amplitude * path_shape. Index k = (i_amplitude * n_speeds + i_speed) * n_times + i_time.
+struct GridSpec {
+  std::vector<double> path_amplitudes{0.0};           // [m]
+  std::array<double, kPathKnots> path_shape{{0.5, 1.0, 0.5}};
+  std::vector<double> target_speeds{5.0};             // [m/s]
+  std::vector<double> reach_times{3.0};               // [s]
+  // Or, when non-empty, an explicit list of strategies (one axis).
+  std::vector<Strategy> explicit_strategies;
+
+  // A product grid with exactly n strategies spread over the given ranges: n = paths x speeds x
+  // times with the path count the largest divisor of n not above max_paths.
+  static GridSpec with_size(int n, double max_offset, double v_lo, double v_hi, double t_lo, double t_hi,
+                            int max_paths = 8);
+  int size() const noexcept;
+};
+
+// The expanded grid: every strategy, its axes (for the swarm's coordinates) and labels.
+struct StrategyGrid {
+  std::vector<Strategy> strategies;
+  std::vector<int> path_index;           // which distinct path each strategy uses
+  std::vector<PathParams> paths;         // the distinct paths
+  std::array<int, 3> axis_size{{1, 1, 1}};
+  std::array<int, 3> axis_stride{{1, 1, 1}};
+  int num_axes = 1;
+
+  static Expected<StrategyGrid> build(const GridSpec& spec, int max_strategies, const std::string& field);
+  int size() const noexcept { return static_cast<int>(strategies.size()); }
+  std::string label(int k) const;  // e.g. "d=+0.25 v=4.0 T=3.0"
+};
+
+}  // namespace gnep

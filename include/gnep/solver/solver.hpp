@@ -1,0 +1,110 @@
+// Solvers of the discretised GNEP: gnep's PSO (certified, real-time), the paper's plain PSO,
+// iterated best response and exhaustive enumeration. setup (create) allocates; solve never
+// allocates, never throws, never prints, and honours the caller's deadline (monotonic clock).
+#pragma once
+
+#include "gnep/common.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+
+namespace gnep {
+
+using Clock = std::chrono::steady_clock;
+
+enum class SolveStatus : std::uint8_t {
+  kCertified = 0,    // exact J <= tolerance over every agent's whole grid: a pure GNE of the grid
+  kApproximate = 1,  // no certificate: the profile of smallest exact J found; epsilon = j_exact
+  kDeadline = 2,     // the deadline came first: the best profile so far (j_exact if known)
+  kInfeasible = 3,   // no feasible profile was found (exhaustive: none exists)
+  kInvalidInput = 4, // the game does not fit the workspace or a request field is bad
+};
+const char* to_string(SolveStatus s) noexcept;
+
+enum class SolverKind : std::uint8_t { kPso = 0, kPsoPaper = 1, kIbr = 2, kExhaustive = 3 };
+const char* to_string(SolverKind k) noexcept;       // "pso", "pso-paper", "ibr", "exhaustive"
+bool parse_solver_kind(const char* name, SolverKind* out) noexcept;
+
+// Which certified equilibrium is returned when several were found.
+enum class SelectionRule : std::uint8_t {
+  kMinTotalCost = 0,  // smallest sum of Q_i (default)
+  kMinEgoCost = 1,    // smallest Q of agent SolverOptions::ego
+  kFirstFound = 2,    // the first certified one
+};
+
+struct SolverOptions {
+  SolverKind kind = SolverKind::kPso;
+  int threads = 2;           // 1 or 2 (the caller's thread + one persistent worker)
+  int particles = 16;
+  int max_iterations = 100;
+  int sample_size = 12;      // |S_hat_i|: deviations sampled per agent per evaluation
+  int elite_size = 4;        // (pso) the lowest-unary-cost strategies always in S_hat_i
+  double omega = 0.72, c1 = 1.49, c2 = 1.49;  // inertia, cognitive and social coefficients
+  double c_dev = 1.0;        // (pso) pull towards the best deviation that J_hat found
+  double tolerance = 1e-9;   // certified when exact J <= tolerance
+  int max_equilibria = 16;   // distinct certified equilibria kept
+  bool collect_equilibria = false;  // keep searching after the first certificate (until max_iterations)
+  SelectionRule selection = SelectionRule::kMinTotalCost;
+  int ego = 0;
+  int max_ibr_rounds = 200;  // (ibr) rounds of best responses before giving up (cycling)
+
+  static SolverOptions paper();  // the paper's plain PSO: random S_hat, no steering, no pruning
+};
+
+struct SolveRequest {
+  std::uint64_t seed = 1;
+  Clock::time_point deadline = Clock::time_point::max();
+  const Profile* warm_start = nullptr;  // e.g. the previous cycle's equilibrium, on this grid
+};
+
+struct SolveResult {
+  SolveStatus status = SolveStatus::kInvalidInput;
+  int num_agents = 0;
+  Profile profile{};                    // chosen strategy index per agent
+  double j_hat = 0.0;                   // sampled criterion at profile (pso, pso-paper)
+  double j_exact = 0.0;                 // exact J over the whole grids (+inf if infeasible/unknown)
+  std::array<double, kMaxAgents> cost{};  // Q_i at profile
+  std::int64_t evaluations = 0;         // unique pair evaluations (as Table I counts them)
+  int iterations = 0;
+  double time_ms = 0.0;
+  int num_equilibria = 0;               // distinct certified equilibria found
+};
+
+// Exact J of a profile, evaluated directly (no memo): the reference for tests.
+template <class Game>
+double exact_criterion(const Game& game, const Profile& profile) noexcept;
+
+template <class Game>
+class BasicSolver {
+ public:
+  // Sizes every buffer for `game`'s agents and grids (any game of the same sizes can be solved).
+  static Expected<BasicSolver> create(const Game& game, const SolverOptions& options);
+  BasicSolver(BasicSolver&&) noexcept;
+  BasicSolver& operator=(BasicSolver&&) noexcept;
+  ~BasicSolver();
+
+  SolveResult solve(const Game& game, const SolveRequest& request) noexcept;
+
+  const SolverOptions& options() const noexcept;
+  // Convergence profile of the last solve: global best J_hat and swarm mean J_hat per iteration.
+  int history_size() const noexcept;
+  const double* history_best() const noexcept;
+  const double* history_mean() const noexcept;
+  // Distinct certified equilibria of the last solve (exhaustive: all pure GNE, up to the cap).
+  int num_equilibria() const noexcept;
+  const Profile& equilibrium(int e) const noexcept;
+  std::size_t workspace_bytes() const noexcept;
+
+  struct Impl;
+
+ private:
+  BasicSolver() = default;
+  std::unique_ptr<Impl> impl_;
+};
+
+class IntersectionGame;
+class TableGame;
+using Solver = BasicSolver<IntersectionGame>;
+
+}  // namespace gnep

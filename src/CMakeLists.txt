@@ -1,0 +1,18 @@
+add_library(gnep
+  common.cpp
+  geometry/ellipse.cpp
+  geometry/intersection.cpp
+  geometry/reference_path.cpp
+  model/game.cpp
+  model/scenarios.cpp
+  model/strategy.cpp
+  model/vehicle.cpp
+  verify/fcl_check.cpp
+)
+add_library(gnep::gnep ALIAS gnep)
+target_compile_features(gnep PUBLIC cxx_std_17)
+set_target_properties(gnep PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
+target_include_directories(gnep PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(gnep PUBLIC Eigen3::Eigen fcl Threads::Threads PRIVATE $<BUILD_INTERFACE:gnep_internal_options>)

@@ -1,0 +1,287 @@
+#include "gnep/geometry/intersection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace gnep {
+
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+
+Vec2 unit(double a) { return {std::cos(a), std::sin(a)}; }
+Vec2 left_normal(double a) { return {-std::sin(a), std::cos(a)}; }
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// Quintic Hermite curve with zero second derivatives at both ends: P(0)=p0, P'(0)=t0, P(1)=p1,
+// P'(1)=t1. Curvature is therefore zero at both joins with the straight segments.
+struct Quintic {
+  Vec2 p0, t0, p1, t1;
+  Vec2 pos(double u) const {
+    const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
+    return (1 - 10 * u3 + 15 * u4 - 6 * u5) * p0 + (u - 6 * u3 + 8 * u4 - 3 * u5) * t0 +
+           (-4 * u3 + 7 * u4 - 3 * u5) * t1 + (10 * u3 - 15 * u4 + 6 * u5) * p1;
+  }
+  Vec2 d1(double u) const {
+    const double u2 = u * u, u3 = u2 * u, u4 = u3 * u;
+    return (-30 * u2 + 60 * u3 - 30 * u4) * p0 + (1 - 18 * u2 + 32 * u3 - 15 * u4) * t0 +
+           (-12 * u2 + 28 * u3 - 15 * u4) * t1 + (30 * u2 - 60 * u3 + 30 * u4) * p1;
+  }
+  Vec2 d2(double u) const {
+    const double u2 = u * u, u3 = u2 * u;
+    return (-60 * u + 180 * u2 - 120 * u3) * p0 + (-36 * u + 96 * u2 - 60 * u3) * t0 +
+           (-24 * u + 84 * u2 - 60 * u3) * t1 + (60 * u - 180 * u2 + 120 * u3) * p1;
+  }
+  double kappa(double u) const {
+    const Vec2 a = d1(u), b = d2(u);
+    const double n = a.norm();
+    return cross(a, b) / (n * n * n);
+  }
+};
+
+double max_abs_kappa(const Quintic& q) {
+  double m = 0.0;
+  for (int i = 0; i <= 200; ++i) m = std::max(m, std::fabs(q.kappa(i / 200.0)));
+  return m;
+}
+
+double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+}  // namespace
+
+const char* to_string(Manoeuvre m) noexcept {
+  switch (m) {
+    case Manoeuvre::kLeft: return "left";
+    case Manoeuvre::kStraight: return "straight";
+    case Manoeuvre::kRight: return "right";
+  }
+  return "?";
+}
+
+Expected<Intersection> Intersection::create(const IntersectionSpec& spec) {
+  const double w = spec.lane_width;
+  if (!all_finite(w)) return make_error(Errc::kNonFinite, "intersection.lane_width: must be finite");
+  if (w <= 0.0) return make_error(Errc::kNonPositive, "intersection.lane_width: must be > 0");
+  if (w > 10.0) return make_error(Errc::kOutOfRange, "intersection.lane_width: must be <= 10 m");
+  if (!all_finite(spec.path_ds) || spec.path_ds <= 0.0 || spec.path_ds > 1.0)
+    return make_error(Errc::kOutOfRange, "intersection.path_ds: must be in (0, 1] m");
+  Intersection x;
+  x.spec_ = spec;
+  for (int k = 0; k < 4; ++k) {
+    const ArmSpec& a = spec.arms[k];
+    const std::string f = "intersection.arms[" + std::to_string(k) + "]";
+    if (!all_finite(a.heading, a.length, a.turn_start)) return make_error(Errc::kNonFinite, f + ": must be finite");
+    const double ts = a.turn_start > 0.0 ? a.turn_start : 2.0 * w;
+    if (a.turn_start < 0.0) return make_error(Errc::kOutOfRange, f + ".turn_start: must be >= 0");
+    if (a.length < ts + 5.0) return make_error(Errc::kOutOfRange, f + ".length: must exceed turn_start by 5 m");
+    if (a.length > 1000.0) return make_error(Errc::kOutOfRange, f + ".length: must be <= 1000 m");
+    x.turn_start_[k] = ts;
+  }
+  // Arms counter-clockwise, each gap between 30 and 180 degrees.
+  for (int k = 0; k < 4; ++k) {
+    double gap = spec.arms[(k + 1) % 4].heading - spec.arms[k].heading;
+    gap = std::fmod(std::fmod(gap, 2 * kPi) + 2 * kPi, 2 * kPi);
+    if (gap < kPi / 6.0 || gap > kPi - 1e-6)
+      return make_error(Errc::kOutOfRange, "intersection.arms: headings must be counter-clockwise, 30..180 deg apart");
+  }
+  // Boundary polygon: per arm, its right edge outwards, the arm's end, its left edge inwards to
+  // the curb fillet, and the fillet arc to the next arm's right edge.
+  for (int k = 0; k < 4; ++k) {
+    const int j = (k + 1) % 4;
+    const ArmSpec& a = spec.arms[k];
+    const Vec2 uk = unit(a.heading), nk = left_normal(a.heading);
+    const Vec2 uj = unit(spec.arms[j].heading), nj = left_normal(spec.arms[j].heading);
+    if (x.boundary_.empty()) x.boundary_.push_back(a.length * uk - w * nk);
+    x.boundary_.push_back(a.length * uk + w * nk);
+    // Corner O where arm k's left edge meets arm j's right edge: rho uk + w nk = rho uj - w nj.
+    const Vec2 rhs = -w * nj - w * nk;
+    const Vec2 d = uk - uj;
+    const double rho_o = std::fabs(d.x()) > std::fabs(d.y()) ? rhs.x() / d.x() : rhs.y() / d.y();
+    double gap = std::fmod(std::fmod(spec.arms[j].heading - a.heading, 2 * kPi) + 2 * kPi, 2 * kPi);
+    const double ts = std::min(x.turn_start_[k], x.turn_start_[j]);
+    const double t = ts - rho_o;
+    if (t <= 0.05) return make_error(Errc::kOutOfRange, "intersection.arms: turn_start too small for the road width");
+    const double radius = t * std::tan(gap / 2.0);
+    const Vec2 t1 = (rho_o + t) * uk + w * nk;
+    const Vec2 t2 = (rho_o + t) * uj - w * nj;
+    const Vec2 c = t1 + radius * nk;
+    const double a0 = std::atan2(t1.y() - c.y(), t1.x() - c.x());
+    double a1 = std::atan2(t2.y() - c.y(), t2.x() - c.x());
+    // The arc turns clockwise (the fillet bulges into the corner away from the road).
+    while (a1 > a0) a1 -= 2 * kPi;
+    constexpr int kArc = 24;
+    for (int i = 0; i <= kArc; ++i) {
+      const double ang = a0 + (a1 - a0) * i / kArc;
+      x.boundary_.push_back(c + radius * Vec2(std::cos(ang), std::sin(ang)));
+    }
+    x.boundary_.push_back(spec.arms[j].length * uj - w * nj);
+  }
+  x.boundary_.pop_back();  // the first arm's right edge start is already the first vertex
+  // Raster of the exact margin around the centre.
+  double half = 0.0;
+  for (int k = 0; k < 4; ++k) half = std::max(half, x.turn_start_[k]);
+  half += 2.0 * w;
+  x.raster_half_ = half;
+  x.cell_ = 0.1;
+  x.raster_n_ = static_cast<int>(std::ceil(2.0 * half / x.cell_)) + 1;
+  x.raster_.resize(static_cast<std::size_t>(x.raster_n_) * x.raster_n_);
+  for (int iy = 0; iy < x.raster_n_; ++iy)
+    for (int ix = 0; ix < x.raster_n_; ++ix)
+      x.raster_[static_cast<std::size_t>(iy) * x.raster_n_ + ix] = static_cast<float>(
+          x.road_margin_exact(Vec2(-half + ix * x.cell_, -half + iy * x.cell_)));
+  return x;
+}
+
+int Intersection::exit_arm(const Route& route) const noexcept {
+  const double in = spec_.arms[route.from_arm].heading + kPi;  // direction of travel on arrival
+  const double target = route.manoeuvre == Manoeuvre::kLeft    ? in + kPi / 2
+                        : route.manoeuvre == Manoeuvre::kRight ? in - kPi / 2
+                                                               : in;
+  int best = -1;
+  double best_err = 1e9;
+  for (int k = 0; k < 4; ++k) {
+    if (k == route.from_arm) continue;
+    const double err = std::fabs(wrap_angle(spec_.arms[k].heading - target));
+    if (err < best_err) { best_err = err; best = k; }
+  }
+  return best;
+}
+
+Expected<ReferencePath> Intersection::reference_path(const Route& route) const {
+  if (route.from_arm < 0 || route.from_arm > 3) return make_error(Errc::kOutOfRange, "route.from_arm: must be 0..3");
+  const int to = exit_arm(route);
+  const double w = spec_.lane_width;
+  const ArmSpec& a = spec_.arms[route.from_arm];
+  const ArmSpec& b = spec_.arms[to];
+  const Vec2 ua = unit(a.heading), na = left_normal(a.heading);
+  const Vec2 ub = unit(b.heading), nb = left_normal(b.heading);
+  const double ra = turn_start_[route.from_arm], rb = turn_start_[to];
+  const Vec2 start = a.length * ua + 0.5 * w * na;  // incoming lane: right of -ua is +na
+  const Vec2 p0 = ra * ua + 0.5 * w * na;
+  const Vec2 p1 = rb * ub - 0.5 * w * nb;             // outgoing lane: right of ub is -nb
+  const Vec2 end = b.length * ub - 0.5 * w * nb;
+  // Tangent scale chosen to minimise the peak curvature of the turn.
+  const double chord = (p1 - p0).norm();
+  Quintic best_q{p0, -ua * chord, p1, ub * chord};
+  double best_k = 1e300;
+  for (int i = 0; i <= 30; ++i) {
+    const double scale = 0.5 + 0.04 * i;
+    const Quintic q{p0, -ua * (scale * chord), p1, ub * (scale * chord)};
+    const double k = max_abs_kappa(q);
+    if (k < best_k) { best_k = k; best_q = q; }
+  }
+  std::vector<double> s;
+  std::vector<PathPoint> pts;
+  const double yaw_in = a.heading + kPi;
+  auto push = [&](const Vec2& p, double yaw, double kappa) {
+    if (!pts.empty()) {
+      s.push_back(s.back() + std::hypot(p.x() - pts.back().x, p.y() - pts.back().y));
+    } else {
+      s.push_back(0.0);
+    }
+    pts.push_back({p.x(), p.y(), yaw, kappa, 0.0});
+  };
+  const double l_in = (p0 - start).norm();
+  const int n_in = std::max(2, static_cast<int>(l_in / 0.05));
+  for (int i = 0; i < n_in; ++i) push(start + (p0 - start) * (static_cast<double>(i) / n_in), yaw_in, 0.0);
+  ReferencePath path;
+  const double turn_begin = l_in;
+  constexpr int kTurn = 4000;
+  double yaw_prev = yaw_in;
+  for (int i = 0; i <= kTurn; ++i) {
+    const double u = static_cast<double>(i) / kTurn;
+    const Vec2 d = best_q.d1(u);
+    double yaw = std::atan2(d.y(), d.x());
+    yaw = yaw_prev + wrap_angle(yaw - yaw_prev);
+    yaw_prev = yaw;
+    push(best_q.pos(u), yaw, best_q.kappa(u));
+  }
+  const double turn_end = s.back();
+  const double l_out = (end - p1).norm();
+  const int n_out = std::max(2, static_cast<int>(l_out / 0.05));
+  for (int i = 1; i <= n_out; ++i) push(p1 + (end - p1) * (static_cast<double>(i) / n_out), yaw_prev, 0.0);
+  path = ReferencePath::from_samples(s, pts, spec_.path_ds);
+  path.turn_begin_s = turn_begin;
+  path.turn_end_s = turn_end;
+  path.center_s = path.project(Vec2(0.0, 0.0)).s;
+  return path;
+}
+
+double Intersection::strip_margin(const Vec2& p) const noexcept {
+  double best = -1e300;
+  const double w = spec_.lane_width;
+  for (int k = 0; k < 4; ++k) {
+    const double h = spec_.arms[k].heading;
+    const double rho = p.dot(unit(h)), lat = p.dot(left_normal(h));
+    // Inside: w - |lat| to the side edges, length - rho to the arm's end.
+    const double m = std::min(w - std::fabs(lat), spec_.arms[k].length - rho);
+    if (rho >= 0.0) best = std::max(best, m);
+  }
+  return best;
+}
+
+double Intersection::road_margin_exact(const Vec2& p) const noexcept {
+  // Point in polygon (even-odd) and distance to the nearest edge.
+  bool inside = false;
+  double dmin = 1e300;
+  const std::size_t n = boundary_.size();
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Vec2& a = boundary_[i];
+    const Vec2& b = boundary_[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+      inside = !inside;
+    dmin = std::min(dmin, segment_distance(p, a, b));
+  }
+  return inside ? dmin : -dmin;
+}
+
+double Intersection::road_margin(const Vec2& p) const noexcept {
+  const double fx = (p.x() + raster_half_) / cell_, fy = (p.y() + raster_half_) / cell_;
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < raster_n_ - 1 && fy < raster_n_ - 1)) return strip_margin(p);
+  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+  const double wx = fx - ix, wy = fy - iy;
+  const std::size_t i0 = static_cast<std::size_t>(iy) * raster_n_ + ix;
+  const double v00 = raster_[i0], v10 = raster_[i0 + 1];
+  const double v01 = raster_[i0 + raster_n_], v11 = raster_[i0 + raster_n_ + 1];
+  return (1 - wy) * ((1 - wx) * v00 + wx * v10) + wy * ((1 - wx) * v01 + wx * v11);
+}
+
+ConflictZone Intersection::conflict_zone(const ReferencePath& a, double half_width_a, const ReferencePath& b,
+                                         double half_width_b) const {
+  ConflictZone z;
+  const double step = 0.25, limit = half_width_a + half_width_b;
+  const int na = static_cast<int>(a.length() / step) + 1, nb = static_cast<int>(b.length() / step) + 1;
+  std::vector<PathPoint> pb(nb);
+  for (int j = 0; j < nb; ++j) pb[j] = b.at(j * step);
+  double best = 1e300;
+  double a_lo = 1e300, a_hi = -1e300, b_lo = 1e300, b_hi = -1e300;
+  for (int i = 0; i < na; ++i) {
+    const PathPoint pa = a.at(i * step);
+    for (int j = 0; j < nb; ++j) {
+      const double d = std::hypot(pa.x - pb[j].x, pa.y - pb[j].y);
+      if (d < best) {
+        best = d;
+        z.point = Vec2(0.5 * (pa.x + pb[j].x), 0.5 * (pa.y + pb[j].y));
+      }
+      if (d < limit) {
+        a_lo = std::min(a_lo, i * step); a_hi = std::max(a_hi, i * step);
+        b_lo = std::min(b_lo, j * step); b_hi = std::max(b_hi, j * step);
+      }
+    }
+  }
+  z.min_distance = best;
+  z.exists = a_hi >= a_lo;
+  if (z.exists) {
+    z.a_enter = a_lo; z.a_exit = a_hi; z.b_enter = b_lo; z.b_exit = b_hi;
+  }
+  return z;
+}
+
+}  // namespace gnep

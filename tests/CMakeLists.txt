@@ -1,0 +1,3 @@
+if(GNEP_BUILD_LCM)
+  add_subdirectory(lcm)
+endif()
