@@ -2,3 +2,7 @@
 if(GNEP_BUILD_LCM)
   add_subdirectory(lcmd)
 endif()
+# The closed-loop simulator (gnep-sim) and its library live in apps/sim.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
+  add_subdirectory(sim)
+endif()

@@ -1,3 +1,6 @@
 if(GNEP_BUILD_LCM)
   add_subdirectory(lcm)
 endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
+  add_subdirectory(sim)
+endif()
