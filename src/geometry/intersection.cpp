@@ -82,6 +82,8 @@ Expected<Intersection> Intersection::create(const IntersectionSpec& spec) {
     if (a.length < ts + 5.0) return make_error(Errc::kOutOfRange, f + ".length: must exceed turn_start by 5 m");
     if (a.length > 1000.0) return make_error(Errc::kOutOfRange, f + ".length: must be <= 1000 m");
     x.turn_start_[k] = ts;
+    x.arm_dir_[k] = unit(a.heading);
+    x.arm_normal_[k] = left_normal(a.heading);
   }
   // Arms counter-clockwise, each gap between 30 and 180 degrees.
   for (int k = 0; k < 4; ++k) {
@@ -217,8 +219,7 @@ double Intersection::strip_margin(const Vec2& p) const noexcept {
   double best = -1e300;
   const double w = spec_.lane_width;
   for (int k = 0; k < 4; ++k) {
-    const double h = spec_.arms[k].heading;
-    const double rho = p.dot(unit(h)), lat = p.dot(left_normal(h));
+    const double rho = p.dot(arm_dir_[k]), lat = p.dot(arm_normal_[k]);
     // Inside: w - |lat| to the side edges, length - rho to the arm's end.
     const double m = std::min(w - std::fabs(lat), spec_.arms[k].length - rho);
     if (rho >= 0.0) best = std::max(best, m);

@@ -129,7 +129,8 @@ Expected<IntersectionGame> IntersectionGame::create(const ScenarioSpec& spec, co
     g.path_tables_[i].resize(g.grids_[i].paths.size());
     for (PathTable& pt : g.path_tables_[i]) {
       pt.n = g.table_points_;
-      for (auto* arr : {&pt.sigma, &pt.x, &pt.y, &pt.yaw, &pt.kappa, &pt.dkappa, &pt.d}) arr->assign(pt.n, 0.0);
+      for (auto* arr : {&pt.sigma, &pt.x, &pt.y, &pt.yaw, &pt.c, &pt.s, &pt.kappa, &pt.dkappa, &pt.d, &pt.road})
+        arr->assign(pt.n, 0.0);
     }
   }
   g.states_.resize(n);
@@ -192,8 +193,15 @@ void IntersectionGame::build_path_table(int i, int p) noexcept {
   ++oc.n;
   PathTable& tb = path_tables_[i][p];
   const ReferencePath& ref = paths_[i];
+  // Only as far as any strategy can drive: speeds never exceed max(v0, v_target) + a0+ t_reach.
+  double v_bound = st.v + std::max(st.a, 0.0) * 10.0;
+  for (const Strategy& strat : grids_[i].strategies)
+    v_bound = std::max(v_bound, strat.speed.v_target + std::max(st.a, 0.0) * strat.speed.t_reach);
+  const double reach = v_bound * spec_.horizon.duration * 1.05 + 5.0;
+  tb.used = std::min(tb.n, static_cast<int>(reach / table_step_) + 3);
+  const double hl = 0.5 * a.vehicle.length, hw = 0.5 * a.vehicle.width;
   double sigma = 0.0, g_prev = 1.0, yaw_prev = 0.0;
-  for (int n = 0; n < tb.n; ++n) {
+  for (int n = 0; n < tb.used; ++n) {
     const double s = st.s + n * table_step_;
     double d, d1, d2;
     oc.eval(s, &d, &d1, &d2);
@@ -211,9 +219,18 @@ void IntersectionGame::build_path_table(int i, int p) noexcept {
     tb.yaw[n] = yaw;
     tb.kappa[n] = (A * (r.kappa * A + d2) - d1 * (-r.dkappa * d - 2.0 * r.kappa * d1)) / (g * g * g);
     tb.d[n] = d;
+    const double c = std::cos(yaw), sn = std::sin(yaw);
+    tb.c[n] = c;
+    tb.s[n] = sn;
+    double road = 1e9;
+    for (int corner = 0; corner < 4; ++corner) {
+      const double sl = (corner & 1) ? hl : -hl, sw = (corner & 2) ? hw : -hw;
+      road = std::min(road, intersection_.road_margin(Vec2(tb.x[n] + sl * c - sw * sn, tb.y[n] + sl * sn + sw * c)));
+    }
+    tb.road[n] = road;
   }
-  for (int n = 0; n < tb.n; ++n) {
-    const int lo = std::max(n - 1, 0), hi = std::min(n + 1, tb.n - 1);
+  for (int n = 0; n < tb.used; ++n) {
+    const int lo = std::max(n - 1, 0), hi = std::min(n + 1, tb.used - 1);
     const double dsig = tb.sigma[hi] - tb.sigma[lo];
     tb.dkappa[n] = dsig > 0.0 ? (tb.kappa[hi] - tb.kappa[lo]) / dsig : 0.0;
   }
@@ -226,7 +243,7 @@ void IntersectionGame::sample_agent(int i) noexcept {
   Bank& b = banks_[i];
   const VehicleLimits& lim = a.vehicle.limits;
   const int T = steps_, K = b.strategies, G = static_cast<int>(group_zone_.size());
-  const double dt = spec_.horizon.dt, hl = 0.5 * a.vehicle.length, hw = 0.5 * a.vehicle.width;
+  const double dt = spec_.horizon.dt;
   const double r_fp = a.vehicle.half_diagonal();
   const double goal_s = paths_[i].turn_end_s + a.completion_margin;
   for (int k = 0; k < K; ++k) {
@@ -244,27 +261,25 @@ void IntersectionGame::sample_agent(int i) noexcept {
         const double vm = speed_at(strat.speed, st.v, st.a, time - 0.5 * dt).v;
         sigma += dt * (b.v[base + t - 1] + 4.0 * vm + sp.v) / 6.0;
       }
-      while (j + 2 < tb.n && tb.sigma[j + 1] <= sigma) ++j;
-      double x, y, yaw, kappa, dkappa, d;
+      while (j + 2 < tb.used && tb.sigma[j + 1] <= sigma) ++j;
+      double x, y, yaw, c, s, kappa, dkappa, d, road;
       const double span = tb.sigma[j + 1] - tb.sigma[j];
       const double w = span > 0.0 ? (sigma - tb.sigma[j]) / span : 0.0;
       if (w <= 1.0) {
-        x = tb.x[j] + w * (tb.x[j + 1] - tb.x[j]);
-        y = tb.y[j] + w * (tb.y[j + 1] - tb.y[j]);
-        yaw = tb.yaw[j] + w * (tb.yaw[j + 1] - tb.yaw[j]);
-        kappa = tb.kappa[j] + w * (tb.kappa[j + 1] - tb.kappa[j]);
-        dkappa = tb.dkappa[j] + w * (tb.dkappa[j + 1] - tb.dkappa[j]);
-        d = tb.d[j] + w * (tb.d[j + 1] - tb.d[j]);
+        auto lerp = [&](const std::vector<double>& v) { return v[j] + w * (v[j + 1] - v[j]); };
+        x = lerp(tb.x); y = lerp(tb.y); yaw = lerp(tb.yaw); c = lerp(tb.c); s = lerp(tb.s);
+        kappa = lerp(tb.kappa); dkappa = lerp(tb.dkappa); d = lerp(tb.d);
+        road = std::min(tb.road[j], tb.road[j + 1]);
       } else {  // past the table: straight along the last heading
-        const int e = tb.n - 1;
+        const int e = tb.used - 1;
         const double extra = sigma - tb.sigma[e];
-        yaw = tb.yaw[e];
-        x = tb.x[e] + extra * std::cos(yaw);
-        y = tb.y[e] + extra * std::sin(yaw);
+        yaw = tb.yaw[e]; c = tb.c[e]; s = tb.s[e];
+        x = tb.x[e] + extra * c;
+        y = tb.y[e] + extra * s;
         kappa = 0.0; dkappa = 0.0; d = tb.d[e];
+        road = intersection_.road_margin(Vec2(x, y)) - r_fp;
       }
       const std::size_t q = base + t;
-      const double c = std::cos(yaw), s = std::sin(yaw);
       b.x[q] = x; b.y[q] = y; b.yaw[q] = yaw; b.c[q] = c; b.s[q] = s;
       b.v[q] = sp.v; b.a[q] = sp.a; b.j_lon[q] = sp.j; b.kappa[q] = kappa;
       b.a_lat[q] = sp.v * sp.v * kappa;
@@ -274,7 +289,7 @@ void IntersectionGame::sample_agent(int i) noexcept {
         const SafetyZone& z = group_zone_[gi];
         const double ea = z.semi_long(a.vehicle, sp.v), eb = z.semi_lat(a.vehicle, sp.v);
         const std::size_t gq = (static_cast<std::size_t>(gi) * K + k) * T + t;
-        b.shape[gq] = shape_of(yaw, ea, eb);
+        b.shape[gq] = shape_of_cs(c, s, ea, eb);
         b.radius[gq] = std::max(ea, eb);
       }
       // Unary terms, trapezoidal weights.
@@ -289,11 +304,7 @@ void IntersectionGame::sample_agent(int i) noexcept {
       cons.accel = std::max(cons.accel, sp.a - lim.a_max);
       cons.decel = std::max(cons.decel, -sp.a - lim.d_max);
       cons.lat_accel = std::max(cons.lat_accel, std::fabs(b.a_lat[q]) - lim.a_lat_max);
-      for (int corner = 0; corner < 4; ++corner) {
-        const double sl = (corner & 1) ? hl : -hl, sw = (corner & 2) ? hw : -hw;
-        const Vec2 p(x + sl * c - sw * s, y + sl * s + sw * c);
-        cons.road = std::max(cons.road, -intersection_.road_margin(p));
-      }
+      cons.road = std::max(cons.road, -road);
     }
     // Completion time: when the driven distance reaches the goal's, extrapolated at the final
     // speed (at least 0.5 m/s) when the horizon ends first.
@@ -302,8 +313,8 @@ void IntersectionGame::sample_agent(int i) noexcept {
       const double f = (goal_s - st.s) / table_step_;
       if (f <= 0.0) {
         goal_sigma = 0.0;
-      } else if (f >= tb.n - 1) {
-        goal_sigma = tb.sigma[tb.n - 1] + (f - (tb.n - 1)) * table_step_;
+      } else if (f >= tb.used - 1) {
+        goal_sigma = tb.sigma[tb.used - 1] + (f - (tb.used - 1)) * table_step_;
       } else {
         const int fi = static_cast<int>(f);
         goal_sigma = tb.sigma[fi] + (f - fi) * (tb.sigma[fi + 1] - tb.sigma[fi]);
@@ -377,14 +388,14 @@ bool IntersectionGame::pair_costs(int i, int j, int ki, int kj, double* cost_i, 
       const double wt = (t == 0 || t == T - 1) ? 0.5 * dt : dt;
       const double ri = A.radius[gai + t] + B.radius[gbi + t];
       if (d2 < mci * mci * ri * ri) {
-        const double mu = contact_scale(dx, dy, A.shape[gai + t], B.shape[gbi + t]);
+        const double mu = contact_scale_if_below(dx, dy, A.shape[gai + t], B.shape[gbi + t], mci);
         prox_i = std::max(prox_i, proximity_term(mu, mci));
         ov_i += wt * overlap_term(mu);
       }
       if (!same) {
         const double rj = A.radius[gaj + t] + B.radius[gbj + t];
         if (d2 < mcj * mcj * rj * rj) {
-          const double mu = contact_scale(dx, dy, A.shape[gaj + t], B.shape[gbj + t]);
+          const double mu = contact_scale_if_below(dx, dy, A.shape[gaj + t], B.shape[gbj + t], mcj);
           prox_j = std::max(prox_j, proximity_term(mu, mcj));
           ov_j += wt * overlap_term(mu);
         }
@@ -491,7 +502,7 @@ std::size_t IntersectionGame::memory_bytes() const noexcept {
                                                                     sizeof(UnaryConstraints) + 1);
   }
   for (const auto& v : path_tables_)
-    for (const PathTable& t : v) bytes += 7 * t.sigma.size() * sizeof(double);
+    for (const PathTable& t : v) bytes += 10 * t.sigma.size() * sizeof(double);
   return bytes;
 }
 

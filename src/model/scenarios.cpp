@@ -2,7 +2,7 @@
 
 namespace gnep {
 
-GridSpec paper_grid(int n) { return GridSpec::with_size(n, 0.6, 0.5, 9.0, 1.5, 5.0); }
+GridSpec paper_grid(int n) { return GridSpec::with_size(n, 0.6, 0.5, 6.0, 1.5, 5.0, 5); }
 
 ScenarioSpec paper_scenario(PaperCase which, int n_ego, int n_opp) {
   ScenarioSpec sc;

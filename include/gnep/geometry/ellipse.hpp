@@ -17,9 +17,12 @@ struct EllipseShape {
   double m11 = 1.0, m12 = 0.0, m22 = 1.0, det = 1.0;
 };
 
-inline EllipseShape shape_of(double yaw, double a, double b) noexcept {
-  const double c = std::cos(yaw), s = std::sin(yaw), a2 = a * a, b2 = b * b;
+inline EllipseShape shape_of_cs(double c, double s, double a, double b) noexcept {  // c, s: cos, sin of yaw
+  const double a2 = a * a, b2 = b * b;
   return {a2 * c * c + b2 * s * s, (a2 - b2) * c * s, a2 * s * s + b2 * c * c, a2 * b2};
+}
+inline EllipseShape shape_of(double yaw, double a, double b) noexcept {
+  return shape_of_cs(std::cos(yaw), std::sin(yaw), a, b);
 }
 inline EllipseShape shape_of(const Ellipse& e) noexcept { return shape_of(e.yaw, e.a, e.b); }
 
@@ -29,6 +32,9 @@ inline EllipseShape shape_of(const Ellipse& e) noexcept { return shape_of(e.yaw,
 // Scalar, branch-light, no allocation; about 20-40 ns.
 inline double contact_scale(double rx, double ry, const EllipseShape& A, const EllipseShape& B) noexcept;
 double contact_scale(const Ellipse& A, const Ellipse& B) noexcept;
+// The same, but returns early with a lower bound (>= mu_skip) of mu when mu >= mu_skip for sure.
+inline double contact_scale_if_below(double rx, double ry, const EllipseShape& A, const EllipseShape& B,
+                                     double mu_skip) noexcept;
 
 inline bool overlaps(const Ellipse& A, const Ellipse& B) noexcept { return contact_scale(A, B) < 1.0; }
 

@@ -72,6 +72,7 @@ class Intersection {
 
   IntersectionSpec spec_;
   std::array<double, 4> turn_start_{};
+  std::array<Vec2, 4> arm_dir_{}, arm_normal_{};  // unit vectors out along each arm and to its left
   std::vector<Vec2> boundary_;
   // Raster of road_margin_exact over the square [-half, half]^2 at resolution cell_.
   std::vector<float> raster_;

@@ -129,8 +129,11 @@ class IntersectionGame {
     std::vector<unsigned char> feasible;
   };
   struct PathTable {
-    std::vector<double> sigma, x, y, yaw, kappa, dkappa, d;  // per reference-arc-length sample
-    int n = 0;
+    // Per reference-arc-length sample: driven arc length, pose, cos/sin of yaw, curvature and its
+    // derivative, lateral offset, and the footprint's road margin (min over its corners) [m].
+    std::vector<double> sigma, x, y, yaw, c, s, kappa, dkappa, d, road;
+    int n = 0;     // capacity
+    int used = 0;  // points filled this cycle (as far as any strategy can drive)
   };
 
   Errc validate_state(int i, const AgentState& st) const noexcept;

@@ -15,7 +15,7 @@ enum class PaperCase : std::uint8_t {
 inline constexpr int kArmNorthEast = 0, kArmNorthWest = 1, kArmSouthWest = 2, kArmSouthEast = 3;
 
 // The strategy grid used for the paper's scenarios: exactly n strategies (1..1024) over lateral
-// offsets within +-0.6 m, target speeds 0.5..9 m/s and reach times 1.5..5 s.
+// offsets within +-0.6 m, target speeds 0.5..6 m/s and reach times 1.5..5 s.
 GridSpec paper_grid(int n);
 
 // The scenario of one case with n_ego x n_opp strategies (Table I uses 50x50 .. 160x160).
