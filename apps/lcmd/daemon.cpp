@@ -1,0 +1,244 @@
+#include "daemon.hpp"
+
+#include <gnep_lcm/planner_status_t.hpp>
+#include <gnep_lcm/trajectory_t.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+#include <thread>
+
+namespace gnep::lcmd {
+
+using Status = gnep_lcm::planner_status_t;
+using Traj = gnep_lcm::trajectory_t;
+
+class Daemon::LcmSink final : public PublishSink {
+ public:
+  explicit LcmSink(lcm_t* lcm) : lcm_(lcm) {}
+  int publish(const char* channel, const void* data, int size) noexcept override {
+    return lcm_publish(lcm_, channel, data, static_cast<unsigned int>(size));
+  }
+
+ private:
+  lcm_t* lcm_;
+};
+
+namespace {
+
+double ms_between(MonoClock::time_point a, MonoClock::time_point b) noexcept {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+MonoClock::duration ms(double value) {
+  return std::chrono::duration_cast<MonoClock::duration>(std::chrono::duration<double, std::milli>(value));
+}
+
+void on_object_list(const lcm_recv_buf_t* rbuf, const char* /*channel*/, void* user) {
+  auto* daemon = static_cast<Daemon*>(user);
+  const int size = rbuf->data_size > 0x7fffffffu ? 0x7fffffff : static_cast<int>(rbuf->data_size);
+  daemon->on_object_list_bytes(rbuf->data, size);
+}
+
+}  // namespace
+
+std::unique_ptr<Daemon> Daemon::create(const DaemonConfig& config, std::string* error, lcm_t* lcm) {
+  auto fail = [&](const std::string& why) -> std::unique_ptr<Daemon> {
+    if (error != nullptr) *error = why;
+    return nullptr;
+  };
+  std::unique_ptr<Daemon> d(new Daemon());
+  d->config_ = config;
+  std::string why;
+  d->planner_ = Planner::create(config.planner, &why);
+  if (!d->planner_) return fail(why);
+  if (lcm != nullptr) {
+    d->lcm_ = lcm;
+  } else {
+    d->lcm_ = lcm_create(config.lcm_url.empty() ? nullptr : config.lcm_url.c_str());
+    if (d->lcm_ == nullptr) return fail("lcm_create failed for URL '" + config.lcm_url + "' (udpm needs a multicast route)");
+    d->owns_lcm_ = true;
+  }
+  d->sink_ = std::make_unique<LcmSink>(d->lcm_);
+  d->publisher_ = std::make_unique<Publisher>(*d->sink_, config.trajectory_channel, config.prediction_channel,
+                                              config.status_channel);
+  d->queue_ = std::make_unique<HandoffQueue>(config.queue_slots);
+  d->decode_ = std::make_unique<DecodeWorkspace>(config.caps);
+  d->gate_ = std::make_unique<InputGate>(config.gate);
+  d->staging_ = std::make_unique<InputSnapshot>();
+  d->current_ = std::make_unique<InputSnapshot>();
+  d->outcome_ = std::make_unique<PlanOutcome>();
+  d->fallback_ = std::make_unique<PlanTrajectory>();
+  d->subscription_ = lcm_subscribe(d->lcm_, config.object_list_channel.c_str(), &on_object_list, d.get());
+  if (d->subscription_ == nullptr) return fail("lcm_subscribe failed");
+  lcm_subscription_set_queue_capacity(d->subscription_, 64);
+  return d;
+}
+
+Daemon::~Daemon() {
+  if (lcm_ != nullptr && subscription_ != nullptr) lcm_unsubscribe(lcm_, subscription_);
+  if (owns_lcm_ && lcm_ != nullptr) lcm_destroy(lcm_);
+}
+
+void Daemon::on_object_list_bytes(const void* data, int size) noexcept {
+  received_.fetch_add(1, std::memory_order_relaxed);
+  InputSnapshot& s = *staging_;
+  decode_and_check(data, size, *decode_, s);
+  s.received = MonoClock::now();
+  gate_->check(s, wall_utime());
+  if (!queue_->push(s)) dropped_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void Daemon::run(const std::atomic<bool>& stop) {
+  std::thread planner([this, &stop] { planner_loop(stop); });
+  while (!stop.load(std::memory_order_relaxed)) {
+    if (lcm_handle_timeout(lcm_, 50) < 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  queue_->stop();
+  planner.join();
+}
+
+void Daemon::count(std::int16_t code) noexcept {
+  if (code >= 0 && code < static_cast<std::int16_t>(by_code_.size())) by_code_[static_cast<std::size_t>(code)]++;
+}
+
+void Daemon::remember_ego(const InputSnapshot& in, bool matched, double s, double d) noexcept {
+  have_ego_ = true;
+  ego_ = EgoKinematics{in.ego.x, in.ego.y, in.ego.yaw, in.ego.v, in.ego.a};
+  ego_matched_ = matched;
+  ego_s_ = s;
+  ego_d_ = d;
+  ego_utime_ = in.utime;
+  ego_seq_ = in.seq;
+  ego_id_ = in.ego.id;
+}
+
+// Status for a refused input; a FALLBACK stop when no NORMAL plan is recent enough (or forced).
+void Daemon::refuse(const InputSnapshot& in, std::int16_t code, const char* why, bool force_fallback) noexcept {
+  const MonoClock::time_point now = MonoClock::now();
+  const bool plan_stands = !force_fallback && have_plan_ && ms_between(plan_time_, now) <= config_.plan_hold_ms;
+  StatusFields st;
+  st.source_seq = in.seq;
+  st.source_utime = in.utime;
+  st.code = code;
+  st.num_objects = in.num_objects;
+  if (!plan_stands) {
+    PlanTrajectory& fb = *fallback_;
+    if (have_ego_) {
+      make_stop_trajectory(ego_, ego_matched_ ? &planner_->ego_path() : nullptr, ego_s_, ego_d_, config_.stop, fb);
+      fb.type = Traj::TYPE_FALLBACK;
+      fb.source_utime = ego_utime_;
+      fb.source_seq = ego_seq_;
+      fb.object_id = ego_id_;
+    } else {  // nothing known about the ego: stop now, no points
+      fb.type = Traj::TYPE_ESTOP;
+      fb.num_points = 0;
+      fb.source_utime = in.utime;
+      fb.source_seq = in.seq;
+      fb.object_id = 0;
+    }
+    publisher_->publish_trajectory(fb);
+    st.trajectory_type = fb.type;
+    fallbacks_++;
+    have_plan_ = false;  // the fallback replaces the last plan
+  }
+  std::snprintf(text_.data(), text_.size(), "%s%s", why, plan_stands ? " (last plan stands)" : "");
+  st.message = text_.data();
+  st.cycle_ms = ms_between(in.received, MonoClock::now());
+  publisher_->publish_status(st);
+  count(code);
+}
+
+void Daemon::handle(const InputSnapshot& in) noexcept {
+  if (in.code != Status::OK) return refuse(in, in.code, in.detail, false);
+  PlanOutcome& out = *outcome_;
+  const MonoClock::time_point deadline = in.received + ms(config_.deadline_ms);
+  planner_->plan(in, deadline, out);
+  if (!out.has_ego_plan) {
+    // A finite ego state that cannot be planned from still is the latest known one.
+    // A list with a fresh ego state is always answered by a trajectory: the stop from that state.
+    remember_ego(in, out.ego_matched, out.ego_s, out.ego_d);
+    return refuse(in, out.code, out.message.data(), true);
+  }
+  remember_ego(in, true, out.ego_s, out.ego_d);
+  const MonoClock::time_point now = MonoClock::now();
+  const bool late = now > deadline;
+  publisher_->publish_trajectory(out.ego_plan);
+  if (out.has_prediction) publisher_->publish_prediction(out.prediction);
+  StatusFields st;
+  st.source_seq = in.seq;
+  st.source_utime = in.utime;
+  st.code = out.code;
+  if (late) {
+    std::snprintf(text_.data(), text_.size(), "%s (published %.1f ms after the deadline)", out.message.data(),
+                  ms_between(deadline, now));
+    st.message = text_.data();
+    late_++;
+  } else {
+    st.message = out.message.data();
+  }
+  st.trajectory_type = Traj::TYPE_NORMAL;
+  st.solve_ms = out.solve_ms;
+  st.cycle_ms = ms_between(in.received, MonoClock::now());
+  st.j_exact = out.j_exact;
+  st.evaluations = out.evaluations;
+  st.opponent_id = out.opponent_id;
+  st.num_objects = in.num_objects;
+  st.num_conflicting = out.num_conflicting;
+  publisher_->publish_status(st);
+  count(out.code);
+  planned_++;
+  have_plan_ = true;
+  plan_time_ = now;
+  last_valid_ = now;
+  armed_ = true;
+}
+
+void Daemon::planner_loop(const std::atomic<bool>& stop) noexcept {
+  const MonoClock::duration tick = ms(std::min(50.0, config_.watchdog_ms / 4.0));
+  InputSnapshot& in = *current_;
+  while (!stop.load(std::memory_order_relaxed)) {
+    if (queue_->pop_until(in, MonoClock::now() + tick)) handle(in);
+    std::int64_t last_dropped = -1;
+    if (const std::int64_t n = queue_->take_dropped(&last_dropped); n > 0) {
+      InputSnapshot marker;  // header only (objects untouched): no allocation, on the stack
+      marker.seq = last_dropped;
+      marker.received = MonoClock::now();
+      std::snprintf(overload_text_.data(), overload_text_.size(), "%lld inputs dropped (hand-off queue full)",
+                    static_cast<long long>(n));
+      refuse(marker, Status::ERR_OVERLOAD, overload_text_.data(), false);
+    }
+    const MonoClock::time_point now = MonoClock::now();
+    if (armed_ && ms_between(last_valid_, now) > config_.watchdog_ms &&
+        (watchdog_.load() == 0 || ms_between(last_watchdog_, now) >= config_.watchdog_ms)) {
+      InputSnapshot marker;
+      marker.received = now;  // answers no list: source_seq -1
+      refuse(marker, Status::ERR_WATCHDOG, "no valid object list within --watchdog-ms", true);
+      last_watchdog_ = now;
+      watchdog_++;
+    }
+  }
+}
+
+DaemonCounters Daemon::counters() const noexcept {
+  DaemonCounters c;
+  c.received = received_.load();
+  c.planned = planned_.load();
+  c.fallbacks = fallbacks_.load();
+  c.watchdog = watchdog_.load();
+  c.late = late_.load();
+  c.dropped = dropped_.load();
+  for (std::size_t i = 0; i < by_code_.size(); ++i) c.by_code[i] = by_code_[i].load();
+  return c;
+}
+
+std::string Daemon::summary() const {
+  const DaemonCounters c = counters();
+  std::ostringstream os;
+  os << "received " << c.received << ", planned " << c.planned << ", fallbacks " << c.fallbacks << ", watchdog "
+     << c.watchdog << ", late " << c.late << ", dropped " << c.dropped << "; statuses by code:";
+  for (std::size_t i = 0; i < c.by_code.size(); ++i)
+    if (c.by_code[i] > 0) os << ' ' << i << 'x' << c.by_code[i];
+  return os.str();
+}
+
+}  // namespace gnep::lcmd

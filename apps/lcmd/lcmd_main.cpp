@@ -1,0 +1,46 @@
+// gnep-lcmd: the LCM planning daemon. See `gnep-lcmd --help` and docs/lcm.md.
+#include "config.hpp"
+#include "daemon.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace gnep::lcmd;
+  DaemonConfig config;
+  std::string message;
+  const int rc = parse_daemon_config(argc, argv, config, message);
+  if (rc != 0) {
+    std::fputs(message.c_str(), rc == 1 ? stdout : stderr);
+    if (rc == 1) std::fputc('\n', stdout);
+    return rc == 1 ? 0 : rc;
+  }
+  if (!finalize_daemon_config(config, message)) {
+    std::fprintf(stderr, "gnep-lcmd: %s\n", message.c_str());
+    return 2;
+  }
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  std::string error;
+  std::unique_ptr<Daemon> daemon = Daemon::create(config, &error);
+  if (!daemon) {
+    std::fprintf(stderr, "gnep-lcmd: %s\n", error.c_str());
+    return 1;
+  }
+  std::fprintf(stderr, "gnep-lcmd: listening on %s (solver %s, %d conflicting routes, deadline %.0f ms)\n",
+               config.object_list_channel.c_str(), daemon->planner().solver_name(),
+               static_cast<int>(daemon->planner().routes().size()), config.deadline_ms);
+  daemon->run(g_stop);
+  std::fprintf(stderr, "gnep-lcmd: stopped: %s\n", daemon->summary().c_str());
+  return 0;
+}

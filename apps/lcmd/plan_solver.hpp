@@ -1,0 +1,40 @@
+// The two-player equilibrium solve of one planning cycle. Uses gnep::Solver (PSO) when the core
+// library has it (GNEP_LCMD_HAVE_SOLVER); until then an iterated best response over the whole
+// grids stands in (a fixed point of best responses is a pure equilibrium of the grid).
+#pragma once
+
+#include "snapshot.hpp"
+
+#include <gnep/model/game.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace gnep::lcmd {
+
+enum class DuelStatus : std::uint8_t { kCertified, kApproximate, kDeadline, kInfeasible, kInvalid };
+
+struct DuelResult {
+  DuelStatus status = DuelStatus::kInvalid;
+  Profile profile{};
+  double j_exact = 0.0;          // exact criterion J at profile (+inf unknown)
+  std::int64_t evaluations = 0;  // pair evaluations
+  double time_ms = 0.0;
+};
+
+class DuelSolver {
+ public:
+  // Sizes everything for games shaped like `game` (2 agents; setup: allocates).
+  static std::unique_ptr<DuelSolver> create(const IntersectionGame& game, int threads, std::string* error);
+  virtual ~DuelSolver() = default;
+  // Never allocates; returns by `deadline` with the best profile found.
+  virtual DuelResult solve(const IntersectionGame& game, std::uint64_t seed, MonoClock::time_point deadline,
+                           const Profile* warm_start) noexcept = 0;
+  virtual const char* name() const noexcept = 0;
+};
+
+// The ego's own optimum in a one-agent game: its min-cost unary-feasible strategy (-1: none).
+int best_solo_strategy(const IntersectionGame& solo) noexcept;
+
+}  // namespace gnep::lcmd

@@ -1,0 +1,266 @@
+#include "sim_car.hpp"
+
+#include <gnep_lcm/object_list_t.hpp>
+#include <gnep_lcm/planner_status_t.hpp>
+#include <gnep_lcm/trajectory_t.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <sstream>
+#include <thread>
+
+namespace gnep::lcmd {
+
+namespace {
+
+constexpr std::int64_t kEgoId = 1, kOppId = 2;
+
+void traj_cb(const lcm_recv_buf_t* rbuf, const char*, void* user) {
+  static_cast<SimCar*>(user)->on_trajectory(rbuf->data, static_cast<int>(rbuf->data_size));
+}
+void status_cb(const lcm_recv_buf_t* rbuf, const char*, void* user) {
+  static_cast<SimCar*>(user)->on_status(rbuf->data, static_cast<int>(rbuf->data_size));
+}
+
+gnep_lcm::object_t car(std::int64_t id, double x, double y, double yaw, double v, double a, const Vehicle& veh) {
+  gnep_lcm::object_t o{};
+  o.id = id;
+  o.classification = gnep_lcm::object_t::CLASS_CAR;
+  o.x = x; o.y = y; o.yaw = wrap_angle(yaw); o.v = std::max(0.0, v); o.a = a;
+  o.length = veh.length;
+  o.width = veh.width;
+  o.existence_probability = 1.0;
+  o.position_covariance[0] = o.position_covariance[3] = 0.01;
+  o.position_covariance[1] = o.position_covariance[2] = 0.0;
+  o.yaw_variance = 1e-4;
+  o.v_variance = 0.01;
+  return o;
+}
+
+}  // namespace
+
+double percentile(std::vector<double> values, double pct) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double rank = std::ceil(pct / 100.0 * static_cast<double>(values.size()));
+  const std::size_t i = static_cast<std::size_t>(std::clamp(rank, 1.0, static_cast<double>(values.size()))) - 1;
+  return values[i];
+}
+
+std::string SimReport::text() const {
+  std::ostringstream os;
+  os << "lists " << lists << " (scenarios " << scenarios << "), answered by exactly one trajectory "
+     << with_one_trajectory << ", by exactly one status " << with_one_status << "; missing trajectory "
+     << missing_trajectory << ", missing status " << missing_status << ", duplicate trajectory "
+     << duplicate_trajectory << ", duplicate status " << duplicate_status << "\n";
+  os << "status codes:";
+  for (const auto& [code, n] : status_codes) os << ' ' << code << 'x' << n;
+  os << "; trajectory types:";
+  for (const auto& [type, n] : trajectory_types) os << ' ' << type << 'x' << n;
+  os << "\nlatency (object list published -> trajectory received) ms: p50 " << p50_ms << ", p99 " << p99_ms
+     << ", max " << max_ms << " over " << latency_ms.size() << " lists\n";
+  os << "closest approach of the two cars' centres: " << min_gap_m << " m";
+  return os.str();
+}
+
+SimCar::SimCar(const SimOptions& options, lcm_t* lcm) : options_(options), lcm_(lcm) {
+  spec_ = paper_scenario(options.scenario, 10, 10);
+  Expected<Intersection> map = Intersection::create(spec_.intersection);
+  if (!map) return;
+  map_ = std::move(map.value());
+  Expected<ReferencePath> ep = map_.reference_path(spec_.agents[0].route);
+  Expected<ReferencePath> op = map_.reference_path(spec_.agents[1].route);
+  if (!ep || !op) return;
+  ego_path_ = std::move(ep.value());
+  opp_path_ = std::move(op.value());
+  const double half = 0.5 * spec_.agents[0].vehicle.width + spec_.agents[0].zone.lat_margin;
+  zone_ = map_.conflict_zone(ego_path_, half, opp_path_, half);
+  sub_traj_ = lcm_subscribe(lcm_, options_.trajectory_channel.c_str(), &traj_cb, this);
+  sub_status_ = lcm_subscribe(lcm_, options_.status_channel.c_str(), &status_cb, this);
+  ok_ = sub_traj_ != nullptr && sub_status_ != nullptr;
+  reset_scenario();
+}
+
+SimCar::~SimCar() {
+  if (sub_traj_ != nullptr) lcm_unsubscribe(lcm_, sub_traj_);
+  if (sub_status_ != nullptr) lcm_unsubscribe(lcm_, sub_status_);
+}
+
+void SimCar::reset_scenario() {
+  const AgentState& e = spec_.agents[0].initial;
+  const PathPoint p = ego_path_.at(e.s);
+  ego_x_ = p.x; ego_y_ = p.y; ego_yaw_ = p.yaw; ego_v_ = e.v; ego_a_ = e.a; ego_s_ = e.s;
+  const AgentState& o = spec_.agents[1].initial;
+  opp_s_ = o.s; opp_v_ = o.v; opp_a_ = o.a; opp_v_desired_ = o.v;
+  scenario_t_ = 0.0;
+  have_plan_ = false;
+  report_.scenarios++;
+}
+
+void SimCar::on_trajectory(const void* data, int size) noexcept {
+  gnep_lcm::trajectory_t m{};
+  try {
+    if (m.decode(data, 0, size) != size) return;
+  } catch (const std::exception&) {
+    return;
+  }
+  report_.trajectory_types[m.type]++;
+  const std::int64_t i = m.source_seq - 1;
+  if (i >= 0 && i < static_cast<std::int64_t>(trajectories_.size())) {
+    if (trajectories_[static_cast<std::size_t>(i)]++ == 0) {
+      latency_.push_back(std::chrono::duration<double, std::milli>(MonoClock::now() -
+                                                                   published_at_[static_cast<std::size_t>(i)])
+                             .count());
+    }
+  }
+  if (m.num_points < 1) {  // ESTOP: stop where we are
+    have_plan_ = false;
+    ego_v_ = 0.0;
+    ego_a_ = 0.0;
+    return;
+  }
+  plan_.source_utime = m.source_utime;
+  for (auto* v : {&plan_.t, &plan_.x, &plan_.y, &plan_.yaw, &plan_.v, &plan_.a}) v->clear();
+  for (const auto& q : m.points) {
+    plan_.t.push_back(q.t); plan_.x.push_back(q.x); plan_.y.push_back(q.y);
+    plan_.yaw.push_back(q.yaw); plan_.v.push_back(q.v); plan_.a.push_back(q.a);
+  }
+  have_plan_ = true;
+}
+
+void SimCar::on_status(const void* data, int size) noexcept {
+  gnep_lcm::planner_status_t m{};
+  try {
+    if (m.decode(data, 0, size) != size) return;
+  } catch (const std::exception&) {
+    return;
+  }
+  const std::int64_t i = m.source_seq - 1;
+  if (i >= 0 && i < static_cast<std::int64_t>(statuses_.size())) {
+    statuses_[static_cast<std::size_t>(i)]++;
+    report_.status_codes[m.code]++;
+  }
+}
+
+void SimCar::step(double dt, std::int64_t now_utime) {
+  scenario_t_ += dt;
+  // Ego: follow the latest plan at the current time; before any plan, keep speed along the lane.
+  if (have_plan_) {
+    const double tau = static_cast<double>(now_utime - plan_.source_utime) * 1e-6;
+    const std::size_t n = plan_.t.size();
+    if (tau <= plan_.t.front()) {
+      ego_x_ = plan_.x.front(); ego_y_ = plan_.y.front(); ego_yaw_ = plan_.yaw.front();
+      ego_v_ = plan_.v.front(); ego_a_ = plan_.a.front();
+    } else if (tau >= plan_.t.back()) {
+      const double extra = tau - plan_.t.back();
+      ego_yaw_ = plan_.yaw.back(); ego_v_ = plan_.v.back(); ego_a_ = 0.0;
+      ego_x_ = plan_.x.back() + ego_v_ * extra * std::cos(ego_yaw_);
+      ego_y_ = plan_.y.back() + ego_v_ * extra * std::sin(ego_yaw_);
+    } else {
+      const std::size_t i = static_cast<std::size_t>(
+          std::upper_bound(plan_.t.begin(), plan_.t.end(), tau) - plan_.t.begin()) - 1;
+      const std::size_t j = std::min(i + 1, n - 1);
+      const double w = plan_.t[j] > plan_.t[i] ? (tau - plan_.t[i]) / (plan_.t[j] - plan_.t[i]) : 0.0;
+      auto lerp = [w](double a, double b) { return a + w * (b - a); };
+      ego_x_ = lerp(plan_.x[i], plan_.x[j]); ego_y_ = lerp(plan_.y[i], plan_.y[j]);
+      ego_yaw_ = plan_.yaw[i] + w * wrap_angle(plan_.yaw[j] - plan_.yaw[i]);
+      ego_v_ = lerp(plan_.v[i], plan_.v[j]); ego_a_ = lerp(plan_.a[i], plan_.a[j]);
+    }
+    ego_s_ = ego_path_.project(Vec2(ego_x_, ego_y_)).s;
+  } else {
+    ego_s_ += ego_v_ * dt;
+    const PathPoint p = ego_path_.at(ego_s_);
+    ego_x_ = p.x; ego_y_ = p.y; ego_yaw_ = p.yaw;
+  }
+  // The human driver: tracks its desired speed, brakes for the ego when the ego is in (or about
+  // to enter) the conflict zone and it can still stop before it.
+  double a = std::clamp(0.6 * (opp_v_desired_ - opp_v_), -options_.human_decel, 1.5);
+  const bool ego_in_zone = ego_s_ > zone_.a_enter - 3.0 && ego_s_ < zone_.a_exit;
+  const double to_zone = zone_.b_enter - opp_s_;
+  if (ego_in_zone && to_zone > 0.0 && to_zone < opp_v_ * opp_v_ / (2.0 * options_.human_decel) + 6.0)
+    a = -options_.human_decel;
+  opp_a_ = a;
+  opp_v_ = std::max(0.0, opp_v_ + a * dt);
+  opp_s_ += opp_v_ * dt;
+  const PathPoint op = opp_path_.at(opp_s_);
+  report_.min_gap_m = std::min(report_.min_gap_m, std::hypot(op.x - ego_x_, op.y - ego_y_));
+}
+
+void SimCar::publish_list(std::int64_t now_utime) {
+  gnep_lcm::object_list_t m;
+  m.utime = now_utime;
+  m.seq = next_seq_++;
+  m.frame_id = "map";
+  m.has_ego = 1;
+  const Vehicle& veh = spec_.agents[0].vehicle;
+  m.ego = car(kEgoId, ego_x_, ego_y_, ego_yaw_, ego_v_, ego_a_, veh);
+  const PathPoint op = opp_path_.at(opp_s_);
+  m.objects.push_back(car(kOppId, op.x, op.y, op.yaw, opp_v_, opp_a_, spec_.agents[1].vehicle));
+  m.num_objects = static_cast<std::int32_t>(m.objects.size());
+  std::vector<std::uint8_t> buf(static_cast<std::size_t>(m.getEncodedSize()));
+  m.encode(buf.data(), 0, static_cast<int>(buf.size()));
+  published_at_.push_back(MonoClock::now());
+  trajectories_.push_back(0);
+  statuses_.push_back(0);
+  lcm_publish(lcm_, options_.object_list_channel.c_str(), buf.data(), static_cast<unsigned int>(buf.size()));
+}
+
+SimReport SimCar::run(const volatile bool* stop) {
+  const double dt = 1.0 / std::clamp(options_.rate_hz, 0.1, 1000.0);
+  const auto period = std::chrono::duration_cast<MonoClock::duration>(std::chrono::duration<double>(dt));
+  MonoClock::time_point next = MonoClock::now();
+  bool first = true;
+  auto pump_until = [&](MonoClock::time_point until) {
+    for (;;) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - MonoClock::now()).count();
+      if (left <= 0) break;
+      lcm_handle_timeout(lcm_, static_cast<int>(left));
+    }
+  };
+  for (;;) {
+    if (stop != nullptr && *stop) break;
+    const std::int64_t now = wall_utime();
+    if (!first) step(dt, now);
+    first = false;
+    const bool ego_done = ego_s_ > ego_path_.turn_end_s + 15.0;
+    const bool opp_done = opp_s_ > opp_path_.turn_end_s + 15.0;
+    const bool scenario_over = (ego_done && opp_done) || scenario_t_ > options_.scenario_max_s;
+    const std::int64_t sent = next_seq_ - 1;
+    if (options_.lists > 0 && sent >= options_.lists) break;
+    if (scenario_over) {
+      if (options_.lists <= 0) break;
+      reset_scenario();
+    }
+    publish_list(wall_utime());
+    next += period;
+    pump_until(next);
+  }
+  // Late answers.
+  const MonoClock::time_point until =
+      MonoClock::now() + std::chrono::duration_cast<MonoClock::duration>(
+                             std::chrono::duration<double, std::milli>(options_.answer_timeout_ms));
+  for (;;) {
+    bool all = true;
+    for (std::size_t i = 0; i < statuses_.size() && all; ++i) all = statuses_[i] > 0 && trajectories_[i] > 0;
+    if (all || MonoClock::now() >= until) break;
+    lcm_handle_timeout(lcm_, 20);
+  }
+  report_.lists = static_cast<std::int64_t>(statuses_.size());
+  for (std::size_t i = 0; i < statuses_.size(); ++i) {
+    report_.with_one_trajectory += trajectories_[i] == 1;
+    report_.with_one_status += statuses_[i] == 1;
+    report_.missing_trajectory += trajectories_[i] == 0;
+    report_.missing_status += statuses_[i] == 0;
+    report_.duplicate_trajectory += trajectories_[i] > 1;
+    report_.duplicate_status += statuses_[i] > 1;
+  }
+  report_.latency_ms = latency_;
+  report_.p50_ms = percentile(latency_, 50.0);
+  report_.p99_ms = percentile(latency_, 99.0);
+  report_.max_ms = latency_.empty() ? 0.0 : *std::max_element(latency_.begin(), latency_.end());
+  return report_;
+}
+
+}  // namespace gnep::lcmd

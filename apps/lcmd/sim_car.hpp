@@ -1,0 +1,100 @@
+// gnep-sim-car: the paper's scenarios as a closed loop over LCM. Publishes object lists at a fixed
+// rate, moves the ego along the trajectories it receives (at constant speed along its lane before
+// the first one) and the other car by a simple human model, and measures how every list was
+// answered (one trajectory and one status each) and how fast (list published -> trajectory
+// received).
+#pragma once
+
+#include "snapshot.hpp"
+
+#include <gnep/geometry/intersection.hpp>
+#include <gnep/model/game.hpp>
+#include <gnep/model/scenarios.hpp>
+
+#include <lcm/lcm.h>
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace gnep::lcmd {
+
+struct SimOptions {
+  PaperCase scenario = PaperCase::kSimultaneousCrossing;
+  std::string lcm_url;                 // empty: LCM_DEFAULT_URL
+  std::string object_list_channel = "GNEP_OBJECT_LIST";
+  std::string trajectory_channel = "GNEP_TRAJECTORY";
+  std::string status_channel = "GNEP_STATUS";
+  double rate_hz = 20.0;               // object lists per second
+  int lists = 0;                       // 0: one scenario run; > 0: repeat scenarios until this many lists
+  double scenario_max_s = 25.0;        // a scenario ends at the latest after this long [s]
+  double answer_timeout_ms = 3000.0;   // wait for late answers after the last list [ms]
+  double human_decel = 3.0;            // the human driver's yielding deceleration [m/s^2]
+};
+
+struct SimReport {
+  std::int64_t lists = 0;
+  std::int64_t with_one_trajectory = 0, with_one_status = 0;
+  std::int64_t missing_trajectory = 0, missing_status = 0;
+  std::int64_t duplicate_trajectory = 0, duplicate_status = 0;
+  std::int64_t scenarios = 0;
+  std::map<int, std::int64_t> status_codes;       // code -> count (answers to our lists)
+  std::map<int, std::int64_t> trajectory_types;   // type -> count
+  std::vector<double> latency_ms;                 // per answered list
+  double p50_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;
+  double min_gap_m = 1e9;                         // closest centre distance of the two cars [m]
+  bool complete() const noexcept {
+    return lists > 0 && missing_trajectory == 0 && missing_status == 0 && duplicate_trajectory == 0 &&
+           duplicate_status == 0;
+  }
+  std::string text() const;
+};
+
+// Percentile (0..100) of a sample by nearest rank; 0 for an empty one.
+double percentile(std::vector<double> values, double pct);
+
+class SimCar {
+ public:
+  SimCar(const SimOptions& options, lcm_t* lcm);
+  ~SimCar();
+  bool ok() const noexcept { return ok_; }
+  // Runs until the scenario (or list count) ends and the answers are in, or `stop` is set.
+  SimReport run(const volatile bool* stop = nullptr);
+
+  void on_trajectory(const void* data, int size) noexcept;
+  void on_status(const void* data, int size) noexcept;
+
+ private:
+  struct EgoPlan {
+    std::int64_t source_utime = 0;
+    std::vector<double> t, x, y, yaw, v, a;
+  };
+  void reset_scenario();
+  void step(double dt, std::int64_t now_utime);
+  void publish_list(std::int64_t now_utime);
+
+  SimOptions options_;
+  lcm_t* lcm_ = nullptr;
+  bool ok_ = false;
+  lcm_subscription_t* sub_traj_ = nullptr;
+  lcm_subscription_t* sub_status_ = nullptr;
+  Intersection map_;
+  ScenarioSpec spec_;
+  ReferencePath ego_path_, opp_path_;
+  ConflictZone zone_;
+  // Simulated state.
+  double ego_x_ = 0, ego_y_ = 0, ego_yaw_ = 0, ego_v_ = 0, ego_a_ = 0, ego_s_ = 0;
+  double opp_s_ = 0, opp_v_ = 0, opp_a_ = 0, opp_v_desired_ = 0;
+  double scenario_t_ = 0;
+  bool have_plan_ = false;
+  EgoPlan plan_;
+  // Bookkeeping per published seq.
+  std::int64_t next_seq_ = 1;
+  std::vector<MonoClock::time_point> published_at_;
+  std::vector<int> trajectories_, statuses_;
+  std::vector<double> latency_;
+  SimReport report_;
+};
+
+}  // namespace gnep::lcmd

@@ -1,0 +1,1 @@
+# LCM tests (filled in below)
