@@ -6,6 +6,10 @@ add_library(gnep
   model/game.cpp
   model/scenarios.cpp
   model/strategy.cpp
+  model/table_game.cpp
+  solver/pair_memo.cpp
+  solver/solver.cpp
+  solver/worker.cpp
   model/vehicle.cpp
   verify/fcl_check.cpp
 )

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -40,22 +41,21 @@ struct Error {
 template <class T>
 class Expected {
  public:
-  Expected(T value) : value_(std::move(value)), ok_(true) {}  // NOLINT(implicit)
-  Expected(Error error) : error_(std::move(error)), ok_(false) {}  // NOLINT(implicit)
-  bool ok() const noexcept { return ok_; }
-  explicit operator bool() const noexcept { return ok_; }
-  T& value() & { return value_; }
-  const T& value() const& { return value_; }
-  T&& value() && { return std::move(value_); }
-  T* operator->() { return &value_; }
-  const T* operator->() const { return &value_; }
-  T& operator*() & { return value_; }
+  Expected(T value) : value_(std::move(value)) {}  // NOLINT(implicit)
+  Expected(Error error) : error_(std::move(error)) {}  // NOLINT(implicit)
+  bool ok() const noexcept { return value_.has_value(); }
+  explicit operator bool() const noexcept { return ok(); }
+  T& value() & { return *value_; }
+  const T& value() const& { return *value_; }
+  T&& value() && { return std::move(*value_); }
+  T* operator->() { return &*value_; }
+  const T* operator->() const { return &*value_; }
+  T& operator*() & { return *value_; }
   const Error& error() const noexcept { return error_; }
 
  private:
-  T value_{};
+  std::optional<T> value_;
   Error error_{};
-  bool ok_ = false;
 };
 
 inline Error make_error(Errc code, std::string message) { return Error{code, std::move(message)}; }

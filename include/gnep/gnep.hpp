@@ -10,6 +10,8 @@
 #include "gnep/model/game.hpp"
 #include "gnep/model/scenarios.hpp"
 #include "gnep/model/strategy.hpp"
+#include "gnep/model/table_game.hpp"
 #include "gnep/model/vehicle.hpp"
+#include "gnep/solver/solver.hpp"
 #include "gnep/verify/fcl_check.hpp"
 #include "gnep/version.hpp"

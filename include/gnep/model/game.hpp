@@ -86,6 +86,10 @@ class IntersectionGame {
   const ScenarioSpec& spec() const noexcept { return spec_; }
   const AgentSpec& agent(int i) const noexcept { return agents_[i]; }
   const StrategyGrid& grid(int i) const noexcept { return grids_[i]; }
+  // The grid's axes, for a swarm's coordinates (the solvers' game interface).
+  int num_axes(int i) const noexcept { return grids_[i].num_axes; }
+  int axis_size(int i, int d) const noexcept { return grids_[i].axis_size[d]; }
+  int axis_stride(int i, int d) const noexcept { return grids_[i].axis_stride[d]; }
   const Intersection& intersection() const noexcept { return intersection_; }
   const ReferencePath& path(int i) const noexcept { return paths_[i]; }
   const AgentState& state(int i) const noexcept { return states_[i]; }

@@ -108,3 +108,8 @@ class TableGame;
 using Solver = BasicSolver<IntersectionGame>;
 
 }  // namespace gnep
+
+namespace gnep {
+extern template class BasicSolver<IntersectionGame>;
+extern template class BasicSolver<TableGame>;
+}  // namespace gnep

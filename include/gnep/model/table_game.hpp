@@ -1,0 +1,64 @@
+// A game given by explicit tables: unary cost and feasibility of each strategy, interaction costs
+// (>= 0) and feasibility of each strategy pair. It serves tests (random games with or without pure
+// equilibria, N players), the .nfg export of an IntersectionGame, and anyone with their own costs.
+#pragma once
+
+#include "gnep/common.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace gnep {
+
+class IntersectionGame;
+
+struct RandomGameSpec {
+  int agents = 2;
+  std::array<int, kMaxAgents> sizes{{10, 10, 10, 10, 10, 10, 10, 10}};
+  double unary_scale = 1.0;          // U_i ~ uniform [0, unary_scale]
+  double pair_scale = 1.0;           // interaction costs ~ uniform [0, pair_scale] where non-zero
+  double pair_density = 0.5;         // share of pairs with a non-zero interaction cost
+  double infeasible_unary = 0.05;    // share of strategies infeasible on their own
+  double infeasible_pair = 0.1;      // share of pairs that collide
+  bool potential = true;             // P_i = w_i S(ki, kj): a weighted potential game (a pure GNE exists)
+};
+
+class TableGame {
+ public:
+  TableGame() = default;
+  static Expected<TableGame> create(int agents, const int* sizes);
+  static TableGame random(const RandomGameSpec& spec, std::uint64_t seed);
+  // Tabulates every unary and pairwise term of an intersection game.
+  static TableGame from_game(const IntersectionGame& game);
+
+  void set_unary(int i, int k, double cost, bool feasible) noexcept;
+  void set_pair(int i, int j, int ki, int kj, double cost_i, double cost_j, bool feasible) noexcept;  // i < j
+
+  int num_agents() const noexcept { return n_; }
+  int num_strategies(int i) const noexcept { return sizes_[i]; }
+  int num_axes(int) const noexcept { return 1; }
+  int axis_size(int i, int) const noexcept { return sizes_[i]; }
+  int axis_stride(int, int) const noexcept { return 1; }
+  double unary_cost(int i, int k) const noexcept { return unary_[i][k]; }
+  bool unary_feasible(int i, int k) const noexcept { return unary_ok_[i][k] != 0; }
+  bool pair_costs(int i, int j, int ki, int kj, double* cost_i, double* cost_j) const noexcept {
+    const std::size_t q = index(i, j, ki, kj);
+    *cost_i = pair_i_[q];
+    *cost_j = pair_j_[q];
+    return pair_ok_[q] != 0;
+  }
+
+ private:
+  std::size_t index(int i, int j, int ki, int kj) const noexcept {
+    return static_cast<std::size_t>(offset_[i][j]) + static_cast<std::size_t>(ki) * sizes_[j] + kj;
+  }
+  int n_ = 0;
+  std::array<int, kMaxAgents> sizes_{};
+  std::vector<double> unary_[kMaxAgents];
+  std::vector<unsigned char> unary_ok_[kMaxAgents];
+  std::int64_t offset_[kMaxAgents][kMaxAgents]{};
+  std::vector<double> pair_i_, pair_j_;
+  std::vector<unsigned char> pair_ok_;
+};
+
+}  // namespace gnep
