@@ -1,0 +1,226 @@
+#include "gnep_sim/closed_loop.hpp"
+
+#include "gnep_sim/rule_planners.hpp"
+
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+namespace gnep_sim {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kExactDistanceRange = 12.0;  // centre distance below which FCL measures [m]
+constexpr double kEndAfter = 1.0;             // keep simulating this long after both are done [s]
+
+fcl::Transform3d pose(const CarState& c) {
+  fcl::Transform3d tf = fcl::Transform3d::Identity();
+  tf.linear() = Eigen::AngleAxisd(c.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  tf.translation() = Eigen::Vector3d(c.x, c.y, 0.0);
+  return tf;
+}
+
+// FCL footprint check of two cars: distance [m], 0 when they collide.
+struct FootprintChecker {
+  fcl::Boxd a, b;
+  double reach;  // sum of half diagonals [m]
+  FootprintChecker(const gnep::Vehicle& va, const gnep::Vehicle& vb)
+      : a(va.length, va.width, 1.5), b(vb.length, vb.width, 1.5), reach(va.half_diagonal() + vb.half_diagonal()) {}
+  double distance(const CarState& ca, const CarState& cb, bool* collide) const {
+    const double centre = std::hypot(cb.x - ca.x, cb.y - ca.y);
+    *collide = false;
+    if (centre > kExactDistanceRange) return centre - reach;  // lower bound, far from the minimum
+    const auto ta = pose(ca), tb = pose(cb);
+    if (centre < reach) {
+      fcl::CollisionRequestd req;
+      req.gjk_solver_type = fcl::GST_INDEP;
+      fcl::CollisionResultd res;
+      fcl::collide(&a, ta, &b, tb, req, res);
+      if (res.isCollision()) {
+        *collide = true;
+        return 0.0;
+      }
+    }
+    fcl::DistanceRequestd dreq;
+    dreq.gjk_solver_type = fcl::GST_INDEP;
+    fcl::DistanceResultd dres;
+    fcl::distance(&a, ta, &b, tb, dreq, dres);
+    return dres.min_distance;
+  }
+};
+
+std::unique_ptr<Planner> make_planner(PlannerKind kind, const SimScenario& sc, const gnep::ReferencePath& ego_path,
+                                      const ConflictIntervals& zone, std::uint64_t seed, const RunOptions& opt) {
+  const gnep::Vehicle& ve = sc.game.agents[0].vehicle;
+  const gnep::Vehicle& vo = sc.game.agents[1].vehicle;
+  RuleParams rp;
+  rp.dt = sc.game.horizon.dt;
+  rp.steps = static_cast<int>(std::lround(sc.game.horizon.duration / rp.dt)) + 1;
+  switch (kind) {
+    case PlannerKind::kGnep: return std::make_unique<GnepPlanner>(sc, opt.solver, seed);
+    case PlannerKind::kConstantSpeed:
+      return std::make_unique<RulePlanner>(RuleKind::kConstantSpeed, rp, ego_path, ve, vo, zone);
+    case PlannerKind::kAlwaysYield:
+      return std::make_unique<RulePlanner>(RuleKind::kAlwaysYield, rp, ego_path, ve, vo, zone);
+    case PlannerKind::kGapAcceptance:
+      return std::make_unique<RulePlanner>(RuleKind::kGapAcceptance, rp, ego_path, ve, vo, zone);
+  }
+  return nullptr;
+}
+
+// First time a monotone-ish arc length passes a threshold.
+void mark(double* slot, double t, double s, double threshold) {
+  if (std::isnan(*slot) && s >= threshold) *slot = t;
+}
+
+}  // namespace
+
+const char* to_string(PlannerKind k) noexcept {
+  switch (k) {
+    case PlannerKind::kGnep: return "gnep";
+    case PlannerKind::kConstantSpeed: return "constant-speed";
+    case PlannerKind::kAlwaysYield: return "always-yield";
+    case PlannerKind::kGapAcceptance: return "gap-acceptance";
+  }
+  return "?";
+}
+
+bool parse_planner(const std::string& name, PlannerKind* out) noexcept {
+  for (PlannerKind k : kAllPlanners)
+    if (name == to_string(k)) {
+      *out = k;
+      return true;
+    }
+  return false;
+}
+
+RunRecord run_closed_loop(const SimScenario& sc, PlannerKind kind, std::uint64_t seed, const RunOptions& opt) {
+  if (sc.game.agents.size() != 2) throw std::runtime_error("scenario " + sc.name + ": needs exactly 2 agents");
+  const SimSettings& cfg = sc.sim;
+  const int substeps = static_cast<int>(std::lround(cfg.plan_period / cfg.sim_dt));
+  if (substeps < 1 || std::fabs(substeps * cfg.sim_dt - cfg.plan_period) > 1e-9)
+    throw std::runtime_error("sim.plan_period must be a whole multiple of sim.sim_dt");
+  auto inter = gnep::Intersection::create(sc.game.intersection);
+  if (!inter) throw std::runtime_error(inter.error().message);
+  const gnep::AgentSpec& ae = sc.game.agents[0];
+  const gnep::AgentSpec& ao = sc.game.agents[1];
+  auto pe = inter->reference_path(ae.route), po = inter->reference_path(ao.route);
+  if (!pe || !po) throw std::runtime_error("scenario " + sc.name + ": bad route");
+  const gnep::ReferencePath& path_e = pe.value();
+  const gnep::ReferencePath& path_o = po.value();
+  const ConflictIntervals zone_e = conflict_intervals(inter.value(), path_e, ae.vehicle, path_o, ao.vehicle);
+  const ConflictIntervals zone_o = swapped(zone_e);
+
+  Actuators act;
+  KinematicCar ego(ae.vehicle, act), opp(ao.vehicle, act);
+  ego.reset(path_e, ae.initial.s, ae.initial.d, ae.initial.v);
+  opp.reset(path_o, ao.initial.s, ao.initial.d, ao.initial.v);
+  HumanDriver human(sc.human, path_o, ao.vehicle, ae.vehicle, zone_o, seed);
+  std::unique_ptr<Planner> planner = make_planner(kind, sc, path_e, zone_e, seed, opt);
+  PlanFollower follower(path_e, act.accel_lag);
+  FootprintChecker checker(ae.vehicle, ao.vehicle);
+
+  RunRecord rec;
+  RunSummary& sum = rec.summary;
+  sum.scenario = sc.name;
+  sum.planner = to_string(kind);
+  if (kind == PlannerKind::kGnep) sum.solver = opt.solver == GameSolverKind::kPso ? "pso" : "exhaustive";
+  sum.seed = seed;
+  sum.min_clearance_m = 1e9;
+  sum.ego_enter_conflict_s = sum.ego_exit_conflict_s = sum.opp_enter_conflict_s = sum.opp_exit_conflict_s = kNaN;
+  sum.ego_completion_s = kNaN;
+  sum.ego_min_speed = ego.state().v;
+  sum.opp_min_speed = opp.state().v;
+  const double ego_begin = occupancy_begin(zone_e.self_enter, ae.vehicle), ego_end = occupancy_end(zone_e.self_exit, ae.vehicle);
+  const double opp_begin = occupancy_begin(zone_o.self_enter, ao.vehicle), opp_end = occupancy_end(zone_o.self_exit, ao.vehicle);
+  const double ego_goal = path_e.turn_end_s + cfg.completion_margin;
+
+  Frenet fe = project_local(path_e, ego.state().x, ego.state().y, ego.state().yaw, ae.initial.s);
+  Frenet fo = project_local(path_o, opp.state().x, opp.state().y, opp.state().yaw, ao.initial.s);
+  std::vector<double>& solver_ms = rec.cycle_ms;
+  Plan plan;
+  double t = 0.0, a_lat_prev = ego.lateral_accel(), zone_speed_sum = 0.0, t_done = kNaN;
+  int zone_samples = 0;
+  const int cycles = static_cast<int>(std::floor(cfg.duration / cfg.plan_period + 1e-9));
+  for (int c = 0; c < cycles; ++c) {
+    PlannerInput in{t, ego.state(), opp.state(), fe, fo};
+    const PlanResult res = planner->plan(in, &plan);
+    solver_ms.push_back(res.solver_ms);
+    ++sum.status_counts[res.status];
+    ++sum.cycles;
+    bool collide_now = false;
+    const double clear_now = checker.distance(ego.state(), opp.state(), &collide_now);
+    if (opt.keep_trace) {
+      TraceRow row;
+      row.t = t;
+      row.ego = ego.state();
+      row.opp = opp.state();
+      row.ego_f = fe;
+      row.opp_f = fo;
+      row.ego_zone_a = ae.zone.semi_long(ae.vehicle, row.ego.v);
+      row.ego_zone_b = ae.zone.semi_lat(ae.vehicle, row.ego.v);
+      row.opp_zone_a = ae.zone.semi_long(ao.vehicle, row.opp.v);
+      row.opp_zone_b = ae.zone.semi_lat(ao.vehicle, row.opp.v);
+      row.clearance = clear_now;
+      row.result = res;
+      row.human_yielding = human.yielding();
+      row.human_offset_target = human.offset_target();
+      rec.rows.push_back(row);
+      rec.plans.push_back(plan);
+    }
+    for (int k = 0; k < substeps; ++k) {
+      const double tau = k * cfg.sim_dt;
+      const DriverCommand ce = follower.command(plan, tau, fe, ego.state().v);
+      const DriverCommand co = human.step(t, fo, opp.state().v, fe.s, ego.state().v, cfg.sim_dt);
+      ego.step(ce.accel, ce.kappa, cfg.sim_dt);
+      opp.step(co.accel, co.kappa, cfg.sim_dt);
+      t += cfg.sim_dt;
+      fe = project_local(path_e, ego.state().x, ego.state().y, ego.state().yaw, fe.s);
+      fo = project_local(path_o, opp.state().x, opp.state().y, opp.state().yaw, fo.s);
+      // Measurements.
+      bool collide = false;
+      const double clear = checker.distance(ego.state(), opp.state(), &collide);
+      sum.collision = sum.collision || collide;
+      sum.min_clearance_m = std::min(sum.min_clearance_m, clear);
+      mark(&sum.ego_enter_conflict_s, t, fe.s, ego_begin);
+      mark(&sum.ego_exit_conflict_s, t, fe.s, ego_end);
+      mark(&sum.opp_enter_conflict_s, t, fo.s, opp_begin);
+      mark(&sum.opp_exit_conflict_s, t, fo.s, opp_end);
+      const double a_lat = ego.lateral_accel();
+      if (std::isnan(sum.ego_completion_s)) {
+        sum.ego_max_jerk_long = std::max(sum.ego_max_jerk_long, std::fabs(ego.state().jerk));
+        sum.ego_max_jerk_lat = std::max(sum.ego_max_jerk_lat, std::fabs(a_lat - a_lat_prev) / cfg.sim_dt);
+        sum.ego_min_speed = std::min(sum.ego_min_speed, ego.state().v);
+      }
+      if (std::isnan(sum.opp_exit_conflict_s)) sum.opp_min_speed = std::min(sum.opp_min_speed, opp.state().v);
+      if (fe.s >= ego_begin && fe.s < ego_end) {
+        zone_speed_sum += ego.state().v;
+        ++zone_samples;
+      }
+      a_lat_prev = a_lat;
+      mark(&sum.ego_completion_s, t, fe.s, ego_goal);
+    }
+    if (std::isnan(t_done) && !std::isnan(sum.ego_completion_s) && !std::isnan(sum.opp_exit_conflict_s)) t_done = t;
+    if (!std::isnan(t_done) && t >= t_done + kEndAfter - 1e-9) break;
+  }
+  sum.duration_s = t;
+  sum.ego_stopped = sum.ego_min_speed < cfg.stop_speed;
+  sum.ego_turn_speed = zone_samples > 0 ? zone_speed_sum / zone_samples : kNaN;
+  const double ee = sum.ego_enter_conflict_s, ex = sum.ego_exit_conflict_s;
+  const double oe = sum.opp_enter_conflict_s, ox = sum.opp_exit_conflict_s;
+  if (!std::isnan(ox) && (std::isnan(ee) || ox <= ee)) sum.order = "opp-first";
+  else if (!std::isnan(ex) && (std::isnan(oe) || ex <= oe)) sum.order = "ego-first";
+  else if (!std::isnan(ee) && !std::isnan(oe)) sum.order = "overlap";
+  else sum.order = "incomplete";
+  sum.solver_ms = {percentile(solver_ms, 50.0), percentile(solver_ms, 99.0),
+                   solver_ms.empty() ? 0.0 : *std::max_element(solver_ms.begin(), solver_ms.end())};
+  return rec;
+}
+
+}  // namespace gnep_sim

@@ -1,0 +1,43 @@
+// The conflict zone of two routes as arc-length intervals of each car's centre, and when a car
+// occupies it (any part of its footprint inside: front past the entry, rear not past the exit).
+#pragma once
+
+#include <gnep/geometry/intersection.hpp>
+#include <gnep/model/vehicle.hpp>
+
+namespace gnep_sim {
+
+inline constexpr double kConflictLatMargin = 0.3;  // added to each car's half width [m]
+
+struct ConflictIntervals {
+  double self_enter = 0.0, self_exit = 0.0;    // on the own path [m]
+  double other_enter = 0.0, other_exit = 0.0;  // on the other car's path [m]
+};
+
+// Where the two centre lines come closer than the cars' half widths plus kConflictLatMargin each.
+inline ConflictIntervals conflict_intervals(const gnep::Intersection& x, const gnep::ReferencePath& self,
+                                            const gnep::Vehicle& vs, const gnep::ReferencePath& other,
+                                            const gnep::Vehicle& vo) {
+  const gnep::ConflictZone z = x.conflict_zone(self, 0.5 * vs.width + kConflictLatMargin, other,
+                                               0.5 * vo.width + kConflictLatMargin);
+  ConflictIntervals c;
+  if (!z.exists) {
+    c.self_enter = c.self_exit = c.other_enter = c.other_exit = 1e9;
+    return c;
+  }
+  c.self_enter = z.a_enter;
+  c.self_exit = z.a_exit;
+  c.other_enter = z.b_enter;
+  c.other_exit = z.b_exit;
+  return c;
+}
+
+inline ConflictIntervals swapped(const ConflictIntervals& c) {
+  return {c.other_enter, c.other_exit, c.self_enter, c.self_exit};
+}
+
+// Centre arc lengths at which a car of length L starts and stops occupying [enter, exit].
+inline double occupancy_begin(double enter, const gnep::Vehicle& v) { return enter - 0.5 * v.length; }
+inline double occupancy_end(double exit, const gnep::Vehicle& v) { return exit + 0.5 * v.length; }
+
+}  // namespace gnep_sim

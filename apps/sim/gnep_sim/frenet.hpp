@@ -1,0 +1,21 @@
+// Map matching on a reference path: a world pose to arc length s [m] and lateral offset d [m]
+// (> 0 left), by a local search around the previous arc length (O(1), no allocation).
+#pragma once
+
+#include <gnep/geometry/reference_path.hpp>
+
+namespace gnep_sim {
+
+struct Frenet {
+  double s = 0.0;        // arc length of the nearest path point [m]
+  double d = 0.0;        // signed lateral offset [m], > 0 left
+  double yaw_err = 0.0;  // heading minus path heading, wrapped [rad]
+};
+
+// Projects (x, y, yaw) onto `path` starting from the guess s_hint (within a few metres).
+Frenet project_local(const gnep::ReferencePath& path, double x, double y, double yaw, double s_hint) noexcept;
+
+// World point at arc length s and offset d.
+void frenet_to_world(const gnep::ReferencePath& path, double s, double d, double* x, double* y) noexcept;
+
+}  // namespace gnep_sim

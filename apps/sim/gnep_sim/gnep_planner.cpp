@@ -1,0 +1,159 @@
+#include "gnep_sim/gnep_planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#if GNEP_SIM_HAVE_SOLVER
+#include <gnep/solver/solver.hpp>
+#endif
+
+namespace gnep_sim {
+
+bool library_solver_available() noexcept { return GNEP_SIM_HAVE_SOLVER != 0; }
+GameSolverKind default_game_solver() noexcept {
+  return library_solver_available() ? GameSolverKind::kPso : GameSolverKind::kExhaustive;
+}
+
+#if GNEP_SIM_HAVE_SOLVER
+struct GnepPlanner::LibrarySolver {
+  gnep::Solver solver;
+};
+#else
+struct GnepPlanner::LibrarySolver {};
+#endif
+
+GnepPlanner::~GnepPlanner() = default;
+
+GnepPlanner::GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64_t seed)
+    : kind_(kind), seed_(seed), deadline_ms_(sc.sim.deadline_ms) {
+  auto g = gnep::IntersectionGame::create(sc.game);
+  if (!g) throw std::runtime_error("scenario " + sc.name + ": " + g.error().message);
+  games_[0] = std::move(g.value());
+  std::array<double, gnep::kPathKnots> knots[2][2];
+  for (int i = 0; i < 2; ++i) {
+    knots[i][0] = games_[0].agent(i).knot_s;  // resolved by create
+    const double shift = 0.5 * (knots[i][0][1] - knots[i][0][0]);
+    for (int q = 0; q < gnep::kPathKnots; ++q) knots[i][1][q] = knots[i][0][q] - shift;
+  }
+  for (int v = 1; v < 4; ++v) {
+    gnep::ScenarioSpec spec = sc.game;
+    spec.agents[0].knot_s = knots[0][v / 2];
+    spec.agents[1].knot_s = knots[1][v % 2];
+    auto gv = gnep::IntersectionGame::create(spec);
+    if (!gv) throw std::runtime_error("scenario " + sc.name + " (knot phase): " + gv.error().message);
+    games_[v] = std::move(gv.value());
+  }
+  if (kind_ == GameSolverKind::kPso) {
+#if GNEP_SIM_HAVE_SOLVER
+    gnep::SolverOptions opt;
+    opt.threads = 1;  // Monte Carlo runs use the cores
+    auto s = gnep::Solver::create(games_[0], opt);
+    if (!s) throw std::runtime_error("solver: " + s.error().message);
+    pso_ = std::make_unique<LibrarySolver>(LibrarySolver{std::move(s.value())});
+#else
+    throw std::runtime_error("the library's PSO solver is not built; use the exhaustive solver");
+#endif
+  }
+}
+
+int GnepPlanner::pick_phase(int agent, double s) const noexcept {
+  auto good = [&](int phase) {
+    const auto& k = games_[agent == 0 ? 2 * phase : phase].agent(agent).knot_s;
+    for (double q : k)
+      if (q > s + 0.5 && q < s + kMinBlend) return false;
+    return true;
+  };
+  const int now = phase_[agent];
+  return good(now) ? now : 1 - now;
+}
+
+void GnepPlanner::fill_plan(const gnep::IntersectionGame& game, int k_ego, int k_opp, const PlannerInput& in,
+                            Plan* plan) const {
+  plan->clear();
+  const gnep::TrajectoryView e = game.trajectory(0, k_ego);
+  const gnep::ReferencePath& path = game.path(0);
+  double s = in.ego_f.s;
+  for (int t = 0; t < e.steps; ++t) {
+    if (t > 0) s += e.progress[t] - e.progress[t - 1];  // a guess, refined by the projection
+    const Frenet f = project_local(path, e.x[t], e.y[t], e.yaw[t], s);
+    s = std::max(f.s, t > 0 ? plan->s.back() : f.s);
+    plan->t.push_back(e.t[t]);
+    plan->x.push_back(e.x[t]);
+    plan->y.push_back(e.y[t]);
+    plan->yaw.push_back(e.yaw[t]);
+    plan->v.push_back(e.v[t]);
+    plan->a.push_back(e.a[t]);
+    plan->s.push_back(s);
+    plan->d.push_back(f.d);
+  }
+  const gnep::TrajectoryView o = game.trajectory(1, k_opp);
+  for (int t = 0; t < o.steps; ++t) {
+    plan->opp_x.push_back(o.x[t]);
+    plan->opp_y.push_back(o.y[t]);
+    plan->opp_yaw.push_back(o.yaw[t]);
+    plan->opp_v.push_back(o.v[t]);
+  }
+}
+
+PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanResult r;
+  const gnep::AgentState states[2] = {{in.ego_f.s, in.ego_f.d, in.ego.v, in.ego.a},
+                                      {in.opp_f.s, in.opp_f.d, in.opp.v, in.opp.a}};
+  const int pe = pick_phase(0, in.ego_f.s), po = pick_phase(1, in.opp_f.s);
+  if (pe != phase_[0] || po != phase_[1]) have_warm_ = false;  // strategies mean other paths now
+  phase_[0] = pe;
+  phase_[1] = po;
+  gnep::IntersectionGame& game = current();
+  const gnep::Errc e = game.set_states(states, 2);
+  bool ok = e == gnep::Errc::kOk;
+  int k_ego = -1, k_opp = -1;
+  if (!ok) {
+    r.status = "bad-state";
+  } else if (kind_ == GameSolverKind::kExhaustive) {
+    const GneResult g = exhaustive_.solve(game);
+    r.status = to_string(g.status);
+    r.j_exact = g.j_exact;
+    r.evaluations = g.evaluations;
+    ok = g.status != GneResult::Status::kInfeasible;
+    k_ego = g.profile[0];
+    k_opp = g.profile[1];
+  } else {
+#if GNEP_SIM_HAVE_SOLVER
+    gnep::SolveRequest req;
+    req.seed = seed_ * 1000003ULL + cycle_;
+    if (deadline_ms_ > 0.0)
+      req.deadline = gnep::Clock::now() + std::chrono::microseconds(static_cast<long>(deadline_ms_ * 1000.0));
+    req.warm_start = have_warm_ ? &warm_ : nullptr;
+    const gnep::SolveResult s = pso_->solver.solve(game, req);
+    r.status = gnep::to_string(s.status);
+    r.j_exact = s.j_exact;
+    r.evaluations = s.evaluations;
+    ok = s.status == gnep::SolveStatus::kCertified || s.status == gnep::SolveStatus::kApproximate ||
+         (s.status == gnep::SolveStatus::kDeadline && std::isfinite(s.j_exact));
+    k_ego = s.profile[0];
+    k_opp = s.profile[1];
+#endif
+  }
+  ++cycle_;
+  if (ok && k_ego >= 0 && k_opp >= 0) {
+    warm_ = gnep::Profile{};
+    warm_[0] = k_ego;
+    warm_[1] = k_opp;
+    have_warm_ = true;
+    fill_plan(game, k_ego, k_opp, in, plan);
+    r.ego_strategy = k_ego;
+    r.opp_strategy = k_opp;
+  } else {  // fallback: brake on the lane centre
+    have_warm_ = false;
+    const double decel = 0.75 * game.agent(0).vehicle.limits.d_max;
+    speed_plan(game.path(0), in.ego_f.s, in.ego.v, game.num_steps(), game.dt(),
+               [decel](double, double, double) { return -decel; }, plan);
+  }
+  r.solver_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace gnep_sim

@@ -1,0 +1,59 @@
+// The gnep planner: every cycle it re-samples the game from the current (map-matched) states of
+// Ego and Opp, solves it warm-started from the previous equilibrium, and hands Ego's equilibrium
+// trajectory to the controller (Opp's equilibrium strategy is kept as the prediction). With no
+// feasible profile it brakes on the lane centre.
+//
+// Knot phases (a workaround, docs/sim.md): the game blends a strategy's lateral offset from the
+// current offset to the next path knot, and a knot only 0.5-5 m ahead makes that blend so sharp
+// that every strategy breaks the lateral-acceleration limit. The planner therefore holds, per
+// agent, two copies of the knots (the route's, and the same shifted back by half their spacing)
+// and plays the game whose knots are all either behind the car or at least kMinBlend ahead.
+#pragma once
+
+#include "gnep_sim/exhaustive_gne.hpp"
+#include "gnep_sim/plan.hpp"
+#include "gnep_sim/scenario.hpp"
+
+#include <gnep/model/game.hpp>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace gnep_sim {
+
+enum class GameSolverKind { kPso, kExhaustive };
+// kPso when the library's solver is built, kExhaustive otherwise.
+GameSolverKind default_game_solver() noexcept;
+bool library_solver_available() noexcept;
+
+class GnepPlanner final : public Planner {
+ public:
+  // Throws std::runtime_error when the scenario's game cannot be built (a setup error).
+  GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64_t seed);
+  ~GnepPlanner() override;
+  const char* name() const noexcept override { return "gnep"; }
+  PlanResult plan(const PlannerInput& in, Plan* plan) override;
+  const gnep::IntersectionGame& game() const noexcept { return games_[2 * phase_[0] + phase_[1]]; }
+
+ private:
+  struct LibrarySolver;  // the library's PSO (pimpl: only built when available)
+  void fill_plan(const gnep::IntersectionGame& g, int k_ego, int k_opp, const PlannerInput& in, Plan* plan) const;
+
+  static constexpr double kMinBlend = 5.0;  // shortest blend to a knot ahead [m]
+  int pick_phase(int agent, double s) const noexcept;
+  gnep::IntersectionGame& current() noexcept { return games_[2 * phase_[0] + phase_[1]]; }
+
+  gnep::IntersectionGame games_[4];  // [2 * ego phase + opp phase]
+  int phase_[2] = {0, 0};
+  GameSolverKind kind_;
+  ExhaustiveGne exhaustive_;
+  std::unique_ptr<LibrarySolver> pso_;
+  gnep::Profile warm_{};
+  bool have_warm_ = false;
+  std::uint64_t seed_ = 1, cycle_ = 0;
+  double deadline_ms_ = 0.0;
+};
+
+}  // namespace gnep_sim

@@ -1,0 +1,114 @@
+#include "gnep_sim/monte_carlo.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+namespace gnep_sim {
+
+McRuns run_monte_carlo(const SimScenario& base, PlannerKind planner, const McOptions& opt) {
+  const int n = std::max(opt.runs, 0);
+  std::vector<RunRecord> recs(static_cast<std::size_t>(n));
+  std::atomic<int> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&]() {
+    for (int i = next++; i < n; i = next++) {
+      try {
+        const std::uint64_t seed = opt.seed + static_cast<std::uint64_t>(i);
+        RunOptions ro = opt.run;
+        ro.keep_trace = false;
+        recs[i] = run_closed_loop(perturbed(base, seed), planner, seed, ro);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  const int threads = std::clamp(opt.threads, 1, 16);
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
+  worker();
+  for (std::thread& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+  McRuns out;
+  for (RunRecord& r : recs) {
+    out.summaries.push_back(std::move(r.summary));
+    out.cycle_ms.insert(out.cycle_ms.end(), r.cycle_ms.begin(), r.cycle_ms.end());
+  }
+  return out;
+}
+
+McTable tabulate(const McRuns& runs) {
+  McTable t;
+  const auto& s = runs.summaries;
+  t.runs = static_cast<int>(s.size());
+  if (s.empty()) return t;
+  t.scenario = s.front().scenario;
+  t.planner = s.front().planner;
+  std::vector<double> clear, done, jl, jt;
+  for (const RunSummary& r : s) {
+    t.collisions += r.collision ? 1 : 0;
+    t.stops += r.ego_stopped ? 1 : 0;
+    clear.push_back(r.min_clearance_m);
+    if (std::isnan(r.ego_completion_s)) ++t.incomplete;
+    else done.push_back(r.ego_completion_s);
+    jl.push_back(r.ego_max_jerk_long);
+    jt.push_back(r.ego_max_jerk_lat);
+    for (const auto& [k, v] : r.status_counts) t.status_counts[k] += v;
+  }
+  t.collision_rate = static_cast<double>(t.collisions) / t.runs;
+  t.clearance_p5 = percentile(clear, 5.0);
+  t.clearance_median = percentile(clear, 50.0);
+  t.completion_median = percentile(done, 50.0);
+  t.completion_p95 = percentile(done, 95.0);
+  t.jerk_long_p95 = percentile(jl, 95.0);
+  t.jerk_long_max = *std::max_element(jl.begin(), jl.end());
+  t.jerk_lat_p95 = percentile(jt, 95.0);
+  t.solver_p99 = percentile(runs.cycle_ms, 99.0);
+  t.solver_max = runs.cycle_ms.empty() ? 0.0 : *std::max_element(runs.cycle_ms.begin(), runs.cycle_ms.end());
+  return t;
+}
+
+namespace {
+nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+}  // namespace
+
+nlohmann::json to_json(const McTable& t) {
+  return {{"scenario", t.scenario},
+          {"planner", t.planner},
+          {"runs", t.runs},
+          {"collisions", t.collisions},
+          {"collision_rate", t.collision_rate},
+          {"min_clearance_m", {{"p5", num(t.clearance_p5)}, {"median", num(t.clearance_median)}}},
+          {"ego_completion_s", {{"median", num(t.completion_median)}, {"p95", num(t.completion_p95)}}},
+          {"incomplete", t.incomplete},
+          {"stops", t.stops},
+          {"ego_max_jerk_long", {{"p95", num(t.jerk_long_p95)}, {"max", num(t.jerk_long_max)}}},
+          {"ego_max_jerk_lat", {{"p95", num(t.jerk_lat_p95)}}},
+          {"solver_ms", {{"p99", num(t.solver_p99)}, {"max", num(t.solver_max)}}},
+          {"status_counts", t.status_counts}};
+}
+
+std::string markdown_table(const std::vector<McTable>& rows) {
+  std::string out =
+      "| scenario | planner | runs | collision rate | min clearance p5 / median [m] | completion median / p95 [s] "
+      "| incomplete | stops | max jerk long p95 / max [m/s^3] | max jerk lat p95 [m/s^3] | solver p99 [ms] |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  char buf[512];
+  for (const McTable& t : rows) {
+    std::snprintf(buf, sizeof buf, "| %s | %s | %d | %.4f (%d) | %.2f / %.2f | %.2f / %.2f | %d | %d | %.2f / %.2f | %.2f | %.2f |\n",
+                  t.scenario.c_str(), t.planner.c_str(), t.runs, t.collision_rate, t.collisions, t.clearance_p5,
+                  t.clearance_median, t.completion_median, t.completion_p95, t.incomplete, t.stops, t.jerk_long_p95,
+                  t.jerk_long_max, t.jerk_lat_p95, t.solver_p99);
+    out += buf;
+  }
+  return out;
+}
+
+}  // namespace gnep_sim

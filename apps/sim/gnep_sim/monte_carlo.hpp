@@ -1,0 +1,47 @@
+// Monte Carlo over seeded draws of a scenario (starts and human parameters within the
+// scenario's ranges), run on a pool of threads, and the table the README reports.
+#pragma once
+
+#include "gnep_sim/closed_loop.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace gnep_sim {
+
+struct McOptions {
+  int runs = 1000;
+  std::uint64_t seed = 1;  // run i draws perturbed(base, seed + i) and seeds its human with seed + i
+  int threads = 2;
+  RunOptions run;
+};
+
+struct McRuns {
+  std::vector<RunSummary> summaries;  // in run order
+  std::vector<double> cycle_ms;       // every planning cycle of every run [ms]
+};
+
+// Throws std::runtime_error if a run cannot be set up.
+McRuns run_monte_carlo(const SimScenario& base, PlannerKind planner, const McOptions& opt);
+
+struct McTable {
+  std::string scenario, planner;
+  int runs = 0, collisions = 0, stops = 0, incomplete = 0;
+  double collision_rate = 0.0;
+  double clearance_p5 = 0.0, clearance_median = 0.0;    // [m]
+  double completion_median = 0.0, completion_p95 = 0.0; // [s], over completed runs
+  double jerk_long_p95 = 0.0, jerk_long_max = 0.0;      // of the per-run maxima [m/s^3]
+  double jerk_lat_p95 = 0.0;                            // [m/s^3]
+  double solver_p99 = 0.0, solver_max = 0.0;            // over all cycles [ms]
+  std::map<std::string, int> status_counts;
+};
+
+McTable tabulate(const McRuns& runs);
+nlohmann::json to_json(const McTable& t);
+std::string markdown_table(const std::vector<McTable>& rows);
+
+}  // namespace gnep_sim

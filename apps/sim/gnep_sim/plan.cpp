@@ -1,0 +1,56 @@
+#include "gnep_sim/plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gnep_sim {
+
+void Plan::clear() noexcept {
+  for (auto* vec : {&t, &x, &y, &yaw, &v, &a, &s, &d, &opp_x, &opp_y, &opp_yaw, &opp_v}) vec->clear();
+}
+
+namespace {
+// Linear interpolation of ys over xs (increasing) at q; clamped at both ends.
+double interp(const std::vector<double>& xs, const std::vector<double>& ys, double q) noexcept {
+  const int n = static_cast<int>(xs.size());
+  if (n == 0) return 0.0;
+  if (q <= xs[0]) return ys[0];
+  if (q >= xs[n - 1]) return ys[n - 1];
+  const auto it = std::upper_bound(xs.begin(), xs.end(), q);
+  const int i = static_cast<int>(it - xs.begin()) - 1;
+  const double span = xs[i + 1] - xs[i];
+  const double w = span > 0.0 ? (q - xs[i]) / span : 0.0;
+  return ys[i] + w * (ys[i + 1] - ys[i]);
+}
+}  // namespace
+
+DriverCommand PlanFollower::command(const Plan& plan, double tau, const Frenet& at, double v) const noexcept {
+  DriverCommand cmd;
+  const gnep::PathPoint ref = path_->at(at.s);
+  if (plan.size() == 0) {  // no plan: brake, keep the lane
+    cmd.accel = -3.0;
+    cmd.kappa = tracking_curvature(ref, at, 0.0, 0.0, std::max(4.0, 1.2 * v));
+    return cmd;
+  }
+  const double tq = tau + lag_;
+  const double v_ref = interp(plan.t, plan.v, tq), a_ff = interp(plan.t, plan.a, tq);
+  constexpr double kSpeedGain = 1.0;  // [1/s]
+  cmd.accel = a_ff + kSpeedGain * (v_ref - v);
+  if (v_ref < 0.05 && a_ff <= 0.0) cmd.accel = std::min(cmd.accel, -1.0);  // hold at rest
+  // Target offset at the current arc length, from the plan's (s, d) samples (s non-decreasing).
+  double d_t = plan.d.back(), slope = 0.0;
+  const int n = plan.size();
+  for (int k = 0; k + 1 < n; ++k) {
+    if (plan.s[k + 1] >= at.s && plan.s[k + 1] > plan.s[k] + 1e-6) {
+      const double span = plan.s[k + 1] - plan.s[k];
+      const double w = std::clamp((at.s - plan.s[k]) / span, 0.0, 1.0);
+      d_t = plan.d[k] + w * (plan.d[k + 1] - plan.d[k]);
+      slope = (plan.d[k + 1] - plan.d[k]) / span;
+      break;
+    }
+  }
+  cmd.kappa = tracking_curvature(ref, at, d_t, slope, std::max(4.0, 1.2 * v));
+  return cmd;
+}
+
+}  // namespace gnep_sim

@@ -1,0 +1,70 @@
+// What a planner hands to Ego's controller: a time-sampled trajectory on Ego's route, and the
+// controller that tracks it with the kinematic car (speed by feed-forward + feedback, path by the
+// offset-tracking law). Also the planner interface every planner implements.
+#pragma once
+
+#include "gnep_sim/conflict.hpp"
+#include "gnep_sim/frenet.hpp"
+#include "gnep_sim/human_driver.hpp"
+#include "gnep_sim/kinematic_car.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gnep_sim {
+
+struct Plan {
+  // Ego's planned samples from the planning instant: time [s], pose, speed, acceleration, and
+  // arc length / offset on Ego's reference path [m].
+  std::vector<double> t, x, y, yaw, v, a, s, d;
+  // The planner's prediction of Opp (gnep only; empty otherwise).
+  std::vector<double> opp_x, opp_y, opp_yaw, opp_v;
+  int size() const noexcept { return static_cast<int>(t.size()); }
+  void clear() noexcept;
+};
+
+// Everything a planner may look at in one cycle (Opp as the sensors see it, now).
+struct PlannerInput {
+  double time = 0.0;  // [s]
+  CarState ego, opp;
+  Frenet ego_f, opp_f;  // each on its own reference path
+};
+
+struct PlanResult {
+  std::string status = "rule";  // solver status, or the rule's decision ("go", "yield", ...)
+  double solver_ms = 0.0;       // planning time of this cycle [ms]
+  double j_exact = 0.0;         // exact equilibrium residual (gnep), 0 otherwise
+  std::int64_t evaluations = 0;
+  int ego_strategy = -1, opp_strategy = -1;
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  virtual const char* name() const noexcept = 0;
+  // Fills `plan` (its vectors are reused) for this cycle.
+  virtual PlanResult plan(const PlannerInput& in, Plan* plan) = 0;
+};
+
+// Tracks a Plan with Ego's kinematic car.
+class PlanFollower {
+ public:
+  explicit PlanFollower(const gnep::ReferencePath& path, double lag = 0.25) : path_(&path), lag_(lag) {}
+  // Command at tau [s] after the plan's start, from Ego's map-matched pose and speed.
+  DriverCommand command(const Plan& plan, double tau, const Frenet& at, double v) const noexcept;
+
+ private:
+  const gnep::ReferencePath* path_;
+  double lag_;  // the actuator's time constant, looked ahead to compensate it [s]
+};
+
+// A plan that follows the lane centre of `path` under an acceleration law a(s, v, t): integrated
+// forward from (s0, v0) for `steps` samples of dt. Used by the rule-based planners.
+template <class Law>
+void speed_plan(const gnep::ReferencePath& path, double s0, double v0, int steps, double dt, Law law, Plan* out);
+
+}  // namespace gnep_sim
+
+#include "gnep_sim/plan_inl.hpp"

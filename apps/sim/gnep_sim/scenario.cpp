@@ -1,0 +1,85 @@
+#include "gnep_sim/scenario.hpp"
+
+#include <gnep/model/scenarios.hpp>
+
+#include <algorithm>
+#include <random>
+
+namespace gnep_sim {
+
+namespace {
+
+constexpr double kArmLength = 100.0;  // [m]
+
+// Grid of the reproduced experiments: 5 paths x 12 speeds x 3 reach times = 180 strategies.
+gnep::GridSpec experiment_grid() {
+  gnep::GridSpec g;
+  g.path_amplitudes = {-0.6, -0.3, 0.0, 0.3, 0.6};
+  g.target_speeds = {0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0, 8.0};
+  g.reach_times = {1.5, 2.5, 4.0};
+  return g;
+}
+
+// The Monte Carlo grid: 3 paths x 5 speeds x 2 reach times = 30 strategies.
+gnep::GridSpec monte_carlo_grid() {
+  gnep::GridSpec g;
+  g.path_amplitudes = {-0.5, 0.0, 0.5};
+  g.target_speeds = {0.5, 2.0, 3.5, 5.0, 7.0};
+  g.reach_times = {2.0, 4.0};
+  return g;
+}
+
+}  // namespace
+
+SimScenario paper_case(int which, GridSize grid) {
+  SimScenario sc;
+  const bool case1 = which == 1;
+  sc.game = gnep::paper_scenario(case1 ? gnep::PaperCase::kSimultaneousCrossing : gnep::PaperCase::kEarlyCrossing);
+  sc.name = case1 ? "paper-case1" : "paper-case2";
+  sc.game.name = sc.name;
+  for (gnep::AgentSpec& a : sc.game.agents) a.grid = grid == GridSize::kPaper ? experiment_grid() : monte_carlo_grid();
+  // Longer arms than the core's 60 m so that no 8 s strategy runs off the mapped road near the
+  // end of the turn; arc lengths below are from the arm's end (centre at s = 100 m).
+  for (gnep::ArmSpec& arm : sc.game.intersection.arms) arm.length = kArmLength;
+  gnep::AgentSpec& ego = sc.game.agents[0];
+  gnep::AgentSpec& opp = sc.game.agents[1];
+  if (case1) {
+    // Both arrive together; the human keeps going, slows for the turn and accelerates out.
+    ego.initial = {68.0, 0.0, 7.0, 0.0};
+    opp.initial = {73.0, 0.0, 7.5, 0.0};
+    sc.human.desired_speed = 8.0;
+    sc.human.critical_gap = 1.5;
+  } else {
+    // Opp far upstream: no immediate conflict.
+    ego.initial = {66.0, 0.0, 7.5, 0.0};
+    opp.initial = {45.0, 0.0, 8.0, 0.0};
+    sc.human.desired_speed = 8.5;
+  }
+  return sc;
+}
+
+SimScenario perturbed(const SimScenario& base, std::uint64_t seed) {
+  SimScenario sc = base;
+  std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ULL + 17);
+  auto jitter = [&rng](double centre, double half) {
+    return std::uniform_real_distribution<double>(centre - half, centre + half)(rng);
+  };
+  const ScenarioRanges& r = base.ranges;
+  gnep::AgentState& ego = sc.game.agents[0].initial;
+  gnep::AgentState& opp = sc.game.agents[1].initial;
+  ego.s = jitter(ego.s, r.ego_s);
+  ego.v = std::max(jitter(ego.v, r.ego_v), 0.5);
+  opp.s = jitter(opp.s, r.opp_s);
+  opp.v = std::max(jitter(opp.v, r.opp_v), 0.5);
+  HumanParams& h = sc.human;
+  h.desired_speed = std::max(jitter(h.desired_speed, r.desired_speed), 2.0);
+  h.lat_accel_comfort = std::max(jitter(h.lat_accel_comfort, r.lat_accel_comfort), 0.8);
+  h.accel = std::max(jitter(h.accel, r.accel), 0.5);
+  h.decel = std::max(jitter(h.decel, r.decel), 0.8);
+  h.reaction_time = std::clamp(jitter(h.reaction_time, r.reaction_time), 0.2, 2.5);
+  h.lateral_sigma = std::max(jitter(h.lateral_sigma, r.lateral_sigma), 0.0);
+  h.critical_gap = std::max(jitter(h.critical_gap, r.critical_gap), 0.3);
+  return sc;
+}
+
+}  // namespace gnep_sim

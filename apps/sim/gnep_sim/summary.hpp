@@ -1,0 +1,43 @@
+// What one closed-loop run measured (the JSON summary), and its JSON form.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace gnep_sim {
+
+struct Percentiles {
+  double p50 = 0.0, p99 = 0.0, max = 0.0;
+};
+// Linear-interpolated percentile q in [0, 100] of xs (copied and sorted); NaN when empty.
+double percentile(std::vector<double> xs, double q);
+
+struct RunSummary {
+  std::string scenario, planner, solver;
+  std::uint64_t seed = 0;
+  bool collision = false;          // footprints overlapped at some step (FCL boxes)
+  double min_clearance_m = 0.0;    // smallest footprint distance (0 when colliding) [m]
+  // Times the car's footprint first enters / finally leaves the conflict zone [s]; NaN: never.
+  double ego_enter_conflict_s = 0.0, ego_exit_conflict_s = 0.0;
+  double opp_enter_conflict_s = 0.0, opp_exit_conflict_s = 0.0;
+  double ego_completion_s = 0.0;   // Ego passes the turn's end (+ completion margin) [s]; NaN: never
+  double ego_max_jerk_long = 0.0;  // max |da/dt| until completion [m/s^3]
+  double ego_max_jerk_lat = 0.0;   // max |d(a_lat)/dt| until completion [m/s^3]
+  double ego_min_speed = 0.0;      // from the start until completion [m/s]
+  bool ego_stopped = false;        // ego_min_speed below the scenario's stop speed
+  double ego_turn_speed = 0.0;     // mean Ego speed while it occupies the conflict zone [m/s]
+  double opp_min_speed = 0.0;      // until Opp leaves the zone [m/s]
+  std::string order;               // "opp-first", "ego-first", "overlap" or "incomplete"
+  Percentiles solver_ms;           // planning time per cycle [ms]
+  std::map<std::string, int> status_counts;
+  int cycles = 0;
+  double duration_s = 0.0;
+};
+
+nlohmann::json to_json(const RunSummary& s);
+
+}  // namespace gnep_sim

@@ -1,0 +1,51 @@
+#include "gnep_sim/trace.hpp"
+
+#include <cstdio>
+#include <memory>
+
+namespace gnep_sim {
+
+namespace {
+struct FileCloser {
+  void operator()(std::FILE* f) const noexcept { std::fclose(f); }
+};
+using File = std::unique_ptr<std::FILE, FileCloser>;
+
+void car(std::FILE* f, const CarState& c, const Frenet& fr) {
+  std::fprintf(f, ",%.4f,%.4f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f", c.x, c.y, c.yaw, c.v, c.a, c.steer, fr.s, fr.d);
+}
+}  // namespace
+
+bool write_trace(const RunRecord& rec, const std::string& stem) {
+  File tf(std::fopen((stem + "_trace.csv").c_str(), "w"));
+  if (!tf) return false;
+  std::fprintf(tf.get(),
+               "t,ego_x,ego_y,ego_yaw,ego_v,ego_a,ego_steer,ego_s,ego_d,opp_x,opp_y,opp_yaw,opp_v,opp_a,opp_steer,opp_s,"
+               "opp_d,ego_zone_a,ego_zone_b,opp_zone_a,opp_zone_b,clearance,status,solver_ms,j_exact,evaluations,"
+               "ego_strategy,opp_strategy,human_yielding,human_offset_target\n");
+  for (const TraceRow& r : rec.rows) {
+    std::fprintf(tf.get(), "%.3f", r.t);
+    car(tf.get(), r.ego, r.ego_f);
+    car(tf.get(), r.opp, r.opp_f);
+    std::fprintf(tf.get(), ",%.4f,%.4f,%.4f,%.4f,%.4f,%s,%.4f,%.6g,%lld,%d,%d,%d,%.4f\n", r.ego_zone_a, r.ego_zone_b,
+                 r.opp_zone_a, r.opp_zone_b, r.clearance, r.result.status.c_str(), r.result.solver_ms, r.result.j_exact,
+                 static_cast<long long>(r.result.evaluations), r.result.ego_strategy, r.result.opp_strategy,
+                 r.human_yielding ? 1 : 0, r.human_offset_target);
+  }
+  File pf(std::fopen((stem + "_plans.csv").c_str(), "w"));
+  if (!pf) return false;
+  std::fprintf(pf.get(), "cycle,t,who,k,tau,x,y,yaw,v\n");
+  for (std::size_t c = 0; c < rec.plans.size(); ++c) {
+    const Plan& p = rec.plans[c];
+    const double t0 = c < rec.rows.size() ? rec.rows[c].t : 0.0;
+    for (int k = 0; k < p.size(); ++k)
+      std::fprintf(pf.get(), "%zu,%.3f,ego,%d,%.3f,%.4f,%.4f,%.5f,%.4f\n", c, t0, k, p.t[k], p.x[k], p.y[k], p.yaw[k],
+                   p.v[k]);
+    for (std::size_t k = 0; k < p.opp_x.size(); ++k)
+      std::fprintf(pf.get(), "%zu,%.3f,opp,%zu,%.3f,%.4f,%.4f,%.5f,%.4f\n", c, t0, k, k < p.t.size() ? p.t[k] : 0.0,
+                   p.opp_x[k], p.opp_y[k], p.opp_yaw[k], p.opp_v[k]);
+  }
+  return true;
+}
+
+}  // namespace gnep_sim

@@ -1,0 +1,15 @@
+// Trace files of one run: <stem>_trace.csv (one row per planning cycle: both cars' states, safety
+// ellipses, clearance, planner status and solver figures) and <stem>_plans.csv (Ego's plan and
+// the planner's prediction of Opp at every cycle, one row per sample).
+#pragma once
+
+#include "gnep_sim/closed_loop.hpp"
+
+#include <string>
+
+namespace gnep_sim {
+
+// Writes both files; returns false (and leaves a partial file) when a file cannot be written.
+bool write_trace(const RunRecord& rec, const std::string& stem);
+
+}  // namespace gnep_sim
