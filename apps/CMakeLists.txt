@@ -1,4 +1,7 @@
-# Apps; the LCM daemon lives in its own folder and needs liblcm-dev.
+# Apps. gnep_io (apps/common) holds what they share: scenario files and the Gambit export.
+add_subdirectory(common)
+add_subdirectory(solve)
+# The LCM daemon lives in its own folder and needs liblcm-dev.
 if(GNEP_BUILD_LCM)
   add_subdirectory(lcmd)
 endif()

@@ -1,0 +1,314 @@
+#include "scenario_json.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace gnep::io {
+
+namespace {
+
+using nlohmann::json;
+constexpr double kDeg = 3.141592653589793 / 180.0;
+
+// Reads fields of one JSON object, remembering which keys were used so that unknown keys (typos)
+// are reported.
+class Fields {
+ public:
+  Fields(const json& obj, std::string path, Error* err) : obj_(obj), path_(std::move(path)), err_(err) {
+    if (!obj_.is_object()) fail(path_, "expected an object");
+  }
+  ~Fields() = default;
+  bool ok() const { return err_->code == Errc::kOk; }
+  const std::string& path() const { return path_; }
+  std::string at(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  const json* get(const std::string& key) {
+    if (!ok() || !obj_.is_object()) return nullptr;
+    used_.insert(key);
+    auto it = obj_.find(key);
+    return it == obj_.end() ? nullptr : &*it;
+  }
+  void number(const std::string& key, double* out) {
+    const json* v = get(key);
+    if (v == nullptr) return;
+    if (!v->is_number()) return fail(at(key), "expected a number");
+    const double x = v->get<double>();
+    if (!std::isfinite(x)) return fail(at(key), "must be finite");
+    *out = x;
+  }
+  void integer(const std::string& key, int* out) {
+    const json* v = get(key);
+    if (v == nullptr) return;
+    if (!v->is_number_integer()) return fail(at(key), "expected an integer");
+    *out = v->get<int>();
+  }
+  void text(const std::string& key, std::string* out) {
+    const json* v = get(key);
+    if (v == nullptr) return;
+    if (!v->is_string()) return fail(at(key), "expected a string");
+    *out = v->get<std::string>();
+  }
+  void numbers(const std::string& key, std::vector<double>* out) {
+    const json* v = get(key);
+    if (v == nullptr) return;
+    if (!v->is_array()) return fail(at(key), "expected an array of numbers");
+    out->clear();
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      if (!(*v)[i].is_number()) return fail(at(key) + "[" + std::to_string(i) + "]", "expected a number");
+      out->push_back((*v)[i].get<double>());
+    }
+  }
+  void finish() {
+    if (!ok() || !obj_.is_object()) return;
+    for (auto it = obj_.begin(); it != obj_.end(); ++it)
+      if (!used_.count(it.key())) return fail(at(it.key()), "unknown key");
+  }
+  void fail(const std::string& where, const std::string& what) {
+    if (ok()) *err_ = make_error(Errc::kInvalidArgument, where + ": " + what);
+  }
+
+ private:
+  const json& obj_;
+  std::string path_;
+  Error* err_;
+  std::set<std::string> used_;
+};
+
+void parse_limits(const json& j, const std::string& path, VehicleLimits* l, Error* err) {
+  Fields f(j, path, err);
+  f.number("v_max", &l->v_max);
+  f.number("a_max", &l->a_max);
+  f.number("d_max", &l->d_max);
+  f.number("a_lat_max", &l->a_lat_max);
+  f.number("j_lon_max", &l->j_lon_max);
+  f.number("j_lat_max", &l->j_lat_max);
+  f.finish();
+}
+
+void parse_vehicle(const json& j, const std::string& path, Vehicle* v, Error* err) {
+  Fields f(j, path, err);
+  f.number("length", &v->length);
+  f.number("width", &v->width);
+  f.number("wheelbase", &v->wheelbase);
+  if (const json* l = f.get("limits"); l != nullptr && f.ok()) parse_limits(*l, f.at("limits"), &v->limits, err);
+  f.finish();
+}
+
+void parse_zone(const json& j, const std::string& path, SafetyZone* z, Error* err) {
+  Fields f(j, path, err);
+  f.number("long_margin", &z->long_margin);
+  f.number("lat_margin", &z->lat_margin);
+  f.number("long_headway", &z->long_headway);
+  f.number("lat_headway", &z->lat_headway);
+  f.number("mu_cut", &z->mu_cut);
+  f.finish();
+}
+
+void parse_weights(const json& j, const std::string& path, CostWeights* w, Error* err) {
+  Fields f(j, path, err);
+  f.number("proximity", &w->proximity);
+  f.number("overlap", &w->overlap);
+  f.number("jerk_lon", &w->jerk_lon);
+  f.number("jerk_lat", &w->jerk_lat);
+  f.number("time", &w->time);
+  f.number("jerk_limit", &w->jerk_limit);
+  f.number("offset", &w->offset);
+  f.finish();
+}
+
+void parse_grid(const json& j, const std::string& path, GridSpec* g, Error* err) {
+  Fields f(j, path, err);
+  int size = 0;
+  f.integer("size", &size);
+  if (f.ok() && f.get("size") != nullptr) {
+    if (size < 1 || size > 100000) return f.fail(f.at("size"), "must be 1..100000");
+    *g = paper_grid(size);
+  }
+  f.numbers("path_amplitudes", &g->path_amplitudes);
+  std::vector<double> shape;
+  f.numbers("path_shape", &shape);
+  if (f.ok() && f.get("path_shape") != nullptr) {
+    if (shape.size() != kPathKnots) return f.fail(f.at("path_shape"), "expected " + std::to_string(kPathKnots) + " numbers");
+    for (int q = 0; q < kPathKnots; ++q) g->path_shape[q] = shape[q];
+  }
+  f.numbers("target_speeds", &g->target_speeds);
+  f.numbers("reach_times", &g->reach_times);
+  if (const json* list = f.get("strategies"); list != nullptr && f.ok()) {
+    if (!list->is_array()) return f.fail(f.at("strategies"), "expected an array");
+    g->explicit_strategies.clear();
+    for (std::size_t i = 0; i < list->size() && f.ok(); ++i) {
+      Fields s((*list)[i], f.at("strategies") + "[" + std::to_string(i) + "]", err);
+      Strategy st;
+      std::vector<double> off;
+      s.numbers("offsets", &off);
+      if (s.ok() && off.size() != kPathKnots) return s.fail(s.at("offsets"), "expected 3 numbers");
+      for (int q = 0; q < kPathKnots && s.ok(); ++q) st.path.offsets[q] = off[q];
+      s.number("v_target", &st.speed.v_target);
+      s.number("t_reach", &st.speed.t_reach);
+      s.finish();
+      g->explicit_strategies.push_back(st);
+    }
+  }
+  f.finish();
+}
+
+void parse_agent(const json& j, const std::string& path, AgentSpec* a, Error* err) {
+  Fields f(j, path, err);
+  f.text("name", &a->name);
+  if (const json* r = f.get("route"); r != nullptr && f.ok()) {
+    Fields rf(*r, f.at("route"), err);
+    rf.integer("from_arm", &a->route.from_arm);
+    std::string m;
+    rf.text("manoeuvre", &m);
+    if (rf.ok() && !m.empty()) {
+      if (m == "left") a->route.manoeuvre = Manoeuvre::kLeft;
+      else if (m == "straight") a->route.manoeuvre = Manoeuvre::kStraight;
+      else if (m == "right") a->route.manoeuvre = Manoeuvre::kRight;
+      else rf.fail(rf.at("manoeuvre"), "expected left, straight or right");
+    }
+    rf.finish();
+  }
+  if (const json* v = f.get("vehicle"); v != nullptr && f.ok()) parse_vehicle(*v, f.at("vehicle"), &a->vehicle, err);
+  if (const json* z = f.get("zone"); z != nullptr && f.ok()) parse_zone(*z, f.at("zone"), &a->zone, err);
+  if (const json* w = f.get("weights"); w != nullptr && f.ok()) parse_weights(*w, f.at("weights"), &a->weights, err);
+  if (const json* g = f.get("grid"); g != nullptr && f.ok()) parse_grid(*g, f.at("grid"), &a->grid, err);
+  if (const json* s = f.get("initial"); s != nullptr && f.ok()) {
+    Fields sf(*s, f.at("initial"), err);
+    sf.number("s", &a->initial.s);
+    sf.number("d", &a->initial.d);
+    sf.number("v", &a->initial.v);
+    sf.number("a", &a->initial.a);
+    sf.finish();
+  }
+  f.number("completion_margin", &a->completion_margin);
+  std::vector<double> knots;
+  f.numbers("knot_s", &knots);
+  if (f.ok() && f.get("knot_s") != nullptr) {
+    if (knots.size() != kPathKnots) return f.fail(f.at("knot_s"), "expected 3 numbers");
+    for (int q = 0; q < kPathKnots; ++q) a->knot_s[q] = knots[q];
+  }
+  f.number("knot_relax", &a->knot_relax);
+  f.finish();
+}
+
+}  // namespace
+
+Expected<ScenarioSpec> builtin_scenario(const std::string& name, int n_ego, int n_opp) {
+  if (n_ego < 1 || n_opp < 1) return make_error(Errc::kOutOfRange, "grid: strategies per agent must be >= 1");
+  if (name == "paper-case1") return paper_scenario(PaperCase::kSimultaneousCrossing, n_ego, n_opp);
+  if (name == "paper-case2") return paper_scenario(PaperCase::kEarlyCrossing, n_ego, n_opp);
+  return make_error(Errc::kInvalidArgument, "scenario: unknown built-in '" + name + "' (paper-case1, paper-case2)");
+}
+
+Expected<ScenarioSpec> scenario_from_json(const json& doc) {
+  Error err;
+  ScenarioSpec sc;
+  {
+    Fields f(doc, "", &err);
+    std::string base;
+    f.text("base", &base);
+    if (f.ok() && !base.empty()) {
+      auto b = builtin_scenario(base, 50, 50);
+      if (!b) return make_error(Errc::kInvalidArgument, "base: " + b.error().message);
+      sc = b.value();
+    }
+    f.text("name", &sc.name);
+    if (const json* in = f.get("intersection"); in != nullptr && f.ok()) {
+      Fields fi(*in, "intersection", &err);
+      fi.number("lane_width", &sc.intersection.lane_width);
+      fi.number("path_ds", &sc.intersection.path_ds);
+      if (const json* arms = fi.get("arms"); arms != nullptr && fi.ok()) {
+        if (!arms->is_array() || arms->size() != 4) {
+          fi.fail("intersection.arms", "expected an array of 4 arms");
+        } else {
+          for (int k = 0; k < 4 && fi.ok(); ++k) {
+            Fields fa((*arms)[k], "intersection.arms[" + std::to_string(k) + "]", &err);
+            double deg = sc.intersection.arms[k].heading / kDeg;
+            fa.number("heading_deg", &deg);
+            sc.intersection.arms[k].heading = deg * kDeg;
+            fa.number("length", &sc.intersection.arms[k].length);
+            fa.number("turn_start", &sc.intersection.arms[k].turn_start);
+            fa.finish();
+          }
+        }
+      }
+      fi.finish();
+    }
+    if (const json* h = f.get("horizon"); h != nullptr && f.ok()) {
+      Fields fh(*h, "horizon", &err);
+      fh.number("dt", &sc.horizon.dt);
+      fh.number("duration", &sc.horizon.duration);
+      fh.finish();
+    }
+    if (const json* agents = f.get("agents"); agents != nullptr && f.ok()) {
+      if (!agents->is_array() || agents->empty()) {
+        f.fail("agents", "expected a non-empty array");
+      } else if (agents->size() > static_cast<std::size_t>(kMaxAgents)) {
+        f.fail("agents", "at most " + std::to_string(kMaxAgents) + " agents");
+      } else {
+        // With a base, agents[i] overrides the base's agent i; extra agents start from defaults.
+        sc.agents.resize(agents->size());
+        for (std::size_t i = 0; i < agents->size() && f.ok(); ++i)
+          parse_agent((*agents)[i], "agents[" + std::to_string(i) + "]", &sc.agents[i], &err);
+      }
+    }
+    f.finish();
+  }
+  if (err.code != Errc::kOk) return err;
+  if (sc.agents.empty()) return make_error(Errc::kInvalidArgument, "agents: missing (or give a base scenario)");
+  return sc;
+}
+
+Expected<ScenarioSpec> load_scenario_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return make_error(Errc::kInvalidArgument, path + ": cannot open");
+  json doc;
+  try {
+    in >> doc;
+  } catch (const json::parse_error& e) {
+    return make_error(Errc::kInvalidArgument, path + ": not valid JSON (" + std::string(e.what()) + ")");
+  }
+  auto sc = scenario_from_json(doc);
+  if (!sc) return make_error(sc.error().code, path + ": " + sc.error().message);
+  return sc;
+}
+
+json scenario_to_json(const ScenarioSpec& sc) {
+  json doc;
+  doc["name"] = sc.name;
+  doc["intersection"]["lane_width"] = sc.intersection.lane_width;
+  doc["intersection"]["path_ds"] = sc.intersection.path_ds;
+  for (const ArmSpec& a : sc.intersection.arms)
+    doc["intersection"]["arms"].push_back({{"heading_deg", a.heading / kDeg}, {"length", a.length}, {"turn_start", a.turn_start}});
+  doc["horizon"] = {{"dt", sc.horizon.dt}, {"duration", sc.horizon.duration}};
+  for (const AgentSpec& a : sc.agents) {
+    json j;
+    j["name"] = a.name;
+    j["route"] = {{"from_arm", a.route.from_arm}, {"manoeuvre", to_string(a.route.manoeuvre)}};
+    const VehicleLimits& l = a.vehicle.limits;
+    j["vehicle"] = {{"length", a.vehicle.length}, {"width", a.vehicle.width}, {"wheelbase", a.vehicle.wheelbase},
+                    {"limits", {{"v_max", l.v_max}, {"a_max", l.a_max}, {"d_max", l.d_max}, {"a_lat_max", l.a_lat_max},
+                                {"j_lon_max", l.j_lon_max}, {"j_lat_max", l.j_lat_max}}}};
+    j["zone"] = {{"long_margin", a.zone.long_margin}, {"lat_margin", a.zone.lat_margin},
+                 {"long_headway", a.zone.long_headway}, {"lat_headway", a.zone.lat_headway}, {"mu_cut", a.zone.mu_cut}};
+    const CostWeights& w = a.weights;
+    j["weights"] = {{"proximity", w.proximity}, {"overlap", w.overlap}, {"jerk_lon", w.jerk_lon}, {"jerk_lat", w.jerk_lat},
+                    {"time", w.time}, {"jerk_limit", w.jerk_limit}, {"offset", w.offset}};
+    if (!a.grid.explicit_strategies.empty()) {
+      for (const Strategy& s : a.grid.explicit_strategies)
+        j["grid"]["strategies"].push_back({{"offsets", s.path.offsets}, {"v_target", s.speed.v_target}, {"t_reach", s.speed.t_reach}});
+    } else {
+      j["grid"] = {{"path_amplitudes", a.grid.path_amplitudes}, {"path_shape", a.grid.path_shape},
+                   {"target_speeds", a.grid.target_speeds}, {"reach_times", a.grid.reach_times}};
+    }
+    j["initial"] = {{"s", a.initial.s}, {"d", a.initial.d}, {"v", a.initial.v}, {"a", a.initial.a}};
+    j["completion_margin"] = a.completion_margin;
+    j["knot_s"] = a.knot_s;
+    j["knot_relax"] = a.knot_relax;
+    doc["agents"].push_back(j);
+  }
+  return doc;
+}
+
+}  // namespace gnep::io

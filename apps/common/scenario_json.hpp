@@ -1,0 +1,24 @@
+// Scenario files (JSON) for the apps: the documented schema of docs/scenario-schema.md, parsed
+// strictly (unknown keys are errors) with messages that name the field.
+#pragma once
+
+#include <gnep/model/game.hpp>
+#include <gnep/model/scenarios.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace gnep::io {
+
+// A built-in scenario by name: "paper-case1" or "paper-case2" (grid n_ego x n_opp).
+Expected<ScenarioSpec> builtin_scenario(const std::string& name, int n_ego, int n_opp);
+
+// Parses a scenario document. A "base" key starts from a built-in scenario; every other key
+// overrides. Errors are kInvalidArgument with a message like "agents[1].initial.v: expected a number".
+Expected<ScenarioSpec> scenario_from_json(const nlohmann::json& doc);
+Expected<ScenarioSpec> load_scenario_file(const std::string& path);
+
+nlohmann::json scenario_to_json(const ScenarioSpec& spec);
+
+}  // namespace gnep::io
