@@ -62,6 +62,7 @@ endif()
 
 # --- The daemon's and the car's code, as a library that the tests link too ---
 add_library(gnep_lcmd_core STATIC
+  lcm_constants.cpp
   inbound.cpp
   input_gate.cpp
   fallback.cpp

@@ -60,8 +60,10 @@ nlohmann::json to_json(const DaemonConfig& c) {
       {"max-objects", c.caps.max_objects},
       {"max-frame-id", c.caps.max_frame_id},
       {"queue-slots", c.queue_slots},
+      {"verbose", c.verbose},
       {"ego-strategies", c.planner.ego_strategies},
       {"opp-strategies", c.planner.opp_strategies},
+      {"solver", c.planner.solver},
       {"solver-threads", c.planner.solver_threads},
       {"stop-decel", c.stop.decel},
       {"stop-jerk", c.stop.jerk},
@@ -88,8 +90,10 @@ void from_json_into(const nlohmann::json& j, DaemonConfig& c) {
   get_if(j, "max-objects", c.caps.max_objects);
   get_if(j, "max-frame-id", c.caps.max_frame_id);
   get_if(j, "queue-slots", c.queue_slots);
+  get_if(j, "verbose", c.verbose);
   get_if(j, "ego-strategies", c.planner.ego_strategies);
   get_if(j, "opp-strategies", c.planner.opp_strategies);
+  get_if(j, "solver", c.planner.solver);
   get_if(j, "solver-threads", c.planner.solver_threads);
   get_if(j, "stop-decel", c.stop.decel);
   get_if(j, "stop-jerk", c.stop.jerk);
@@ -185,6 +189,9 @@ int parse_daemon_config(int argc, const char* const* argv, DaemonConfig& out, st
   app.add_option("--opp-strategies", out.planner.opp_strategies, "opponent's strategy grid size")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
+  app.add_option("--solver", out.planner.solver, "equilibrium solver: pso | pso-paper | ibr | exhaustive")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"pso", "pso-paper", "ibr", "exhaustive"}));
   app.add_option("--solver-threads", out.planner.solver_threads, "solver threads (1 or 2)")
       ->capture_default_str()
       ->check(CLI::Range(1, 2));
@@ -194,6 +201,7 @@ int parse_daemon_config(int argc, const char* const* argv, DaemonConfig& out, st
       ->capture_default_str();
   app.add_option("--max-ttc", out.planner.match.max_ttc, "road users further than this from the conflict are ignored [s]")
       ->capture_default_str();
+  app.add_flag("--verbose", out.verbose, "print every status other than OK to stderr");
   bool print_config = false;
   app.add_flag("--print-config", print_config, "print the effective configuration as JSON and exit");
   try {

@@ -26,6 +26,7 @@ struct DaemonConfig {
   double watchdog_ms = 300.0;           // no valid list for this long: fallback [ms]
   double plan_hold_ms = 500.0;          // a NORMAL plan younger than this is still followed [ms]
   int queue_slots = 8;                  // hand-off queue between the LCM and planner threads
+  bool verbose = false;                 // one stderr line per status that is not OK
   PlannerOptions planner;
   InboundCaps caps;
   GateOptions gate;

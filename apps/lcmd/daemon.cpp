@@ -126,8 +126,9 @@ void Daemon::refuse(const InputSnapshot& in, std::int16_t code, const char* why,
     if (have_ego_) {
       make_stop_trajectory(ego_, ego_matched_ ? &planner_->ego_path() : nullptr, ego_s_, ego_d_, config_.stop, fb);
       fb.type = Traj::TYPE_FALLBACK;
-      fb.source_utime = ego_utime_;
-      fb.source_seq = ego_seq_;
+      fb.source_utime = ego_utime_;  // t = 0 at the ego state it starts from
+      // It answers the list it was planned from only when that list is the one refused now.
+      fb.source_seq = in.seq == ego_seq_ ? ego_seq_ : -1;
       fb.object_id = ego_id_;
     } else {  // nothing known about the ego: stop now, no points
       fb.type = Traj::TYPE_ESTOP;
@@ -146,6 +147,8 @@ void Daemon::refuse(const InputSnapshot& in, std::int16_t code, const char* why,
   st.cycle_ms = ms_between(in.received, MonoClock::now());
   publisher_->publish_status(st);
   count(code);
+  if (config_.verbose)
+    std::fprintf(stderr, "gnep-lcmd: seq %lld: code %d: %s\n", static_cast<long long>(in.seq), code, text_.data());
 }
 
 void Daemon::handle(const InputSnapshot& in) noexcept {
@@ -153,6 +156,8 @@ void Daemon::handle(const InputSnapshot& in) noexcept {
   PlanOutcome& out = *outcome_;
   const MonoClock::time_point deadline = in.received + ms(config_.deadline_ms);
   planner_->plan(in, deadline, out);
+  last_valid_ = MonoClock::now();  // a fresh, checked list: the watchdog is satisfied
+  armed_ = true;
   if (!out.has_ego_plan) {
     // A finite ego state that cannot be planned from still is the latest known one.
     // A list with a fresh ego state is always answered by a trajectory: the stop from that state.
@@ -189,8 +194,6 @@ void Daemon::handle(const InputSnapshot& in) noexcept {
   planned_++;
   have_plan_ = true;
   plan_time_ = now;
-  last_valid_ = now;
-  armed_ = true;
 }
 
 void Daemon::planner_loop(const std::atomic<bool>& stop) noexcept {

@@ -19,6 +19,7 @@ void make_stop_trajectory(const EgoKinematics& ego, const ReferencePath* path, d
   double dist = 0.0;                // driven [m]
   int n = 0;
   int rest_points = 0;
+  bool easing_out = false;
   while (n < kMaxPlanPoints) {
     PlanPoint& q = out.points[static_cast<std::size_t>(n)];
     q.t = n * dt;
@@ -40,24 +41,23 @@ void make_stop_trajectory(const EgoKinematics& ego, const ReferencePath* path, d
     ++n;
     if (v <= 0.0 && ++rest_points >= 2) break;  // two points at rest close the plan
     for (int k = 0; k < kSub && v > 0.0; ++k) {
-      // Speed the deceleration needs to ease out to a = 0 at v = 0: a^2 / (2 j).
-      const double ease_out_speed = a * a / (2.0 * jerk);
-      if (v <= ease_out_speed && a < 0.0) {
-        a = std::min(0.0, a + jerk * h);
-      } else {
-        a = std::max(-dmax, a - jerk * h);
+      // Ease out once the speed left equals what ramping a to 0 at jerk j consumes: a^2 / (2 j);
+      // at that moment a = -sqrt(2 j v) (a step of at most j h), then a rises at exactly j.
+      if (!easing_out && a < 0.0 && v <= a * a / (2.0 * jerk)) {
+        easing_out = true;
+        a = -std::sqrt(2.0 * jerk * v);
       }
-      const double v_next = v + a * h;
-      if (v_next <= 0.0) {  // stops inside this substep
-        dist += 0.5 * v * (v / std::max(-a, 1e-9));
+      const double a_next = easing_out ? std::min(0.0, a + jerk * h) : std::max(-dmax, a - jerk * h);
+      const double v_next = v + 0.5 * (a + a_next) * h;  // exact for a linear in time
+      if (v_next <= 1e-9 || (easing_out && a_next >= 0.0)) {  // at rest within this substep
+        dist += 0.5 * v * h;
         v = 0.0;
         a = 0.0;
         break;
       }
       dist += 0.5 * (v + v_next) * h;
       v = v_next;
-      // Below a crawl with the deceleration eased out, the car is at rest.
-      if (v < 1e-3 && a > -1e-3) { v = 0.0; a = 0.0; }
+      a = a_next;
     }
   }
   out.num_points = n;

@@ -40,7 +40,7 @@ class PsoDuelSolver final : public DuelSolver {
     out.time_ms = r.time_ms;
     return out;
   }
-  const char* name() const noexcept override { return "pso"; }
+  const char* name() const noexcept override { return to_string(solver_->options().kind); }
 
  private:
   std::unique_ptr<Solver> solver_;
@@ -121,9 +121,15 @@ class BestResponseDuelSolver final : public DuelSolver {
 
 }  // namespace
 
-std::unique_ptr<DuelSolver> DuelSolver::create(const IntersectionGame& game, int threads, std::string* error) {
+std::unique_ptr<DuelSolver> DuelSolver::create(const IntersectionGame& game, const std::string& kind, int threads,
+                                               std::string* error) {
 #ifdef GNEP_LCMD_HAVE_SOLVER
   SolverOptions options;
+  if (!parse_solver_kind(kind.c_str(), &options.kind)) {
+    if (error != nullptr) *error = "unknown solver '" + kind + "' (pso, pso-paper, ibr, exhaustive)";
+    return nullptr;
+  }
+  if (options.kind == SolverKind::kPsoPaper) options = SolverOptions::paper();
   options.threads = threads;
   Expected<Solver> solver = Solver::create(game, options);
   if (!solver) {
@@ -133,6 +139,7 @@ std::unique_ptr<DuelSolver> DuelSolver::create(const IntersectionGame& game, int
   return std::make_unique<PsoDuelSolver>(std::make_unique<Solver>(std::move(solver.value())));
 #else
   (void)threads;
+  (void)kind;
   if (game.num_agents() != 2) {
     if (error != nullptr) *error = "the duel solver needs a two-agent game";
     return nullptr;

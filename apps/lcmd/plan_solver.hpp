@@ -26,7 +26,8 @@ struct DuelResult {
 class DuelSolver {
  public:
   // Sizes everything for games shaped like `game` (2 agents; setup: allocates).
-  static std::unique_ptr<DuelSolver> create(const IntersectionGame& game, int threads, std::string* error);
+  static std::unique_ptr<DuelSolver> create(const IntersectionGame& game, const std::string& kind, int threads,
+                                            std::string* error);
   virtual ~DuelSolver() = default;
   // Never allocates; returns by `deadline` with the best profile found.
   virtual DuelResult solve(const IntersectionGame& game, std::uint64_t seed, MonoClock::time_point deadline,

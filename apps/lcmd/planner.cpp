@@ -66,7 +66,7 @@ std::unique_ptr<Planner> Planner::create(const PlannerOptions& options, std::str
   }
   if (!p->duels_.empty()) {
     std::string why;
-    p->solver_ = DuelSolver::create(p->duels_.front(), options.solver_threads, &why);
+    p->solver_ = DuelSolver::create(p->duels_.front(), options.solver, options.solver_threads, &why);
     if (!p->solver_) return fail("solver: " + why);
   }
   return p;
@@ -124,7 +124,10 @@ void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, Plan
     out.solve_ms = std::chrono::duration<double, std::milli>(MonoClock::now() - t0).count();
     if (k < 0) {
       out.code = Status::ERR_PLANNER;
-      say(out, "no feasible ego strategy");
+      const UnaryConstraints& c = solo_.unary_constraints(0, 0);
+      say(out, "no feasible ego strategy (s %.2f d %.2f v %.2f a %.2f; strategy 0 excess: speed %.2f accel %.2f "
+          "decel %.2f lat %.2f road %.2f)", ego_state.s, ego_state.d, ego_state.v, ego_state.a, c.speed, c.accel,
+          c.decel, c.lat_accel, c.road);
       return;
     }
     fill(solo_, 0, k, in, in.ego.id, out.ego_plan);
@@ -156,8 +159,9 @@ void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, Plan
   if (!usable || !game.evaluate(r.profile).feasible) {
     have_last_ = false;
     out.code = Status::ERR_PLANNER;
-    say(out, "no feasible profile against opponent %lld (solver status %d)", static_cast<long long>(opp.id),
-        static_cast<int>(r.status));
+    say(out, "no feasible profile against opponent %lld (solver status %d; ego s %.2f d %.2f v %.2f a %.2f, "
+        "opp s %.2f d %.2f v %.2f)", static_cast<long long>(opp.id), static_cast<int>(r.status), ego_state.s,
+        ego_state.d, ego_state.v, ego_state.a, states[1].s, states[1].d, states[1].v);
     return;
   }
   have_last_ = true;

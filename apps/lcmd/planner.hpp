@@ -25,6 +25,7 @@ struct PlannerOptions {
   int opp_strategies = 50;
   HorizonSpec horizon;                           // 8 s at 0.1 s
   int solver_threads = 1;
+  std::string solver = "pso";                    // pso | pso-paper | ibr | exhaustive
   MatchOptions match;
 };
 

@@ -176,7 +176,14 @@ void SimCar::step(double dt, std::int64_t now_utime) {
   }
   // The human driver: tracks its desired speed, brakes for the ego when the ego is in (or about
   // to enter) the conflict zone and it can still stop before it.
-  double a = std::clamp(0.6 * (opp_v_desired_ - opp_v_), -options_.human_decel, 1.5);
+  // Curve speed: the driver previews the path and keeps |a_lat| <= 2 m/s^2, braking at <= 2 m/s^2.
+  double v_target = opp_v_desired_;
+  for (double ahead = 0.0; ahead <= 40.0; ahead += 1.0) {
+    const double kappa = std::fabs(opp_path_.at(opp_s_ + ahead).kappa);
+    if (kappa < 1e-6) continue;
+    v_target = std::min(v_target, std::sqrt(2.0 / kappa + 2.0 * 2.0 * ahead));
+  }
+  double a = std::clamp(1.0 * (v_target - opp_v_), -options_.human_decel, 1.5);
   const bool ego_in_zone = ego_s_ > zone_.a_enter - 3.0 && ego_s_ < zone_.a_exit;
   const double to_zone = zone_.b_enter - opp_s_;
   if (ego_in_zone && to_zone > 0.0 && to_zone < opp_v_ * opp_v_ / (2.0 * options_.human_decel) + 6.0)

@@ -1,0 +1,204 @@
+// Allocation-free proof: global operator new/delete replaced by counting versions (this binary
+// only). Armed around warm planning cycles, publishing and the receive path, and around a
+// running daemon (both its threads) on memq://; every count must be zero. LCM's own C code
+// (malloc in the memq queue) is not C++ and not counted. Skipped under sanitizers, which
+// replace the allocator themselves.
+#include "daemon.hpp"
+#include "lcm_test_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+#include <thread>
+
+namespace {
+std::atomic<bool> g_armed{false};
+std::atomic<long> g_allocations{0};
+void* counted(std::size_t n) {
+  if (g_armed.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* counted_aligned(std::size_t n, std::align_val_t al) {
+  if (g_armed.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  const std::size_t a = static_cast<std::size_t>(al);
+  if (void* p = std::aligned_alloc(a, (n + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+struct Armed {
+  Armed() { g_allocations = 0; g_armed = true; }
+  ~Armed() { g_armed = false; }
+  long count() const { return g_allocations.load(); }
+};
+}  // namespace
+
+#ifndef GNEP_SANITIZED
+void* operator new(std::size_t n) { return counted(n); }
+void* operator new[](std::size_t n) { return counted(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept { try { return counted(n); } catch (...) { return nullptr; } }
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { try { return counted(n); } catch (...) { return nullptr; } }
+void* operator new(std::size_t n, std::align_val_t a) { return counted_aligned(n, a); }
+void* operator new[](std::size_t n, std::align_val_t a) { return counted_aligned(n, a); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#endif
+
+using namespace gnep;
+using namespace gnep::lcmd;
+using namespace gnep::lcmd::test;
+using S = gnep_lcm::planner_status_t;
+
+namespace {
+
+#ifdef GNEP_SANITIZED
+#define SKIP_UNDER_SANITIZERS()                                                                       \
+  do {                                                                                                \
+    WARN("skipped: built with sanitizers (GNEP_SANITIZED), which replace the allocator");            \
+    return;                                                                                           \
+  } while (0)
+#else
+#define SKIP_UNDER_SANITIZERS() (void)0
+#endif
+
+// Encoded lists of a drive through paper case 1 (ego and opponent advancing), with ego-alone and
+// off-map lists mixed in.
+std::vector<std::vector<std::uint8_t>> drive(int n, std::int64_t first_seq) {
+  std::vector<std::vector<std::uint8_t>> out;
+  for (int i = 0; i < n; ++i) {
+    const double t = 0.05 * i;
+    auto m = paper_list(first_seq + i, wall_utime(), 20.0 + 6.0 * t, 6.0, 25.0 + 6.5 * t, 6.5, i % 5 != 4);
+    if (i % 17 == 16) { m.ego.x = 400.0; m.ego.y = 400.0; }
+    out.push_back(encode(m));
+  }
+  return out;
+}
+
+class NullSink final : public PublishSink {
+ public:
+  int publish(const char*, const void*, int size) noexcept override { bytes += size; return 0; }
+  long bytes = 0;
+};
+
+}  // namespace
+
+TEST_CASE("a warm planning cycle allocates nothing", "[lcm][alloc]") {
+  SKIP_UNDER_SANITIZERS();
+  std::string error;
+  auto planner = Planner::create(PlannerOptions{}, &error);  // 50 x 50, the daemon's default
+  REQUIRE(planner);
+  DecodeWorkspace ws{InboundCaps{}};
+  auto in = std::make_unique<InputSnapshot>();
+  auto out = std::make_unique<PlanOutcome>();
+  NullSink sink;
+  Publisher pub(sink, "T", "P", "S");
+  const auto lists = drive(60, 1);
+  auto cycle = [&](const std::vector<std::uint8_t>& bytes) {
+    decode_and_check(bytes.data(), static_cast<int>(bytes.size()), ws, *in);
+    in->received = MonoClock::now();
+    planner->plan(*in, MonoClock::now() + std::chrono::milliseconds(200), *out);
+    if (out->has_ego_plan) pub.publish_trajectory(out->ego_plan);
+    if (out->has_prediction) pub.publish_prediction(out->prediction);
+    StatusFields st;
+    st.code = out->code;
+    st.message = out->message.data();
+    pub.publish_status(st);
+  };
+  for (int i = 0; i < 10; ++i) cycle(lists[static_cast<std::size_t>(i)]);  // warm-up
+  long allocations = 0;
+  int planned = 0;
+  {
+    Armed armed;
+    for (int i = 10; i < 60; ++i) {
+      cycle(lists[static_cast<std::size_t>(i)]);
+      planned += out->has_ego_plan;
+    }
+    allocations = armed.count();
+  }
+  std::printf("alloc: %ld allocations over 50 warm planning cycles (%d with a plan, solver %s)\n", allocations,
+              planned, planner->solver_name());
+  CHECK(planned > 20);
+  CHECK(allocations == 0);
+}
+
+TEST_CASE("the receive path allocates nothing, whatever the bytes", "[lcm][alloc]") {
+  SKIP_UNDER_SANITIZERS();
+  DecodeWorkspace ws{InboundCaps{}};
+  InputGate gate{GateOptions{}};
+  auto s = std::make_unique<InputSnapshot>();
+  const auto bad = bad_inputs(100, wall_utime(), 99);
+  const auto good = drive(10, 1);
+  long allocations = 0;
+  {
+    Armed armed;
+    for (const auto& g : good) {
+      decode_and_check(g.data(), static_cast<int>(g.size()), ws, *s);
+      gate.check(*s, wall_utime());
+    }
+    for (const BadInput& b : bad) {
+      decode_and_check(b.bytes.data(), static_cast<int>(b.bytes.size()), ws, *s);
+      gate.check(*s, wall_utime());
+    }
+    allocations = armed.count();
+  }
+  std::printf("alloc: %ld allocations decoding %zu valid and %zu bad inputs\n", allocations, good.size(), bad.size());
+  CHECK(allocations == 0);
+}
+
+namespace {
+std::atomic<long> g_answers{0};
+void count_answer(const lcm_recv_buf_t*, const char*, void*) { g_answers++; }
+}  // namespace
+
+TEST_CASE("a running daemon allocates nothing per list after warm-up (both threads)", "[lcm][alloc]") {
+  SKIP_UNDER_SANITIZERS();
+  lcm_t* lcm = lcm_create("memq://");
+  REQUIRE(lcm != nullptr);
+  DaemonConfig config;
+  config.plan_hold_ms = 0.0;  // refused inputs get fallbacks too: that path is measured as well
+  std::string error;
+  auto daemon = Daemon::create(config, &error, lcm);
+  REQUIRE(daemon);
+  lcm_subscribe(lcm, "GNEP_STATUS", &count_answer, nullptr);
+  std::atomic<bool> stop{false};
+  std::thread runner([&] { daemon->run(stop); });
+  auto send_and_wait = [&](const std::vector<std::uint8_t>& bytes) {
+    const long before = g_answers.load();
+    lcm_publish(lcm, "GNEP_OBJECT_LIST", bytes.data(), static_cast<unsigned>(bytes.size()));
+    for (int i = 0; i < 2000 && g_answers.load() == before; ++i) std::this_thread::sleep_for(std::chrono::microseconds(500));
+  };
+  const auto warm = drive(20, 1);
+  for (const auto& b : warm) send_and_wait(b);
+  // Lists are encoded before arming; a bad input every few lists.
+  auto lists = drive(100, 21);
+  const auto bad = bad_inputs(1000, wall_utime(), 0);
+  std::vector<std::vector<std::uint8_t>> sequence;
+  for (std::size_t i = 0; i < lists.size(); ++i) {
+    sequence.push_back(lists[i]);
+    if (i % 10 == 5) sequence.push_back(bad[(i / 10) % 12].bytes);  // decode-level refusals
+  }
+  const long answers_before = g_answers.load();
+  long allocations = 0;
+  {
+    Armed armed;
+    for (const auto& b : sequence) send_and_wait(b);
+    allocations = armed.count();
+  }
+  const long answers = g_answers.load() - answers_before;
+  stop = true;
+  runner.join();
+  std::printf("alloc: %ld allocations in the daemon over %zu inputs (%ld statuses): %s\n", allocations,
+              sequence.size(), answers, daemon->summary().c_str());
+  daemon.reset();
+  lcm_destroy(lcm);
+  CHECK(answers == static_cast<long>(sequence.size()));
+  CHECK(allocations == 0);
+}

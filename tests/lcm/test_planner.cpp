@@ -1,0 +1,175 @@
+// The planning cycle: map matching, the choice of the most critical opponent, the two-player
+// plan with the opponent's prediction, the ego alone, and refusals.
+#include "lcm_test_support.hpp"
+#include "map_matching.hpp"
+#include "planner.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <memory>
+
+using namespace gnep;
+using namespace gnep::lcmd;
+using namespace gnep::lcmd::test;
+using S = gnep_lcm::planner_status_t;
+
+namespace {
+
+std::unique_ptr<Planner> small_planner() {
+  PlannerOptions po;
+  po.ego_strategies = po.opp_strategies = 30;
+  std::string error;
+  auto p = Planner::create(po, &error);
+  INFO(error);
+  REQUIRE(p);
+  return p;
+}
+
+InputSnapshot snapshot_of(const gnep_lcm::object_list_t& m) {
+  DecodeWorkspace ws{InboundCaps{}};
+  InputSnapshot s;
+  const auto bytes = encode(m);
+  decode_and_check(bytes.data(), static_cast<int>(bytes.size()), ws, s);
+  REQUIRE(s.code == S::OK);
+  s.received = MonoClock::now();
+  return s;
+}
+
+const Intersection& paper_map() {
+  static const Intersection map = Intersection::create(IntersectionSpec{}).value();
+  return map;
+}
+
+}  // namespace
+
+TEST_CASE("map matching finds the lane, rejects wrong heading and far objects", "[lcm][planner]") {
+  const ReferencePath path = paper_map().reference_path(Route{0, Manoeuvre::kLeft}).value();
+  const PathPoint p = path.at(20.0);
+  MatchOptions mo;
+  TrackedObject o;
+  o.x = p.x; o.y = p.y; o.yaw = p.yaw;
+  LaneMatch m = match_lane(path, o, mo);
+  REQUIRE(m.matched);
+  CHECK(m.s == Approx(20.0).margin(0.05));
+  CHECK(std::fabs(m.d) < 0.05);
+  o.yaw += 3.14159;  // driving against the lane
+  CHECK_FALSE(match_lane(path, o, mo).matched);
+  o.yaw = p.yaw;
+  o.x += 3.0 * -std::sin(p.yaw);  // 3 m to the left: the oncoming lane
+  o.y += 3.0 * std::cos(p.yaw);
+  CHECK_FALSE(match_lane(path, o, mo).matched);
+}
+
+TEST_CASE("the ego's left turn conflicts with routes from other arms", "[lcm][planner]") {
+  auto planner = small_planner();
+  const auto& routes = planner->routes();
+  REQUIRE_FALSE(routes.empty());
+  bool has_paper_opponent = false;
+  for (const OpponentRoute& r : routes) {
+    CHECK(r.route.from_arm != 0);
+    CHECK(r.zone.exists);
+    has_paper_opponent |= r.route.from_arm == kArmSouthWest && r.route.manoeuvre == Manoeuvre::kLeft;
+  }
+  CHECK(has_paper_opponent);
+}
+
+TEST_CASE("paper case 1: a plan for the ego and a prediction of the opponent", "[lcm][planner]") {
+  auto planner = small_planner();
+  const InputSnapshot in = snapshot_of(paper_list(3, wall_utime()));
+  auto out = std::make_unique<PlanOutcome>();
+  planner->plan(in, MonoClock::now() + std::chrono::seconds(2), *out);
+  INFO(out->message.data());
+  CHECK((out->code == S::OK || out->code == S::OK_APPROXIMATE));
+  REQUIRE(out->has_ego_plan);
+  REQUIRE(out->has_prediction);
+  CHECK(out->opponent_id == 2);
+  CHECK(out->num_conflicting == 1);
+  CHECK(out->ego_plan.object_id == 1);
+  CHECK(out->prediction.object_id == 2);
+  CHECK(out->ego_plan.source_seq == 3);
+  CHECK(out->ego_plan.source_utime == in.utime);
+  REQUIRE(out->ego_plan.num_points == 81);  // 8 s at 0.1 s
+  // The plan starts at the ego's state.
+  CHECK(out->ego_plan.points[0].x == Approx(in.ego.x).margin(0.05));
+  CHECK(out->ego_plan.points[0].y == Approx(in.ego.y).margin(0.05));
+  CHECK(out->ego_plan.points[0].v == Approx(in.ego.v).margin(1e-6));
+  CHECK(out->prediction.points[0].x == Approx(in.objects[0].x).margin(0.05));
+  CHECK(out->ego_plan.points[80].t == Approx(8.0));
+  CHECK(out->ego_plan.points[80].s > 0.0);
+
+  // The next cycle warm-starts from this one and still plans.
+  const InputSnapshot next = snapshot_of(paper_list(4, wall_utime(), 28.7, 7.0, 33.75, 7.5));
+  planner->plan(next, MonoClock::now() + std::chrono::seconds(2), *out);
+  CHECK(out->has_ego_plan);
+}
+
+TEST_CASE("with no conflicting road user the ego plans alone", "[lcm][planner]") {
+  auto planner = small_planner();
+  SECTION("no objects") {
+    const InputSnapshot in = snapshot_of(paper_list(1, wall_utime(), 28.0, 7.0, 0, 0, false));
+    auto out = std::make_unique<PlanOutcome>();
+    planner->plan(in, MonoClock::now() + std::chrono::seconds(1), *out);
+    CHECK(out->code == S::OK_EGO_ALONE);
+    CHECK(out->has_ego_plan);
+    CHECK_FALSE(out->has_prediction);
+    CHECK(out->opponent_id == -1);
+  }
+  SECTION("an object far off the roads and one following the ego on its own arm") {
+    auto m = paper_list(1, wall_utime(), 28.0, 7.0, 0, 0, false);
+    m.objects.push_back(make_car(5, 300.0, -300.0, 0.0, 5.0));
+    m.objects.push_back(car_on_route(paper_map(), Route{0, Manoeuvre::kLeft}, 6, 15.0, 7.0));
+    m.num_objects = 2;
+    auto out = std::make_unique<PlanOutcome>();
+    planner->plan(snapshot_of(m), MonoClock::now() + std::chrono::seconds(1), *out);
+    CHECK(out->code == S::OK_EGO_ALONE);
+    CHECK(out->num_conflicting == 0);
+  }
+  SECTION("an opponent already past the conflict zone") {
+    const ReferencePath opp = paper_map().reference_path(Route{kArmSouthWest, Manoeuvre::kLeft}).value();
+    auto m = paper_list(1, wall_utime(), 28.0, 7.0, opp.length() - 5.0, 7.0, true);
+    auto out = std::make_unique<PlanOutcome>();
+    planner->plan(snapshot_of(m), MonoClock::now() + std::chrono::seconds(1), *out);
+    CHECK(out->code == S::OK_EGO_ALONE);
+  }
+}
+
+TEST_CASE("the most critical opponent is the one nearest in time to its conflict zone", "[lcm][planner]") {
+  auto planner = small_planner();
+  auto m = paper_list(1, wall_utime(), 28.0, 7.0, 10.0, 7.5, true);  // id 2 far upstream
+  m.objects.push_back(car_on_route(paper_map(), Route{kArmSouthWest, Manoeuvre::kLeft}, 9, 0.0, 1.0));
+  // Another car from the north-west arm, close to the centre and fast.
+  m.objects.push_back(car_on_route(paper_map(), Route{kArmNorthWest, Manoeuvre::kStraight}, 7, 40.0, 8.0));
+  m.num_objects = 3;
+  const InputSnapshot in = snapshot_of(m);
+  const OpponentChoice c = choose_opponent(in, planner->routes(), 28.0, MatchOptions{});
+  REQUIRE(c.object >= 0);
+  CHECK(in.objects[static_cast<std::size_t>(c.object)].id == 7);
+  CHECK(c.num_conflicting == 2);  // id 9 at 1 m/s is beyond --max-ttc
+  auto out = std::make_unique<PlanOutcome>();
+  planner->plan(in, MonoClock::now() + std::chrono::seconds(2), *out);
+  CHECK(out->opponent_id == 7);
+}
+
+TEST_CASE("an ego off its lane is refused with its own code", "[lcm][planner]") {
+  auto planner = small_planner();
+  auto m = paper_list(1, wall_utime());
+  m.ego = car_on_route(paper_map(), Route{kArmSouthWest, Manoeuvre::kLeft}, 1, 20.0, 5.0);  // another arm
+  auto out = std::make_unique<PlanOutcome>();
+  planner->plan(snapshot_of(m), MonoClock::now() + std::chrono::seconds(1), *out);
+  CHECK(out->code == S::ERR_EGO_OFF_MAP);
+  CHECK_FALSE(out->has_ego_plan);
+  CHECK_FALSE(out->ego_matched);
+}
+
+TEST_CASE("a deadline already past still returns at once", "[lcm][planner]") {
+  auto planner = small_planner();
+  const InputSnapshot in = snapshot_of(paper_list(3, wall_utime()));
+  auto out = std::make_unique<PlanOutcome>();
+  planner->plan(in, MonoClock::now() - std::chrono::milliseconds(1), *out);
+  INFO(out->message.data());
+  // Either the best plan found so far (DEADLINE_MISSED) or a refusal with a fallback to follow.
+  CHECK((out->code == S::DEADLINE_MISSED || out->code == S::ERR_PLANNER || out->code == S::OK ||
+         out->code == S::OK_APPROXIMATE));
+  if (out->code == S::DEADLINE_MISSED) CHECK(out->has_ego_plan);
+}
