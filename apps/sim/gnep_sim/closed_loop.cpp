@@ -123,7 +123,7 @@ RunRecord run_closed_loop(const SimScenario& sc, PlannerKind kind, std::uint64_t
   opp.reset(path_o, ao.initial.s, ao.initial.d, ao.initial.v);
   HumanDriver human(sc.human, path_o, ao.vehicle, ae.vehicle, zone_o, seed);
   std::unique_ptr<Planner> planner = make_planner(kind, sc, path_e, zone_e, seed, opt);
-  PlanFollower follower(path_e, act.accel_lag);
+  PlanFollower follower(path_e);
   FootprintChecker checker(ae.vehicle, ao.vehicle);
 
   RunRecord rec;
@@ -134,7 +134,7 @@ RunRecord run_closed_loop(const SimScenario& sc, PlannerKind kind, std::uint64_t
   sum.seed = seed;
   sum.min_clearance_m = 1e9;
   sum.ego_enter_conflict_s = sum.ego_exit_conflict_s = sum.opp_enter_conflict_s = sum.opp_exit_conflict_s = kNaN;
-  sum.ego_completion_s = kNaN;
+  sum.ego_completion_s = sum.ego_cross_conflict_point_s = sum.opp_cross_conflict_point_s = kNaN;
   sum.ego_min_speed = ego.state().v;
   sum.opp_min_speed = opp.state().v;
   const double ego_begin = occupancy_begin(zone_e.self_enter, ae.vehicle), ego_end = occupancy_end(zone_e.self_exit, ae.vehicle);
@@ -192,6 +192,8 @@ RunRecord run_closed_loop(const SimScenario& sc, PlannerKind kind, std::uint64_t
       mark(&sum.ego_exit_conflict_s, t, fe.s, ego_end);
       mark(&sum.opp_enter_conflict_s, t, fo.s, opp_begin);
       mark(&sum.opp_exit_conflict_s, t, fo.s, opp_end);
+      mark(&sum.ego_cross_conflict_point_s, t, fe.s, zone_e.self_point);
+      mark(&sum.opp_cross_conflict_point_s, t, fo.s, zone_o.self_point);
       const double a_lat = ego.lateral_accel();
       if (std::isnan(sum.ego_completion_s)) {
         sum.ego_max_jerk_long = std::max(sum.ego_max_jerk_long, std::fabs(ego.state().jerk));

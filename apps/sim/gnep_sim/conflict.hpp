@@ -12,6 +12,7 @@ inline constexpr double kConflictLatMargin = 0.3;  // added to each car's half w
 struct ConflictIntervals {
   double self_enter = 0.0, self_exit = 0.0;    // on the own path [m]
   double other_enter = 0.0, other_exit = 0.0;  // on the other car's path [m]
+  double self_point = 0.0, other_point = 0.0;  // the closest approach of the centre lines [m]
 };
 
 // Where the two centre lines come closer than the cars' half widths plus kConflictLatMargin each.
@@ -22,18 +23,20 @@ inline ConflictIntervals conflict_intervals(const gnep::Intersection& x, const g
                                                0.5 * vo.width + kConflictLatMargin);
   ConflictIntervals c;
   if (!z.exists) {
-    c.self_enter = c.self_exit = c.other_enter = c.other_exit = 1e9;
+    c.self_enter = c.self_exit = c.other_enter = c.other_exit = c.self_point = c.other_point = 1e9;
     return c;
   }
   c.self_enter = z.a_enter;
   c.self_exit = z.a_exit;
   c.other_enter = z.b_enter;
   c.other_exit = z.b_exit;
+  c.self_point = self.project(z.point).s;
+  c.other_point = other.project(z.point).s;
   return c;
 }
 
 inline ConflictIntervals swapped(const ConflictIntervals& c) {
-  return {c.other_enter, c.other_exit, c.self_enter, c.self_exit};
+  return {c.other_enter, c.other_exit, c.self_enter, c.self_exit, c.other_point, c.self_point};
 }
 
 // Centre arc lengths at which a car of length L starts and stops occupying [enter, exit].

@@ -58,6 +58,73 @@ GnepPlanner::GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64
   }
 }
 
+namespace {
+// True when each agent has strategies within its own limits, so that no feasible profile means
+// every pair of them collides: a safety problem, answered by braking.
+bool interaction_infeasible_impl(const gnep::IntersectionGame& g) {
+  for (int i = 0; i < g.num_agents(); ++i) {
+    bool any = false;
+    for (int k = 0; k < g.num_strategies(i) && !any; ++k) any = g.unary_feasible(i, k);
+    if (!any) return false;
+  }
+  return true;
+}
+}  // namespace
+
+bool GnepPlanner::interaction_infeasible(const gnep::IntersectionGame& g) const noexcept {
+  return interaction_infeasible_impl(g);
+}
+
+int GnepPlanner::constant_speed_strategy(const gnep::IntersectionGame& g, double v) const noexcept {
+  const gnep::StrategyGrid& grid = g.grid(1);
+  int best = 0;
+  double best_err = 1e300;
+  for (int k = 0; k < grid.size(); ++k) {
+    if (!g.unary_feasible(1, k)) continue;  // within the model's limits (e.g. slowed for the turn)
+    const gnep::Strategy& st = grid.strategies[k];
+    double amp = 0.0;
+    for (double o : st.path.offsets) amp = std::max(amp, std::fabs(o));
+    // Speed error first, then the straightest path, then the longest reach time (the gentlest).
+    const double err = std::fabs(st.speed.v_target - v) + 0.1 * amp - 0.001 * st.speed.t_reach;
+    if (err < best_err) {
+      best_err = err;
+      best = k;
+    }
+  }
+  return best;
+}
+
+bool GnepPlanner::safe_against(const gnep::IntersectionGame& g, int k_ego, int k_opp) const noexcept {
+  const gnep::PairTerms t = g.pair_terms(0, 1, k_ego, k_opp);
+  return t.feasible && t.min_separation >= kCheckMargin;
+}
+
+int GnepPlanner::safety_check(const gnep::IntersectionGame& g, int k_ego, int k_opp, int k_cv) const noexcept {
+  if (safe_against(g, k_ego, k_cv)) return k_ego;
+  int best = -1, widest = -1;
+  double best_cost = 1e300, widest_gap = 0.0;
+  for (int k = 0; k < g.num_strategies(0); ++k) {
+    if (!g.unary_feasible(0, k)) continue;
+    const gnep::PairTerms cv = g.pair_terms(0, 1, k, k_cv);
+    double c0 = 0.0, c1 = 0.0;
+    const bool with_eq = g.pair_costs(0, 1, k, k_opp, &c0, &c1);
+    if (with_eq && cv.feasible && cv.min_separation >= kCheckMargin) {
+      const double q = g.unary_cost(0, k) + c0;
+      if (q < best_cost) {
+        best_cost = q;
+        best = k;
+      }
+    }
+    // The strategy keeping the widest gap to both predictions (when none keeps the margin).
+    const double gap = std::min(cv.min_separation, g.pair_terms(0, 1, k, k_opp).min_separation);
+    if (gap > widest_gap) {
+      widest_gap = gap;
+      widest = k;
+    }
+  }
+  return best >= 0 ? best : widest;
+}
+
 int GnepPlanner::pick_phase(int agent, double s) const noexcept {
   auto good = [&](int phase) {
     const auto& k = games_[agent == 0 ? 2 * phase : phase].agent(agent).knot_s;
@@ -139,6 +206,12 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
   }
   ++cycle_;
   if (ok && k_ego >= 0 && k_opp >= 0) {
+    const int k_checked = safety_check(game, k_ego, k_opp, constant_speed_strategy(game, in.opp.v));
+    if (k_checked != k_ego) r.status += k_checked < 0 ? "+unsafe" : "+checked";  // "+checked": Ego's strategy changed
+    if (k_checked < 0) ok = false;
+    k_ego = k_checked;
+  }
+  if (ok && k_ego >= 0 && k_opp >= 0) {
     warm_ = gnep::Profile{};
     warm_[0] = k_ego;
     warm_[1] = k_opp;
@@ -146,11 +219,21 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
     fill_plan(game, k_ego, k_opp, in, plan);
     r.ego_strategy = k_ego;
     r.opp_strategy = k_opp;
-  } else {  // fallback: brake on the lane centre
+    last_ = *plan;
+    last_time_ = in.time;
+  } else if (!interaction_infeasible(game) && in.time - last_time_ <= kReuseFor + 1e-9 && last_.size() > 0) {
+    // A model failure (an agent has no strategy within its own limits): keep the last plan.
+    have_warm_ = false;
+    *plan = last_;
+    const double age = in.time - last_time_;
+    for (double& t : plan->t) t -= age;
+    r.status = "reuse(" + r.status + ")";
+  } else {  // brake on the lane centre
     have_warm_ = false;
     const double decel = 0.75 * game.agent(0).vehicle.limits.d_max;
     speed_plan(game.path(0), in.ego_f.s, in.ego.v, game.num_steps(), game.dt(),
                [decel](double, double, double) { return -decel; }, plan);
+    r.status = "brake(" + r.status + ")";
   }
   r.solver_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;

@@ -1,7 +1,14 @@
 // The gnep planner: every cycle it re-samples the game from the current (map-matched) states of
 // Ego and Opp, solves it warm-started from the previous equilibrium, and hands Ego's equilibrium
 // trajectory to the controller (Opp's equilibrium strategy is kept as the prediction). With no
-// feasible profile it brakes on the lane centre.
+// feasible profile it brakes on the lane centre, except when the failure is the model's (an agent
+// has no strategy within its own limits): then it keeps its last plan for up to kReuseFor.
+//
+// Safety check (docs/sim.md): the equilibrium predicts what Opp would do at the equilibrium, and a
+// human may not do it. Ego's equilibrium strategy must also keep the footprints kCheckMargin
+// apart from Opp's constant-speed strategy (the feasible grid strategy nearest to "keeps its
+// speed and lane"); otherwise Ego takes its cheapest strategy (against the equilibrium Opp) that
+// does both, or else the one keeping the widest footprint gap to both predictions, or else brakes.
 //
 // Knot phases (a workaround, docs/sim.md): the game blends a strategy's lateral offset from the
 // current offset to the next path knot, and a knot only 0.5-5 m ahead makes that blend so sharp
@@ -43,6 +50,12 @@ class GnepPlanner final : public Planner {
 
   static constexpr double kMinBlend = 5.0;  // shortest blend to a knot ahead [m]
   int pick_phase(int agent, double s) const noexcept;
+  bool interaction_infeasible(const gnep::IntersectionGame& g) const noexcept;
+  // Opp's strategy nearest to keeping its current speed on the lane centre.
+  int constant_speed_strategy(const gnep::IntersectionGame& g, double v) const noexcept;
+  bool safe_against(const gnep::IntersectionGame& g, int k_ego, int k_opp) const noexcept;
+  // The checked Ego strategy (k_ego if it passes), or -1 when none passes.
+  int safety_check(const gnep::IntersectionGame& g, int k_ego, int k_opp, int k_cv) const noexcept;
   gnep::IntersectionGame& current() noexcept { return games_[2 * phase_[0] + phase_[1]]; }
 
   gnep::IntersectionGame games_[4];  // [2 * ego phase + opp phase]
@@ -50,6 +63,10 @@ class GnepPlanner final : public Planner {
   GameSolverKind kind_;
   ExhaustiveGne exhaustive_;
   std::unique_ptr<LibrarySolver> pso_;
+  static constexpr double kCheckMargin = 0.5;  // footprint gap to the constant-speed Opp [m]
+  static constexpr double kReuseFor = 1.0;  // a failed cycle keeps the last plan this long [s]
+  Plan last_;                                // the last equilibrium plan, times from its cycle
+  double last_time_ = -1e9;                  // when last_ was made [s]
   gnep::Profile warm_{};
   bool have_warm_ = false;
   std::uint64_t seed_ = 1, cycle_ = 0;

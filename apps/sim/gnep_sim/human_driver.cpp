@@ -74,7 +74,8 @@ void HumanDriver::decide(const Frenet& self, double v, const Seen& other) noexce
   const double o_out = (o_end - other.s) / std::max(other.v, 0.5);
   // Hysteresis: going needs the full gap, a decision to go is kept down to half the gap.
   const double gap = yielding_ ? p_.critical_gap : 0.5 * p_.critical_gap;
-  const bool before_other = my_out + gap < o_in;
+  const double my_claim = my_in + (1.0 - p_.assertiveness) * (my_out - my_in);
+  const bool before_other = my_claim + gap < o_in;
   const bool after_other = !other_inside && o_out + gap < my_in;
   yielding_ = !(before_other || after_other);
 }

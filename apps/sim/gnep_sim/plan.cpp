@@ -9,9 +9,7 @@ void Plan::clear() noexcept {
   for (auto* vec : {&t, &x, &y, &yaw, &v, &a, &s, &d, &opp_x, &opp_y, &opp_yaw, &opp_v}) vec->clear();
 }
 
-namespace {
-// Linear interpolation of ys over xs (increasing) at q; clamped at both ends.
-double interp(const std::vector<double>& xs, const std::vector<double>& ys, double q) noexcept {
+double interpolate(const std::vector<double>& xs, const std::vector<double>& ys, double q) noexcept {
   const int n = static_cast<int>(xs.size());
   if (n == 0) return 0.0;
   if (q <= xs[0]) return ys[0];
@@ -22,7 +20,6 @@ double interp(const std::vector<double>& xs, const std::vector<double>& ys, doub
   const double w = span > 0.0 ? (q - xs[i]) / span : 0.0;
   return ys[i] + w * (ys[i + 1] - ys[i]);
 }
-}  // namespace
 
 DriverCommand PlanFollower::command(const Plan& plan, double tau, const Frenet& at, double v) const noexcept {
   DriverCommand cmd;
@@ -32,11 +29,12 @@ DriverCommand PlanFollower::command(const Plan& plan, double tau, const Frenet& 
     cmd.kappa = tracking_curvature(ref, at, 0.0, 0.0, std::max(4.0, 1.2 * v));
     return cmd;
   }
-  const double tq = tau + lag_;
-  const double v_ref = interp(plan.t, plan.v, tq), a_ff = interp(plan.t, plan.a, tq);
-  constexpr double kSpeedGain = 1.0;  // [1/s]
-  cmd.accel = a_ff + kSpeedGain * (v_ref - v);
-  if (v_ref < 0.05 && a_ff <= 0.0) cmd.accel = std::min(cmd.accel, -1.0);  // hold at rest
+  // Speed: reach the plan's speed of one preview time ahead, in that time. Tracking the plan's
+  // acceleration directly would stall: every re-plan restarts a smootherstep whose acceleration
+  // builds up slowly, and the measured acceleration feeds back into the next plan.
+  const double v_ahead = interpolate(plan.t, plan.v, tau + preview_);
+  cmd.accel = (v_ahead - v) / preview_;
+  if (v_ahead < 0.05) cmd.accel = std::min(cmd.accel, -1.0);  // hold at rest
   // Target offset at the current arc length, from the plan's (s, d) samples (s non-decreasing).
   double d_t = plan.d.back(), slope = 0.0;
   const int n = plan.size();

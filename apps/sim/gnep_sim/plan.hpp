@@ -48,16 +48,19 @@ class Planner {
   virtual PlanResult plan(const PlannerInput& in, Plan* plan) = 0;
 };
 
+// Linear interpolation of ys over increasing xs at q, clamped at both ends.
+double interpolate(const std::vector<double>& xs, const std::vector<double>& ys, double q) noexcept;
+
 // Tracks a Plan with Ego's kinematic car.
 class PlanFollower {
  public:
-  explicit PlanFollower(const gnep::ReferencePath& path, double lag = 0.25) : path_(&path), lag_(lag) {}
+  explicit PlanFollower(const gnep::ReferencePath& path, double preview = 0.8) : path_(&path), preview_(preview) {}
   // Command at tau [s] after the plan's start, from Ego's map-matched pose and speed.
   DriverCommand command(const Plan& plan, double tau, const Frenet& at, double v) const noexcept;
 
  private:
   const gnep::ReferencePath* path_;
-  double lag_;  // the actuator's time constant, looked ahead to compensate it [s]
+  double preview_;  // speed preview time [s]
 };
 
 // A plan that follows the lane centre of `path` under an acceleration law a(s, v, t): integrated

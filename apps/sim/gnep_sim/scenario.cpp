@@ -11,12 +11,12 @@ namespace {
 
 constexpr double kArmLength = 100.0;  // [m]
 
-// Grid of the reproduced experiments: 5 paths x 12 speeds x 3 reach times = 180 strategies.
+// Grid of the reproduced experiments: 5 paths x 12 speeds x 4 reach times = 240 strategies.
 gnep::GridSpec experiment_grid() {
   gnep::GridSpec g;
   g.path_amplitudes = {-0.6, -0.3, 0.0, 0.3, 0.6};
   g.target_speeds = {0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0, 8.0};
-  g.reach_times = {1.5, 2.5, 4.0};
+  g.reach_times = {1.0, 2.0, 3.0, 4.5};
   return g;
 }
 
@@ -43,12 +43,19 @@ SimScenario paper_case(int which, GridSize grid) {
   for (gnep::ArmSpec& arm : sc.game.intersection.arms) arm.length = kArmLength;
   gnep::AgentSpec& ego = sc.game.agents[0];
   gnep::AgentSpec& opp = sc.game.agents[1];
+  // The planner's model of the human: it corners up to 6 m/s^2 (a model stricter than the human
+  // leaves the game without any feasible profile whenever the human enters the turn fast), and it
+  // is not expected to brake harder than 4 m/s^2 for Ego.
+  opp.vehicle.limits.d_max = 4.0;
+  opp.vehicle.limits.a_lat_max = 6.0;
   if (case1) {
-    // Both arrive together; the human keeps going, slows for the turn and accelerates out.
+    // Both arrive together; the human, slightly ahead, claims the zone (assertive), slows for the
+    // turn and accelerates out; Ego has to hold back.
     ego.initial = {68.0, 0.0, 7.0, 0.0};
-    opp.initial = {73.0, 0.0, 7.5, 0.0};
+    opp.initial = {70.0, 0.0, 6.5, 0.0};
     sc.human.desired_speed = 8.0;
-    sc.human.critical_gap = 1.5;
+    sc.human.assertiveness = 1.0;
+    sc.human.critical_gap = 0.5;
   } else {
     // Opp far upstream: no immediate conflict.
     ego.initial = {66.0, 0.0, 7.5, 0.0};
@@ -79,6 +86,7 @@ SimScenario perturbed(const SimScenario& base, std::uint64_t seed) {
   h.reaction_time = std::clamp(jitter(h.reaction_time, r.reaction_time), 0.2, 2.5);
   h.lateral_sigma = std::max(jitter(h.lateral_sigma, r.lateral_sigma), 0.0);
   h.critical_gap = std::max(jitter(h.critical_gap, r.critical_gap), 0.3);
+  h.assertiveness = std::clamp(jitter(h.assertiveness, r.assertiveness), 0.0, 1.0);
   return sc;
 }
 

@@ -26,6 +26,9 @@ struct HumanParams {
   double lateral_sigma = 0.12;     // stationary std of the lane offset [m]
   double lateral_tau = 2.5;        // correlation time of the offset wander [s]
   double critical_gap = 1.5;       // time margin it wants over the other car at the zone [s]
+  // 0: goes first only if it can clear the zone before the other car arrives (cautious);
+  // 1: goes first as soon as it arrives first (assertive); in between: interpolated.
+  double assertiveness = 0.5;
   bool attentive = true;           // false: ignores the other car entirely
 };
 
@@ -48,6 +51,7 @@ struct ScenarioRanges {
   double reaction_time = 0.4;                // [s]
   double lateral_sigma = 0.06;               // [m]
   double critical_gap = 0.5;                 // [s]
+  double assertiveness = 0.3;                // [-]
 };
 
 struct SimScenario {

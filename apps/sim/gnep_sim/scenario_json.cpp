@@ -59,6 +59,7 @@ void read_human(const json& j, HumanParams* h) {
       .bind("speed_gain", &h->speed_gain).bind("reaction_time", &h->reaction_time)
       .bind("accel_noise", &h->accel_noise).bind("lateral_sigma", &h->lateral_sigma)
       .bind("lateral_tau", &h->lateral_tau).bind("critical_gap", &h->critical_gap)
+      .bind("assertiveness", &h->assertiveness)
       .bind("attentive", &h->attentive).done();
 }
 void read_sim(const json& j, SimSettings* s) {
@@ -72,7 +73,8 @@ void read_ranges(const json& j, ScenarioRanges* r) {
       .bind("ego_s", &r->ego_s).bind("ego_v", &r->ego_v).bind("opp_s", &r->opp_s).bind("opp_v", &r->opp_v)
       .bind("desired_speed", &r->desired_speed).bind("lat_accel_comfort", &r->lat_accel_comfort)
       .bind("accel", &r->accel).bind("decel", &r->decel).bind("reaction_time", &r->reaction_time)
-      .bind("lateral_sigma", &r->lateral_sigma).bind("critical_gap", &r->critical_gap).done();
+      .bind("lateral_sigma", &r->lateral_sigma).bind("critical_gap", &r->critical_gap)
+      .bind("assertiveness", &r->assertiveness).done();
 }
 
 json weights_json(const gnep::CostWeights& c) {
@@ -136,7 +138,8 @@ json scenario_to_json(const SimScenario& sc) {
            {{"desired_speed", h.desired_speed}, {"lat_accel_comfort", h.lat_accel_comfort}, {"accel", h.accel},
             {"decel", h.decel}, {"max_decel", h.max_decel}, {"speed_gain", h.speed_gain},
             {"reaction_time", h.reaction_time}, {"accel_noise", h.accel_noise}, {"lateral_sigma", h.lateral_sigma},
-            {"lateral_tau", h.lateral_tau}, {"critical_gap", h.critical_gap}, {"attentive", h.attentive}}},
+            {"lateral_tau", h.lateral_tau}, {"critical_gap", h.critical_gap}, {"assertiveness", h.assertiveness},
+            {"attentive", h.attentive}}},
           {"sim",
            {{"plan_period", s.plan_period}, {"sim_dt", s.sim_dt}, {"duration", s.duration},
             {"completion_margin", s.completion_margin}, {"stop_speed", s.stop_speed}, {"deadline_ms", s.deadline_ms}}},
@@ -144,7 +147,7 @@ json scenario_to_json(const SimScenario& sc) {
            {{"ego_s", r.ego_s}, {"ego_v", r.ego_v}, {"opp_s", r.opp_s}, {"opp_v", r.opp_v},
             {"desired_speed", r.desired_speed}, {"lat_accel_comfort", r.lat_accel_comfort}, {"accel", r.accel},
             {"decel", r.decel}, {"reaction_time", r.reaction_time}, {"lateral_sigma", r.lateral_sigma},
-            {"critical_gap", r.critical_gap}}}};
+            {"critical_gap", r.critical_gap}, {"assertiveness", r.assertiveness}}}};
 }
 
 SimScenario resolve_scenario(const std::string& name, GridSize grid) {

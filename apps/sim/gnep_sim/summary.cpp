@@ -32,6 +32,8 @@ nlohmann::json to_json(const RunSummary& s) {
   j["ego_exit_conflict_s"] = num(s.ego_exit_conflict_s);
   j["opp_enter_conflict_s"] = num(s.opp_enter_conflict_s);
   j["opp_exit_conflict_s"] = num(s.opp_exit_conflict_s);
+  j["ego_cross_conflict_point_s"] = num(s.ego_cross_conflict_point_s);
+  j["opp_cross_conflict_point_s"] = num(s.opp_cross_conflict_point_s);
   j["ego_completion_s"] = num(s.ego_completion_s);
   j["ego_max_jerk_long"] = num(s.ego_max_jerk_long);
   j["ego_max_jerk_lat"] = num(s.ego_max_jerk_lat);

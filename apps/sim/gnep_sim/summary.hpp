@@ -24,6 +24,8 @@ struct RunSummary {
   // Times the car's footprint first enters / finally leaves the conflict zone [s]; NaN: never.
   double ego_enter_conflict_s = 0.0, ego_exit_conflict_s = 0.0;
   double opp_enter_conflict_s = 0.0, opp_exit_conflict_s = 0.0;
+  // Times the car's centre passes the conflict point (closest approach of the two paths) [s].
+  double ego_cross_conflict_point_s = 0.0, opp_cross_conflict_point_s = 0.0;
   double ego_completion_s = 0.0;   // Ego passes the turn's end (+ completion margin) [s]; NaN: never
   double ego_max_jerk_long = 0.0;  // max |da/dt| until completion [m/s^3]
   double ego_max_jerk_lat = 0.0;   // max |d(a_lat)/dt| until completion [m/s^3]
