@@ -52,7 +52,7 @@ SimScenario paper_case(int which, GridSize grid) {
     // Both arrive together; the human, slightly ahead, claims the zone (assertive), slows for the
     // turn and accelerates out; Ego has to hold back.
     ego.initial = {68.0, 0.0, 7.0, 0.0};
-    opp.initial = {70.0, 0.0, 6.5, 0.0};
+    opp.initial = {70.5, 0.0, 6.5, 0.0};
     sc.human.desired_speed = 8.0;
     sc.human.assertiveness = 1.0;
     sc.human.critical_gap = 0.5;

@@ -1,0 +1,37 @@
+#!/bin/bash
+# gnep-sim end to end: one JSON object per run, trace files, a scenario file, a small Monte Carlo
+# aggregate, and refusal of bad input.
+set -euo pipefail
+SIM=$1
+OUT=$2
+rm -rf "$OUT" && mkdir -p "$OUT"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+json=$("$SIM" --scenario paper-case2 --planner constant-speed --json)
+[ "$(printf '%s\n' "$json" | wc -l)" -eq 1 ] || fail "one run must print one JSON line"
+for key in collision min_clearance_m ego_enter_conflict_s ego_exit_conflict_s opp_enter_conflict_s \
+           opp_exit_conflict_s ego_completion_s ego_max_jerk_long ego_max_jerk_lat ego_min_speed solver_ms \
+           status_counts; do
+  printf '%s' "$json" | grep -q "\"$key\"" || fail "summary lacks $key"
+done
+
+"$SIM" --scenario paper-case1 --planner always-yield --out "$OUT/run" > /dev/null
+for f in paper-case1_always-yield_trace.csv paper-case1_always-yield_plans.csv \
+         paper-case1_always-yield_summary.json paper-case1_scenario.json; do
+  [ -s "$OUT/run/$f" ] || fail "missing $f"
+done
+head -1 "$OUT/run/paper-case1_always-yield_trace.csv" | grep -q '^t,ego_x,ego_y' || fail "trace header"
+
+printf '{"base": "paper-case2", "grid": "monte-carlo", "opp": {"s": 40}}\n' > "$OUT/scn.json"
+"$SIM" --scenario "$OUT/scn.json" --planner gap-acceptance --json | grep -q '"scenario":"paper-case2"' \
+  || fail "scenario file"
+printf '{"base": "paper-case2", "opp": {"speed": 4}}\n' > "$OUT/bad.json"
+if "$SIM" --scenario "$OUT/bad.json" --planner gnep 2> "$OUT/err.txt"; then fail "unknown key accepted"; fi
+grep -q "unknown key 'speed'" "$OUT/err.txt" || fail "error must name the key"
+if "$SIM" --planner nope 2> /dev/null; then fail "unknown planner accepted"; fi
+
+agg=$("$SIM" --scenario paper-case2 --planner constant-speed --runs 3 --seed 5 --json --out "$OUT/mc")
+printf '%s' "$agg" | grep -q '"table"' || fail "aggregate lacks the table"
+printf '%s' "$agg" | grep -q '"summaries"' || fail "aggregate lacks the summaries"
+[ -s "$OUT/mc/mc_table.md" ] || fail "missing mc_table.md"
+echo "sim cli ok"

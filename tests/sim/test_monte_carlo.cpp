@@ -1,0 +1,65 @@
+// A small Monte Carlo (the full one is a separate command): seeded, reproducible, tabulated.
+#include "gnep_sim/monte_carlo.hpp"
+#include "gnep_sim/scenario.hpp"
+#include "gnep_sim/scenario_json.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace gnep_sim;
+
+TEST_CASE("perturbed draws stay within the stated ranges and depend on the seed only") {
+  const SimScenario base = paper_case(1, GridSize::kMonteCarlo);
+  const ScenarioRanges& r = base.ranges;
+  for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+    const SimScenario a = perturbed(base, seed), b = perturbed(base, seed);
+    REQUIRE(a.game.agents[1].initial.s == b.game.agents[1].initial.s);
+    REQUIRE(std::fabs(a.game.agents[0].initial.s - base.game.agents[0].initial.s) <= r.ego_s);
+    REQUIRE(std::fabs(a.game.agents[1].initial.s - base.game.agents[1].initial.s) <= r.opp_s);
+    REQUIRE(std::fabs(a.human.reaction_time - base.human.reaction_time) <= r.reaction_time + 1e-12);
+    REQUIRE(std::fabs(a.human.desired_speed - base.human.desired_speed) <= r.desired_speed + 1e-12);
+  }
+  CHECK(perturbed(base, 1).human.desired_speed != perturbed(base, 2).human.desired_speed);
+}
+
+TEST_CASE("Monte Carlo smoke: every planner, a few runs, reproducible on two threads") {
+  for (int which : {1, 2}) {
+    const SimScenario base = paper_case(which, GridSize::kMonteCarlo);
+    for (PlannerKind k : kAllPlanners) {
+      McOptions opt;
+      opt.runs = 4;
+      opt.seed = 100;
+      opt.threads = 2;
+      const McRuns a = run_monte_carlo(base, k, opt);
+      opt.threads = 1;
+      const McRuns b = run_monte_carlo(base, k, opt);
+      REQUIRE(a.summaries.size() == 4);
+      for (std::size_t i = 0; i < 4; ++i) {  // the thread count does not change any run
+        REQUIRE(a.summaries[i].min_clearance_m == b.summaries[i].min_clearance_m);
+        REQUIRE(a.summaries[i].order == b.summaries[i].order);
+      }
+      const McTable t = tabulate(a);
+      CHECK(t.runs == 4);
+      CHECK(t.planner == to_string(k));
+      CHECK(t.collision_rate >= 0.0);
+      CHECK(t.clearance_p5 <= t.clearance_median);
+      const nlohmann::json j = to_json(t);
+      CHECK(j.contains("min_clearance_m"));
+      CHECK(j.contains("stops"));
+    }
+  }
+}
+
+TEST_CASE("scenario JSON round trip keeps every setting") {
+  const SimScenario a = paper_case(2);
+  nlohmann::json j = scenario_to_json(a);
+  j.erase("grid_sizes");
+  j["base"] = "paper-case2";
+  const SimScenario b = scenario_from_json(j);
+  CHECK(b.game.agents[1].initial.s == a.game.agents[1].initial.s);
+  CHECK(b.human.reaction_time == a.human.reaction_time);
+  CHECK(b.sim.duration == a.sim.duration);
+  CHECK(b.ranges.opp_s == a.ranges.opp_s);
+  CHECK_THROWS(scenario_from_json(nlohmann::json{{"bogus", 1}}));
+}

@@ -1,0 +1,78 @@
+// The rule-based baselines behave as their names say, and the exhaustive GNE fallback agrees
+// with the library's certified solver.
+#include "gnep_sim/closed_loop.hpp"
+#include "gnep_sim/exhaustive_gne.hpp"
+#include "gnep_sim/gnep_planner.hpp"
+#include "gnep_sim/scenario.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#if GNEP_SIM_HAVE_SOLVER
+#include <gnep/solver/solver.hpp>
+#endif
+
+using namespace gnep_sim;
+
+TEST_CASE("constant-speed ignores Opp; always-yield waits for it; gap-acceptance goes when the gap is wide") {
+  // Case 2 (Opp far upstream): always-yield still stops, gap-acceptance does not need to.
+  const SimScenario sc = paper_case(2);
+  const RunSummary cs = run_closed_loop(sc, PlannerKind::kConstantSpeed, 1, {}).summary;
+  const RunSummary ay = run_closed_loop(sc, PlannerKind::kAlwaysYield, 1, {}).summary;
+  CHECK_FALSE(cs.ego_stopped);
+  CHECK(cs.order == "ego-first");
+  CHECK(cs.status_counts.count("yield") == 0);
+  CHECK(ay.status_counts.count("yield") == 1);
+  CHECK(ay.order == "opp-first");
+  // Gap acceptance with the human ignoring Ego and starting far away: the gap is wide, Ego goes.
+  SimScenario far = sc;
+  far.game.agents[1].initial.s = 20.0;
+  far.human.attentive = false;
+  const RunSummary ga = run_closed_loop(far, PlannerKind::kGapAcceptance, 1, {}).summary;
+  CHECK_FALSE(ga.ego_stopped);
+  CHECK(ga.order == "ego-first");
+  // ...and with the human ignoring Ego and arriving at the same time, it waits.
+  SimScenario close = sc;
+  close.game.agents[1].initial.s = 70.0;
+  close.human.attentive = false;
+  const RunSummary gw = run_closed_loop(close, PlannerKind::kGapAcceptance, 1, {}).summary;
+  CHECK(gw.order == "opp-first");
+  CHECK_FALSE(gw.collision);
+}
+
+TEST_CASE("every planner's run stays on its route and reports every summary field") {
+  const SimScenario sc = paper_case(1, GridSize::kMonteCarlo);
+  for (PlannerKind k : kAllPlanners) {
+    RunOptions opt;
+    opt.keep_trace = true;
+    const RunRecord rec = run_closed_loop(sc, k, 3, opt);
+    INFO(to_string(k));
+    REQUIRE(rec.rows.size() == rec.plans.size());
+    REQUIRE(rec.summary.cycles == static_cast<int>(rec.rows.size()));
+    for (const TraceRow& r : rec.rows) {
+      REQUIRE(std::fabs(r.ego_f.d) < 1.0);
+      REQUIRE(std::fabs(r.opp_f.d) < 1.0);
+    }
+    CHECK(std::isfinite(rec.summary.min_clearance_m));
+    CHECK(rec.summary.solver_ms.max >= rec.summary.solver_ms.p50);
+  }
+}
+
+#if GNEP_SIM_HAVE_SOLVER
+TEST_CASE("exhaustive GNE search and the library's PSO agree that the chosen profile is an equilibrium") {
+  const SimScenario sc = paper_case(1, GridSize::kMonteCarlo);
+  auto game = gnep::IntersectionGame::create(sc.game).value();
+  ExhaustiveGne ex;
+  const GneResult r = ex.solve(game);
+  REQUIRE(r.status == GneResult::Status::kCertified);
+  CHECK(gnep::exact_criterion(game, r.profile) <= 1e-9);
+  auto solver = gnep::Solver::create(game, gnep::SolverOptions{}).value();
+  gnep::SolveRequest req;
+  const gnep::SolveResult s = solver.solve(game, req);
+  REQUIRE(s.status == gnep::SolveStatus::kCertified);
+  // Both are pure GNE of the grid; the PSO's is one the exhaustive search also counts.
+  CHECK(gnep::exact_criterion(game, s.profile) <= 1e-9);
+  CHECK(r.num_equilibria >= 1);
+}
+#endif
