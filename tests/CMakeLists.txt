@@ -1,3 +1,35 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_library(gnep_test_main OBJECT test_main.cpp)
+target_link_libraries(gnep_test_main PUBLIC Catch2::Catch2)
+
+# gnep_test(NAME SOURCES...): a Catch2 executable whose test cases ctest discovers one by one.
+function(gnep_test name)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:gnep_test_main>)
+  target_link_libraries(${name} PRIVATE gnep::gnep gnep::io Catch2::Catch2 gnep_internal_options)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES TIMEOUT 600)
+endfunction()
+
+gnep_test(test_geometry test_geometry.cpp)
+gnep_test(test_model test_model.cpp)
+gnep_test(test_solver test_solver.cpp test_solver_random.cpp)
+gnep_test(test_alloc test_alloc.cpp)
+gnep_test(test_io test_io.cpp)
+
+# The CLI, end to end.
+add_test(NAME cli COMMAND ${CMAKE_COMMAND} -E env GNEP_SOLVE=$<TARGET_FILE:gnep-solve>
+         bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${CMAKE_CURRENT_BINARY_DIR}/cli)
+set_tests_properties(cli PROPERTIES TIMEOUT 300)
+
+# A consumer project built against the installed package and via add_subdirectory.
+if(GNEP_INSTALL AND NOT GNEP_SANITIZE)
+  add_test(NAME consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
+           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/consumer-work)
+  set_tests_properties(consumer PROPERTIES TIMEOUT 900)
+endif()
+
 if(GNEP_BUILD_LCM)
   add_subdirectory(lcm)
 endif()

@@ -18,8 +18,11 @@ fcl::Transform3d pose(double x, double y, double yaw) {
   return tf;
 }
 
-// Vertical semi-axis of the planar ellipsoids: equal for both, so the z = 0 sections decide.
+// Vertical semi-axis of the planar ellipsoids: equal for both, so the z = 0 sections decide
+// overlap and distance. For penetration depth, tall ellipsoids keep a vertical escape (depth
+// 2 kTallHeight) from being shorter than the planar one.
 constexpr double kHeight = 1.0;
+constexpr double kTallHeight = 100.0;
 
 }  // namespace
 
@@ -43,7 +46,7 @@ double fcl_distance(const Ellipse& a, const Ellipse& b) {
 }
 
 double fcl_signed_distance(const Ellipse& a, const Ellipse& b) {
-  fcl::Ellipsoidd ea(a.a, a.b, kHeight), eb(b.a, b.b, kHeight);
+  fcl::Ellipsoidd ea(a.a, a.b, kTallHeight), eb(b.a, b.b, kTallHeight);
   fcl::DistanceRequestd req;
   req.enable_signed_distance = true;
   req.enable_nearest_points = true;
@@ -53,29 +56,36 @@ double fcl_signed_distance(const Ellipse& a, const Ellipse& b) {
   return res.min_distance;
 }
 
-FclVerdict fcl_verify_pair(const IntersectionGame& game, int i, int ki, int j, int kj) {
-  FclVerdict v;
-  const Vehicle& ci = game.agent(i).vehicle;
-  const Vehicle& cj = game.agent(j).vehicle;
-  fcl::Boxd bi(ci.length, ci.width, 1.5), bj(cj.length, cj.width, 1.5);
-  for (int t = 0; t < game.num_steps(); ++t) {
-    const OrientedBox fa = game.footprint(i, ki, t), fb = game.footprint(j, kj, t);
-    fcl::CollisionRequestd creq;
-    creq.gjk_solver_type = fcl::GST_INDEP;
-    fcl::CollisionResultd cres;
-    const auto ta = pose(fa.x, fa.y, fa.yaw), tb = pose(fb.x, fb.y, fb.yaw);
-    fcl::collide(&bi, ta, &bj, tb, creq, cres);
-    if (cres.isCollision()) {
-      if (v.collision_free) v.first_collision_step = t;
-      v.collision_free = false;
-      v.min_distance = 0.0;
-      continue;
-    }
+FclBoxResult fcl_boxes(const OrientedBox& a, const OrientedBox& b) {
+  FclBoxResult r;
+  fcl::Boxd ba(2.0 * a.half_length, 2.0 * a.half_width, 1.5), bb(2.0 * b.half_length, 2.0 * b.half_width, 1.5);
+  const auto ta = pose(a.x, a.y, a.yaw), tb = pose(b.x, b.y, b.yaw);
+  fcl::CollisionRequestd creq;
+  creq.gjk_solver_type = fcl::GST_INDEP;
+  fcl::CollisionResultd cres;
+  fcl::collide(&ba, ta, &bb, tb, creq, cres);
+  r.collide = cres.isCollision();
+  if (!r.collide) {
     fcl::DistanceRequestd dreq;
     dreq.gjk_solver_type = fcl::GST_INDEP;
     fcl::DistanceResultd dres;
-    fcl::distance(&bi, ta, &bj, tb, dreq, dres);
-    v.min_distance = std::min(v.min_distance, dres.min_distance);
+    fcl::distance(&ba, ta, &bb, tb, dreq, dres);
+    r.distance = dres.min_distance;
+  }
+  return r;
+}
+
+FclVerdict fcl_verify_pair(const IntersectionGame& game, int i, int ki, int j, int kj) {
+  FclVerdict v;
+  for (int t = 0; t < game.num_steps(); ++t) {
+    const FclBoxResult r = fcl_boxes(game.footprint(i, ki, t), game.footprint(j, kj, t));
+    if (r.collide) {
+      if (v.collision_free) v.first_collision_step = t;
+      v.collision_free = false;
+      v.min_distance = 0.0;
+    } else {
+      v.min_distance = std::min(v.min_distance, r.distance);
+    }
   }
   return v;
 }

@@ -25,3 +25,38 @@ add_executable(gnep_lcm_alloc test_alloc.cpp)
 target_link_libraries(gnep_lcm_alloc PRIVATE gnep_lcm_catch_main gnep_lcmd_core Catch2::Catch2 gnep_internal_options)
 add_test(NAME "lcm: no allocation per cycle after warm-up" COMMAND gnep_lcm_alloc)
 set_tests_properties("lcm: no allocation per cycle after warm-up" PROPERTIES LABELS lcm TIMEOUT 300)
+
+# --- Integration over real udpm, each inside its own network namespace (scripts/lcm-netns.sh) ---
+set(gnep_lcm_netns "${PROJECT_SOURCE_DIR}/scripts/lcm-netns.sh")
+set(gnep_lcm_bin "$<TARGET_FILE_DIR:gnep-lcmd>")
+set(gnep_lcm_work "${CMAKE_CURRENT_BINARY_DIR}/work")
+
+add_test(NAME "lcm: udpm closed loop, 1000 lists, paper-case1"
+         COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_closed_loop.sh ${gnep_lcm_bin} ${gnep_lcm_work}
+                 paper-case1 1000)
+add_test(NAME "lcm: udpm closed loop, one paper-case2 scenario"
+         COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_closed_loop.sh ${gnep_lcm_bin} ${gnep_lcm_work}
+                 paper-case2 0)
+
+add_executable(gnep_lcm_bad_input_client bad_input_client.cpp)
+target_link_libraries(gnep_lcm_bad_input_client PRIVATE gnep_lcmd_core gnep_internal_options)
+add_test(NAME "lcm: udpm every bad input to a running daemon"
+         COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_inputs.sh ${gnep_lcm_bin}
+                 $<TARGET_FILE:gnep_lcm_bad_input_client> ${gnep_lcm_work})
+
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME "lcm: udpm Python lcm client (PyPI lcm 1.5.3 in a venv)"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_python_client.sh ${gnep_lcm_bin} ${Python3_EXECUTABLE}
+                   ${GNEP_LCM_PYTHON_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/python_client.py ${gnep_lcm_work})
+  set_tests_properties("lcm: udpm Python lcm client (PyPI lcm 1.5.3 in a venv)" PROPERTIES DEPENDS gnep_lcm_types_gen)
+endif()
+
+set_tests_properties(
+  "lcm: udpm closed loop, 1000 lists, paper-case1" "lcm: udpm closed loop, one paper-case2 scenario"
+  "lcm: udpm every bad input to a running daemon"
+  PROPERTIES LABELS "lcm;udpm" SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL ON)
+if(Python3_Interpreter_FOUND)
+  set_tests_properties("lcm: udpm Python lcm client (PyPI lcm 1.5.3 in a venv)"
+                       PROPERTIES LABELS "lcm;udpm" SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL ON)
+endif()

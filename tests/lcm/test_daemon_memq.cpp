@@ -129,7 +129,7 @@ TEST_CASE("memq: bad input before any valid list gets its code and an ESTOP", "[
   CHECK(d.answers.trajectories[0].num_points == 0);
 }
 
-TEST_CASE("memq: every bad input gets its own status; valid lists are answered afterwards", "[lcm][daemon]") {
+TEST_CASE("memq: every bad input gets its own status, valid lists are answered afterwards", "[lcm][daemon]") {
   DaemonConfig config;
   config.plan_hold_ms = 1e7;  // the last plan stands: refused inputs get a status only
   RunningDaemon d{config};

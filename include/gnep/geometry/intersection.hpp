@@ -54,7 +54,7 @@ class Intersection {
   Expected<ReferencePath> reference_path(const Route& route) const;
 
   // Signed distance to the road boundary [m]: > 0 on the road. O(1): a raster near the centre,
-  // exact strip distances on the arms. Accurate to about 1 cm.
+  // exact strip distances on the arms. Within 5 cm of the exact distance.
   double road_margin(const Vec2& p) const noexcept;
   bool on_road(const Vec2& p) const noexcept { return road_margin(p) >= 0.0; }
   // Exact signed distance to the boundary polygon (slow: for tests and setup checks).

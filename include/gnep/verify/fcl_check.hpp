@@ -14,6 +14,13 @@ double fcl_distance(const Ellipse& a, const Ellipse& b);
 // Signed distance [m]: negative is the penetration depth (FCL's EPA; about 50 us).
 double fcl_signed_distance(const Ellipse& a, const Ellipse& b);
 
+// Two footprints as FCL boxes: collision and (when apart) distance [m].
+struct FclBoxResult {
+  bool collide = false;
+  double distance = 0.0;
+};
+FclBoxResult fcl_boxes(const OrientedBox& a, const OrientedBox& b);
+
 struct FclVerdict {
   bool collision_free = true;
   int first_collision_step = -1;   // first sample whose footprints collide, or -1

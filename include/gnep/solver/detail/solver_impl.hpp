@@ -28,6 +28,7 @@ struct BasicSolver<Game>::Impl {
   int P = 0;
   std::vector<double> X, V, PB, G;
   std::vector<double> cur_val, pbest_val;
+  std::vector<int> stall;  // iterations since each particle's personal best improved
   std::vector<Profile> cur, pbest, dev;
   std::vector<Rng> rng;
   Profile gbest{};
@@ -49,7 +50,8 @@ struct BasicSolver<Game>::Impl {
   bool task_prune = true;
   std::array<double, kMaxAgents> task_min{};
   std::array<int, kMaxAgents> task_arg{};
-  int task_row_pair = 0;
+  // gnep's PSO switches to the exact J once best responses cycle (no potential to descend).
+  bool exact_mode = false;
 
   explicit Impl(bool two_threads) : worker(two_threads) {}
 
@@ -110,8 +112,25 @@ struct BasicSolver<Game>::Impl {
     auto* self = static_cast<Impl*>(ctx);
     const bool paper = self->opt.kind == SolverKind::kPsoPaper;
     self->cur[p] = self->to_profile(&self->X[static_cast<std::size_t>(p) * self->dims]);
+    if (self->exact_mode) {  // the swarm minimises the exact J; deviations are exact best responses
+      self->cur_val[p] = self->exact_j_local(thread, self->cur[p], &self->dev[p]);
+      return;
+    }
     self->cur_val[p] = self->crit.sampled(thread, self->cur[p], self->opt.sample_size, paper ? 0 : self->opt.elite_size,
                                           self->rng[p], &self->dev[p]);
+  }
+  // Exact J on one thread (inside a parallel task), with each agent's best response in br.
+  double exact_j_local(int thread, const Profile& s, Profile* br) noexcept {
+    *br = s;
+    if (!crit.feasible(thread, s)) return detail::kInf;
+    double j = 0.0;
+    for (int i = 0; i < n; ++i) {
+      int k = -1;
+      const double m = crit.best_response(thread, s, i, true, &k);
+      j += std::max(crit.cost(thread, s, i, s[i]) - m, 0.0);
+      if (k >= 0) (*br)[i] = k;
+    }
+    return j;
   }
 
   SolveResult run_pso(const Game& game, const SolveRequest& req, SolveResult& res) noexcept;
@@ -145,21 +164,35 @@ SolveResult BasicSolver<Game>::Impl::run_pso(const Game&, const SolveRequest& re
     ++seeded;
   }
   if (!paper && seeded < P) to_position(unary_best(), &X[static_cast<std::size_t>(seeded) * D]);
+  // Nothing carries over from the previous solve: personal and global bests start at the swarm.
+  std::copy(X.begin(), X.end(), PB.begin());
+  std::copy(X.begin(), X.begin() + static_cast<std::ptrdiff_t>(D), G.begin());
+  for (int p = 0; p < P; ++p) {
+    pbest[p] = cur[p] = dev[p] = to_profile(&X[p * D]);
+    stall[p] = 0;
+  }
+  gbest = pbest[0];
   gbest_val = detail::kInf;
+  exact_mode = false;
   Profile last_checked{};
   bool checked_any = false, certified = false;
   int it = 0;
   for (; it < opt.max_iterations; ++it) {
     if (crit.past_deadline()) break;
     worker.run(&evaluate_task, this, P);
+    if (crit.timed_out()) break;
     double sum = 0.0;
     int finite = 0;
     for (int p = 0; p < P; ++p) {
+      if (exact_mode) note_exact(cur[p], cur_val[p]);
       if (std::isfinite(cur_val[p])) { sum += cur_val[p]; ++finite; }
       if (cur_val[p] < pbest_val[p]) {
         pbest_val[p] = cur_val[p];
         pbest[p] = cur[p];
         std::copy(&X[p * D], &X[p * D] + D, &PB[p * D]);
+        stall[p] = 0;
+      } else {
+        ++stall[p];
       }
       if (pbest_val[p] < gbest_val) {
         gbest_val = pbest_val[p];
@@ -185,11 +218,13 @@ SolveResult BasicSolver<Game>::Impl::run_pso(const Game&, const SolveRequest& re
         note_exact(cand, j);
         if (j <= opt.tolerance) { certified = true; break; }
         if (paper || !std::isfinite(j)) break;
+        if (step > 0 && detail::same_profile(cand, gbest, n)) break;  // back where it started: a cycle
         int worst = 0;
         for (int i = 1; i < n; ++i)
           if (gains[i] > gains[worst]) worst = i;
         cand[worst] = br[worst];
       }
+      if (!paper && !certified) exact_mode = true;
       if (!paper && !detail::same_profile(cand, gbest, n)) {
         // Move the global best to where the best responses led; its J bounds its J_hat.
         const double jc = detail::same_profile(cand, best_exact, n) ? best_exact_j : detail::kInf;
@@ -216,7 +251,17 @@ SolveResult BasicSolver<Game>::Impl::run_pso(const Game&, const SolveRequest& re
       }
     }
     // Velocity and position update (the paper's Eq. update), plus gnep's pull to the deviations.
+    // In exact mode a particle stuck for kStallLimit iterations restarts anywhere (exploration).
+    constexpr int kStallLimit = 4;
     for (int p = 0; p < P; ++p) {
+      if (exact_mode && stall[p] >= kStallLimit) {
+        for (std::size_t d = 0; d < D; ++d) {
+          X[p * D + d] = rng[p].uniform() * (dim_size[d] - 1);
+          V[p * D + d] = 0.0;
+        }
+        stall[p] = 0;
+        continue;
+      }
       Profile dv = dev[p];
       double dpos[3 * kMaxAgents];
       if (!paper) to_position(dv, dpos);
@@ -406,6 +451,7 @@ Expected<BasicSolver<Game>> BasicSolver<Game>::create(const Game& game, const So
   m.G.assign(static_cast<std::size_t>(m.dims), 0.0);
   m.cur_val.assign(m.P, 0.0);
   m.pbest_val.assign(m.P, 0.0);
+  m.stall.assign(m.P, 0);
   m.cur.assign(m.P, Profile{});
   m.pbest.assign(m.P, Profile{});
   m.dev.assign(m.P, Profile{});
@@ -470,7 +516,7 @@ template <class Game>
 std::size_t BasicSolver<Game>::workspace_bytes() const noexcept {
   const Impl& m = *impl_;
   return sizeof(Impl) + m.crit.bytes() + (m.X.size() + m.V.size() + m.PB.size() + m.G.size()) * sizeof(double) +
-         (m.cur_val.size() + m.pbest_val.size() + m.hist_best.size() + m.hist_mean.size() + m.eq_total.size() +
+         (m.cur_val.size() + m.pbest_val.size() + m.stall.size() + m.hist_best.size() + m.hist_mean.size() + m.eq_total.size() +
           m.eq_ego.size() + m.eq_j.size() + m.br_table.size()) * sizeof(double) +
          (m.cur.size() + m.pbest.size() + m.dev.size() + m.eq.size()) * sizeof(Profile) + m.rng.size() * sizeof(Rng);
 }

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# gnep-solve end to end: JSON output, every solver, exports, bad input with exit code 2.
+set -euo pipefail
+solve=${GNEP_SOLVE:?}
+work=${1:?work dir}
+mkdir -p "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+field() { python3 -c "import json,sys; d=json.load(sys.stdin); print(eval(sys.argv[1]))" "$1"; }
+
+out=$("$solve" --scenario paper-case1 --grid 50 --json)
+[ "$(field 'd["status"]' <<<"$out")" = certified ] || fail "paper-case1 not certified: $out"
+[ "$(field 'd["grid"]' <<<"$out")" = "[50, 50]" ] || fail "grid: $out"
+[ "$(field 'd["j_exact"]' <<<"$out")" = "0.0" ] || fail "j_exact: $out"
+for key in solver profile j_hat costs evaluations iterations time_ms equilibria; do
+  field "d['$key']" <<<"$out" >/dev/null || fail "missing $key"
+done
+for s in pso pso-paper ibr exhaustive; do
+  out=$("$solve" --scenario paper-case2 --grid 30x40 --solver "$s" --seed 3 --threads 1 --json)
+  [ "$(field 'd["solver"]' <<<"$out")" = "$s" ] || fail "solver $s"
+  [ "$(field 'd["grid"]' <<<"$out")" = "[30, 40]" ] || fail "grid 30x40"
+done
+# Every pure GNE of the grid, from exhaustive enumeration, each with J = 0 on re-solving.
+out=$("$solve" --scenario paper-case1 --grid 20 --solver exhaustive --all-equilibria --json)
+n=$(field 'len(d["equilibria"])' <<<"$out")
+[ "$n" -ge 1 ] || fail "no equilibria listed"
+# Gambit export.
+"$solve" --scenario paper-case1 --grid 6x5 --export-nfg "$work/g.nfg" >/dev/null
+head -c 8 "$work/g.nfg" | grep -q "NFG 1 R" || fail "nfg header"
+[ "$(tail -n +2 "$work/g.nfg" | grep -cE '^-?[0-9]')" -ge 30 ] || fail "nfg payload"
+# A scenario file, with a base and overrides.
+cat >"$work/ok.json" <<'JSON'
+{"base": "paper-case2", "name": "custom", "agents": [{"grid": {"size": 24}}, {"initial": {"s": 12.0, "v": 7.0}}]}
+JSON
+out=$("$solve" --scenario "$work/ok.json" --json)
+[ "$(field 'd["scenario"]' <<<"$out")" = custom ] || fail "custom scenario"
+[ "$(field 'd["grid"][0]' <<<"$out")" = 24 ] || fail "custom grid"
+# Bad input: exit code 2 and a message naming the field.
+expect_bad() {
+  local file=$1 needle=$2
+  set +e
+  msg=$("$solve" --scenario "$file" 2>&1 >/dev/null)
+  code=$?
+  set -e
+  [ "$code" -eq 2 ] || fail "exit $code (want 2) for $file: $msg"
+  grep -qF -- "$needle" <<<"$msg" || fail "message for $file lacks '$needle': $msg"
+}
+echo '{"base": "paper-case1", "agents": [{"initial": {"v": null}}]}' >"$work/b1.json"
+expect_bad "$work/b1.json" "agents[0].initial.v"
+echo '{"base": "paper-case1", "horizon": {"dt": 0}}' >"$work/b2.json"
+expect_bad "$work/b2.json" "horizon"
+echo '{"base": "paper-case1", "agents": [{"initial": {"d": 9.0}}]}' >"$work/b3.json"
+expect_bad "$work/b3.json" "agents[0].initial"
+printf '{"base": ' >"$work/b4.json"
+expect_bad "$work/b4.json" "not valid JSON"
+expect_bad "$work/missing.json" "cannot open"
+echo '{"base": "paper-case1", "wat": 1}' >"$work/b5.json"
+expect_bad "$work/b5.json" "wat: unknown key"
+set +e
+"$solve" --grid 0 >/dev/null 2>&1; [ $? -eq 2 ] || fail "--grid 0"
+"$solve" --grid 12y3 >/dev/null 2>&1; [ $? -eq 2 ] || fail "--grid 12y3"
+"$solve" --solver magic >/dev/null 2>&1; [ $? -eq 2 ] || fail "--solver magic"
+"$solve" --threads 3 >/dev/null 2>&1; [ $? -eq 2 ] || fail "--threads 3"
+set -e
+"$solve" --help | grep -q -- "--export-nfg" || fail "help"
+echo "cli: all checks passed"

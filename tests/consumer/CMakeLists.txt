@@ -1,0 +1,11 @@
+# A downstream project: find_package(gnep) from an install, or add_subdirectory of the sources.
+cmake_minimum_required(VERSION 3.22)
+project(gnep_consumer LANGUAGES CXX)
+option(CONSUMER_VIA_SUBDIRECTORY "Use add_subdirectory(GNEP_SOURCE_DIR) instead of find_package" OFF)
+if(CONSUMER_VIA_SUBDIRECTORY)
+  add_subdirectory(${GNEP_SOURCE_DIR} gnep)
+else()
+  find_package(gnep 0.1 CONFIG REQUIRED)
+endif()
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE gnep::gnep)

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Integration: gnep-lcmd (no arguments) and gnep-sim-car as separate processes over real udpm on
+# loopback, inside a network namespace of their own; lcm-logger records the run.
+#   run_closed_loop.sh BIN_DIR WORK_DIR SCENARIO LISTS
+set -euo pipefail
+BIN=$1 WORK=$2 SCENARIO=$3 LISTS=$4
+mkdir -p "$WORK"
+LOG="$WORK/closed-loop-$SCENARIO.lcm"
+rm -f "$LOG"
+"$BIN/gnep-lcmd" > "$WORK/lcmd-$SCENARIO.out" 2>&1 &
+DAEMON=$!
+if command -v lcm-logger > /dev/null; then lcm-logger -q -f "$LOG" > /dev/null 2>&1 & LOGGER=$!; else LOGGER=; fi
+sleep 1.5  # planner setup (games, solver) before the first list
+set +e
+"$BIN/gnep-sim-car" --scenario "$SCENARIO" --lists "$LISTS" --rate-hz 20 --json "$WORK/closed-loop-$SCENARIO.json"
+CAR=$?
+set -e
+kill -TERM "$DAEMON"
+set +e; wait "$DAEMON"; DRC=$?; set -e
+[[ -n "$LOGGER" ]] && { kill -INT "$LOGGER"; wait "$LOGGER" || true; }
+cat "$WORK/lcmd-$SCENARIO.out"
+echo "gnep-sim-car exit $CAR, gnep-lcmd exit $DRC after SIGTERM"
+[[ $CAR -eq 0 ]] || { echo "FAILED: not every list was answered by exactly one trajectory and one status"; exit 1; }
+[[ $DRC -eq 0 ]] || { echo "FAILED: gnep-lcmd did not stop cleanly on SIGTERM"; exit 1; }
+grep -q "stopped:" "$WORK/lcmd-$SCENARIO.out" || { echo "FAILED: no clean-stop summary"; exit 1; }
+if [[ -n "$LOGGER" ]]; then
+  [[ -s "$LOG" ]] || { echo "FAILED: lcm-logger recorded nothing"; exit 1; }
+  for ch in GNEP_OBJECT_LIST GNEP_TRAJECTORY GNEP_PREDICTION GNEP_STATUS; do
+    grep -aq "$ch" "$LOG" || { echo "FAILED: $ch missing from the log"; exit 1; }
+  done
+  echo "lcm-logger: $(stat -c %s "$LOG") bytes in $LOG"
+fi
+echo "PASSED"

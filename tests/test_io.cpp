@@ -1,0 +1,84 @@
+// Scenario files and the Gambit export.
+#include <gnep/gnep.hpp>
+
+#include "nfg.hpp"
+#include "scenario_json.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <sstream>
+
+using namespace gnep;
+using nlohmann::json;
+
+TEST_CASE("a scenario round-trips through JSON", "[io]") {
+  const ScenarioSpec a = paper_scenario(PaperCase::kEarlyCrossing, 12, 18);
+  auto b = io::scenario_from_json(io::scenario_to_json(a));
+  REQUIRE(b.ok());
+  auto ga = IntersectionGame::create(a), gb = IntersectionGame::create(b.value());
+  REQUIRE(gb.ok());
+  REQUIRE(gb->num_strategies(1) == 18);
+  for (int i = 0; i < 2; ++i)
+    for (int k = 0; k < ga->num_strategies(i); ++k) CHECK(ga->unary_cost(i, k) == Approx(gb->unary_cost(i, k)));
+}
+
+TEST_CASE("malformed scenario files get an error naming the field", "[io][bad-input]") {
+  auto err = [](const std::string& text) {
+    auto sc = io::scenario_from_json(json::parse(text));
+    REQUIRE_FALSE(sc.ok());
+    return sc.error().message;
+  };
+  CHECK(err(R"({"base": "paper-case1", "agents": [{"initial": {"v": "fast"}}]})").find("agents[0].initial.v") != std::string::npos);
+  CHECK(err(R"({"base": "paper-case1", "horizon": {"dt": -0.1, "durashun": 8}})").find("horizon.durashun") != std::string::npos);
+  CHECK(err(R"({"base": "paper-case9"})").find("base") != std::string::npos);
+  CHECK(err(R"({"agents": []})").find("agents") != std::string::npos);
+  CHECK(err(R"({"base": "paper-case2", "agents": [{}, {"route": {"manoeuvre": "u-turn"}}]})").find("agents[1].route.manoeuvre") != std::string::npos);
+  CHECK(err(R"({"base": "paper-case2", "agents": [{"grid": {"strategies": [{"offsets": [0, 0], "v_target": 3, "t_reach": 2}]}}]})").find("agents[0].grid.strategies[0].offsets") != std::string::npos);
+  CHECK(err(R"({"base": "paper-case2", "intersection": {"arms": [{}, {}]}})").find("intersection.arms") != std::string::npos);
+  CHECK(err(R"([1, 2, 3])").find("expected an object") != std::string::npos);
+  // Parsed but invalid values are then refused by the model, by field.
+  auto sc = io::scenario_from_json(json::parse(R"({"base": "paper-case1", "agents": [{"vehicle": {"width": -1}}]})"));
+  REQUIRE(sc.ok());
+  auto g = IntersectionGame::create(sc.value());
+  REQUIRE_FALSE(g.ok());
+  CHECK(g.error().message.find("agents[0].vehicle") != std::string::npos);
+}
+
+TEST_CASE("the .nfg export reads back as the game's payoffs", "[io][nfg]") {
+  auto g = IntersectionGame::create(paper_scenario(PaperCase::kSimultaneousCrossing, 7, 9));
+  REQUIRE(g.ok());
+  std::stringstream out;
+  io::NfgSummary sum;
+  std::string error;
+  REQUIRE(io::write_nfg(g.value(), out, &sum, &error));
+  CHECK(sum.profiles == 63);
+  // Header: NFG 1 R "title" { "ego" "opp" } then the strategy labels of each player.
+  std::string text = out.str();
+  REQUIRE(text.rfind("NFG 1 R \"", 0) == 0);
+  CHECK(text.find("{ \"ego\" \"opp\" }") != std::string::npos);
+  const std::size_t body = text.find("\n\n");
+  REQUIRE(body != std::string::npos);
+  std::istringstream payoffs(text.substr(body));
+  int infeasible = 0;
+  for (int idx = 0; idx < 63; ++idx) {
+    const int a = idx % 7, b = idx / 7;  // the first player's strategy changes fastest
+    double p0, p1;
+    REQUIRE(payoffs >> p0 >> p1);
+    const ProfileReport r = g->evaluate(Profile{a, b});
+    if (r.feasible) {
+      CHECK(p0 == -r.cost[0]);
+      CHECK(p1 == -r.cost[1]);
+      CHECK(p0 > sum.penalty);
+    } else {
+      CHECK(p0 == sum.penalty);
+      CHECK(p1 == sum.penalty);
+      ++infeasible;
+    }
+  }
+  double extra;
+  CHECK_FALSE(payoffs >> extra);
+  CHECK(infeasible == sum.infeasible);
+  // Labels name the path and speed parameters.
+  CHECK(text.find("v=") != std::string::npos);
+  CHECK(text.find("T=") != std::string::npos);
+}

@@ -1,0 +1,337 @@
+// The game model: sampled trajectories, cost terms, shared constraints, bad input.
+#include <gnep/gnep.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+using namespace gnep;
+
+namespace {
+
+// Two cars going straight through from opposite arms: they pass side by side, lanes 3.15 m apart.
+ScenarioSpec passing_scenario(const std::vector<double>& offsets, double v_target = 6.0) {
+  ScenarioSpec sc;
+  sc.name = "passing";
+  for (int a = 0; a < 2; ++a) {
+    AgentSpec ag;
+    ag.name = a == 0 ? "ego" : "opp";
+    ag.route = {a == 0 ? kArmNorthEast : kArmSouthWest, Manoeuvre::kStraight};
+    ag.initial = {30.0, 0.0, 6.0, 0.0};
+    for (double d : offsets) ag.grid.explicit_strategies.push_back({{{d, d, d}}, {v_target, 3.0}});
+    sc.agents.push_back(ag);
+  }
+  return sc;
+}
+
+// Ego straight from NE, opp straight from NW: perpendicular paths crossing at the centre.
+ScenarioSpec crossing_scenario(int n) {
+  ScenarioSpec sc;
+  sc.name = "crossing";
+  AgentSpec ego, opp;
+  ego.route = {kArmNorthEast, Manoeuvre::kStraight};
+  opp.route = {kArmNorthWest, Manoeuvre::kStraight};
+  ego.initial = {35.0, 0.0, 7.0, 0.0};
+  opp.initial = {35.0, 0.0, 7.0, 0.0};
+  ego.grid = GridSpec::with_size(n, 0.5, 2.0, 9.0, 1.5, 4.0);
+  opp.grid = ego.grid;
+  sc.agents = {ego, opp};
+  return sc;
+}
+
+IntersectionGame make(const ScenarioSpec& sc) {
+  auto g = IntersectionGame::create(sc);
+  INFO((g.ok() ? std::string() : g.error().message));
+  REQUIRE(g.ok());
+  return std::move(g.value());
+}
+
+double min_speed(const TrajectoryView& tr) {
+  double m = 1e9;
+  for (int t = 0; t < tr.steps; ++t) m = std::min(m, tr.v[t]);
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("sampled trajectories agree with finite differences", "[model]") {
+  const IntersectionGame g = make(paper_scenario(PaperCase::kSimultaneousCrossing, 100, 100));
+  const double dt = g.dt();
+  int checked = 0;
+  for (int i = 0; i < g.num_agents(); ++i)
+    for (int k = 0; k < g.num_strategies(i); ++k) {
+      const TrajectoryView tr = g.trajectory(i, k);
+      // Realistic dynamics only (violent profiles are infeasible anyway), and no stop (the profile
+      // is clamped there, not differentiable).
+      if (min_speed(tr) < 0.2 || !g.unary_feasible(i, k)) continue;
+      CAPTURE(i, k, g.grid(i).label(k));
+      for (int t = 1; t + 1 < tr.steps; ++t) {
+        const double v_fd = (tr.progress[t + 1] - tr.progress[t - 1]) / (2 * dt);
+        const double a_fd = (tr.v[t + 1] - tr.v[t - 1]) / (2 * dt);
+        const double j_fd = (tr.a[t + 1] - tr.a[t - 1]) / (2 * dt);
+        const double jl_fd = (tr.a_lat[t + 1] - tr.a_lat[t - 1]) / (2 * dt);
+        const double chord = std::hypot(tr.x[t + 1] - tr.x[t - 1], tr.y[t + 1] - tr.y[t - 1]) / (2 * dt);
+        const double heading = std::atan2(tr.y[t + 1] - tr.y[t - 1], tr.x[t + 1] - tr.x[t - 1]);
+        REQUIRE(v_fd == Approx(tr.v[t]).margin(0.01));
+        REQUIRE(a_fd == Approx(tr.a[t]).margin(0.03));
+        REQUIRE(j_fd == Approx(tr.j_lon[t]).margin(0.08));
+        REQUIRE(tr.a_lat[t] == Approx(tr.v[t] * tr.v[t] * tr.kappa[t]).margin(1e-12));
+        REQUIRE(jl_fd == Approx(tr.j_lat[t]).margin(0.15 + 0.05 * std::fabs(tr.j_lat[t])));
+        REQUIRE(chord == Approx(tr.v[t]).margin(0.02));
+        REQUIRE(std::fabs(wrap_angle(heading - tr.yaw[t])) < 0.02);
+      }
+      ++checked;
+    }
+  CHECK(checked > 20);
+}
+
+TEST_CASE("speed profiles start from the current state and reach their target", "[model]") {
+  for (double v0 : {0.0, 3.0, 8.0})
+    for (double a0 : {-1.5, 0.0, 1.0})
+      for (double vt : {0.5, 4.0, 9.0}) {
+        const SpeedParams p{vt, 3.0};
+        const SpeedSample s0 = speed_at(p, v0, a0, 0.0), s1 = speed_at(p, v0, a0, 3.0), s2 = speed_at(p, v0, a0, 5.0);
+        if (v0 > 0.0) {
+          CHECK(s0.v == Approx(v0));
+          CHECK(s0.a == Approx(a0));
+        }
+        CHECK(s1.v == Approx(vt));
+        CHECK(s2.v == Approx(vt));
+        CHECK(s1.a == Approx(0.0).margin(1e-12));
+        // Acceleration is continuous across t_reach.
+        CHECK(speed_at(p, v0, a0, 3.0 - 1e-6).a == Approx(0.0).margin(1e-4));
+      }
+}
+
+TEST_CASE("safety cost rises as the cars come closer", "[model][cost]") {
+  // Offsets toward the other lane (> 0 is left, i.e. towards the oncoming car for both).
+  const IntersectionGame g = make(passing_scenario({-0.4, 0.0, 0.4}));
+  double prev_i = -1.0, prev_j = -1.0, prev_sep = 1e9;
+  for (int k = 0; k < 3; ++k) {
+    double ci, cj;
+    REQUIRE(g.pair_costs(0, 1, k, k, &ci, &cj));
+    const PairTerms pt = g.pair_terms(0, 1, k, k);
+    CAPTURE(k, ci, pt.min_separation, pt.min_scale);
+    CHECK(pt.min_separation < prev_sep);
+    CHECK(ci > prev_i);
+    CHECK(cj > prev_j);
+    prev_i = ci; prev_j = cj; prev_sep = pt.min_separation;
+  }
+  CHECK(prev_i > 0.0);
+  // The terms themselves: proximity decreases with the contact scale, overlap only below 1.
+  for (double mu = 0.0; mu < 3.0; mu += 0.01) {
+    CHECK(proximity_term(mu + 0.01, 1.6) <= proximity_term(mu, 1.6));
+    CHECK(overlap_term(mu + 0.01) <= overlap_term(mu));
+  }
+  CHECK(proximity_term(1.0, 1.6) == Approx(1.0));
+  CHECK(proximity_term(1.6, 1.6) == 0.0);
+  CHECK(overlap_term(1.0) == 0.0);
+}
+
+TEST_CASE("comfort and efficiency terms point the right way", "[model][cost]") {
+  ScenarioSpec sc = passing_scenario({0.0});
+  AgentSpec& ego = sc.agents[0];
+  ego.grid.explicit_strategies = {
+      {{{0.0, 0.0, 0.0}}, {3.0, 1.5}},  // 0: abrupt slow-down
+      {{{0.0, 0.0, 0.0}}, {3.0, 5.0}},  // 1: gentle slow-down
+      {{{0.6, 0.6, 0.6}}, {3.0, 5.0}},  // 2: gentle, with a lateral manoeuvre
+      {{{0.0, 0.0, 0.0}}, {8.0, 5.0}},  // 3: faster
+  };
+  const IntersectionGame g = make(sc);
+  const UnaryTerms abrupt = g.unary_terms(0, 0), gentle = g.unary_terms(0, 1), lateral = g.unary_terms(0, 2),
+                   fast = g.unary_terms(0, 3);
+  CHECK(abrupt.jerk_lon > gentle.jerk_lon);
+  CHECK(lateral.jerk_lat > gentle.jerk_lat);
+  CHECK(gentle.jerk_lat == Approx(0.0).margin(1e-9));  // straight lane, no offset
+  CHECK(lateral.offset > gentle.offset);
+  CHECK(fast.time < gentle.time);
+  CHECK(abrupt.jerk_limit > 0.0);  // about 4.7 m/s^3 peak, over the 2.5 limit
+  CHECK(gentle.jerk_limit == 0.0);
+  CHECK(g.unary_cost(0, 0) > g.unary_cost(0, 1));
+  CHECK(g.unary_cost(0, 3) < g.unary_cost(0, 1));
+}
+
+TEST_CASE("footprint collisions: the hot-path verdict agrees with FCL on every pair", "[model][fcl]") {
+  const IntersectionGame g = make(crossing_scenario(12));
+  int collisions = 0, disagreements = 0;
+  for (int a = 0; a < g.num_strategies(0); ++a)
+    for (int b = 0; b < g.num_strategies(1); ++b) {
+      double ci, cj;
+      const bool free = g.pair_costs(0, 1, a, b, &ci, &cj);
+      const FclVerdict v = fcl_verify_pair(g, 0, a, 1, b);
+      if (free != v.collision_free) ++disagreements;
+      collisions += !free;
+      const PairTerms pt = g.pair_terms(0, 1, a, b);
+      CHECK(pt.feasible == free);
+    }
+  CHECK(collisions > 0);  // the grid contains real collisions
+  CHECK(collisions < g.num_strategies(0) * g.num_strategies(1));
+  CHECK(disagreements == 0);
+}
+
+TEST_CASE("road boundary and dynamic limits make strategies infeasible", "[model][constraints]") {
+  ScenarioSpec sc = passing_scenario({0.0});
+  sc.agents[0].grid.explicit_strategies = {
+      {{{0.0, 0.0, 0.0}}, {6.0, 3.0}},    // 0: fine
+      {{{-2.4, -2.4, -2.4}}, {6.0, 3.0}},  // 1: leaves the road to the right
+      {{{0.0, 0.0, 0.0}}, {20.0, 3.0}},   // 2: above v_max and a_max
+      {{{0.0, 0.0, 0.0}}, {0.0, 1.0}},    // 3: brakes beyond d_max
+  };
+  const IntersectionGame g = make(sc);
+  CHECK(g.unary_feasible(0, 0));
+  CHECK(g.unary_constraints(0, 0).worst() <= 0.0);
+  CHECK_FALSE(g.unary_feasible(0, 1));
+  CHECK(g.unary_constraints(0, 1).road > 0.0);
+  CHECK_FALSE(g.unary_feasible(0, 2));
+  CHECK(g.unary_constraints(0, 2).speed > 0.0);
+  CHECK(g.unary_constraints(0, 2).accel > 0.0);
+  CHECK_FALSE(g.unary_feasible(0, 3));
+  CHECK(g.unary_constraints(0, 3).decel > 0.0);
+  // A left turn taken too fast breaks the lateral acceleration limit.
+  ScenarioSpec turn = paper_scenario(PaperCase::kSimultaneousCrossing, 1, 1);
+  turn.agents[0].grid.explicit_strategies = {{{{0, 0, 0}}, {9.0, 2.0}}, {{{0, 0, 0}}, {3.0, 3.0}}};
+  const IntersectionGame gt = make(turn);
+  CHECK(gt.unary_constraints(0, 0).lat_accel > 0.0);
+  CHECK(gt.unary_constraints(0, 1).lat_accel <= 0.0);
+}
+
+TEST_CASE("every profile of the paper's scenarios has Q_v, Q_o and h", "[model][paper]") {
+  for (PaperCase c : {PaperCase::kSimultaneousCrossing, PaperCase::kEarlyCrossing}) {
+    const IntersectionGame g = make(paper_scenario(c, 50, 50));
+    int feasible = 0;
+    for (int a = 0; a < 50; ++a)
+      for (int b = 0; b < 50; ++b) {
+        const Profile p{a, b};
+        const ProfileReport r = g.evaluate(p);
+        double ci, cj;
+        const bool pair_ok = g.pair_costs(0, 1, a, b, &ci, &cj);
+        REQUIRE(r.feasible == (pair_ok && g.unary_feasible(0, a) && g.unary_feasible(1, b)));
+        REQUIRE((r.worst_collision < 0.0) == pair_ok);
+        REQUIRE(std::isfinite(r.cost[0]));
+        REQUIRE(std::isfinite(r.cost[1]));
+        if (pair_ok) {
+          REQUIRE(r.cost[0] == g.unary_cost(0, a) + ci);
+          REQUIRE(r.cost[1] == g.unary_cost(1, b) + cj);
+          REQUIRE(ci >= 0.0);
+          REQUIRE(cj >= 0.0);
+        }
+        feasible += r.feasible;
+      }
+    CHECK(feasible > 100);
+  }
+}
+
+TEST_CASE("grids of every size from 1 to 256, exactly", "[model][grid]") {
+  for (int n = 1; n <= 256; ++n) {
+    const GridSpec g = paper_grid(n);
+    REQUIRE(g.size() == n);
+    auto built = StrategyGrid::build(g, 256, "grid");
+    REQUIRE(built.ok());
+    REQUIRE(built->size() == n);
+    // Axis strides address every strategy exactly once.
+    std::vector<int> hit(n, 0);
+    for (int a = 0; a < built->axis_size[0]; ++a)
+      for (int b = 0; b < built->axis_size[1]; ++b)
+        for (int c = 0; c < built->axis_size[2]; ++c)
+          ++hit[a * built->axis_stride[0] + b * built->axis_stride[1] + c * built->axis_stride[2]];
+    for (int k = 0; k < n; ++k) REQUIRE(hit[k] == 1);
+  }
+  for (int n : {50, 100, 160}) CHECK(make(paper_scenario(PaperCase::kEarlyCrossing, n, n)).num_strategies(1) == n);
+}
+
+TEST_CASE("perspective-dependent safety zones give each agent its own interaction cost", "[model][cost]") {
+  ScenarioSpec sc = passing_scenario({0.0, 0.3});
+  sc.agents[1].zone.lat_margin = 0.8;  // a cautious human
+  sc.agents[1].zone.long_headway = 0.9;
+  const IntersectionGame g = make(sc);
+  const PairTerms t = g.pair_terms(0, 1, 1, 1);
+  CHECK(t.proximity_j > t.proximity_i);
+}
+
+TEST_CASE("bad input is rejected at setup with a message naming the field", "[model][bad-input]") {
+  auto expect = [](ScenarioSpec sc, Errc code, const std::string& field) {
+    auto g = IntersectionGame::create(sc);
+    REQUIRE_FALSE(g.ok());
+    CHECK(g.error().code == code);
+    CHECK(g.error().message.find(field) != std::string::npos);
+  };
+  const ScenarioSpec base = paper_scenario(PaperCase::kSimultaneousCrossing, 10, 10);
+  ScenarioSpec s = base;
+  s.agents[1].initial.v = std::nan("");
+  expect(s, Errc::kNonFinite, "agents[1].initial");
+  s = base;
+  s.agents[0].initial.a = INFINITY;
+  expect(s, Errc::kNonFinite, "agents[0].initial");
+  s = base;
+  s.agents[0].vehicle.length = -4.0;
+  expect(s, Errc::kNonPositive, "agents[0].vehicle");
+  s = base;
+  s.agents[1].vehicle.limits.a_lat_max = 0.0;
+  expect(s, Errc::kNonPositive, "agents[1].vehicle.limits");
+  s = base;
+  s.intersection.lane_width = 0.0;
+  expect(s, Errc::kNonPositive, "lane_width");
+  s = base;
+  s.agents[0].grid.target_speeds.clear();
+  expect(s, Errc::kEmptyGrid, "agents[0].grid");
+  s = base;
+  s.agents[1].grid = paper_grid(300);
+  expect(s, Errc::kCapacityExceeded, "agents[1].grid");
+  s = base;
+  s.agents[0].initial.d = 4.9;  // beyond the road's edge
+  expect(s, Errc::kOffRoad, "agents[0].initial");
+  s = base;
+  s.horizon.dt = 0.0;
+  expect(s, Errc::kNonPositive, "horizon");
+  s = base;
+  s.horizon.duration = 8.05;
+  expect(s, Errc::kOutOfRange, "horizon.duration");
+  s = base;
+  s.horizon.duration = 30.0;
+  expect(s, Errc::kCapacityExceeded, "horizon");
+  s = base;
+  s.agents[0].weights.time = -1.0;
+  expect(s, Errc::kOutOfRange, "agents[0].weights");
+  s = base;
+  s.agents[1].zone.mu_cut = 1.0;
+  expect(s, Errc::kOutOfRange, "agents[1].zone.mu_cut");
+  s = base;
+  s.agents[0].knot_s = {60.0, 50.0, 70.0};
+  expect(s, Errc::kOutOfRange, "agents[0].knot_s");
+  s = base;
+  s.agents[0].route.from_arm = 4;
+  expect(s, Errc::kOutOfRange, "agents[0].route");
+  s = base;
+  s.agents.clear();
+  expect(s, Errc::kOutOfRange, "agents");
+  s = base;
+  s.agents.resize(kMaxAgents + 1, base.agents[0]);
+  expect(s, Errc::kCapacityExceeded, "agents");
+  s = base;
+  s.agents[0].grid.explicit_strategies = {{{{0, std::nan(""), 0}}, {3.0, 2.0}}};
+  expect(s, Errc::kNonFinite, "agents[0].grid.strategies[0]");
+}
+
+TEST_CASE("set_states rejects bad states and keeps the game as it was", "[model][bad-input]") {
+  IntersectionGame g = make(paper_scenario(PaperCase::kEarlyCrossing, 20, 20));
+  const double x_before = g.trajectory(0, 5).x[40];
+  AgentState st[2] = {g.state(0), g.state(1)};
+  st[1].v = std::nan("");
+  CHECK(g.set_states(st, 2) == Errc::kNonFinite);
+  st[1] = g.state(1);
+  st[0].d = -4.9;
+  CHECK(g.set_states(st, 2) == Errc::kOffRoad);
+  st[0] = g.state(0);
+  st[0].v = -1.0;
+  CHECK(g.set_states(st, 2) == Errc::kOutOfRange);
+  CHECK(g.set_states(st, 1) == Errc::kInvalidArgument);
+  CHECK(g.set_states(nullptr, 2) == Errc::kInvalidArgument);
+  CHECK(g.trajectory(0, 5).x[40] == x_before);
+  // A valid new state re-samples in place.
+  st[0] = g.state(0);
+  st[0].s += 5.0;
+  CHECK(g.set_states(st, 2) == Errc::kOk);
+  CHECK(g.trajectory(0, 5).x[40] != x_before);
+  CHECK(g.state(0).s == Approx(st[0].s));
+}
