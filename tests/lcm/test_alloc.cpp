@@ -170,26 +170,30 @@ TEST_CASE("a running daemon allocates nothing per list after warm-up (both threa
   lcm_subscribe(lcm, "GNEP_STATUS", &count_answer, nullptr);
   std::atomic<bool> stop{false};
   std::thread runner([&] { daemon->run(stop); });
-  auto send_and_wait = [&](const std::vector<std::uint8_t>& bytes) {
+  auto send_and_wait = [&](std::vector<std::uint8_t>& bytes, bool fresh) {
+    // A valid list gets a fresh utime (bytes 8..15, big-endian) in place: no allocation, not stale.
+    const std::uint64_t now = static_cast<std::uint64_t>(wall_utime());
+    if (fresh)
+      for (int i = 0; i < 8; ++i) bytes[8 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(now >> (56 - 8 * i));
     const long before = g_answers.load();
     lcm_publish(lcm, "GNEP_OBJECT_LIST", bytes.data(), static_cast<unsigned>(bytes.size()));
     for (int i = 0; i < 2000 && g_answers.load() == before; ++i) std::this_thread::sleep_for(std::chrono::microseconds(500));
   };
-  const auto warm = drive(20, 1);
-  for (const auto& b : warm) send_and_wait(b);
+  auto warm = drive(20, 1);
+  for (auto& b : warm) send_and_wait(b, true);
   // Lists are encoded before arming; a bad input every few lists.
   auto lists = drive(100, 21);
   const auto bad = bad_inputs(1000, wall_utime(), 0);
-  std::vector<std::vector<std::uint8_t>> sequence;
+  std::vector<std::pair<std::vector<std::uint8_t>, bool>> sequence;  // bytes, valid
   for (std::size_t i = 0; i < lists.size(); ++i) {
-    sequence.push_back(lists[i]);
-    if (i % 10 == 5) sequence.push_back(bad[(i / 10) % 12].bytes);  // decode-level refusals
+    sequence.emplace_back(lists[i], true);
+    if (i % 10 == 5) sequence.emplace_back(bad[(i / 10) % 12].bytes, false);  // decode-level refusals
   }
   const long answers_before = g_answers.load();
   long allocations = 0;
   {
     Armed armed;
-    for (const auto& b : sequence) send_and_wait(b);
+    for (auto& [bytes, valid] : sequence) send_and_wait(bytes, valid);
     allocations = armed.count();
   }
   const long answers = g_answers.load() - answers_before;
