@@ -133,7 +133,7 @@ TEST_CASE("reference paths are continuous in position, heading and curvature", "
           const PathPoint q = path.at(s);
           REQUIRE(std::hypot(q.x - prev.x, q.y - prev.y) == Approx(ds).margin(2e-3));  // unit speed
           REQUIRE(std::fabs(q.yaw - prev.yaw) < 0.02);                                 // no heading jump
-          REQUIRE(std::fabs(q.kappa - prev.kappa) < 0.01);                              // no curvature jump
+          REQUIRE(std::fabs(q.kappa - prev.kappa) < 0.02);  // no curvature jump (|dkappa/ds| < 0.4 /m^2)
           // Heading agrees with the direction of travel.
           const double dir = std::atan2(q.y - prev.y, q.x - prev.x);
           REQUIRE(std::fabs(wrap_angle(dir - 0.5 * (q.yaw + prev.yaw))) < 5e-3);

@@ -73,11 +73,17 @@ TEST_CASE("sampled trajectories agree with finite differences", "[model]") {
         const double jl_fd = (tr.a_lat[t + 1] - tr.a_lat[t - 1]) / (2 * dt);
         const double chord = std::hypot(tr.x[t + 1] - tr.x[t - 1], tr.y[t + 1] - tr.y[t - 1]) / (2 * dt);
         const double heading = std::atan2(tr.y[t + 1] - tr.y[t - 1], tr.x[t + 1] - tr.x[t - 1]);
-        REQUIRE(v_fd == Approx(tr.v[t]).margin(0.01));
-        REQUIRE(a_fd == Approx(tr.a[t]).margin(0.03));
-        REQUIRE(j_fd == Approx(tr.j_lon[t]).margin(0.08));
+        // A central difference is the mean of the derivative over the stencil: its error is about
+        // dt^2/6 times the third derivative, which the sampled jerk bounds.
+        const double* j = tr.j_lon;
+        const double jmax = std::max({std::fabs(j[t - 1]), std::fabs(j[t]), std::fabs(j[t + 1])});
+        const double dj = std::max(std::fabs(j[t + 1] - j[t]), std::fabs(j[t] - j[t - 1]));
+        REQUIRE(v_fd == Approx(tr.v[t]).margin(2e-3 + 1.5 * dt * dt / 6 * jmax));
+        REQUIRE(a_fd == Approx(tr.a[t]).margin(2e-3 + 2.0 * dt / 6 * dj));
+        REQUIRE(j_fd == Approx(tr.j_lon[t]).margin(5e-3 + std::fabs(j[t + 1] - 2 * j[t] + j[t - 1])));
         REQUIRE(tr.a_lat[t] == Approx(tr.v[t] * tr.v[t] * tr.kappa[t]).margin(1e-12));
-        REQUIRE(jl_fd == Approx(tr.j_lat[t]).margin(0.15 + 0.05 * std::fabs(tr.j_lat[t])));
+        const double* q = tr.j_lat;
+        REQUIRE(jl_fd == Approx(q[t]).margin(0.02 + std::max(std::fabs(q[t + 1] - q[t]), std::fabs(q[t] - q[t - 1]))));
         REQUIRE(chord == Approx(tr.v[t]).margin(0.02));
         REQUIRE(std::fabs(wrap_angle(heading - tr.yaw[t])) < 0.02);
       }

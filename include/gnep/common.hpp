@@ -83,6 +83,25 @@ inline double smootherstep_d2(double u) noexcept {
   return 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u);
 }
 
+// Septic smoothstep S7(u) = 35u^4 - 84u^5 + 70u^6 - 20u^7: C3, zero first to third derivatives
+// at both ends (lateral offsets blend with it so that curvature and its slope stay continuous).
+inline double septic_step(double u) noexcept {
+  if (u <= 0.0) return 0.0;
+  if (u >= 1.0) return 1.0;
+  const double u2 = u * u;
+  return u2 * u2 * (35.0 + u * (-84.0 + u * (70.0 - 20.0 * u)));
+}
+inline double septic_step_d1(double u) noexcept {
+  if (u <= 0.0 || u >= 1.0) return 0.0;
+  const double w = u * (1.0 - u);
+  return 140.0 * w * w * w;
+}
+inline double septic_step_d2(double u) noexcept {
+  if (u <= 0.0 || u >= 1.0) return 0.0;
+  const double w = u * (1.0 - u);
+  return 420.0 * w * w * (1.0 - 2.0 * u);
+}
+
 inline double wrap_angle(double a) noexcept {  // to (-pi, pi]
   constexpr double kTwoPi = 6.283185307179586;
   a = std::fmod(a + 3.141592653589793, kTwoPi);

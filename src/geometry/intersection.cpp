@@ -14,24 +14,28 @@ Vec2 unit(double a) { return {std::cos(a), std::sin(a)}; }
 Vec2 left_normal(double a) { return {-std::sin(a), std::cos(a)}; }
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-// Quintic Hermite curve with zero second derivatives at both ends: P(0)=p0, P'(0)=t0, P(1)=p1,
-// P'(1)=t1. Curvature is therefore zero at both joins with the straight segments.
-struct Quintic {
+// Septic Hermite curve with zero second and third derivatives at both ends: P(0)=p0, P'(0)=t0,
+// P(1)=p1, P'(1)=t1. Curvature and its slope are therefore zero at both joins with the straight
+// segments: heading, curvature and lateral jerk are continuous along the path.
+struct TurnCurve {
   Vec2 p0, t0, p1, t1;
   Vec2 pos(double u) const {
-    const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
-    return (1 - 10 * u3 + 15 * u4 - 6 * u5) * p0 + (u - 6 * u3 + 8 * u4 - 3 * u5) * t0 +
-           (-4 * u3 + 7 * u4 - 3 * u5) * t1 + (10 * u3 - 15 * u4 + 6 * u5) * p1;
+    const double u4 = u * u * u * u, u5 = u4 * u, u6 = u5 * u, u7 = u6 * u;
+    const double h0 = 1 - 35 * u4 + 84 * u5 - 70 * u6 + 20 * u7;
+    return h0 * p0 + (u - 20 * u4 + 45 * u5 - 36 * u6 + 10 * u7) * t0 + (-15 * u4 + 39 * u5 - 34 * u6 + 10 * u7) * t1 +
+           (1 - h0) * p1;
   }
   Vec2 d1(double u) const {
-    const double u2 = u * u, u3 = u2 * u, u4 = u3 * u;
-    return (-30 * u2 + 60 * u3 - 30 * u4) * p0 + (1 - 18 * u2 + 32 * u3 - 15 * u4) * t0 +
-           (-12 * u2 + 28 * u3 - 15 * u4) * t1 + (30 * u2 - 60 * u3 + 30 * u4) * p1;
+    const double u3 = u * u * u, u4 = u3 * u, u5 = u4 * u, u6 = u5 * u;
+    const double h0 = -140 * u3 + 420 * u4 - 420 * u5 + 140 * u6;
+    return h0 * (p0 - p1) + (1 - 80 * u3 + 225 * u4 - 216 * u5 + 70 * u6) * t0 +
+           (-60 * u3 + 195 * u4 - 204 * u5 + 70 * u6) * t1;
   }
   Vec2 d2(double u) const {
-    const double u2 = u * u, u3 = u2 * u;
-    return (-60 * u + 180 * u2 - 120 * u3) * p0 + (-36 * u + 96 * u2 - 60 * u3) * t0 +
-           (-24 * u + 84 * u2 - 60 * u3) * t1 + (60 * u - 180 * u2 + 120 * u3) * p1;
+    const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
+    const double h0 = -420 * u2 + 1680 * u3 - 2100 * u4 + 840 * u5;
+    return h0 * (p0 - p1) + (-240 * u2 + 900 * u3 - 1080 * u4 + 420 * u5) * t0 +
+           (-180 * u2 + 780 * u3 - 1020 * u4 + 420 * u5) * t1;
   }
   double kappa(double u) const {
     const Vec2 a = d1(u), b = d2(u);
@@ -40,7 +44,7 @@ struct Quintic {
   }
 };
 
-double max_abs_kappa(const Quintic& q) {
+double max_abs_kappa(const TurnCurve& q) {
   double m = 0.0;
   for (int i = 0; i <= 200; ++i) m = std::max(m, std::fabs(q.kappa(i / 200.0)));
   return m;
@@ -170,11 +174,11 @@ Expected<ReferencePath> Intersection::reference_path(const Route& route) const {
   const Vec2 end = b.length * ub - 0.5 * w * nb;
   // Tangent scale chosen to minimise the peak curvature of the turn.
   const double chord = (p1 - p0).norm();
-  Quintic best_q{p0, -ua * chord, p1, ub * chord};
+  TurnCurve best_q{p0, -ua * chord, p1, ub * chord};
   double best_k = 1e300;
   for (int i = 0; i <= 30; ++i) {
     const double scale = 0.5 + 0.04 * i;
-    const Quintic q{p0, -ua * (scale * chord), p1, ub * (scale * chord)};
+    const TurnCurve q{p0, -ua * (scale * chord), p1, ub * (scale * chord)};
     const double k = max_abs_kappa(q);
     if (k < best_k) { best_k = k; best_q = q; }
   }

@@ -17,7 +17,8 @@ Error validate_weights(const CostWeights& w, const std::string& f) {
   return {};
 }
 
-// Lateral offset d(s) of a path: smootherstep blends between knots (s_q, d_q).
+// Lateral offset d(s) of a path: septic smoothstep blends between knots (s_q, d_q), so that d is
+// C3 and the driven curvature and its slope stay continuous.
 struct OffsetCurve {
   std::array<double, kPathKnots + 2> s{}, d{};
   int n = 0;
@@ -26,9 +27,9 @@ struct OffsetCurve {
     for (int q = 0; q + 1 < n; ++q) {
       if (x < s[q + 1]) {
         const double h = s[q + 1] - s[q], u = (x - s[q]) / h, dd = d[q + 1] - d[q];
-        *d0 = d[q] + dd * smootherstep(u);
-        *d1 = dd * smootherstep_d1(u) / h;
-        *d2 = dd * smootherstep_d2(u) / (h * h);
+        *d0 = d[q] + dd * septic_step(u);
+        *d1 = dd * septic_step_d1(u) / h;
+        *d2 = dd * septic_step_d2(u) / (h * h);
         return;
       }
     }

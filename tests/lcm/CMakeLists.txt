@@ -60,3 +60,14 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties("lcm: udpm Python lcm client (PyPI lcm 1.5.3 in a venv)"
                        PROPERTIES LABELS "lcm;udpm" SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL ON)
 endif()
+
+# The Java types (the jar lcm-spy loads) decode the closed loop's log.
+find_package(Java COMPONENTS Runtime Development QUIET)
+if(GNEP_LCM_TYPES_JAR AND Java_JAVA_EXECUTABLE AND Java_JAVAC_EXECUTABLE)
+  set(gnep_lcm_cp "${GNEP_LCM_JAR}:${GNEP_LCM_TYPES_JAR}:${gnep_lcm_work}/java")
+  add_test(NAME "lcm: Java types (lcm-spy jar) decode the recorded log"
+           COMMAND bash -c "mkdir -p '${gnep_lcm_work}/java' && '${Java_JAVAC_EXECUTABLE}' -nowarn -cp '${gnep_lcm_cp}' -d '${gnep_lcm_work}/java' '${CMAKE_CURRENT_SOURCE_DIR}/DecodeLog.java' && '${Java_JAVA_EXECUTABLE}' -cp '${gnep_lcm_cp}' DecodeLog '${gnep_lcm_work}/closed-loop-paper-case2.lcm'")
+  set_tests_properties("lcm: Java types (lcm-spy jar) decode the recorded log" PROPERTIES
+                       LABELS lcm FIXTURES_REQUIRED gnep_lcm_log TIMEOUT 120)
+  set_tests_properties("lcm: udpm closed loop, one paper-case2 scenario" PROPERTIES FIXTURES_SETUP gnep_lcm_log)
+endif()

@@ -204,3 +204,24 @@ TEST_CASE("memq: the watchdog publishes the fallback when valid lists stop", "[l
   CHECK(d.answers.trajectories.back().source_seq == -1);
   CHECK(d.daemon().counters().watchdog >= 1);
 }
+
+TEST_CASE("memq: with a 1 ms deadline every list is still answered, by a plan or a fallback", "[lcm][daemon]") {
+  DaemonConfig config;
+  config.deadline_ms = 1.0;
+  RunningDaemon d{config};
+  for (int i = 1; i <= 10; ++i) {
+    const std::size_t before = d.statuses();
+    d.send(encode(paper_list(i, wall_utime(), 20.0 + 0.3 * i, 7.0, 25.0 + 0.3 * i, 7.5)));
+    REQUIRE(d.wait([&](Answers& a) { return a.statuses.size() > before && a.trajectories.size() >= a.statuses.size(); }));
+  }
+  std::lock_guard<std::mutex> lock(d.answers.mutex);
+  REQUIRE(d.answers.statuses.size() == 10);
+  for (std::size_t i = 0; i < 10; ++i) {
+    const S& s = d.answers.statuses[i];
+    INFO(s.message);
+    CHECK(s.source_seq == static_cast<std::int64_t>(i + 1));
+    CHECK((s.code == S::OK || s.code == S::OK_APPROXIMATE || s.code == S::DEADLINE_MISSED || s.code == S::ERR_PLANNER));
+    CHECK(d.answers.trajectories[i].source_seq == s.source_seq);
+    CHECK(d.answers.trajectories[i].type == (s.code == S::ERR_PLANNER ? T::TYPE_FALLBACK : T::TYPE_NORMAL));
+  }
+}

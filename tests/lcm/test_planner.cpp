@@ -173,3 +173,33 @@ TEST_CASE("a deadline already past still returns at once", "[lcm][planner]") {
          out->code == S::OK_APPROXIMATE));
   if (out->code == S::DEADLINE_MISSED) CHECK(out->has_ego_plan);
 }
+
+TEST_CASE("every solver the daemon offers plans paper case 1", "[lcm][planner]") {
+  for (const char* kind : {"best-response", "auto", "exhaustive", "ibr"}) {
+    DYNAMIC_SECTION(kind) {
+      PlannerOptions po;
+      po.ego_strategies = po.opp_strategies = 20;
+      po.solver = kind;
+      std::string error;
+      auto planner = Planner::create(po, &error);
+#ifndef GNEP_LCMD_HAVE_SOLVER
+      if (std::string(kind) != "best-response" && std::string(kind) != "auto") {
+        CHECK_FALSE(planner);
+        return;
+      }
+#endif
+      INFO(error);
+      REQUIRE(planner);
+      auto out = std::make_unique<PlanOutcome>();
+      planner->plan(snapshot_of(paper_list(1, wall_utime())), MonoClock::now() + std::chrono::seconds(5), *out);
+      INFO(out->message.data());
+      CHECK(out->code < 100);
+      CHECK(out->has_ego_plan);
+    }
+  }
+  PlannerOptions bad;
+  bad.solver = "simulated-annealing";
+  std::string error;
+  CHECK_FALSE(Planner::create(bad, &error));
+  CHECK_FALSE(error.empty());
+}

@@ -49,7 +49,8 @@ class Intersection {
   double lane_width() const noexcept { return spec_.lane_width; }
 
   // Arm a route leaves on, and its reference path (approach, turn, exit), with the path's
-  // landmarks (turn begin/end, centre) set. Curvature is continuous, zero at both joins.
+  // landmarks (turn begin/end, centre) set. The turn is a septic Hermite curve: curvature and its
+  // slope are continuous, and zero at both joins.
   int exit_arm(const Route& route) const noexcept;
   Expected<ReferencePath> reference_path(const Route& route) const;
 

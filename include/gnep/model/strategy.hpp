@@ -12,8 +12,8 @@ namespace gnep {
 
 inline constexpr int kPathKnots = 3;  // lateral-offset control points per path
 
-// Lateral offsets [m] (> 0 left) at the knots of the agent's route (see AgentSpec::knots), joined
-// by quintic smootherstep blends: C2 with zero slope at every knot.
+// Lateral offsets [m] (> 0 left) at the knots of the agent's route (see AgentSpec::knot_s), joined
+// by septic smoothstep blends: C3 with zero slope at every knot.
 struct PathParams {
   std::array<double, kPathKnots> offsets{{0.0, 0.0, 0.0}};
 };
