@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# The whole test suite, from a fresh clone: dependencies, then three builds and their tests.
+#   1. Release, warnings as errors, LCM on: every test (ctest), then the bench's quick run.
+#   2. AddressSanitizer + UndefinedBehaviorSanitizer: every test again.
+#   3. ThreadSanitizer: the solver tests (the two-thread PSO) and the daemon's threaded tests.
+# Build trees go to build/{release,asan,tsan}. GNEP_TEST_SKIP_SANITIZERS=1 runs step 1 only.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh --all
+jobs=${GNEP_JOBS:-2}
+configure() {  # dir, extra cmake args...
+  local dir=$1; shift
+  cmake -S . -B "$dir" -G Ninja -DGNEP_BUILD_LCM=ON -DGNEP_WARNINGS_AS_ERRORS=ON "$@" >/dev/null
+  cmake --build "$dir" -j "$jobs"
+}
+step() { echo; echo "=== $* ==="; }
+
+step "release build and tests"
+configure build/release -DCMAKE_BUILD_TYPE=Release
+ctest --test-dir build/release -j "$jobs" --output-on-failure --timeout 900
+if [ -x build/release/bench/gnep-bench ]; then
+  step "bench, quick (certification must hold; timing is reported, not asserted here)"
+  build/release/bench/gnep-bench --quick --no-timing-gate --json build/release/bench-quick.json
+fi
+if [ "${GNEP_TEST_SKIP_SANITIZERS:-0}" = 1 ]; then exit 0; fi
+
+step "AddressSanitizer + UndefinedBehaviorSanitizer build and tests"
+configure build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGNEP_SANITIZE=address,undefined -DGNEP_BUILD_BENCH=OFF
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build/asan -j "$jobs" --output-on-failure --timeout 1800
+
+step "ThreadSanitizer build and tests (solver, daemon threads)"
+configure build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGNEP_SANITIZE=thread -DGNEP_BUILD_BENCH=OFF
+TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
+  ctest --test-dir build/tsan -j "$jobs" --output-on-failure --timeout 1800 -R "test_solver|lcm: (daemon|planner)"
+echo
+echo "test.sh: all suites passed"
