@@ -354,6 +354,17 @@ void IntersectionGame::sample_agent(int i) noexcept {
 }
 
 bool IntersectionGame::pair_costs(int i, int j, int ki, int kj, double* cost_i, double* cost_j) const noexcept {
+  return pair_costs_impl<false>(i, j, ki, kj, cost_i, cost_j, nullptr);
+}
+
+bool IntersectionGame::pair_costs_counted(int i, int j, int ki, int kj, double* cost_i, double* cost_j,
+                                          BroadPhaseCounts* counts) const noexcept {
+  return pair_costs_impl<true>(i, j, ki, kj, cost_i, cost_j, counts);
+}
+
+template <bool kCount>
+bool IntersectionGame::pair_costs_impl(int i, int j, int ki, int kj, double* cost_i, double* cost_j,
+                                       BroadPhaseCounts* counts) const noexcept {
   const Bank& A = banks_[i];
   const Bank& B = banks_[j];
   const int T = steps_;
@@ -376,12 +387,15 @@ bool IntersectionGame::pair_costs(int i, int j, int ki, int kj, double* cost_i, 
   for (int w = 0; w < windows_; ++w) {
     const double* p = wa + 4 * w;
     const double* q = wb + 4 * w;
-    if (p[1] < q[0] || q[1] < p[0] || p[3] < q[2] || q[3] < p[2]) continue;
     const int t_end = std::min(T, (w + 1) * kWindow);
+    if constexpr (kCount) counts->steps += t_end - w * kWindow;
+    if (p[1] < q[0] || q[1] < p[0] || p[3] < q[2] || q[3] < p[2]) continue;
+    if constexpr (kCount) counts->window_steps += t_end - w * kWindow;
     for (int t = w * kWindow; t < t_end; ++t) {
       const double dx = B.x[bj + t] - A.x[ai + t], dy = B.y[bj + t] - A.y[ai + t];
       const double d2 = dx * dx + dy * dy;
       if (d2 < rfp2) {
+        if constexpr (kCount) ++counts->box_tests;
         const double sep = box_separation(A.x[ai + t], A.y[ai + t], A.c[ai + t], A.s[ai + t], hli, hwi, B.x[bj + t],
                                           B.y[bj + t], B.c[bj + t], B.s[bj + t], hlj, hwj);
         if (sep < 0.0) return false;
@@ -389,6 +403,7 @@ bool IntersectionGame::pair_costs(int i, int j, int ki, int kj, double* cost_i, 
       const double wt = (t == 0 || t == T - 1) ? 0.5 * dt : dt;
       const double ri = A.radius[gai + t] + B.radius[gbi + t];
       if (d2 < mci * mci * ri * ri) {
+        if constexpr (kCount) ++counts->ellipse_steps;
         const double mu = contact_scale_if_below(dx, dy, A.shape[gai + t], B.shape[gbi + t], mci);
         prox_i = std::max(prox_i, proximity_term(mu, mci));
         ov_i += wt * overlap_term(mu);

@@ -103,6 +103,12 @@ class IntersectionGame {
   // Hot path: weighted interaction costs P_i(ki, kj) and P_j(kj, ki); false if the footprints
   // collide (the pair is infeasible; costs then undefined). No allocation, thread-safe.
   bool pair_costs(int i, int j, int ki, int kj, double* cost_i, double* cost_j) const noexcept;
+  // The same, counting what the broad phase let through (for the bench; not for the hot path).
+  struct BroadPhaseCounts {
+    long long steps = 0, window_steps = 0, box_tests = 0, ellipse_steps = 0;
+  };
+  bool pair_costs_counted(int i, int j, int ki, int kj, double* cost_i, double* cost_j,
+                          BroadPhaseCounts* counts) const noexcept;
   // The same pair with its raw terms (no culling of the minimum separation search).
   PairTerms pair_terms(int i, int j, int ki, int kj) const noexcept;
 
@@ -140,6 +146,9 @@ class IntersectionGame {
     int used = 0;  // points filled this cycle (as far as any strategy can drive)
   };
 
+  template <bool kCount>
+  bool pair_costs_impl(int i, int j, int ki, int kj, double* cost_i, double* cost_j,
+                       BroadPhaseCounts* counts) const noexcept;
   Errc validate_state(int i, const AgentState& st) const noexcept;
   void sample_agent(int i) noexcept;
   void build_path_table(int i, int p) noexcept;
