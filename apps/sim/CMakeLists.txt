@@ -9,6 +9,7 @@ add_library(gnep_sim STATIC
   gnep_sim/exhaustive_gne.cpp
   gnep_sim/gnep_planner.cpp
   gnep_sim/scenario.cpp
+  gnep_sim/setup_cache.cpp
   gnep_sim/scenario_json.cpp
   gnep_sim/closed_loop.cpp
   gnep_sim/summary.cpp

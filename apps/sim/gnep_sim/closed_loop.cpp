@@ -1,6 +1,7 @@
 #include "gnep_sim/closed_loop.hpp"
 
 #include "gnep_sim/rule_planners.hpp"
+#include "gnep_sim/setup_cache.hpp"
 
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
@@ -106,15 +107,14 @@ RunRecord run_closed_loop(const SimScenario& sc, PlannerKind kind, std::uint64_t
   const int substeps = static_cast<int>(std::lround(cfg.plan_period / cfg.sim_dt));
   if (substeps < 1 || std::fabs(substeps * cfg.sim_dt - cfg.plan_period) > 1e-9)
     throw std::runtime_error("sim.plan_period must be a whole multiple of sim.sim_dt");
-  auto inter = gnep::Intersection::create(sc.game.intersection);
-  if (!inter) throw std::runtime_error(inter.error().message);
+  const gnep::Intersection& inter = cached_intersection(sc.game.intersection);
   const gnep::AgentSpec& ae = sc.game.agents[0];
   const gnep::AgentSpec& ao = sc.game.agents[1];
-  auto pe = inter->reference_path(ae.route), po = inter->reference_path(ao.route);
+  auto pe = inter.reference_path(ae.route), po = inter.reference_path(ao.route);
   if (!pe || !po) throw std::runtime_error("scenario " + sc.name + ": bad route");
   const gnep::ReferencePath& path_e = pe.value();
   const gnep::ReferencePath& path_o = po.value();
-  const ConflictIntervals zone_e = conflict_intervals(inter.value(), path_e, ae.vehicle, path_o, ao.vehicle);
+  const ConflictIntervals zone_e = conflict_intervals(inter, path_e, ae.vehicle, path_o, ao.vehicle);
   const ConflictIntervals zone_o = swapped(zone_e);
 
   Actuators act;

@@ -1,5 +1,7 @@
 #include "gnep_sim/gnep_planner.hpp"
 
+#include "gnep_sim/setup_cache.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -28,9 +30,7 @@ GnepPlanner::~GnepPlanner() = default;
 
 GnepPlanner::GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64_t seed)
     : kind_(kind), seed_(seed), deadline_ms_(sc.sim.deadline_ms) {
-  auto g = gnep::IntersectionGame::create(sc.game);
-  if (!g) throw std::runtime_error("scenario " + sc.name + ": " + g.error().message);
-  games_[0] = std::move(g.value());
+  games_[0] = cached_game(sc.game);
   std::array<double, gnep::kPathKnots> knots[2][2];
   for (int i = 0; i < 2; ++i) {
     knots[i][0] = games_[0].agent(i).knot_s;  // resolved by create
@@ -41,10 +41,12 @@ GnepPlanner::GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64
     gnep::ScenarioSpec spec = sc.game;
     spec.agents[0].knot_s = knots[0][v / 2];
     spec.agents[1].knot_s = knots[1][v % 2];
-    auto gv = gnep::IntersectionGame::create(spec);
-    if (!gv) throw std::runtime_error("scenario " + sc.name + " (knot phase): " + gv.error().message);
-    games_[v] = std::move(gv.value());
+    games_[v] = cached_game(spec);
   }
+  // The cached games hold some earlier run's states: start from this scenario's.
+  const gnep::AgentState init[2] = {sc.game.agents[0].initial, sc.game.agents[1].initial};
+  for (gnep::IntersectionGame& g : games_)
+    if (g.set_states(init, 2) != gnep::Errc::kOk) throw std::runtime_error("scenario " + sc.name + ": bad initial states");
   if (kind_ == GameSolverKind::kPso) {
 #if GNEP_SIM_HAVE_SOLVER
     gnep::SolverOptions opt;
@@ -94,9 +96,16 @@ int GnepPlanner::constant_speed_strategy(const gnep::IntersectionGame& g, double
   return best;
 }
 
+double GnepPlanner::check_gap(const gnep::IntersectionGame& g, int k_ego, int k_opp) const noexcept {
+  const int steps = std::min(g.num_steps(), static_cast<int>(std::lround(kCheckHorizon / g.dt())) + 1);
+  double gap = 1e9;
+  for (int t = 0; t < steps; ++t)
+    gap = std::min(gap, gnep::box_separation(g.footprint(0, k_ego, t), g.footprint(1, k_opp, t)));
+  return gap;
+}
+
 bool GnepPlanner::safe_against(const gnep::IntersectionGame& g, int k_ego, int k_opp) const noexcept {
-  const gnep::PairTerms t = g.pair_terms(0, 1, k_ego, k_opp);
-  return t.feasible && t.min_separation >= kCheckMargin;
+  return check_gap(g, k_ego, k_opp) >= kCheckMargin;
 }
 
 int GnepPlanner::safety_check(const gnep::IntersectionGame& g, int k_ego, int k_opp, int k_cv) const noexcept {
@@ -105,10 +114,10 @@ int GnepPlanner::safety_check(const gnep::IntersectionGame& g, int k_ego, int k_
   double best_cost = 1e300, widest_gap = 0.0;
   for (int k = 0; k < g.num_strategies(0); ++k) {
     if (!g.unary_feasible(0, k)) continue;
-    const gnep::PairTerms cv = g.pair_terms(0, 1, k, k_cv);
+    const double cv_gap = check_gap(g, k, k_cv);
     double c0 = 0.0, c1 = 0.0;
     const bool with_eq = g.pair_costs(0, 1, k, k_opp, &c0, &c1);
-    if (with_eq && cv.feasible && cv.min_separation >= kCheckMargin) {
+    if (with_eq && cv_gap >= kCheckMargin) {
       const double q = g.unary_cost(0, k) + c0;
       if (q < best_cost) {
         best_cost = q;
@@ -116,7 +125,7 @@ int GnepPlanner::safety_check(const gnep::IntersectionGame& g, int k_ego, int k_
       }
     }
     // The strategy keeping the widest gap to both predictions (when none keeps the margin).
-    const double gap = std::min(cv.min_separation, g.pair_terms(0, 1, k, k_opp).min_separation);
+    const double gap = std::min(cv_gap, check_gap(g, k, k_opp));
     if (gap > widest_gap) {
       widest_gap = gap;
       widest = k;
@@ -205,7 +214,7 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
 #endif
   }
   ++cycle_;
-  if (ok && k_ego >= 0 && k_opp >= 0) {
+  if (ok && k_ego >= 0 && k_opp >= 0 && in.opp.v >= kCheckMinSpeed) {
     const int k_checked = safety_check(game, k_ego, k_opp, constant_speed_strategy(game, in.opp.v));
     if (k_checked != k_ego) r.status += k_checked < 0 ? "+unsafe" : "+checked";  // "+checked": Ego's strategy changed
     if (k_checked < 0) ok = false;
@@ -216,11 +225,22 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
     warm_[0] = k_ego;
     warm_[1] = k_opp;
     have_warm_ = true;
-    fill_plan(game, k_ego, k_opp, in, plan);
     r.ego_strategy = k_ego;
     r.opp_strategy = k_opp;
-    last_ = *plan;
-    last_time_ = in.time;
+    const double age = in.time - last_time_;
+    const bool same = k_ego == last_k_ && pe == last_phase_ && age < kPersist - 1e-9 && last_.size() > 0 &&
+                      std::fabs(interpolate(last_.t, last_.v, age) - in.ego.v) < kPersistTolerance;
+    if (same) {  // the same manoeuvre again: keep executing it instead of restarting it
+      *plan = last_;
+      for (double& t : plan->t) t -= age;
+      r.status += "+kept";
+    } else {
+      fill_plan(game, k_ego, k_opp, in, plan);
+      last_ = *plan;
+      last_time_ = in.time;
+      last_k_ = k_ego;
+      last_phase_ = pe;
+    }
   } else if (!interaction_infeasible(game) && in.time - last_time_ <= kReuseFor + 1e-9 && last_.size() > 0) {
     // A model failure (an agent has no strategy within its own limits): keep the last plan.
     have_warm_ = false;

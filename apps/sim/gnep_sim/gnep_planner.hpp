@@ -6,9 +6,13 @@
 //
 // Safety check (docs/sim.md): the equilibrium predicts what Opp would do at the equilibrium, and a
 // human may not do it. Ego's equilibrium strategy must also keep the footprints kCheckMargin
-// apart from Opp's constant-speed strategy (the feasible grid strategy nearest to "keeps its
+// apart, over the next kCheckHorizon, from Opp's constant-speed strategy (the feasible grid strategy nearest to "keeps its
 // speed and lane"); otherwise Ego takes its cheapest strategy (against the equilibrium Opp) that
 // does both, or else the one keeping the widest footprint gap to both predictions, or else brakes.
+//
+// Persistence: when the equilibrium keeps Ego's strategy, Ego keeps executing the plan it started
+// (up to kPersist) instead of restarting the strategy's speed ramp from the current state every
+// cycle, which would never let the ramp progress (the ramps start with zero jerk).
 //
 // Knot phases (a workaround, docs/sim.md): the game blends a strategy's lateral offset from the
 // current offset to the next path knot, and a knot only 0.5-5 m ahead makes that blend so sharp
@@ -54,6 +58,8 @@ class GnepPlanner final : public Planner {
   // Opp's strategy nearest to keeping its current speed on the lane centre.
   int constant_speed_strategy(const gnep::IntersectionGame& g, double v) const noexcept;
   bool safe_against(const gnep::IntersectionGame& g, int k_ego, int k_opp) const noexcept;
+  // Smallest footprint gap [m] of two strategies over the first kCheckHorizon.
+  double check_gap(const gnep::IntersectionGame& g, int k_ego, int k_opp) const noexcept;
   // The checked Ego strategy (k_ego if it passes), or -1 when none passes.
   int safety_check(const gnep::IntersectionGame& g, int k_ego, int k_opp, int k_cv) const noexcept;
   gnep::IntersectionGame& current() noexcept { return games_[2 * phase_[0] + phase_[1]]; }
@@ -64,6 +70,11 @@ class GnepPlanner final : public Planner {
   ExhaustiveGne exhaustive_;
   std::unique_ptr<LibrarySolver> pso_;
   static constexpr double kCheckMargin = 0.5;  // footprint gap to the constant-speed Opp [m]
+  static constexpr double kCheckHorizon = 3.0;  // checked time ahead [s]; later, Opp can react
+  static constexpr double kCheckMinSpeed = 0.5;  // a slower Opp waits: no check [m/s]
+  static constexpr double kPersist = 2.0;        // longest execution of one plan [s]
+  static constexpr double kPersistTolerance = 0.5;  // speed error that forces a fresh plan [m/s]
+  int last_k_ = -1, last_phase_ = -1;
   static constexpr double kReuseFor = 1.0;  // a failed cycle keeps the last plan this long [s]
   Plan last_;                                // the last equilibrium plan, times from its cycle
   double last_time_ = -1e9;                  // when last_ was made [s]

@@ -51,15 +51,15 @@ SimScenario paper_case(int which, GridSize grid) {
   if (case1) {
     // Both arrive together; the human, slightly ahead, claims the zone (assertive), slows for the
     // turn and accelerates out; Ego has to hold back.
-    ego.initial = {68.0, 0.0, 7.0, 0.0};
-    opp.initial = {70.5, 0.0, 6.5, 0.0};
+    ego.initial = {72.0, 0.0, 7.0, 0.0};
+    opp.initial = {75.0, 0.0, 6.5, 0.0};
     sc.human.desired_speed = 8.0;
     sc.human.assertiveness = 1.0;
     sc.human.critical_gap = 0.5;
   } else {
     // Opp far upstream: no immediate conflict.
-    ego.initial = {66.0, 0.0, 7.5, 0.0};
-    opp.initial = {45.0, 0.0, 8.0, 0.0};
+    ego.initial = {59.0, 0.0, 7.5, 0.0};
+    opp.initial = {40.0, 0.0, 8.0, 0.0};
     sc.human.desired_speed = 8.5;
   }
   return sc;
