@@ -141,6 +141,24 @@ RunRecord run_closed_loop(const SimScenario& sc, PlannerKind kind, std::uint64_t
   const double opp_begin = occupancy_begin(zone_o.self_enter, ao.vehicle), opp_end = occupancy_end(zone_o.self_exit, ao.vehicle);
   const double ego_goal = path_e.turn_end_s + cfg.completion_margin;
 
+  if (opt.keep_trace) {
+    RunMap& m = rec.map;
+    for (const gnep::Vec2& b : inter.boundary()) {
+      m.boundary_x.push_back(b.x());
+      m.boundary_y.push_back(b.y());
+    }
+    for (double s = 0.0; s <= path_e.length(); s += 0.5) {
+      const gnep::PathPoint a = path_e.at(s), b = path_o.at(s);
+      m.ego_path_x.push_back(a.x);
+      m.ego_path_y.push_back(a.y);
+      m.opp_path_x.push_back(b.x);
+      m.opp_path_y.push_back(b.y);
+    }
+    const gnep::PathPoint e0 = path_e.at(zone_e.self_enter), e1 = path_e.at(zone_e.self_exit);
+    const gnep::PathPoint o0 = path_o.at(zone_o.self_enter), o1 = path_o.at(zone_o.self_exit);
+    m.ego_zone[0] = e0.x; m.ego_zone[1] = e0.y; m.ego_zone[2] = e1.x; m.ego_zone[3] = e1.y;
+    m.opp_zone[0] = o0.x; m.opp_zone[1] = o0.y; m.opp_zone[2] = o1.x; m.opp_zone[3] = o1.y;
+  }
   Frenet fe = project_local(path_e, ego.state().x, ego.state().y, ego.state().yaw, ae.initial.s);
   Frenet fo = project_local(path_o, opp.state().x, opp.state().y, opp.state().yaw, ao.initial.s);
   std::vector<double>& solver_ms = rec.cycle_ms;

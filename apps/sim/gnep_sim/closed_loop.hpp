@@ -38,11 +38,20 @@ struct RunOptions {
   GameSolverKind solver = default_game_solver();
 };
 
+// The static picture of a run, for drawing: road boundary, both reference paths and the
+// conflict zone's entry/exit points on each path.
+struct RunMap {
+  std::vector<double> boundary_x, boundary_y;
+  std::vector<double> ego_path_x, ego_path_y, opp_path_x, opp_path_y;
+  double ego_zone[4] = {0, 0, 0, 0}, opp_zone[4] = {0, 0, 0, 0};  // entry x, y, exit x, y [m]
+};
+
 struct RunRecord {
   RunSummary summary;
   std::vector<TraceRow> rows;
   std::vector<Plan> plans;  // the plan of every cycle (keep_trace only)
   std::vector<double> cycle_ms;  // planning time of every cycle [ms]
+  RunMap map;                    // keep_trace only
 };
 
 // Throws std::runtime_error on a scenario that cannot be set up.

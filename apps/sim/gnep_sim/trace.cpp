@@ -32,6 +32,18 @@ bool write_trace(const RunRecord& rec, const std::string& stem) {
                  static_cast<long long>(r.result.evaluations), r.result.ego_strategy, r.result.opp_strategy,
                  r.human_yielding ? 1 : 0, r.human_offset_target);
   }
+  File mf(std::fopen((stem + "_map.csv").c_str(), "w"));
+  if (!mf) return false;
+  std::fprintf(mf.get(), "layer,k,x,y\n");
+  auto layer = [&](const char* name, const std::vector<double>& xs, const std::vector<double>& ys) {
+    for (std::size_t k = 0; k < xs.size(); ++k) std::fprintf(mf.get(), "%s,%zu,%.4f,%.4f\n", name, k, xs[k], ys[k]);
+  };
+  const RunMap& m = rec.map;
+  layer("boundary", m.boundary_x, m.boundary_y);
+  layer("ego_path", m.ego_path_x, m.ego_path_y);
+  layer("opp_path", m.opp_path_x, m.opp_path_y);
+  layer("ego_zone", {m.ego_zone[0], m.ego_zone[2]}, {m.ego_zone[1], m.ego_zone[3]});
+  layer("opp_zone", {m.opp_zone[0], m.opp_zone[2]}, {m.opp_zone[1], m.opp_zone[3]});
   File pf(std::fopen((stem + "_plans.csv").c_str(), "w"));
   if (!pf) return false;
   std::fprintf(pf.get(), "cycle,t,who,k,tau,x,y,yaw,v\n");
