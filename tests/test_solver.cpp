@@ -224,6 +224,22 @@ TEST_CASE("a warm start from the last cycle's equilibrium certifies at once", "[
   Profile bad{999, 0};
   req.warm_start = &bad;
   CHECK(s->solve(g, req).status == SolveStatus::kInvalidInput);
+  // Across a change of grid: the equilibrium mapped onto a finer grid seeds the swarm.
+  const IntersectionGame coarse = make(paper_scenario(PaperCase::kSimultaneousCrossing, 50, 50));
+  const SolveResult rc = fixtures::solve(coarse, SolverKind::kPso);
+  REQUIRE(rc.status == SolveStatus::kCertified);
+  const IntersectionGame fine = make(paper_scenario(PaperCase::kSimultaneousCrossing, 160, 160));
+  const Profile mapped = map_profile(coarse, rc.profile, fine);
+  for (int i = 0; i < 2; ++i) {
+    const Strategy& a = coarse.grid(i).strategies[rc.profile[i]];
+    const Strategy& b = fine.grid(i).strategies[mapped[i]];
+    CHECK(std::fabs(a.speed.v_target - b.speed.v_target) <= 0.5);
+    CHECK(std::fabs(a.path.offsets[1] - b.path.offsets[1]) <= 0.31);
+  }
+  auto sf = Solver::create(fine, SolverOptions{});
+  SolveRequest rq;
+  rq.warm_start = &mapped;
+  CHECK(sf->solve(fine, rq).status == SolveStatus::kCertified);
 }
 
 TEST_CASE("three players: PSO certifies wherever exhaustive finds an equilibrium", "[solver][n-player]") {

@@ -127,6 +127,10 @@ Expected<IntersectionGame> IntersectionGame::create(const ScenarioSpec& spec, co
     b.terms.assign(K, UnaryTerms{});
     b.constraints.assign(K, UnaryConstraints{});
     b.feasible.assign(K, 0);
+    g.speed_tables_.resize(n);
+    g.speed_tables_[i].resize(g.grids_[i].speeds.size());
+    for (SpeedTable& sp : g.speed_tables_[i])
+        for (auto* arr : {&sp.v, &sp.a, &sp.j, &sp.progress}) arr->assign(steps, 0.0);
     g.path_tables_[i].resize(g.grids_[i].paths.size());
     for (PathTable& pt : g.path_tables_[i]) {
       pt.n = g.table_points_;
@@ -169,6 +173,7 @@ Errc IntersectionGame::set_states(const AgentState* states, int count) noexcept 
   for (int i = 0; i < count; ++i) states_[i] = states[i];
   for (int i = 0; i < count; ++i) {
     for (int p = 0; p < static_cast<int>(path_tables_[i].size()); ++p) build_path_table(i, p);
+    for (int q = 0; q < static_cast<int>(speed_tables_[i].size()); ++q) build_speed_table(i, q);
     sample_agent(i);
   }
   return Errc::kOk;
@@ -237,6 +242,25 @@ void IntersectionGame::build_path_table(int i, int p) noexcept {
   }
 }
 
+void IntersectionGame::build_speed_table(int i, int q) noexcept {
+  const AgentState& st = states_[i];
+  const SpeedParams& sp = grids_[i].speeds[q];
+  SpeedTable& tb = speed_tables_[i][q];
+  const double dt = spec_.horizon.dt;
+  double sigma = 0.0;
+  for (int t = 0; t < steps_; ++t) {
+    const SpeedSample s = speed_at(sp, st.v, st.a, t_[t]);
+    if (t > 0) {  // Simpson's rule over [t-1, t]
+      const double vm = speed_at(sp, st.v, st.a, t_[t] - 0.5 * dt).v;
+      sigma += dt * (tb.v[t - 1] + 4.0 * vm + s.v) / 6.0;
+    }
+    tb.v[t] = s.v;
+    tb.a[t] = s.a;
+    tb.j[t] = s.j;
+    tb.progress[t] = sigma;
+  }
+}
+
 void IntersectionGame::sample_agent(int i) noexcept {
   const AgentSpec& a = agents_[i];
   const AgentState& st = states_[i];
@@ -248,20 +272,15 @@ void IntersectionGame::sample_agent(int i) noexcept {
   const double r_fp = a.vehicle.half_diagonal();
   const double goal_s = paths_[i].turn_end_s + a.completion_margin;
   for (int k = 0; k < K; ++k) {
-    const Strategy& strat = grid.strategies[k];
     const PathTable& tb = path_tables_[i][grid.path_index[k]];
+    const SpeedTable& spd = speed_tables_[i][grid.speed_index[k]];
     const std::size_t base = static_cast<std::size_t>(k) * T;
     UnaryTerms terms;
     UnaryConstraints cons{-1e9, -1e9, -1e9, -1e9, -1e9};
-    double sigma = 0.0;
     int j = 0;  // walking index into the path table
     for (int t = 0; t < T; ++t) {
-      const double time = t_[t];
-      const SpeedSample sp = speed_at(strat.speed, st.v, st.a, time);
-      if (t > 0) {  // Simpson's rule over [t-1, t]
-        const double vm = speed_at(strat.speed, st.v, st.a, time - 0.5 * dt).v;
-        sigma += dt * (b.v[base + t - 1] + 4.0 * vm + sp.v) / 6.0;
-      }
+      const SpeedSample sp{spd.v[t], spd.a[t], spd.j[t]};
+      const double sigma = spd.progress[t];
       while (j + 2 < tb.used && tb.sigma[j + 1] <= sigma) ++j;
       double x, y, yaw, c, s, kappa, dkappa, d, road;
       const double span = tb.sigma[j + 1] - tb.sigma[j];
@@ -508,6 +527,16 @@ OrientedBox IntersectionGame::footprint(int i, int k, int step) const noexcept {
   const Bank& b = banks_[i];
   const std::size_t q = static_cast<std::size_t>(k) * steps_ + step;
   return {b.x[q], b.y[q], b.yaw[q], 0.5 * agents_[i].vehicle.length, 0.5 * agents_[i].vehicle.width};
+}
+
+Profile map_profile(const IntersectionGame& from, const Profile& profile, const IntersectionGame& to) noexcept {
+  Profile out{};
+  const int n = std::min(from.num_agents(), to.num_agents());
+  for (int i = 0; i < n; ++i) {
+    const int k = std::clamp(profile[i], 0, from.num_strategies(i) - 1);
+    out[i] = to.grid(i).nearest(from.grid(i).strategies[k]);
+  }
+  return out;
 }
 
 std::size_t IntersectionGame::memory_bytes() const noexcept {

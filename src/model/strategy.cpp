@@ -91,8 +91,16 @@ Expected<StrategyGrid> StrategyGrid::build(const GridSpec& spec, int max_strateg
         pi = static_cast<int>(g.paths.size());
         g.paths.push_back(s.path);
       }
+      int si = -1;
+      for (std::size_t q = 0; q < g.speeds.size(); ++q)
+        if (g.speeds[q].v_target == s.speed.v_target && g.speeds[q].t_reach == s.speed.t_reach) si = static_cast<int>(q);
+      if (si < 0) {
+        si = static_cast<int>(g.speeds.size());
+        g.speeds.push_back(s.speed);
+      }
       g.strategies.push_back(s);
       g.path_index.push_back(pi);
+      g.speed_index.push_back(si);
     }
     g.num_axes = 1;
     g.axis_size = {n, 1, 1};
@@ -111,18 +119,40 @@ Expected<StrategyGrid> StrategyGrid::build(const GridSpec& spec, int max_strateg
     for (int q = 0; q < kPathKnots; ++q) p.offsets[q] = spec.path_amplitudes[ia] * spec.path_shape[q];
     g.paths.push_back(p);
   }
+  for (int iv = 0; iv < nv; ++iv)
+    for (int it = 0; it < nt; ++it) {
+      const SpeedParams sp{spec.target_speeds[iv], spec.reach_times[it]};
+      if (Error e = check_speed(sp, field + ".grid"); e.code != Errc::kOk) return e;
+      g.speeds.push_back(sp);
+    }
   for (int ia = 0; ia < na; ++ia)
     for (int iv = 0; iv < nv; ++iv)
       for (int it = 0; it < nt; ++it) {
-        Strategy s{g.paths[ia], {spec.target_speeds[iv], spec.reach_times[it]}};
-        if (Error e = check_speed(s.speed, field + ".grid"); e.code != Errc::kOk) return e;
-        g.strategies.push_back(s);
+        g.strategies.push_back(Strategy{g.paths[ia], g.speeds[iv * nt + it]});
         g.path_index.push_back(ia);
+        g.speed_index.push_back(iv * nt + it);
       }
   g.axis_size = {na, nv, nt};
   g.axis_stride = {nv * nt, nt, 1};
   g.num_axes = 3;
   return g;
+}
+
+int StrategyGrid::nearest(const Strategy& s) const noexcept {
+  int best = 0;
+  double best_d = 1e300;
+  for (int k = 0; k < size(); ++k) {
+    const Strategy& c = strategies[k];
+    double d = 0.0;
+    for (int q = 0; q < kPathKnots; ++q) {
+      const double e = (c.path.offsets[q] - s.path.offsets[q]) / 0.3;
+      d += e * e;
+    }
+    const double ev = c.speed.v_target - s.speed.v_target, et = c.speed.t_reach - s.speed.t_reach;
+    d += ev * ev + et * et;
+    if (d < best_d) { best_d = d; best = k; }
+  }
+  return best;
 }
 
 std::string StrategyGrid::label(int k) const {

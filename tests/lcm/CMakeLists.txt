@@ -68,6 +68,12 @@ if(GNEP_LCM_TYPES_JAR AND Java_JAVA_EXECUTABLE AND Java_JAVAC_EXECUTABLE)
   add_test(NAME "lcm: Java types (lcm-spy jar) decode the recorded log"
            COMMAND bash -c "mkdir -p '${gnep_lcm_work}/java' && '${Java_JAVAC_EXECUTABLE}' -nowarn -cp '${gnep_lcm_cp}' -d '${gnep_lcm_work}/java' '${CMAKE_CURRENT_SOURCE_DIR}/DecodeLog.java' && '${Java_JAVA_EXECUTABLE}' -cp '${gnep_lcm_cp}' DecodeLog '${gnep_lcm_work}/closed-loop-paper-case2.lcm'")
   set_tests_properties("lcm: Java types (lcm-spy jar) decode the recorded log" PROPERTIES
-                       LABELS lcm FIXTURES_REQUIRED gnep_lcm_log TIMEOUT 120)
+                       LABELS lcm FIXTURES_REQUIRED gnep_lcm_log FIXTURES_SETUP gnep_lcm_java TIMEOUT 120)
+  add_test(NAME "lcm: udpm lcm-logplayer replay answered list by list"
+           COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_log_replay.sh ${gnep_lcm_bin} ${gnep_lcm_work}
+                   ${Java_JAVA_EXECUTABLE} ${gnep_lcm_cp})
+  set_tests_properties("lcm: udpm lcm-logplayer replay answered list by list" PROPERTIES
+                       LABELS "lcm;udpm" FIXTURES_REQUIRED "gnep_lcm_log;gnep_lcm_java" SKIP_RETURN_CODE 77
+                       TIMEOUT 300 RUN_SERIAL ON)
   set_tests_properties("lcm: udpm closed loop, one paper-case2 scenario" PROPERTIES FIXTURES_SETUP gnep_lcm_log)
 endif()

@@ -1,6 +1,7 @@
 // Decodes every GNEP_* event of an lcm-logger file with the generated Java types (the jar that
 // lcm-spy loads): proves the Java fingerprints and decoders match the C++ ones.
-//   java -cp lcm.jar:gnep_lcmtypes.jar:. DecodeLog run.lcm
+//   java -cp lcm.jar:gnep_lcmtypes.jar:. DecodeLog run.lcm [CHANNEL=COUNT ...]
+// With CHANNEL=COUNT arguments the exit code also checks those exact event counts.
 import java.io.EOFException;
 import java.util.TreeMap;
 import lcm.logging.Log;
@@ -31,6 +32,16 @@ public class DecodeLog {
       }
     }
     System.out.println("java decoded " + decoded + ", failures " + failures);
-    System.exit(failures == 0 && decoded.size() == 4 ? 0 : 1);
+    boolean ok = failures == 0;
+    if (args.length == 1) ok &= decoded.size() == 4;
+    for (int i = 1; i < args.length; ++i) {
+      String[] kv = args[i].split("=");
+      int got = decoded.getOrDefault(kv[0], 0);
+      if (got != Integer.parseInt(kv[1])) {
+        System.out.println("expected " + args[i] + ", got " + got);
+        ok = false;
+      }
+    }
+    System.exit(ok ? 0 : 1);
   }
 }

@@ -70,6 +70,12 @@ struct ProfileReport {
   double min_scale = 1e9;         // smallest contact scale over pairs (agent 0's perspective)
 };
 
+class IntersectionGame;
+
+// A profile of one game mapped onto another game's grids (same agents): each agent's strategy
+// becomes the nearest one of the new grid. For warm starts when the grid changes.
+Profile map_profile(const IntersectionGame& from, const Profile& profile, const IntersectionGame& to) noexcept;
+
 class IntersectionGame {
  public:
   IntersectionGame() = default;
@@ -138,6 +144,9 @@ class IntersectionGame {
     std::vector<UnaryConstraints> constraints;
     std::vector<unsigned char> feasible;
   };
+  struct SpeedTable {  // one distinct speed profile sampled at every step: v, a, jerk, progress
+    std::vector<double> v, a, j, progress;
+  };
   struct PathTable {
     // Per reference-arc-length sample: driven arc length, pose, cos/sin of yaw, curvature and its
     // derivative, lateral offset, and the footprint's road margin (min over its corners) [m].
@@ -152,6 +161,7 @@ class IntersectionGame {
   Errc validate_state(int i, const AgentState& st) const noexcept;
   void sample_agent(int i) noexcept;
   void build_path_table(int i, int p) noexcept;
+  void build_speed_table(int i, int q) noexcept;
 
   ScenarioSpec spec_;
   std::vector<AgentSpec> agents_;
@@ -161,6 +171,7 @@ class IntersectionGame {
   std::vector<AgentState> states_;
   std::vector<Bank> banks_;
   std::vector<std::vector<PathTable>> path_tables_;
+  std::vector<std::vector<SpeedTable>> speed_tables_;
   std::vector<int> group_;          // perspective group of each agent (identical zones share one)
   std::vector<SafetyZone> group_zone_;
   std::vector<double> t_;           // sample times [s]

@@ -59,9 +59,15 @@ struct StrategyGrid {
   std::vector<Strategy> strategies;
   std::vector<int> path_index;           // which distinct path each strategy uses
   std::vector<PathParams> paths;         // the distinct paths
+  std::vector<int> speed_index;          // which distinct speed profile each strategy uses
+  std::vector<SpeedParams> speeds;       // the distinct speed profiles
   std::array<int, 3> axis_size{{1, 1, 1}};
   std::array<int, 3> axis_stride{{1, 1, 1}};
   int num_axes = 1;
+
+  // The strategy nearest to s (offsets scaled by 0.3 m, speeds by 1 m/s, times by 1 s): carries a
+  // warm start across a change of grid.
+  int nearest(const Strategy& s) const noexcept;
 
   static Expected<StrategyGrid> build(const GridSpec& spec, int max_strategies, const std::string& field);
   int size() const noexcept { return static_cast<int>(strategies.size()); }
