@@ -189,9 +189,11 @@ int parse_daemon_config(int argc, const char* const* argv, DaemonConfig& out, st
   app.add_option("--opp-strategies", out.planner.opp_strategies, "opponent's strategy grid size")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
-  app.add_option("--solver", out.planner.solver, "equilibrium solver: pso | pso-paper | ibr | exhaustive")
+  app.add_option("--solver", out.planner.solver,
+                 "equilibrium solver: auto (pso when built with gnep's solver) | pso | pso-paper | ibr | exhaustive | "
+                 "best-response")
       ->capture_default_str()
-      ->check(CLI::IsMember({"pso", "pso-paper", "ibr", "exhaustive"}));
+      ->check(CLI::IsMember({"auto", "pso", "pso-paper", "ibr", "exhaustive", "best-response"}));
   app.add_option("--solver-threads", out.planner.solver_threads, "solver threads (1 or 2)")
       ->capture_default_str()
       ->check(CLI::Range(1, 2));

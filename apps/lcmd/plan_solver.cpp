@@ -11,6 +11,12 @@ namespace gnep::lcmd {
 
 namespace {
 
+#ifdef GNEP_LCMD_HAVE_SOLVER
+constexpr bool kHaveGnepSolver = true;
+#else
+constexpr bool kHaveGnepSolver = false;
+#endif
+
 double elapsed_ms(MonoClock::time_point since) noexcept {
   return std::chrono::duration<double, std::milli>(MonoClock::now() - since).count();
 }
@@ -123,9 +129,17 @@ class BestResponseDuelSolver final : public DuelSolver {
 
 std::unique_ptr<DuelSolver> DuelSolver::create(const IntersectionGame& game, const std::string& kind, int threads,
                                                std::string* error) {
+  if (kind == "best-response" || (kind == "auto" && !kHaveGnepSolver)) {
+    (void)threads;
+    if (game.num_agents() != 2) {
+      if (error != nullptr) *error = "the duel solver needs a two-agent game";
+      return nullptr;
+    }
+    return std::make_unique<BestResponseDuelSolver>();
+  }
 #ifdef GNEP_LCMD_HAVE_SOLVER
   SolverOptions options;
-  if (!parse_solver_kind(kind.c_str(), &options.kind)) {
+  if (kind != "auto" && !parse_solver_kind(kind.c_str(), &options.kind)) {
     if (error != nullptr) *error = "unknown solver '" + kind + "' (pso, pso-paper, ibr, exhaustive)";
     return nullptr;
   }
@@ -138,13 +152,8 @@ std::unique_ptr<DuelSolver> DuelSolver::create(const IntersectionGame& game, con
   }
   return std::make_unique<PsoDuelSolver>(std::make_unique<Solver>(std::move(solver.value())));
 #else
-  (void)threads;
-  (void)kind;
-  if (game.num_agents() != 2) {
-    if (error != nullptr) *error = "the duel solver needs a two-agent game";
-    return nullptr;
-  }
-  return std::make_unique<BestResponseDuelSolver>();
+  if (error != nullptr) *error = "solver '" + kind + "': this build has no gnep::Solver (use best-response)";
+  return nullptr;
 #endif
 }
 

@@ -1,6 +1,7 @@
-// The two-player equilibrium solve of one planning cycle. Uses gnep::Solver (PSO) when the core
-// library has it (GNEP_LCMD_HAVE_SOLVER); until then an iterated best response over the whole
-// grids stands in (a fixed point of best responses is a pure equilibrium of the grid).
+// The two-player equilibrium solve of one planning cycle: gnep::Solver (pso, pso-paper, ibr,
+// exhaustive) when the core library has it (GNEP_LCMD_HAVE_SOLVER), or "best-response", an
+// iterated best response over the whole grids written here (a fixed point of best responses is a
+// pure equilibrium of the grid). "auto": pso when available, else best-response.
 #pragma once
 
 #include "snapshot.hpp"
