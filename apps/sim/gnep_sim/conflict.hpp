@@ -5,6 +5,8 @@
 #include <gnep/geometry/intersection.hpp>
 #include <gnep/model/vehicle.hpp>
 
+#include <algorithm>
+
 namespace gnep_sim {
 
 inline constexpr double kConflictLatMargin = 0.3;  // added to each car's half width [m]
@@ -13,6 +15,9 @@ struct ConflictIntervals {
   double self_enter = 0.0, self_exit = 0.0;    // on the own path [m]
   double other_enter = 0.0, other_exit = 0.0;  // on the other car's path [m]
   double self_point = 0.0, other_point = 0.0;  // the closest approach of the centre lines [m]
+  // Where a car that yields stops its centre [m]: its front 0.5 m before the wide zone (centre
+  // lines closer than the sum of the half diagonals: any footprint overlap happens inside it).
+  double self_stop = 0.0, other_stop = 0.0;
 };
 
 // Where the two centre lines come closer than the cars' half widths plus kConflictLatMargin each.
@@ -24,6 +29,7 @@ inline ConflictIntervals conflict_intervals(const gnep::Intersection& x, const g
   ConflictIntervals c;
   if (!z.exists) {
     c.self_enter = c.self_exit = c.other_enter = c.other_exit = c.self_point = c.other_point = 1e9;
+    c.self_stop = c.other_stop = 1e9;
     return c;
   }
   c.self_enter = z.a_enter;
@@ -32,11 +38,14 @@ inline ConflictIntervals conflict_intervals(const gnep::Intersection& x, const g
   c.other_exit = z.b_exit;
   c.self_point = self.project(z.point).s;
   c.other_point = other.project(z.point).s;
+  const gnep::ConflictZone wide = x.conflict_zone(self, vs.half_diagonal(), other, vo.half_diagonal());
+  c.self_stop = std::min(wide.a_enter, z.a_enter) - 0.5 * vs.length - 0.5;
+  c.other_stop = std::min(wide.b_enter, z.b_enter) - 0.5 * vo.length - 0.5;
   return c;
 }
 
 inline ConflictIntervals swapped(const ConflictIntervals& c) {
-  return {c.other_enter, c.other_exit, c.self_enter, c.self_exit, c.other_point, c.self_point};
+  return {c.other_enter, c.other_exit, c.self_enter, c.self_exit, c.other_point, c.self_point, c.other_stop, c.self_stop};
 }
 
 // Centre arc lengths at which a car of length L starts and stops occupying [enter, exit].

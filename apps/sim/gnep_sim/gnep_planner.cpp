@@ -111,7 +111,7 @@ bool GnepPlanner::safe_against(const gnep::IntersectionGame& g, int k_ego, int k
 int GnepPlanner::safety_check(const gnep::IntersectionGame& g, int k_ego, int k_opp, int k_cv) const noexcept {
   if (safe_against(g, k_ego, k_cv)) return k_ego;
   int best = -1, widest = -1;
-  double best_cost = 1e300, widest_gap = 0.0;
+  double best_cost = 1e300, widest_gap = -1e300;
   for (int k = 0; k < g.num_strategies(0); ++k) {
     if (!g.unary_feasible(0, k)) continue;
     const double cv_gap = check_gap(g, k, k_cv);

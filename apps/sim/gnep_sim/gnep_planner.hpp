@@ -8,7 +8,8 @@
 // human may not do it. Ego's equilibrium strategy must also keep the footprints kCheckMargin
 // apart, over the next kCheckHorizon, from Opp's constant-speed strategy (the feasible grid strategy nearest to "keeps its
 // speed and lane"); otherwise Ego takes its cheapest strategy (against the equilibrium Opp) that
-// does both, or else the one keeping the widest footprint gap to both predictions, or else brakes.
+// does both, or else the one keeping the widest footprint gap to both predictions (never a blind
+// brake: inside the zone, stopping is what the human would hit).
 //
 // Persistence: when the equilibrium keeps Ego's strategy, Ego keeps executing the plan it started
 // (up to kPersist) instead of restarting the strategy's speed ramp from the current state every

@@ -21,7 +21,7 @@ HumanDriver::HumanDriver(const HumanParams& p, const gnep::ReferencePath& path, 
   offset_ = std::clamp(p_.lateral_sigma * normal_(rng_), -kOffsetLimit, kOffsetLimit);
 }
 
-double HumanDriver::stop_s() const noexcept { return occupancy_begin(zone_.self_enter, self_) - 0.5; }
+double HumanDriver::stop_s() const noexcept { return zone_.self_stop; }
 
 HumanDriver::Seen HumanDriver::perceived(double t) const noexcept {
   // The newest sample at least reaction_time old (or the oldest kept).
@@ -56,9 +56,10 @@ void HumanDriver::decide(const Frenet& self, double v, const Seen& other) noexce
     committed_ = true;
     return;
   }
-  // Committed once inside, or when it could no longer stop before the line with hard braking.
+  // Committed once inside, or when it could no longer stop before the line with hard braking
+  // (between the line and the zone it can still stop).
   const double to_line = stop_s() - self.s;
-  if (self.s >= my_begin || (!yielding_ && v * v > 2.0 * p_.max_decel * std::max(to_line, 0.0))) committed_ = true;
+  if (self.s >= my_begin || (!yielding_ && to_line > 0.0 && v * v > 2.0 * p_.max_decel * to_line)) committed_ = true;
   if (committed_) {
     yielding_ = false;
     return;
@@ -67,7 +68,8 @@ void HumanDriver::decide(const Frenet& self, double v, const Seen& other) noexce
     yielding_ = false;
     return;
   }
-  const double my_in = std::max(my_begin - self.s, 0.0) / std::max(v, 0.5);
+  // Its own times assume it drives at least kGoSpeed (it accelerates once it decides to go).
+  const double my_in = std::max(my_begin - self.s, 0.0) / std::max(v, kGoSpeed);
   const double my_out = (my_end - self.s) / std::max(v, kGoSpeed);
   const bool other_inside = other.s >= o_begin;
   const double o_in = other_inside ? 0.0 : (other.v < 0.3 ? kInf : (o_begin - other.s) / other.v);

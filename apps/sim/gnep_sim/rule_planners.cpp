@@ -10,7 +10,6 @@ namespace gnep_sim {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPreview = 40.0, kPreviewStep = 0.5;  // curve-speed anticipation [m]
-constexpr double kStopGap = 0.5;                       // front bumper to the zone when stopped [m]
 
 // First time the plan's arc length reaches s_target, extrapolated at the last speed.
 double time_to_reach(const Plan& p, double s_target) noexcept {
@@ -58,8 +57,7 @@ double RulePlanner::go_accel(double s, double v) const noexcept {
 }
 
 double RulePlanner::stop_accel(double s, double v) const noexcept {
-  const double line = occupancy_begin(zone_.self_enter, ego_) - kStopGap;
-  const double dist = line - s;
+  const double dist = zone_.self_stop - s;
   if (dist <= 0.05) return -p_.max_decel;
   const double v_ref = std::min(nominal_speed(s), std::sqrt(2.0 * p_.decel * dist));
   double a = p_.speed_gain * (v_ref - v);
@@ -97,9 +95,11 @@ PlanResult RulePlanner::plan(const PlannerInput& in, Plan* out) {
   if (kind_ == RuleKind::kConstantSpeed) {
     r.status = "go";
   } else {
-    const double line = occupancy_begin(zone_.self_enter, ego_) - kStopGap;
-    if (!committed_ && (s0 >= occupancy_begin(zone_.self_enter, ego_) ||
-                        (going_ && v0 * v0 > 2.0 * p_.max_decel * std::max(line - s0, 0.0))))
+    const double line = zone_.self_stop;
+    // Committed while going once inside the zone or unable to stop before it (a yielding car that
+    // crept past its line stays stopped).
+    if (!committed_ && going_ &&
+        (s0 >= occupancy_begin(zone_.self_enter, ego_) || (s0 < line && v0 * v0 > 2.0 * p_.max_decel * (line - s0))))
       committed_ = true;
     const bool clear = committed_ || opp_clear(in) || s0 >= occupancy_end(zone_.self_exit, ego_);
     going_ = clear || (kind_ == RuleKind::kGapAcceptance && gap_ok(in, *out));

@@ -35,7 +35,7 @@ struct HumanParams {
 struct SimSettings {
   double plan_period = 0.1;        // planner cycle [s]
   double sim_dt = 0.02;            // integration step [s] (plan_period must be a multiple)
-  double duration = 16.0;          // simulated time [s]
+  double duration = 25.0;          // simulated time [s] (runs end 1 s after both cars are done)
   double completion_margin = 0.0;  // Ego completes the turn this far past the turn's end [m]
   double stop_speed = 0.1;         // Ego "came to rest" below this speed [m/s]
   double deadline_ms = 0.0;        // solver deadline per cycle; 0 = none (deterministic)
