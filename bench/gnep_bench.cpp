@@ -55,25 +55,37 @@ gnep::SolverOptions options_for(SolverKind kind, int threads) {
 json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 void write_convergence(const gnep::IntersectionGame& game, int threads, std::uint64_t seed, const std::string& path) {
-  std::vector<std::vector<double>> cols;
+  struct Trace {
+    std::vector<double> best, mean, exact, evals;
+  };
+  std::vector<Trace> traces;
   int longest = 0;
   for (SolverKind kind : {SolverKind::kPso, SolverKind::kPsoPaper}) {
     auto s = gnep::Solver::create(game, options_for(kind, threads));
     gnep::SolveRequest req;
     req.seed = seed;
     s->solve(game, req);
-    cols.emplace_back(s->history_best(), s->history_best() + s->history_size());
-    cols.emplace_back(s->history_mean(), s->history_mean() + s->history_size());
-    longest = std::max(longest, s->history_size());
+    const int n = s->history_size();
+    Trace t;
+    t.best.assign(s->history_best(), s->history_best() + n);
+    t.mean.assign(s->history_mean(), s->history_mean() + n);
+    t.exact.assign(s->history_exact(), s->history_exact() + n);
+    for (int i = 0; i < n; ++i) t.evals.push_back(static_cast<double>(s->history_evaluations()[i]));
+    traces.push_back(t);
+    longest = std::max(longest, n);
   }
   std::ofstream out(path);
-  out << "iteration,pso_best_j_hat,pso_mean_j_hat,pso_paper_best_j_hat,pso_paper_mean_j_hat\n";
+  out << "iteration";
+  for (const char* who : {"pso", "pso_paper"})
+    out << ',' << who << "_best_j_hat," << who << "_mean_j_hat," << who << "_best_exact_j," << who << "_evaluations";
+  out << '\n';
   for (int it = 0; it < longest; ++it) {
     out << it;
-    for (const auto& c : cols) {
-      out << ',';
-      if (it < static_cast<int>(c.size()) && std::isfinite(c[it])) out << c[it];
-    }
+    for (const Trace& t : traces)
+      for (const auto* col : {&t.best, &t.mean, &t.exact, &t.evals}) {
+        out << ',';
+        if (it < static_cast<int>(col->size()) && std::isfinite((*col)[it])) out << (*col)[it];
+      }
     out << '\n';
   }
 }
@@ -84,7 +96,7 @@ int main(int argc, char** argv) {
   CLI::App app{"gnep-bench: the paper's Table I, side by side with the baselines"};
   int runs = 100, threads = 2;
   std::uint64_t seed = 1;
-  bool quick = false, no_gate = false;
+  bool quick = false, no_gate = false, convergence_only = false;
   std::string json_path, convergence_path;
   std::vector<int> cases{1, 2};
   app.add_option("--runs", runs, "runs per configuration (distinct seeds)")->check(CLI::Range(1, 100000));
@@ -95,8 +107,18 @@ int main(int argc, char** argv) {
   app.add_option("--json", json_path, "write the figures as JSON");
   app.add_option("--convergence", convergence_path, "write the convergence profile of use case 2 (160x160) as CSV");
   app.add_flag("--no-timing-gate", no_gate, "do not fail on p99 >= 50 ms (shared CI machines); certification still gates");
+  app.add_flag("--convergence-only", convergence_only, "only write the --convergence CSV");
   CLI11_PARSE(app, argc, argv);
   if (quick) runs = 5;
+  if (convergence_only) {
+    if (convergence_path.empty()) {
+      std::fprintf(stderr, "gnep-bench: --convergence-only needs --convergence FILE\n");
+      return 2;
+    }
+    auto game = gnep::IntersectionGame::create(gnep::paper_scenario(gnep::PaperCase::kEarlyCrossing, 160, 160));
+    write_convergence(game.value(), threads, seed, convergence_path);
+    return 0;
+  }
 
   std::vector<Config> configs;
   for (int c : cases)

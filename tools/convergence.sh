@@ -13,5 +13,5 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 mkdir -p "$(dirname "$out")"
 csv="${out%.png}.csv"
-"$build/bench/gnep-bench" --cases 2 --runs 1 --no-timing-gate --convergence "$csv" >/dev/null
+"$build/bench/gnep-bench" --convergence-only --convergence "$csv"
 "$venv/bin/python" tools/plot_convergence.py "$csv" "$out"

@@ -87,10 +87,13 @@ class BasicSolver {
   SolveResult solve(const Game& game, const SolveRequest& request) noexcept;
 
   const SolverOptions& options() const noexcept;
-  // Convergence profile of the last solve: global best J_hat and swarm mean J_hat per iteration.
+  // Convergence profile of the last solve, per iteration (after its certificate step): global best
+  // J_hat and swarm mean J_hat (pso, pso-paper).
   int history_size() const noexcept;
   const double* history_best() const noexcept;
   const double* history_mean() const noexcept;
+  const double* history_exact() const noexcept;  // smallest exact J known after each iteration (+inf: none)
+  const std::int64_t* history_evaluations() const noexcept;  // unique pair evaluations used so far
   // Distinct certified equilibria of the last solve (exhaustive: all pure GNE, up to the cap).
   int num_equilibria() const noexcept;
   const Profile& equilibrium(int e) const noexcept;

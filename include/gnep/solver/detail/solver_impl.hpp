@@ -34,7 +34,8 @@ struct BasicSolver<Game>::Impl {
   Profile gbest{};
   double gbest_val = detail::kInf;
   // History of the last solve, sized max_iterations.
-  std::vector<double> hist_best, hist_mean;
+  std::vector<double> hist_best, hist_mean, hist_exact;
+  std::vector<std::int64_t> hist_evals;
   int hist_n = 0;
   // Certified equilibria and the smallest exact J seen.
   std::vector<Profile> eq;
@@ -200,9 +201,7 @@ SolveResult BasicSolver<Game>::Impl::run_pso(const Game&, const SolveRequest& re
         std::copy(&PB[p * D], &PB[p * D] + D, G.begin());
       }
     }
-    hist_best[it] = gbest_val;
     hist_mean[it] = finite > 0 ? sum / finite : detail::kInf;
-    hist_n = it + 1;
     // Certify the global best. gnep's PSO follows exact best responses from it (the deviations J
     // finds steer the swarm); the paper's checks only profiles whose J_hat reached 0.
     const bool changed = !checked_any || !detail::same_profile(gbest, last_checked, n);
@@ -236,6 +235,10 @@ SolveResult BasicSolver<Game>::Impl::run_pso(const Game&, const SolveRequest& re
         }
       }
     }
+    hist_best[it] = gbest_val;
+    hist_exact[it] = best_exact_j;
+    hist_evals[it] = crit.evaluations();
+    hist_n = it + 1;
     if (certified && !opt.collect_equilibria) { ++it; break; }
     if (opt.collect_equilibria) {  // certify particles whose J_hat is 0, a few per iteration
       int checks = 0;
@@ -458,6 +461,8 @@ Expected<BasicSolver<Game>> BasicSolver<Game>::create(const Game& game, const So
   m.rng.assign(m.P, Rng{});
   m.hist_best.assign(o.max_iterations, 0.0);
   m.hist_mean.assign(o.max_iterations, 0.0);
+  m.hist_exact.assign(o.max_iterations, 0.0);
+  m.hist_evals.assign(o.max_iterations, 0);
   m.eq.assign(o.max_equilibria, Profile{});
   m.eq_total.assign(o.max_equilibria, 0.0);
   m.eq_ego.assign(o.max_equilibria, 0.0);
@@ -509,6 +514,10 @@ const double* BasicSolver<Game>::history_best() const noexcept { return impl_->h
 template <class Game>
 const double* BasicSolver<Game>::history_mean() const noexcept { return impl_->hist_mean.data(); }
 template <class Game>
+const double* BasicSolver<Game>::history_exact() const noexcept { return impl_->hist_exact.data(); }
+template <class Game>
+const std::int64_t* BasicSolver<Game>::history_evaluations() const noexcept { return impl_->hist_evals.data(); }
+template <class Game>
 int BasicSolver<Game>::num_equilibria() const noexcept { return std::min(impl_->n_eq, impl_->opt.max_equilibria); }
 template <class Game>
 const Profile& BasicSolver<Game>::equilibrium(int e) const noexcept { return impl_->eq[e]; }
@@ -516,7 +525,7 @@ template <class Game>
 std::size_t BasicSolver<Game>::workspace_bytes() const noexcept {
   const Impl& m = *impl_;
   return sizeof(Impl) + m.crit.bytes() + (m.X.size() + m.V.size() + m.PB.size() + m.G.size()) * sizeof(double) +
-         (m.cur_val.size() + m.pbest_val.size() + m.stall.size() + m.hist_best.size() + m.hist_mean.size() + m.eq_total.size() +
+         (m.cur_val.size() + m.pbest_val.size() + m.stall.size() + m.hist_best.size() + m.hist_mean.size() + m.hist_exact.size() + m.hist_evals.size() + m.eq_total.size() +
           m.eq_ego.size() + m.eq_j.size() + m.br_table.size()) * sizeof(double) +
          (m.cur.size() + m.pbest.size() + m.dev.size() + m.eq.size()) * sizeof(Profile) + m.rng.size() * sizeof(Rng);
 }
