@@ -6,5 +6,5 @@ target_link_libraries(test_sim PRIVATE gnep_sim Catch2::Catch2 gnep_internal_opt
 catch_discover_tests(test_sim TEST_PREFIX "test_sim: " PROPERTIES TIMEOUT 600)
 
 add_test(NAME sim_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:gnep-sim>
-         ${CMAKE_CURRENT_BINARY_DIR}/cli)
+         ${CMAKE_CURRENT_BINARY_DIR}/cli ${PROJECT_SOURCE_DIR}/scenarios)
 set_tests_properties(sim_cli PROPERTIES TIMEOUT 300)

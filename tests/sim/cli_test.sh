@@ -4,6 +4,7 @@
 set -euo pipefail
 SIM=$1
 OUT=$2
+SCENARIOS=${3:-}
 rm -rf "$OUT" && mkdir -p "$OUT"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
@@ -34,4 +35,9 @@ agg=$("$SIM" --scenario paper-case2 --planner constant-speed --runs 3 --seed 5 -
 printf '%s' "$agg" | grep -q '"table"' || fail "aggregate lacks the table"
 printf '%s' "$agg" | grep -q '"summaries"' || fail "aggregate lacks the summaries"
 [ -s "$OUT/mc/mc_table.md" ] || fail "missing mc_table.md"
+if [ -n "$SCENARIOS" ]; then  # the committed scenario files load and run
+  for f in "$SCENARIOS"/*.json; do
+    "$SIM" --scenario "$f" --planner constant-speed --json | grep -q '"collision"' || fail "scenario $f"
+  done
+fi
 echo "sim cli ok"
