@@ -29,9 +29,11 @@ configure build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGNEP_SANITIZE=address,u
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan -j "$jobs" --output-on-failure --timeout 1800
 
-step "ThreadSanitizer build and tests (solver, daemon threads)"
-configure build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGNEP_SANITIZE=thread -DGNEP_BUILD_BENCH=OFF
+step "ThreadSanitizer build and tests (the two-thread solver; the daemon's LCM and planner threads)"
+cmake -S . -B build/tsan -G Ninja -DGNEP_BUILD_LCM=ON -DGNEP_WARNINGS_AS_ERRORS=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DGNEP_SANITIZE=thread -DGNEP_BUILD_BENCH=OFF >/dev/null
+cmake --build build/tsan -j "$jobs" --target test_solver gnep_lcm_tests
 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
-  ctest --test-dir build/tsan -j "$jobs" --output-on-failure --timeout 1800 -R "test_solver|lcm: (daemon|planner)"
+  ctest --test-dir build/tsan -j "$jobs" --output-on-failure --timeout 1800 -R "^(test_solver|lcm:memq)"
 echo
 echo "test.sh: all suites passed"
