@@ -8,7 +8,8 @@ using Status = gnep_lcm::planner_status_t;
 
 void InputGate::check(InputSnapshot& in, std::int64_t now_utime) noexcept {
   if (in.code != Status::OK) return;
-  const double age_ms = static_cast<double>(now_utime - in.utime) * 1e-3;
+  // In double: a hostile utime (e.g. INT64_MIN) must not overflow the subtraction.
+  const double age_ms = (static_cast<double>(now_utime) - static_cast<double>(in.utime)) * 1e-3;
   if (age_ms > options_.stale_age_ms) {
     in.code = Status::ERR_STALE;
     in.detail = "utime older than --stale-ms";

@@ -148,7 +148,7 @@ void SimCar::step(double dt, std::int64_t now_utime) {
   scenario_t_ += dt;
   // Ego: follow the latest plan at the current time; before any plan, keep speed along the lane.
   if (have_plan_) {
-    const double tau = static_cast<double>(now_utime - plan_.source_utime) * 1e-6;
+    const double tau = (static_cast<double>(now_utime) - static_cast<double>(plan_.source_utime)) * 1e-6;
     const std::size_t n = plan_.t.size();
     if (tau <= plan_.t.front()) {
       ego_x_ = plan_.x.front(); ego_y_ = plan_.y.front(); ego_yaw_ = plan_.yaw.front();

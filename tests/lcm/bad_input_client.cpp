@@ -62,7 +62,7 @@ void publish(lcm_t* lcm, const std::vector<std::uint8_t>& bytes) {
 // A valid list must get a status with a plan code and a NORMAL (or FALLBACK) trajectory.
 void valid_round_trip(lcm_t* lcm, std::int64_t seq) {
   const std::size_t s0 = g_statuses.size();
-  publish(lcm, encode(paper_list(seq, wall_utime())));
+  publish(lcm, encode(paper_list(seq, kNow)));
   const int i = next_status(lcm, s0);
   expect(i >= 0, "a valid list got a status");
   if (i < 0) return;
@@ -89,7 +89,7 @@ int main() {
   // Before any valid list: a refused input gets its code and an ESTOP (no ego state known).
   {
     const std::size_t s0 = g_statuses.size();
-    publish(lcm, bad_inputs(1, wall_utime(), 0)[0].bytes);
+    publish(lcm, bad_inputs(1, kNow, 0)[0].bytes);
     const int i = next_status(lcm, s0);
     expect(i >= 0 && g_statuses[static_cast<std::size_t>(i)].code == S::ERR_TRUNCATED, "first input: ERR_TRUNCATED");
     expect(i >= 0 && g_statuses[static_cast<std::size_t>(i)].trajectory_type == T::TYPE_ESTOP,
@@ -100,11 +100,11 @@ int main() {
   }
 
   std::int64_t seq = 1;
-  const std::size_t kinds = bad_inputs(1, wall_utime(), 0).size();
+  const std::size_t kinds = bad_inputs(1, kNow, 0).size();
   for (std::size_t k = 0; k < kinds; ++k) {
     valid_round_trip(lcm, seq);
     const std::int64_t last = seq++;
-    const BadInput bad = bad_inputs(seq, wall_utime(), last)[k];
+    const BadInput bad = bad_inputs(seq, kNow, last)[k];
     if (!bad.needs_gate_state) ++seq;
     const std::size_t s0 = g_statuses.size();
     publish(lcm, bad.bytes);
@@ -118,7 +118,7 @@ int main() {
 
   // A flood of 500 random messages (some with a valid fingerprint), then valid lists again.
   std::mt19937_64 rng(7);
-  const auto good = encode(paper_list(seq, wall_utime()));
+  const auto good = encode(paper_list(seq, kNow));
   for (int f = 0; f < 500; ++f) {
     std::vector<std::uint8_t> g = good;
     g.resize(rng() % (good.size() + 64));

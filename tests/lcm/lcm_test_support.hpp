@@ -11,6 +11,8 @@
 
 #include <cstdint>
 #include <limits>
+#include <map>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -29,10 +31,18 @@ inline gnep_lcm::object_t make_car(std::int64_t id, double x, double y, double y
   return o;
 }
 
-// The car of `agent` in the paper's case at arc length s [m] and speed v [m/s] on its route.
+// utime argument meaning "the wall clock when the message is complete" (building the first list
+// builds the map, which takes long under sanitizers: a utime taken before would be stale).
+inline constexpr std::int64_t kNow = -1;
+
+// A car on `route` at arc length s [m] and speed v [m/s] (paths cached per route).
 inline gnep_lcm::object_t car_on_route(const Intersection& map, const Route& route, std::int64_t id, double s,
                                        double v) {
-  const ReferencePath path = map.reference_path(route).value();
+  static std::map<std::pair<const Intersection*, int>, ReferencePath> cache;
+  const auto key = std::make_pair(&map, route.from_arm * 3 + static_cast<int>(route.manoeuvre));
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, map.reference_path(route).value()).first;
+  const ReferencePath& path = it->second;
   const PathPoint p = path.at(s);
   return make_car(id, p.x, p.y, wrap_angle(p.yaw), v);
 }
@@ -50,6 +60,7 @@ inline gnep_lcm::object_list_t paper_list(std::int64_t seq, std::int64_t utime, 
   m.ego = car_on_route(map, Route{kArmNorthEast, Manoeuvre::kLeft}, 1, ego_s, ego_v);
   if (with_opponent) m.objects.push_back(car_on_route(map, Route{kArmSouthWest, Manoeuvre::kLeft}, 2, opp_s, opp_v));
   m.num_objects = static_cast<std::int32_t>(m.objects.size());
+  if (utime == kNow) m.utime = wall_utime();
   return m;
 }
 
@@ -73,6 +84,7 @@ inline std::vector<BadInput> bad_inputs(std::int64_t seq, std::int64_t utime, st
   using S = gnep_lcm::planner_status_t;
   std::vector<BadInput> out;
   const auto valid = paper_list(seq, utime);
+  if (utime == kNow) utime = valid.utime;
   const std::vector<std::uint8_t> good = encode(valid);
 
   out.push_back({"truncated (half the bytes)", {good.begin(), good.begin() + static_cast<long>(good.size() / 2)},

@@ -70,7 +70,9 @@ for k in range(LISTS):
     msg.objects = [car_on_approach(2, 5 * math.pi / 4, 25.0 + 0.3 * k, 7.5)]  # arm 2 (SW)
     msg.num_objects = len(msg.objects)
     lc.publish("GNEP_OBJECT_LIST", msg.encode())
-    pump(0.05)
+    wait_until = time.time() + 3.0  # one list at a time: the answer first (or 3 s)
+    while time.time() < wait_until and not (msg.seq in statuses and msg.seq in trajectories):
+        pump(0.01)
 deadline = time.time() + 5.0
 while time.time() < deadline and not all(s in statuses and s in trajectories for s in range(1, LISTS + 1)):
     pump(0.05)

@@ -3,11 +3,15 @@
 # answering valid lists afterwards and stops cleanly on SIGINT.
 #   run_bad_inputs.sh BIN_DIR CLIENT WORK_DIR
 set -euo pipefail
+wait_listening() {  # the daemon prints "listening" once its games and solver are set up
+  for _ in $(seq 600); do grep -q "listening on" "$1" 2> /dev/null && return 0; sleep 0.2; done
+  echo "FAILED: gnep-lcmd did not start"; cat "$1"; exit 1
+}
 BIN=$1 CLIENT=$2 WORK=$3
 mkdir -p "$WORK"
-"$BIN/gnep-lcmd" --ego-strategies 30 --opp-strategies 30 > "$WORK/lcmd-bad-inputs.out" 2>&1 &
+"$BIN/gnep-lcmd" --ego-strategies 30 --opp-strategies 30 --deadline-ms 400 > "$WORK/lcmd-bad-inputs.out" 2>&1 &
 DAEMON=$!
-sleep 1.5
+wait_listening "$WORK/lcmd-bad-inputs.out"
 set +e
 "$CLIENT"
 RC=$?

@@ -3,6 +3,10 @@
 # loopback, inside a network namespace of their own; lcm-logger records the run.
 #   run_closed_loop.sh BIN_DIR WORK_DIR SCENARIO LISTS
 set -euo pipefail
+wait_listening() {  # the daemon prints "listening" once its games and solver are set up
+  for _ in $(seq 600); do grep -q "listening on" "$1" 2> /dev/null && return 0; sleep 0.2; done
+  echo "FAILED: gnep-lcmd did not start"; cat "$1"; exit 1
+}
 BIN=$1 WORK=$2 SCENARIO=$3 LISTS=$4
 mkdir -p "$WORK"
 LOG="$WORK/closed-loop-$SCENARIO.lcm"
@@ -10,7 +14,7 @@ rm -f "$LOG"
 "$BIN/gnep-lcmd" > "$WORK/lcmd-$SCENARIO.out" 2>&1 &
 DAEMON=$!
 if command -v lcm-logger > /dev/null; then lcm-logger -q -f "$LOG" > /dev/null 2>&1 & LOGGER=$!; else LOGGER=; fi
-sleep 1.5  # planner setup (games, solver) before the first list
+wait_listening "$WORK/lcmd-$SCENARIO.out"
 set +e
 "$BIN/gnep-sim-car" --scenario "$SCENARIO" --lists "$LISTS" --rate-hz 20 --json "$WORK/closed-loop-$SCENARIO.json"
 CAR=$?

@@ -4,6 +4,10 @@
 # answers, and the Java types check one status and one trajectory per replayed list.
 #   run_log_replay.sh BIN_DIR WORK_DIR JAVA CLASSPATH
 set -euo pipefail
+wait_listening() {  # the daemon prints "listening" once its games and solver are set up
+  for _ in $(seq 600); do grep -q "listening on" "$1" 2> /dev/null && return 0; sleep 0.2; done
+  echo "FAILED: gnep-lcmd did not start"; cat "$1"; exit 1
+}
 BIN=$1 WORK=$2 JAVA=$3 CP=$4
 SRC="$WORK/closed-loop-paper-case2.lcm" OUT="$WORK/replayed-answers.lcm"
 rm -f "$OUT"
@@ -14,7 +18,7 @@ echo "replaying $LISTS object lists from $SRC"
 DAEMON=$!
 lcm-logger -q -f -c 'GNEP_STATUS|GNEP_TRAJECTORY' "$OUT" > /dev/null 2>&1 &
 LOGGER=$!
-sleep 1.5
+wait_listening "$WORK/lcmd-replay.out"
 lcm-logplayer -s 4 -e GNEP_OBJECT_LIST "$SRC"
 sleep 1
 kill -INT "$LOGGER"; wait "$LOGGER" || true

@@ -12,9 +12,9 @@ if ! "$VENV/bin/python" -c "import lcm" 2> /dev/null; then
 fi
 exec "$(dirname "$0")/../../scripts/lcm-netns.sh" bash -c '
   set -euo pipefail
-  "$1/gnep-lcmd" --ego-strategies 30 --opp-strategies 30 > "$5/lcmd-python.out" 2>&1 &
+  "$1/gnep-lcmd" --ego-strategies 30 --opp-strategies 30 --deadline-ms 400 > "$5/lcmd-python.out" 2>&1 &
   DAEMON=$!
-  sleep 1.5
+  for _ in $(seq 600); do grep -q "listening on" "$5/lcmd-python.out" && break; sleep 0.2; done
   set +e; "$2/bin/python" "$4" "$3" 50; RC=$?; set -e
   kill -TERM $DAEMON; wait $DAEMON; DRC=$?
   cat "$5/lcmd-python.out"

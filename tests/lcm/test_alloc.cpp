@@ -17,6 +17,7 @@
 namespace {
 std::atomic<bool> g_armed{false};
 std::atomic<long> g_allocations{0};
+#ifndef GNEP_SANITIZED
 void* counted(std::size_t n) {
   if (g_armed.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
@@ -28,6 +29,7 @@ void* counted_aligned(std::size_t n, std::align_val_t al) {
   if (void* p = std::aligned_alloc(a, (n + a - 1) / a * a)) return p;
   throw std::bad_alloc();
 }
+#endif
 struct Armed {
   Armed() { g_allocations = 0; g_armed = true; }
   ~Armed() { g_armed = false; }
@@ -35,7 +37,7 @@ struct Armed {
 };
 }  // namespace
 
-#ifndef GNEP_SANITIZED
+#ifndef GNEP_SANITIZED  // the sanitizers' allocator stays in charge under GNEP_SANITIZED
 void* operator new(std::size_t n) { return counted(n); }
 void* operator new[](std::size_t n) { return counted(n); }
 void* operator new(std::size_t n, const std::nothrow_t&) noexcept { try { return counted(n); } catch (...) { return nullptr; } }
@@ -75,7 +77,7 @@ std::vector<std::vector<std::uint8_t>> drive(int n, std::int64_t first_seq) {
   std::vector<std::vector<std::uint8_t>> out;
   for (int i = 0; i < n; ++i) {
     const double t = 0.05 * i;
-    auto m = paper_list(first_seq + i, wall_utime(), 20.0 + 6.0 * t, 6.0, 25.0 + 6.5 * t, 6.5, i % 5 != 4);
+    auto m = paper_list(first_seq + i, kNow, 20.0 + 6.0 * t, 6.0, 25.0 + 6.5 * t, 6.5, i % 5 != 4);
     if (i % 17 == 16) { m.ego.x = 400.0; m.ego.y = 400.0; }
     out.push_back(encode(m));
   }
@@ -134,7 +136,7 @@ TEST_CASE("the receive path allocates nothing, whatever the bytes", "[lcm][alloc
   DecodeWorkspace ws{InboundCaps{}};
   InputGate gate{GateOptions{}};
   auto s = std::make_unique<InputSnapshot>();
-  const auto bad = bad_inputs(100, wall_utime(), 99);
+  const auto bad = bad_inputs(100, kNow, 99);
   const auto good = drive(10, 1);
   long allocations = 0;
   {
@@ -183,7 +185,7 @@ TEST_CASE("a running daemon allocates nothing per list after warm-up (both threa
   for (auto& b : warm) send_and_wait(b, true);
   // Lists are encoded before arming; a bad input every few lists.
   auto lists = drive(100, 21);
-  const auto bad = bad_inputs(1000, wall_utime(), 0);
+  const auto bad = bad_inputs(1000, kNow, 0);
   std::vector<std::pair<std::vector<std::uint8_t>, bool>> sequence;  // bytes, valid
   for (std::size_t i = 0; i < lists.size(); ++i) {
     sequence.emplace_back(lists[i], true);

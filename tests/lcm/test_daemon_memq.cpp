@@ -92,9 +92,12 @@ class RunningDaemon {
 }  // namespace
 
 TEST_CASE("memq: a valid list gets one trajectory, one prediction and one status", "[lcm][daemon]") {
-  RunningDaemon d{DaemonConfig{}};
-  const std::int64_t now = wall_utime();
-  d.send(encode(paper_list(1, now)));
+  DaemonConfig config;
+  config.deadline_ms = 2000.0;  // plan quality must not depend on the machine's speed (sanitizers)
+  RunningDaemon d{config};
+  const auto list = paper_list(1, kNow);
+  const std::int64_t now = list.utime;
+  d.send(encode(list));
   REQUIRE(d.wait([](Answers& a) { return !a.statuses.empty() && !a.trajectories.empty(); }));
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   std::lock_guard<std::mutex> lock(d.answers.mutex);
@@ -119,7 +122,7 @@ TEST_CASE("memq: a valid list gets one trajectory, one prediction and one status
 
 TEST_CASE("memq: bad input before any valid list gets its code and an ESTOP", "[lcm][daemon]") {
   RunningDaemon d{DaemonConfig{}};
-  auto bad = bad_inputs(1, wall_utime(), 0);
+  auto bad = bad_inputs(1, kNow, 0);
   d.send(bad[0].bytes);  // truncated
   REQUIRE(d.wait([](Answers& a) { return !a.statuses.empty() && !a.trajectories.empty(); }));
   std::lock_guard<std::mutex> lock(d.answers.mutex);
@@ -132,16 +135,17 @@ TEST_CASE("memq: bad input before any valid list gets its code and an ESTOP", "[
 TEST_CASE("memq: every bad input gets its own status, valid lists are answered afterwards", "[lcm][daemon]") {
   DaemonConfig config;
   config.plan_hold_ms = 1e7;  // the last plan stands: refused inputs get a status only
+  config.deadline_ms = 2000.0;
   RunningDaemon d{config};
   std::int64_t seq = 1, last_accepted = 0;
-  const std::size_t n_bad = bad_inputs(1, wall_utime(), 0).size();
+  const std::size_t n_bad = bad_inputs(1, kNow, 0).size();
   for (std::size_t i = 0; i < n_bad; ++i) {
     // A valid list, then the bad input built around the next seq (fresh utime).
     const std::size_t before = d.statuses() + 1;
-    d.send(encode(paper_list(seq, wall_utime())));
+    d.send(encode(paper_list(seq, kNow)));
     last_accepted = seq++;
     REQUIRE(d.wait([&](Answers& a) { return a.statuses.size() >= before; }));
-    const BadInput bad = bad_inputs(seq, wall_utime(), last_accepted)[i];
+    const BadInput bad = bad_inputs(seq, kNow, last_accepted)[i];
     if (!bad.needs_gate_state) ++seq;
     if (bad.code == S::ERR_EGO_OFF_MAP) last_accepted = seq - 1;
     d.send(bad.bytes);
@@ -153,7 +157,7 @@ TEST_CASE("memq: every bad input gets its own status, valid lists are answered a
     CHECK(d.answers.statuses.back().trajectory_type ==
           (bad.code == S::ERR_EGO_OFF_MAP ? T::TYPE_FALLBACK : std::int8_t{-1}));
   }
-  d.send(encode(paper_list(seq, wall_utime())));
+  d.send(encode(paper_list(seq, kNow)));
   REQUIRE(d.wait([&](Answers& a) { return !a.statuses.empty() && a.statuses.back().source_seq == seq; }));
   std::lock_guard<std::mutex> lock(d.answers.mutex);
   CHECK(d.answers.statuses.back().code < 100);
@@ -164,11 +168,12 @@ TEST_CASE("memq: every bad input gets its own status, valid lists are answered a
 TEST_CASE("memq: without a recent plan a refused input gets a FALLBACK from the last ego state", "[lcm][daemon]") {
   DaemonConfig config;
   config.plan_hold_ms = 0.0;
+  config.deadline_ms = 2000.0;
   RunningDaemon d{config};
-  const auto valid = paper_list(1, wall_utime());
+  const auto valid = paper_list(1, kNow);
   d.send(encode(valid));
   REQUIRE(d.wait([](Answers& a) { return a.statuses.size() == 1; }));
-  auto nan = paper_list(2, wall_utime());
+  auto nan = paper_list(2, kNow);
   nan.objects[0].x = std::numeric_limits<double>::quiet_NaN();
   d.send(encode(nan));
   REQUIRE(d.wait([](Answers& a) { return a.statuses.size() == 2 && a.trajectories.size() == 2; }));
@@ -189,7 +194,7 @@ TEST_CASE("memq: the watchdog publishes the fallback when valid lists stop", "[l
   DaemonConfig config;
   config.watchdog_ms = 100.0;
   RunningDaemon d{config};
-  d.send(encode(paper_list(1, wall_utime())));
+  d.send(encode(paper_list(1, kNow)));
   REQUIRE(d.wait([](Answers& a) {
     for (const S& s : a.statuses)
       if (s.code == S::ERR_WATCHDOG) return true;
@@ -211,7 +216,7 @@ TEST_CASE("memq: with a 1 ms deadline every list is still answered, by a plan or
   RunningDaemon d{config};
   for (int i = 1; i <= 10; ++i) {
     const std::size_t before = d.statuses();
-    d.send(encode(paper_list(i, wall_utime(), 20.0 + 0.3 * i, 7.0, 25.0 + 0.3 * i, 7.5)));
+    d.send(encode(paper_list(i, kNow, 20.0 + 0.3 * i, 7.0, 25.0 + 0.3 * i, 7.5)));
     REQUIRE(d.wait([&](Answers& a) { return a.statuses.size() > before && a.trajectories.size() >= a.statuses.size(); }));
   }
   std::lock_guard<std::mutex> lock(d.answers.mutex);

@@ -76,7 +76,7 @@ TEST_CASE("the ego's left turn conflicts with routes from other arms", "[lcm][pl
 
 TEST_CASE("paper case 1: a plan for the ego and a prediction of the opponent", "[lcm][planner]") {
   auto planner = small_planner();
-  const InputSnapshot in = snapshot_of(paper_list(3, wall_utime()));
+  const InputSnapshot in = snapshot_of(paper_list(3, kNow));
   auto out = std::make_unique<PlanOutcome>();
   planner->plan(in, MonoClock::now() + std::chrono::seconds(2), *out);
   INFO(out->message.data());
@@ -99,7 +99,7 @@ TEST_CASE("paper case 1: a plan for the ego and a prediction of the opponent", "
   CHECK(out->ego_plan.points[80].s > 0.0);
 
   // The next cycle warm-starts from this one and still plans.
-  const InputSnapshot next = snapshot_of(paper_list(4, wall_utime(), 28.7, 7.0, 33.75, 7.5));
+  const InputSnapshot next = snapshot_of(paper_list(4, kNow, 28.7, 7.0, 33.75, 7.5));
   planner->plan(next, MonoClock::now() + std::chrono::seconds(2), *out);
   CHECK(out->has_ego_plan);
 }
@@ -107,7 +107,7 @@ TEST_CASE("paper case 1: a plan for the ego and a prediction of the opponent", "
 TEST_CASE("with no conflicting road user the ego plans alone", "[lcm][planner]") {
   auto planner = small_planner();
   SECTION("no objects") {
-    const InputSnapshot in = snapshot_of(paper_list(1, wall_utime(), 28.0, 7.0, 0, 0, false));
+    const InputSnapshot in = snapshot_of(paper_list(1, kNow, 28.0, 7.0, 0, 0, false));
     auto out = std::make_unique<PlanOutcome>();
     planner->plan(in, MonoClock::now() + std::chrono::seconds(1), *out);
     CHECK(out->code == S::OK_EGO_ALONE);
@@ -116,7 +116,7 @@ TEST_CASE("with no conflicting road user the ego plans alone", "[lcm][planner]")
     CHECK(out->opponent_id == -1);
   }
   SECTION("an object far off the roads and one following the ego on its own arm") {
-    auto m = paper_list(1, wall_utime(), 28.0, 7.0, 0, 0, false);
+    auto m = paper_list(1, kNow, 28.0, 7.0, 0, 0, false);
     m.objects.push_back(make_car(5, 300.0, -300.0, 0.0, 5.0));
     m.objects.push_back(car_on_route(paper_map(), Route{0, Manoeuvre::kLeft}, 6, 15.0, 7.0));
     m.num_objects = 2;
@@ -127,7 +127,7 @@ TEST_CASE("with no conflicting road user the ego plans alone", "[lcm][planner]")
   }
   SECTION("an opponent already past the conflict zone") {
     const ReferencePath opp = paper_map().reference_path(Route{kArmSouthWest, Manoeuvre::kLeft}).value();
-    auto m = paper_list(1, wall_utime(), 28.0, 7.0, opp.length() - 5.0, 7.0, true);
+    auto m = paper_list(1, kNow, 28.0, 7.0, opp.length() - 5.0, 7.0, true);
     auto out = std::make_unique<PlanOutcome>();
     planner->plan(snapshot_of(m), MonoClock::now() + std::chrono::seconds(1), *out);
     CHECK(out->code == S::OK_EGO_ALONE);
@@ -136,7 +136,7 @@ TEST_CASE("with no conflicting road user the ego plans alone", "[lcm][planner]")
 
 TEST_CASE("the most critical opponent is the one nearest in time to its conflict zone", "[lcm][planner]") {
   auto planner = small_planner();
-  auto m = paper_list(1, wall_utime(), 28.0, 7.0, 10.0, 7.5, true);  // id 2 far upstream
+  auto m = paper_list(1, kNow, 28.0, 7.0, 10.0, 7.5, true);  // id 2 far upstream
   m.objects.push_back(car_on_route(paper_map(), Route{kArmSouthWest, Manoeuvre::kLeft}, 9, 0.0, 1.0));
   // Another car from the north-west arm, close to the centre and fast.
   m.objects.push_back(car_on_route(paper_map(), Route{kArmNorthWest, Manoeuvre::kStraight}, 7, 40.0, 8.0));
@@ -153,7 +153,7 @@ TEST_CASE("the most critical opponent is the one nearest in time to its conflict
 
 TEST_CASE("an ego off its lane is refused with its own code", "[lcm][planner]") {
   auto planner = small_planner();
-  auto m = paper_list(1, wall_utime());
+  auto m = paper_list(1, kNow);
   m.ego = car_on_route(paper_map(), Route{kArmSouthWest, Manoeuvre::kLeft}, 1, 20.0, 5.0);  // another arm
   auto out = std::make_unique<PlanOutcome>();
   planner->plan(snapshot_of(m), MonoClock::now() + std::chrono::seconds(1), *out);
@@ -164,7 +164,7 @@ TEST_CASE("an ego off its lane is refused with its own code", "[lcm][planner]") 
 
 TEST_CASE("a deadline already past still returns at once", "[lcm][planner]") {
   auto planner = small_planner();
-  const InputSnapshot in = snapshot_of(paper_list(3, wall_utime()));
+  const InputSnapshot in = snapshot_of(paper_list(3, kNow));
   auto out = std::make_unique<PlanOutcome>();
   planner->plan(in, MonoClock::now() - std::chrono::milliseconds(1), *out);
   INFO(out->message.data());
@@ -191,7 +191,7 @@ TEST_CASE("every solver the daemon offers plans paper case 1", "[lcm][planner]")
       INFO(error);
       REQUIRE(planner);
       auto out = std::make_unique<PlanOutcome>();
-      planner->plan(snapshot_of(paper_list(1, wall_utime())), MonoClock::now() + std::chrono::seconds(5), *out);
+      planner->plan(snapshot_of(paper_list(1, kNow)), MonoClock::now() + std::chrono::seconds(5), *out);
       INFO(out->message.data());
       CHECK(out->code < 100);
       CHECK(out->has_ego_plan);
