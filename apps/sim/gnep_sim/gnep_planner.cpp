@@ -214,6 +214,25 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
 #endif
   }
   ++cycle_;
+  if (!ok && e == gnep::Errc::kOk && interaction_infeasible(game)) {
+    // Every pair collides in the model: take the strategy keeping the widest gap to Opp's
+    // constant-speed strategy rather than brake (braking inside the zone is what gets hit).
+    const int k_cv = constant_speed_strategy(game, in.opp.v);
+    double widest = -1e300;
+    for (int k = 0; k < game.num_strategies(0); ++k) {
+      if (!game.unary_feasible(0, k)) continue;
+      const double gap = check_gap(game, k, k_cv);
+      if (gap > widest) {
+        widest = gap;
+        k_ego = k;
+      }
+    }
+    if (k_ego >= 0) {
+      k_opp = k_cv;
+      ok = true;
+      r.status = "evade(" + r.status + ")";
+    }
+  }
   if (ok && k_ego >= 0 && k_opp >= 0 && in.opp.v >= kCheckMinSpeed) {
     const int k_checked = safety_check(game, k_ego, k_opp, constant_speed_strategy(game, in.opp.v));
     if (k_checked != k_ego) r.status += k_checked < 0 ? "+unsafe" : "+checked";  // "+checked": Ego's strategy changed

@@ -1,8 +1,9 @@
 // The gnep planner: every cycle it re-samples the game from the current (map-matched) states of
 // Ego and Opp, solves it warm-started from the previous equilibrium, and hands Ego's equilibrium
 // trajectory to the controller (Opp's equilibrium strategy is kept as the prediction). With no
-// feasible profile it brakes on the lane centre, except when the failure is the model's (an agent
-// has no strategy within its own limits): then it keeps its last plan for up to kReuseFor.
+// feasible profile because every pair collides, it takes the strategy keeping the widest gap to
+// Opp's constant-speed strategy ("evade"); when the failure is the model's (an agent has no
+// strategy within its own limits) it keeps its last plan for up to kReuseFor, then brakes.
 //
 // Safety check (docs/sim.md): the equilibrium predicts what Opp would do at the equilibrium, and a
 // human may not do it. Ego's equilibrium strategy must also keep the footprints kCheckMargin
@@ -70,7 +71,7 @@ class GnepPlanner final : public Planner {
   GameSolverKind kind_;
   ExhaustiveGne exhaustive_;
   std::unique_ptr<LibrarySolver> pso_;
-  static constexpr double kCheckMargin = 0.5;  // footprint gap to the constant-speed Opp [m]
+  static constexpr double kCheckMargin = 1.0;  // footprint gap to the constant-speed Opp [m]
   static constexpr double kCheckHorizon = 3.0;  // checked time ahead [s]; later, Opp can react
   static constexpr double kCheckMinSpeed = 0.5;  // a slower Opp waits: no check [m/s]
   static constexpr double kPersist = 2.0;        // longest execution of one plan [s]
