@@ -20,7 +20,8 @@ void InputGate::check(InputSnapshot& in, std::int64_t now_utime) noexcept {
     in.detail = "utime ahead of the daemon's clock by more than --stale-ms";
     return;
   }
-  const bool reset = have_seq_ && static_cast<double>(now_utime - last_accept_utime_) * 1e-3 > options_.seq_reset_ms;
+  const bool reset = have_seq_ && (static_cast<double>(now_utime) - static_cast<double>(last_accept_utime_)) * 1e-3 >
+                                      options_.seq_reset_ms;
   if (have_seq_ && !reset) {
     if (in.seq == last_seq_) {
       in.code = Status::ERR_REPEATED_SEQ;
