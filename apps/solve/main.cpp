@@ -11,7 +11,6 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <regex>
 #include <string>
 
 namespace {
@@ -21,13 +20,16 @@ constexpr int kExitBadInput = 2, kExitInfeasible = 3;
 
 json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
+// "N" or "NxM", each 1..999999.
 bool parse_grid(const std::string& text, int* n, int* m) {
-  static const std::regex re("^([0-9]{1,6})(?:x([0-9]{1,6}))?$");
-  std::smatch mt;
-  if (!std::regex_match(text, mt, re)) return false;
-  *n = std::stoi(mt[1]);
-  *m = mt[2].matched ? std::stoi(mt[2]) : *n;
-  return *n >= 1 && *m >= 1;
+  auto number = [](const std::string& t, int* out) {
+    if (t.empty() || t.size() > 6 || t.find_first_not_of("0123456789") != std::string::npos) return false;
+    *out = std::stoi(t);
+    return *out >= 1;
+  };
+  const std::size_t x = text.find('x');
+  if (x == std::string::npos) return number(text, n) && (*m = *n, true);
+  return number(text.substr(0, x), n) && number(text.substr(x + 1), m);
 }
 
 void describe(const gnep::IntersectionGame& g) {
