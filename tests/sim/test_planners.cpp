@@ -15,7 +15,7 @@
 
 using namespace gnep_sim;
 
-TEST_CASE("constant-speed ignores Opp; always-yield waits for it; gap-acceptance goes when the gap is wide") {
+TEST_CASE("baselines: constant-speed ignores Opp, always-yield waits for it, gap-acceptance goes when the gap is wide") {
   // Case 2 (Opp far upstream): always-yield still stops, gap-acceptance does not need to.
   const SimScenario sc = paper_case(2);
   const RunSummary cs = run_closed_loop(sc, PlannerKind::kConstantSpeed, 1, {}).summary;
