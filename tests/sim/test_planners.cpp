@@ -27,7 +27,7 @@ TEST_CASE("baselines: constant-speed ignores Opp, always-yield waits for it, gap
   CHECK(ay.order == "opp-first");
   // Gap acceptance with the human ignoring Ego and starting far away: the gap is wide, Ego goes.
   SimScenario far = sc;
-  far.game.agents[1].initial.s = 20.0;
+  far.game.agents[1].initial.s = 0.0;
   far.human.attentive = false;
   const RunSummary ga = run_closed_loop(far, PlannerKind::kGapAcceptance, 1, {}).summary;
   CHECK_FALSE(ga.ego_stopped);
