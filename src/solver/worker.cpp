@@ -10,7 +10,7 @@
 namespace gnep {
 
 namespace {
-constexpr int kSpinBeforeSleep = 1 << 15;  // the worker spins this many pauses before blocking
+constexpr int kSpinBeforeSleep = 1 << 12;  // the worker spins this many pauses (~0.1 ms) before blocking
 constexpr int kSpinBeforeYield = 1 << 10;  // the caller yields its core after this many
 }  // namespace
 
@@ -55,6 +55,7 @@ void Worker::run(Task fn, void* ctx, int chunks) noexcept {
   }
   fn_ = fn;
   ctx_ = ctx;
+  park_.store(false, std::memory_order_relaxed);
   done_.store(0, std::memory_order_relaxed);
   const std::uint32_t epoch = ++epoch_;
   claim_.store((static_cast<std::uint64_t>(epoch) << 32) | (static_cast<std::uint64_t>(chunks & 0xffff) << 16));
@@ -79,7 +80,7 @@ void Worker::loop() noexcept {
   for (;;) {
     int spins = 0;
     while (posted_.load(std::memory_order_acquire) == seen && !stop_.load(std::memory_order_relaxed)) {
-      if (++spins < kSpinBeforeSleep) {
+      if (++spins < kSpinBeforeSleep && !park_.load(std::memory_order_relaxed)) {
         GNEP_PAUSE();
         continue;
       }

@@ -24,6 +24,9 @@ class Worker {
 
   bool parallel() const noexcept { return thread_.joinable(); }
   void run(Task fn, void* ctx, int chunks) noexcept;  // chunks <= 65535
+  // Lets the worker sleep at once instead of spinning for the next task (end of a solve), so that
+  // an idle solver never takes a core from anyone else. The next run() wakes it.
+  void park() noexcept { park_.store(true, std::memory_order_relaxed); }
 
  private:
   void loop() noexcept;
@@ -38,6 +41,7 @@ class Worker {
   std::atomic<std::uint32_t> posted_{0};
   std::atomic<bool> sleeping_{false};
   std::atomic<bool> stop_{false};
+  std::atomic<bool> park_{false};
   std::uint32_t epoch_ = 0;  // caller's side
   Task fn_ = nullptr;        // written by the caller between tasks, read after a successful claim
   void* ctx_ = nullptr;

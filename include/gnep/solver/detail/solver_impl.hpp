@@ -495,6 +495,7 @@ SolveResult BasicSolver<Game>::solve(const Game& game, const SolveRequest& req) 
     case SolverKind::kExhaustive: m.run_exhaustive(game, res); break;
   }
   m.finish(res, start);
+  m.worker.park();
   return res;
 }
 
