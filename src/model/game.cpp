@@ -187,8 +187,11 @@ void IntersectionGame::build_path_table(int i, int p) noexcept {
   oc.s[0] = st.s;
   oc.d[0] = st.d;
   oc.n = 1;
+  // Knots too close ahead would force a sharp lateral blend (every strategy breaking the lateral
+  // acceleration limit): only knots at least max(5 m, 1 s of travel) ahead shape the path.
+  const double knot_lead = std::max(5.0, st.v * 1.0);
   for (int q = 0; q < kPathKnots; ++q) {
-    if (a.knot_s[q] > st.s + 0.5) {
+    if (a.knot_s[q] > st.s + knot_lead) {
       oc.s[oc.n] = a.knot_s[q];
       oc.d[oc.n] = pp.offsets[q];
       ++oc.n;
@@ -233,7 +236,8 @@ void IntersectionGame::build_path_table(int i, int p) noexcept {
       const double sl = (corner & 1) ? hl : -hl, sw = (corner & 2) ? hw : -hw;
       road = std::min(road, intersection_.road_margin(Vec2(tb.x[n] + sl * c - sw * sn, tb.y[n] + sl * sn + sw * c)));
     }
-    tb.road[n] = road;
+    // Past the end of its route the map says nothing: no road constraint there.
+    tb.road[n] = s > ref.length() ? 1e9 : road;
   }
   for (int n = 0; n < tb.used; ++n) {
     const int lo = std::max(n - 1, 0), hi = std::min(n + 1, tb.used - 1);
@@ -297,7 +301,7 @@ void IntersectionGame::sample_agent(int i) noexcept {
         x = tb.x[e] + extra * c;
         y = tb.y[e] + extra * s;
         kappa = 0.0; dkappa = 0.0; d = tb.d[e];
-        road = intersection_.road_margin(Vec2(x, y)) - r_fp;
+        road = 1e9;  // beyond the table, i.e. beyond the route's end
       }
       const std::size_t q = base + t;
       b.x[q] = x; b.y[q] = y; b.yaw[q] = yaw; b.c[q] = c; b.s[q] = s;
