@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Integration: lcm-logplayer replays the object lists of a recorded closed loop into a fresh
-# gnep-lcmd (stale age and watchdog opened wide: the lists are old), lcm-logger records the
+# gnep-lcmd at the recorded rate (stale age and watchdog opened wide: the lists are old), lcm-logger records the
 # answers, and the Java types check one status and one trajectory per replayed list.
 #   run_log_replay.sh BIN_DIR WORK_DIR JAVA CLASSPATH
 set -euo pipefail
@@ -19,7 +19,7 @@ DAEMON=$!
 lcm-logger -q -f -c 'GNEP_STATUS|GNEP_TRAJECTORY' "$OUT" > /dev/null 2>&1 &
 LOGGER=$!
 wait_listening "$WORK/lcmd-replay.out"
-lcm-logplayer -s 4 -e GNEP_OBJECT_LIST "$SRC"
+lcm-logplayer -s 1 -e GNEP_OBJECT_LIST "$SRC"  # real time: 20 Hz, as recorded
 sleep 1
 kill -INT "$LOGGER"; wait "$LOGGER" || true
 kill -TERM "$DAEMON"; wait "$DAEMON"
