@@ -6,7 +6,6 @@ add_library(gnep_sim STATIC
   gnep_sim/human_driver.cpp
   gnep_sim/plan.cpp
   gnep_sim/rule_planners.cpp
-  gnep_sim/exhaustive_gne.cpp
   gnep_sim/gnep_planner.cpp
   gnep_sim/scenario.cpp
   gnep_sim/setup_cache.cpp
@@ -20,16 +19,6 @@ target_include_directories(gnep_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gnep_sim PUBLIC gnep::gnep nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE gnep_internal_options)
 target_compile_features(gnep_sim PUBLIC cxx_std_17)
-
-# The library's PSO solver (src/solver/) is used when the core builds it; until then the gnep
-# planner falls back to an exhaustive pure-GNE search of the grid (gnep_sim/exhaustive_gne.cpp).
-file(READ ${PROJECT_SOURCE_DIR}/src/CMakeLists.txt _gnep_src_list)
-string(FIND "${_gnep_src_list}" "solver/" _gnep_solver_pos)
-if(_gnep_solver_pos GREATER -1)
-  target_compile_definitions(gnep_sim PUBLIC GNEP_SIM_HAVE_SOLVER=1)
-else()
-  target_compile_definitions(gnep_sim PUBLIC GNEP_SIM_HAVE_SOLVER=0)
-endif()
 
 add_executable(gnep-sim main.cpp)
 target_link_libraries(gnep-sim PRIVATE gnep_sim CLI11::CLI11 gnep_internal_options)

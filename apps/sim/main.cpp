@@ -83,10 +83,6 @@ int main(int argc, char** argv) {
   }
   RunOptions ro;
   if (solver_name == "pso") {
-    if (!library_solver_available()) {
-      std::fprintf(stderr, "gnep-sim: the library's PSO solver is not built in this tree\n");
-      return 2;
-    }
     ro.solver = GameSolverKind::kPso;
   } else if (solver_name == "exhaustive") {
     ro.solver = GameSolverKind::kExhaustive;

@@ -1,7 +1,6 @@
-// The rule-based baselines behave as their names say, and the exhaustive GNE fallback agrees
-// with the library's certified solver.
+// The rule-based baselines behave as their names say, and the gnep planner's two library solvers
+// (PSO, exhaustive) agree.
 #include "gnep_sim/closed_loop.hpp"
-#include "gnep_sim/exhaustive_gne.hpp"
 #include "gnep_sim/gnep_planner.hpp"
 #include "gnep_sim/scenario.hpp"
 
@@ -9,9 +8,7 @@
 
 #include <cmath>
 
-#if GNEP_SIM_HAVE_SOLVER
 #include <gnep/solver/solver.hpp>
-#endif
 
 using namespace gnep_sim;
 
@@ -59,20 +56,21 @@ TEST_CASE("every planner's run stays on its route and reports every summary fiel
   }
 }
 
-#if GNEP_SIM_HAVE_SOLVER
-TEST_CASE("exhaustive GNE search and the library's PSO agree that the chosen profile is an equilibrium") {
+TEST_CASE("exhaustive enumeration and the library's PSO agree that the chosen profile is an equilibrium") {
   const SimScenario sc = paper_case(1, GridSize::kMonteCarlo);
   auto game = gnep::IntersectionGame::create(sc.game).value();
-  ExhaustiveGne ex;
-  const GneResult r = ex.solve(game);
-  REQUIRE(r.status == GneResult::Status::kCertified);
+  gnep::SolverOptions ex_opt;
+  ex_opt.kind = gnep::SolverKind::kExhaustive;
+  auto ex = gnep::Solver::create(game, ex_opt).value();
+  const gnep::SolveResult r = ex.solve(game, gnep::SolveRequest{});
+  REQUIRE(r.status == gnep::SolveStatus::kCertified);
   CHECK(gnep::exact_criterion(game, r.profile) <= 1e-9);
   auto solver = gnep::Solver::create(game, gnep::SolverOptions{}).value();
-  gnep::SolveRequest req;
-  const gnep::SolveResult s = solver.solve(game, req);
+  const gnep::SolveResult s = solver.solve(game, gnep::SolveRequest{});
   REQUIRE(s.status == gnep::SolveStatus::kCertified);
-  // Both are pure GNE of the grid; the PSO's is one the exhaustive search also counts.
+  // Both are pure GNE of the grid; the PSO's is one of those the enumeration lists.
   CHECK(gnep::exact_criterion(game, s.profile) <= 1e-9);
-  CHECK(r.num_equilibria >= 1);
+  bool listed = false;
+  for (int e = 0; e < ex.num_equilibria(); ++e) listed = listed || ex.equilibrium(e) == s.profile;
+  CHECK(listed);
 }
-#endif

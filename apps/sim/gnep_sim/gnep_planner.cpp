@@ -7,24 +7,15 @@
 #include <cmath>
 #include <stdexcept>
 
-#if GNEP_SIM_HAVE_SOLVER
 #include <gnep/solver/solver.hpp>
-#endif
 
 namespace gnep_sim {
 
-bool library_solver_available() noexcept { return GNEP_SIM_HAVE_SOLVER != 0; }
-GameSolverKind default_game_solver() noexcept {
-  return library_solver_available() ? GameSolverKind::kPso : GameSolverKind::kExhaustive;
-}
+GameSolverKind default_game_solver() noexcept { return GameSolverKind::kPso; }
 
-#if GNEP_SIM_HAVE_SOLVER
 struct GnepPlanner::LibrarySolver {
   gnep::Solver solver;
 };
-#else
-struct GnepPlanner::LibrarySolver {};
-#endif
 
 GnepPlanner::~GnepPlanner() = default;
 
@@ -47,17 +38,14 @@ GnepPlanner::GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64
   const gnep::AgentState init[2] = {sc.game.agents[0].initial, sc.game.agents[1].initial};
   for (gnep::IntersectionGame& g : games_)
     if (g.set_states(init, 2) != gnep::Errc::kOk) throw std::runtime_error("scenario " + sc.name + ": bad initial states");
-  if (kind_ == GameSolverKind::kPso) {
-#if GNEP_SIM_HAVE_SOLVER
-    gnep::SolverOptions opt;
-    opt.threads = 1;  // Monte Carlo runs use the cores
-    auto s = gnep::Solver::create(games_[0], opt);
-    if (!s) throw std::runtime_error("solver: " + s.error().message);
-    pso_ = std::make_unique<LibrarySolver>(LibrarySolver{std::move(s.value())});
-#else
-    throw std::runtime_error("the library's PSO solver is not built; use the exhaustive solver");
-#endif
-  }
+  // The library's solvers: gnep's PSO, or exhaustive enumeration (every pure GNE of the grid,
+  // the one of least total cost returned).
+  gnep::SolverOptions opt;
+  opt.kind = kind_ == GameSolverKind::kPso ? gnep::SolverKind::kPso : gnep::SolverKind::kExhaustive;
+  opt.threads = 1;  // Monte Carlo runs use the cores
+  auto s = gnep::Solver::create(games_[0], opt);
+  if (!s) throw std::runtime_error("solver: " + s.error().message);
+  solver_ = std::make_unique<LibrarySolver>(LibrarySolver{std::move(s.value())});
 }
 
 namespace {
@@ -188,22 +176,13 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
   int k_ego = -1, k_opp = -1;
   if (!ok) {
     r.status = "bad-state";
-  } else if (kind_ == GameSolverKind::kExhaustive) {
-    const GneResult g = exhaustive_.solve(game);
-    r.status = to_string(g.status);
-    r.j_exact = g.j_exact;
-    r.evaluations = g.evaluations;
-    ok = g.status != GneResult::Status::kInfeasible;
-    k_ego = g.profile[0];
-    k_opp = g.profile[1];
   } else {
-#if GNEP_SIM_HAVE_SOLVER
     gnep::SolveRequest req;
     req.seed = seed_ * 1000003ULL + cycle_;
     if (deadline_ms_ > 0.0)
       req.deadline = gnep::Clock::now() + std::chrono::microseconds(static_cast<long>(deadline_ms_ * 1000.0));
-    req.warm_start = have_warm_ ? &warm_ : nullptr;
-    const gnep::SolveResult s = pso_->solver.solve(game, req);
+    req.warm_start = have_warm_ && kind_ == GameSolverKind::kPso ? &warm_ : nullptr;
+    const gnep::SolveResult s = solver_->solver.solve(game, req);
     r.status = gnep::to_string(s.status);
     r.j_exact = s.j_exact;
     r.evaluations = s.evaluations;
@@ -211,7 +190,6 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
          (s.status == gnep::SolveStatus::kDeadline && std::isfinite(s.j_exact));
     k_ego = s.profile[0];
     k_opp = s.profile[1];
-#endif
   }
   ++cycle_;
   if (!ok && e == gnep::Errc::kOk && interaction_infeasible(game)) {

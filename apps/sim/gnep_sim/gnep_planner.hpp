@@ -23,7 +23,6 @@
 // and plays the game whose knots are all either behind the car or at least kMinBlend ahead.
 #pragma once
 
-#include "gnep_sim/exhaustive_gne.hpp"
 #include "gnep_sim/plan.hpp"
 #include "gnep_sim/scenario.hpp"
 
@@ -36,10 +35,9 @@
 
 namespace gnep_sim {
 
+// The library solver the gnep planner uses: gnep's PSO (default) or exhaustive enumeration.
 enum class GameSolverKind { kPso, kExhaustive };
-// kPso when the library's solver is built, kExhaustive otherwise.
 GameSolverKind default_game_solver() noexcept;
-bool library_solver_available() noexcept;
 
 class GnepPlanner final : public Planner {
  public:
@@ -51,7 +49,7 @@ class GnepPlanner final : public Planner {
   const gnep::IntersectionGame& game() const noexcept { return games_[2 * phase_[0] + phase_[1]]; }
 
  private:
-  struct LibrarySolver;  // the library's PSO (pimpl: only built when available)
+  struct LibrarySolver;  // the library's solver (pimpl)
   void fill_plan(const gnep::IntersectionGame& g, int k_ego, int k_opp, const PlannerInput& in, Plan* plan) const;
 
   static constexpr double kMinBlend = 5.0;  // shortest blend to a knot ahead [m]
@@ -69,8 +67,7 @@ class GnepPlanner final : public Planner {
   gnep::IntersectionGame games_[4];  // [2 * ego phase + opp phase]
   int phase_[2] = {0, 0};
   GameSolverKind kind_;
-  ExhaustiveGne exhaustive_;
-  std::unique_ptr<LibrarySolver> pso_;
+  std::unique_ptr<LibrarySolver> solver_;
   static constexpr double kCheckMargin = 1.0;  // footprint gap to the constant-speed Opp [m]
   static constexpr double kCheckHorizon = 3.0;  // checked time ahead [s]; later, Opp can react
   static constexpr double kCheckMinSpeed = 0.5;  // a slower Opp waits: no check [m/s]
