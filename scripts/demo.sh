@@ -1,19 +1,22 @@
 #!/usr/bin/env bash
-# The main job, from a fresh clone: dependencies, a release build, then the paper's case 1 solved
-# by gnep's PSO (with every strategy's cost terms), and both paper cases in closed loop when the
-# simulator is built.
+# The main job, from a fresh clone: dependencies, a release build, the paper's case 1 solved by
+# gnep's PSO and explained, then both paper experiments replayed in closed loop (summaries printed,
+# figures written to out/figures, traces to build/release/sim-traces).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build/release -j "${GNEP_JOBS:-2}" --target gnep-solve
+cmake --build build/release -j "${GNEP_JOBS:-2}" --target gnep-solve gnep-sim
+solve=build/release/apps/solve/gnep-solve
 echo
 echo "=== the paper's case 1 on a 10 x 10 grid: every strategy and its cost terms ==="
-build/release/apps/solve/gnep-solve --scenario paper-case1 --grid 10 --describe
+"$solve" --scenario paper-case1 --grid 10 --describe
 echo
-echo "=== gnep-solve, paper case 1, 160 x 160 strategies ==="
-build/release/apps/solve/gnep-solve --scenario paper-case1 --grid 160
+echo "=== case 1, 160 x 160: gnep's PSO, then the paper's plain PSO ==="
+"$solve" --scenario paper-case1 --grid 160
+"$solve" --scenario paper-case1 --grid 160 --solver pso-paper
 echo
-echo "=== gnep-solve, paper case 2, 160 x 160, with the paper's plain PSO for comparison ==="
-build/release/apps/solve/gnep-solve --scenario paper-case2 --grid 160
-build/release/apps/solve/gnep-solve --scenario paper-case2 --grid 160 --solver pso-paper
+echo "=== both paper experiments in closed loop (gnep planner vs a human driver model) ==="
+tools/sim-figures.sh "$PWD/build/release" "$PWD/out/figures"
+echo
+echo "figures: out/figures/*.png"
