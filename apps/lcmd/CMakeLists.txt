@@ -78,13 +78,6 @@ target_include_directories(gnep_lcmd_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(gnep_lcmd_core
   PUBLIC gnep::gnep gnep_lcm_types CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE gnep_internal_options)
-# The solver library is being written alongside; until its sources are part of gnep, the daemon
-# plans with a built-in iterated best response (see plan_solver.cpp).
-file(READ "${PROJECT_SOURCE_DIR}/src/CMakeLists.txt" gnep_src_cmake)
-if(gnep_src_cmake MATCHES "solver/")
-  target_compile_definitions(gnep_lcmd_core PUBLIC GNEP_LCMD_HAVE_SOLVER=1)
-endif()
-
 add_executable(gnep-lcmd lcmd_main.cpp)
 target_link_libraries(gnep-lcmd PRIVATE gnep_lcmd_core gnep_internal_options)
 add_executable(gnep-sim-car sim_car_main.cpp)

@@ -190,10 +190,9 @@ int parse_daemon_config(int argc, const char* const* argv, DaemonConfig& out, st
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
   app.add_option("--solver", out.planner.solver,
-                 "equilibrium solver: auto (pso when built with gnep's solver) | pso | pso-paper | ibr | exhaustive | "
-                 "best-response")
+                 "equilibrium solver: pso (gnep's) | pso-paper | ibr | exhaustive")
       ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "pso", "pso-paper", "ibr", "exhaustive", "best-response"}));
+      ->check(CLI::IsMember({"pso", "pso-paper", "ibr", "exhaustive"}));
   app.add_option("--solver-threads", out.planner.solver_threads, "solver threads (1 or 2)")
       ->capture_default_str()
       ->check(CLI::Range(1, 2));

@@ -1,7 +1,5 @@
-// The two-player equilibrium solve of one planning cycle: gnep::Solver (pso, pso-paper, ibr,
-// exhaustive) when the core library has it (GNEP_LCMD_HAVE_SOLVER), or "best-response", an
-// iterated best response over the whole grids written here (a fixed point of best responses is a
-// pure equilibrium of the grid). "auto": pso when available, else best-response.
+// The two-player equilibrium solve of one planning cycle, by the library's gnep::Solver: pso
+// (gnep's, the default), pso-paper, ibr or exhaustive.
 #pragma once
 
 #include "snapshot.hpp"

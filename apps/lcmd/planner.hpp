@@ -25,7 +25,7 @@ struct PlannerOptions {
   int opp_strategies = 50;
   HorizonSpec horizon;                           // 8 s at 0.1 s
   int solver_threads = 1;
-  std::string solver = "auto";                   // auto | pso | pso-paper | ibr | exhaustive | best-response
+  std::string solver = "pso";                    // pso | pso-paper | ibr | exhaustive
   MatchOptions match;
 };
 

@@ -175,19 +175,13 @@ TEST_CASE("a deadline already past still returns at once", "[lcm][planner]") {
 }
 
 TEST_CASE("every solver the daemon offers plans paper case 1", "[lcm][planner]") {
-  for (const char* kind : {"best-response", "auto", "exhaustive", "ibr"}) {
+  for (const char* kind : {"pso", "pso-paper", "exhaustive", "ibr"}) {
     DYNAMIC_SECTION(kind) {
       PlannerOptions po;
       po.ego_strategies = po.opp_strategies = 20;
       po.solver = kind;
       std::string error;
       auto planner = Planner::create(po, &error);
-#ifndef GNEP_LCMD_HAVE_SOLVER
-      if (std::string(kind) != "best-response" && std::string(kind) != "auto") {
-        CHECK_FALSE(planner);
-        return;
-      }
-#endif
       INFO(error);
       REQUIRE(planner);
       auto out = std::make_unique<PlanOutcome>();
