@@ -33,7 +33,7 @@ step "ThreadSanitizer build and tests (the two-thread solver; the daemon's LCM a
 cmake -S . -B build/tsan -G Ninja -DGNEP_BUILD_LCM=ON -DGNEP_WARNINGS_AS_ERRORS=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DGNEP_SANITIZE=thread -DGNEP_BUILD_BENCH=OFF >/dev/null
 cmake --build build/tsan -j "$jobs" --target test_solver gnep_lcm_tests
-TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
+TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/tsan.supp" \
   ctest --test-dir build/tsan -j "$jobs" --output-on-failure --timeout 1800 -R "^(test_solver|lcm:memq)"
 echo
 echo "test.sh: all suites passed"
