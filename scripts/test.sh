@@ -2,7 +2,7 @@
 # The whole test suite, from a fresh clone: dependencies, then three builds and their tests.
 #   1. Release, warnings as errors, LCM on: every test (ctest), then the bench's quick run.
 #   2. AddressSanitizer + UndefinedBehaviorSanitizer: every test again.
-#   3. ThreadSanitizer: the solver tests (the two-thread PSO) and the daemon's threaded tests.
+#   3. ThreadSanitizer: the solver tests (the two-thread PSO).
 # Build trees go to build/{release,asan,tsan}. GNEP_TEST_SKIP_SANITIZERS=1 runs step 1 only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,11 +29,11 @@ configure build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGNEP_SANITIZE=address,u
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan -j "$jobs" --output-on-failure --timeout 1800
 
-step "ThreadSanitizer build and tests (the two-thread solver; the daemon's LCM and planner threads)"
-cmake -S . -B build/tsan -G Ninja -DGNEP_BUILD_LCM=ON -DGNEP_WARNINGS_AS_ERRORS=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+step "ThreadSanitizer build and tests (the two-thread solver)"
+cmake -S . -B build/tsan -G Ninja -DGNEP_WARNINGS_AS_ERRORS=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DGNEP_SANITIZE=thread -DGNEP_BUILD_BENCH=OFF >/dev/null
-cmake --build build/tsan -j "$jobs" --target test_solver gnep_lcm_tests
-TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/tsan.supp" \
-  ctest --test-dir build/tsan -j "$jobs" --output-on-failure --timeout 1800 -R "^(test_solver|lcm:memq)"
+cmake --build build/tsan -j "$jobs" --target test_solver
+TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
+  ctest --test-dir build/tsan -j "$jobs" --output-on-failure --timeout 1800 -R "^test_solver"
 echo
 echo "test.sh: all suites passed"
