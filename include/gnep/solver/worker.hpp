@@ -2,7 +2,7 @@
 // for every chunk c in [0, chunks): the caller (thread 0) and the worker (thread 1) claim chunks
 // one at a time, so when the worker is not scheduled the caller does them all and never waits
 // for more than one chunk in flight. Chunks write only their own outputs, so results do not
-// depend on which thread ran what, nor on the thread count. No allocation, no OpenMP.
+// depend on which thread ran what, nor on the thread count. No allocation; a plain std::thread.
 #pragma once
 
 #include <atomic>
