@@ -1,5 +1,6 @@
 #include "gnep_sim/frenet.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace gnep_sim {
@@ -29,6 +30,19 @@ void frenet_to_world(const gnep::ReferencePath& path, double s, double d, double
   const gnep::PathPoint p = path.at(s);
   *x = p.x - d * std::sin(p.yaw);
   *y = p.y + d * std::cos(p.yaw);
+}
+
+double curve_speed_limit(const gnep::ReferencePath& path, double s, double v_cap, double lat_accel,
+                         double decel) noexcept {
+  constexpr double kPreview = 40.0, kPreviewStep = 0.5;  // [m]
+  double v = v_cap;
+  for (double ds = 0.0; ds <= kPreview; ds += kPreviewStep) {
+    const double k = std::fabs(path.at(s + ds).kappa);
+    if (k < 1e-6) continue;
+    const double vc = std::sqrt(lat_accel / k);
+    v = std::min(v, std::sqrt(vc * vc + 2.0 * decel * ds));
+  }
+  return v;
 }
 
 }  // namespace gnep_sim

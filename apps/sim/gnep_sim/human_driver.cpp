@@ -8,8 +8,6 @@ namespace gnep_sim {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPreview = 40.0;      // distance over which curve speeds are anticipated [m]
-constexpr double kPreviewStep = 0.5;   // [m]
 constexpr double kOffsetLimit = 0.45;  // largest lane offset it wanders to [m]
 constexpr double kNoiseTau = 1.0;      // correlation time of the acceleration disturbance [s]
 constexpr double kGoSpeed = 3.0;       // speed it assumes for itself when it decides to go [m/s]
@@ -34,14 +32,7 @@ HumanDriver::Seen HumanDriver::perceived(double t) const noexcept {
 }
 
 double HumanDriver::curve_speed_limit(double s) const noexcept {
-  double v = p_.desired_speed;
-  for (double ds = 0.0; ds <= kPreview; ds += kPreviewStep) {
-    const double k = std::fabs(path_->at(s + ds).kappa);
-    if (k < 1e-6) continue;
-    const double vc = std::sqrt(p_.lat_accel_comfort / k);
-    v = std::min(v, std::sqrt(vc * vc + 2.0 * p_.decel * ds));
-  }
-  return v;
+  return gnep_sim::curve_speed_limit(*path_, s, p_.desired_speed, p_.lat_accel_comfort, p_.decel);
 }
 
 void HumanDriver::decide(const Frenet& self, double v, const Seen& other) noexcept {

@@ -9,7 +9,6 @@ namespace gnep_sim {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPreview = 40.0, kPreviewStep = 0.5;  // curve-speed anticipation [m]
 
 // First time the plan's arc length reaches s_target, extrapolated at the last speed.
 double time_to_reach(const Plan& p, double s_target) noexcept {
@@ -42,14 +41,7 @@ RulePlanner::RulePlanner(RuleKind kind, const RuleParams& p, const gnep::Referen
 const char* RulePlanner::name() const noexcept { return to_string(kind_); }
 
 double RulePlanner::nominal_speed(double s) const noexcept {
-  double v = p_.cruise_speed;
-  for (double ds = 0.0; ds <= kPreview; ds += kPreviewStep) {
-    const double k = std::fabs(path_->at(s + ds).kappa);
-    if (k < 1e-6) continue;
-    const double vc = std::sqrt(p_.lat_accel_comfort / k);
-    v = std::min(v, std::sqrt(vc * vc + 2.0 * p_.decel * ds));
-  }
-  return v;
+  return curve_speed_limit(*path_, s, p_.cruise_speed, p_.lat_accel_comfort, p_.decel);
 }
 
 double RulePlanner::go_accel(double s, double v) const noexcept {
