@@ -93,10 +93,12 @@ TEST_CASE("sampled trajectories agree with finite differences", "[model]") {
 }
 
 TEST_CASE("speed profiles start from the current state and reach their target", "[model]") {
+  for (SpeedShape shape : {SpeedShape::kQuartic, SpeedShape::kQuintic})
   for (double v0 : {0.0, 3.0, 8.0})
     for (double a0 : {-1.5, 0.0, 1.0})
       for (double vt : {0.5, 4.0, 9.0}) {
-        const SpeedParams p{vt, 3.0};
+        CAPTURE(to_string(shape), v0, a0, vt);
+        const SpeedParams p{vt, 3.0, shape};
         const SpeedSample s0 = speed_at(p, v0, a0, 0.0), s1 = speed_at(p, v0, a0, 3.0), s2 = speed_at(p, v0, a0, 5.0);
         if (v0 > 0.0) {
           CHECK(s0.v == Approx(v0));
@@ -105,9 +107,47 @@ TEST_CASE("speed profiles start from the current state and reach their target", 
         CHECK(s1.v == Approx(vt));
         CHECK(s2.v == Approx(vt));
         CHECK(s1.a == Approx(0.0).margin(1e-12));
-        // Acceleration is continuous across t_reach.
+        // Acceleration and jerk are continuous across t_reach.
         CHECK(speed_at(p, v0, a0, 3.0 - 1e-6).a == Approx(0.0).margin(1e-4));
+        CHECK(speed_at(p, v0, a0, 3.0 - 1e-6).j == Approx(0.0).margin(1e-4));
+        // a and j are the derivatives of v and a (central differences, h = 1e-4 s).
+        for (double t = 0.05; t < 2.96; t += 0.1) {
+          const SpeedSample m = speed_at(p, v0, a0, t - 1e-4), c = speed_at(p, v0, a0, t), q = speed_at(p, v0, a0, t + 1e-4);
+          if (m.v <= 0.0 || q.v <= 0.0) continue;  // clamped at rest
+          CHECK((q.v - m.v) / 2e-4 == Approx(c.a).margin(1e-5));
+          CHECK((q.a - m.a) / 2e-4 == Approx(c.j).margin(1e-4));
+        }
+        // From a steady state the ramp is monotone: v stays between v0 and v_target.
+        if (a0 == 0.0)
+          for (double t = 0.0; t <= 3.0; t += 0.01) {
+            const double v = speed_at(p, v0, a0, t).v;
+            CHECK(v >= std::min(v0, vt) - 1e-12);
+            CHECK(v <= std::max(v0, vt) + 1e-12);
+          }
       }
+}
+
+// A receding-horizon loop: every 0.1 s a fresh plan from the current (v, a), followed for 0.1 s.
+// The quartic ramp's free initial jerk lets the loop accelerate out of a stop; the quintic's
+// initial jerk -6 a0 / T keeps decaying what acceleration it has (it settles near 0.16 dv / T).
+TEST_CASE("re-planning every cycle from the measured state makes progress with the quartic ramp", "[model]") {
+  auto time_to = [](SpeedShape shape, double v_goal) {  // [s] from rest to v_goal, target 6 m/s in 3 s
+    const SpeedParams p{6.0, 3.0, shape};
+    double v = 0.0, a = 0.0;
+    for (int cycle = 1; cycle <= 600; ++cycle) {
+      const SpeedSample next = speed_at(p, v, a, 0.1);
+      v = next.v;
+      a = next.a;
+      CHECK(v <= 6.0 * 1.01);  // no more than 1 % overshoot
+      if (v >= v_goal) return 0.1 * cycle;
+    }
+    return 1e9;
+  };
+  const double quartic = time_to(SpeedShape::kQuartic, 3.0), quintic = time_to(SpeedShape::kQuintic, 3.0);
+  CAPTURE(quartic, quintic);
+  CHECK(quartic < 3.0);  // one plan alone would take 1.5 s (half its 3 s ramp)
+  CHECK(quintic > 4.0 * quartic);
+  CHECK(time_to(SpeedShape::kQuartic, 5.5) < 6.0);
 }
 
 TEST_CASE("safety cost rises as the cars come closer", "[model][cost]") {

@@ -117,6 +117,16 @@ void parse_weights(const json& j, const std::string& path, CostWeights* w, Error
   f.finish();
 }
 
+// "speed_shape": "quartic" | "quintic" (SpeedShape).
+void parse_shape(Fields& f, SpeedShape* shape) {
+  std::string name;
+  f.text("speed_shape", &name);
+  if (!f.ok() || f.get("speed_shape") == nullptr) return;
+  if (name == "quartic") *shape = SpeedShape::kQuartic;
+  else if (name == "quintic") *shape = SpeedShape::kQuintic;
+  else f.fail(f.at("speed_shape"), "expected \"quartic\" or \"quintic\"");
+}
+
 void parse_grid(const json& j, const std::string& path, GridSpec* g, Error* err) {
   Fields f(j, path, err);
   int size = 0;
@@ -134,6 +144,7 @@ void parse_grid(const json& j, const std::string& path, GridSpec* g, Error* err)
   }
   f.numbers("target_speeds", &g->target_speeds);
   f.numbers("reach_times", &g->reach_times);
+  parse_shape(f, &g->speed_shape);
   if (const json* list = f.get("strategies"); list != nullptr && f.ok()) {
     if (!list->is_array()) return f.fail(f.at("strategies"), "expected an array");
     g->explicit_strategies.clear();
@@ -146,6 +157,8 @@ void parse_grid(const json& j, const std::string& path, GridSpec* g, Error* err)
       for (int q = 0; q < kPathKnots && s.ok(); ++q) st.path.offsets[q] = off[q];
       s.number("v_target", &st.speed.v_target);
       s.number("t_reach", &st.speed.t_reach);
+      st.speed.shape = g->speed_shape;
+      parse_shape(s, &st.speed.shape);
       s.finish();
       g->explicit_strategies.push_back(st);
     }
@@ -297,10 +310,12 @@ json scenario_to_json(const ScenarioSpec& sc) {
                     {"time", w.time}, {"jerk_limit", w.jerk_limit}, {"offset", w.offset}};
     if (!a.grid.explicit_strategies.empty()) {
       for (const Strategy& s : a.grid.explicit_strategies)
-        j["grid"]["strategies"].push_back({{"offsets", s.path.offsets}, {"v_target", s.speed.v_target}, {"t_reach", s.speed.t_reach}});
+        j["grid"]["strategies"].push_back({{"offsets", s.path.offsets}, {"v_target", s.speed.v_target}, {"t_reach", s.speed.t_reach},
+                                            {"speed_shape", to_string(s.speed.shape)}});
     } else {
       j["grid"] = {{"path_amplitudes", a.grid.path_amplitudes}, {"path_shape", a.grid.path_shape},
-                   {"target_speeds", a.grid.target_speeds}, {"reach_times", a.grid.reach_times}};
+                   {"target_speeds", a.grid.target_speeds}, {"reach_times", a.grid.reach_times},
+                   {"speed_shape", to_string(a.grid.speed_shape)}};
     }
     j["initial"] = {{"s", a.initial.s}, {"d", a.initial.d}, {"v", a.initial.v}, {"a", a.initial.a}};
     j["completion_margin"] = a.completion_margin;

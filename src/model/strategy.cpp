@@ -6,6 +6,8 @@
 
 namespace gnep {
 
+const char* to_string(SpeedShape s) noexcept { return s == SpeedShape::kQuintic ? "quintic" : "quartic"; }
+
 SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double t) noexcept {
   SpeedSample out;
   const double T = p.t_reach;
@@ -14,9 +16,19 @@ SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double t) noexc
     return out;
   }
   const double u = std::max(t, 0.0) / T, m = 1.0 - u, dv = p.v_target - v0;
-  out.v = v0 + dv * smootherstep(u) + a0 * T * u * m * m * m;
-  out.a = (dv * smootherstep_d1(u)) / T + a0 * m * m * (1.0 - 4.0 * u);
-  out.j = (dv * smootherstep_d2(u)) / (T * T) + a0 * 6.0 * m * (2.0 * u - 1.0) / T;
+  double s0, s1, s2;  // S, dS/du, d2S/du2
+  if (p.shape == SpeedShape::kQuintic) {
+    s0 = smootherstep(u);
+    s1 = smootherstep_d1(u);
+    s2 = smootherstep_d2(u);
+  } else {  // 6u^2 - 8u^3 + 3u^4
+    s0 = u * u * (6.0 + u * (3.0 * u - 8.0));
+    s1 = 12.0 * u * m * m;
+    s2 = 12.0 * m * (1.0 - 3.0 * u);
+  }
+  out.v = v0 + dv * s0 + a0 * T * u * m * m * m;
+  out.a = dv * s1 / T + a0 * m * m * (1.0 - 4.0 * u);
+  out.j = dv * s2 / (T * T) + a0 * 6.0 * m * (2.0 * u - 1.0) / T;
   if (out.v <= 0.0) out = SpeedSample{};  // stopped: the vehicle does not reverse
   return out;
 }
@@ -93,7 +105,9 @@ Expected<StrategyGrid> StrategyGrid::build(const GridSpec& spec, int max_strateg
       }
       int si = -1;
       for (std::size_t q = 0; q < g.speeds.size(); ++q)
-        if (g.speeds[q].v_target == s.speed.v_target && g.speeds[q].t_reach == s.speed.t_reach) si = static_cast<int>(q);
+        if (g.speeds[q].v_target == s.speed.v_target && g.speeds[q].t_reach == s.speed.t_reach &&
+            g.speeds[q].shape == s.speed.shape)
+          si = static_cast<int>(q);
       if (si < 0) {
         si = static_cast<int>(g.speeds.size());
         g.speeds.push_back(s.speed);
@@ -121,7 +135,7 @@ Expected<StrategyGrid> StrategyGrid::build(const GridSpec& spec, int max_strateg
   }
   for (int iv = 0; iv < nv; ++iv)
     for (int it = 0; it < nt; ++it) {
-      const SpeedParams sp{spec.target_speeds[iv], spec.reach_times[it]};
+      const SpeedParams sp{spec.target_speeds[iv], spec.reach_times[it], spec.speed_shape};
       if (Error e = check_speed(sp, field + ".grid"); e.code != Errc::kOk) return e;
       g.speeds.push_back(sp);
     }

@@ -18,12 +18,23 @@ struct PathParams {
   std::array<double, kPathKnots> offsets{{0.0, 0.0, 0.0}};
 };
 
+// Shape of the speed ramp S(u), u = t / t_reach in [0, 1]; both reach v_target with zero
+// acceleration and zero jerk at u = 1.
+//  - kQuartic: S = 6u^2 - 8u^3 + 3u^4. The initial jerk 12 (v_target - v0) / t_reach^2 is free, so a
+//    plan re-made every cycle from the measured (v, a) keeps accelerating (a receding-horizon loop
+//    settles at a = 2 (v_target - v) / t_reach). The default.
+//  - kQuintic: the smootherstep S = 10u^3 - 15u^4 + 6u^5, also zero initial jerk: the smoothest
+//    single plan, but a receding-horizon loop that re-plans from (v, a) never leaves a stop.
+enum class SpeedShape : unsigned char { kQuartic, kQuintic };
+const char* to_string(SpeedShape s) noexcept;
+
 // Speed [m/s] along the driven path: from the current speed v0 and acceleration a0 to v_target at
-// t_reach [s], then constant: v(t) = v0 + (v_target - v0) S(u) + a0 t_reach u (1-u)^3, u = t/t_reach,
-// S the quintic smootherstep. Acceleration is continuous (a(0) = a0), jerk too; v is clamped at 0.
+// t_reach [s], then constant: v(t) = v0 + (v_target - v0) S(u) + a0 t_reach u (1-u)^3, u = t/t_reach.
+// Acceleration is continuous (a(0) = a0, a(t_reach) = 0); v is clamped at 0 (no reversing).
 struct SpeedParams {
   double v_target = 5.0;
   double t_reach = 3.0;
+  SpeedShape shape = SpeedShape::kQuartic;
 };
 
 struct Strategy {
@@ -44,6 +55,7 @@ struct GridSpec {
   std::array<double, kPathKnots> path_shape{{0.5, 1.0, 0.5}};
   std::vector<double> target_speeds{5.0};             // [m/s]
   std::vector<double> reach_times{3.0};               // [s]
+  SpeedShape speed_shape = SpeedShape::kQuartic;      // of every product-grid profile
   // Or, when non-empty, an explicit list of strategies (one axis).
   std::vector<Strategy> explicit_strategies;
 
