@@ -74,3 +74,32 @@ TEST_CASE("exhaustive enumeration and the library's PSO agree that the chosen pr
   for (int e = 0; e < ex.num_equilibria(); ++e) listed = listed || ex.equilibrium(e) == s.profile;
   CHECK(listed);
 }
+
+TEST_CASE("gnep lets a car that starts from its stop line go first, and never shares the zone with it") {
+  // Opp starts from rest just before its line and drives off without looking (inattentive) while
+  // Ego approaches: Ego must see it start and hold back.
+  for (int c : {1, 2}) {
+    SimScenario sc = paper_case(c, GridSize::kMonteCarlo);
+    sc.game.agents[1].initial = {92.0, 0.0, 0.0, 0.0};
+    sc.human.attentive = false;
+    const RunSummary s = run_closed_loop(sc, PlannerKind::kGnep, 1, {}).summary;
+    INFO("case " << c);
+    CHECK_FALSE(s.collision);
+    CHECK(s.order == "opp-first");
+    CHECK(std::isfinite(s.ego_completion_s));
+  }
+}
+
+TEST_CASE("gnep: Monte Carlo draws that collided or deadlocked in development trials do neither") {
+  // Seeds of runs that collided (both cars waiting near their lines, then both going) or
+  // deadlocked (both waiting for good) with earlier versions of the planner and the model (quintic
+  // speed ramps, plan persistence, no stop in the grid, other safety rules): a regression test.
+  const SimScenario base = paper_case(1, GridSize::kMonteCarlo);
+  for (std::uint64_t seed : {2, 139, 219, 221, 228, 238, 332, 366, 542, 664, 923, 931}) {
+    const RunSummary s = run_closed_loop(perturbed(base, seed), PlannerKind::kGnep, seed, {}).summary;
+    INFO("seed " << seed << " order " << s.order << " clearance " << s.min_clearance_m);
+    CHECK_FALSE(s.collision);
+    CHECK(s.min_clearance_m > 0.3);
+    CHECK(std::isfinite(s.ego_completion_s));
+  }
+}

@@ -21,29 +21,16 @@ GnepPlanner::~GnepPlanner() = default;
 
 GnepPlanner::GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64_t seed)
     : kind_(kind), seed_(seed), deadline_ms_(sc.sim.deadline_ms) {
-  games_[0] = cached_game(sc.game);
-  std::array<double, gnep::kPathKnots> knots[2][2];
-  for (int i = 0; i < 2; ++i) {
-    knots[i][0] = games_[0].agent(i).knot_s;  // resolved by create
-    const double shift = 0.5 * (knots[i][0][1] - knots[i][0][0]);
-    for (int q = 0; q < gnep::kPathKnots; ++q) knots[i][1][q] = knots[i][0][q] - shift;
-  }
-  for (int v = 1; v < 4; ++v) {
-    gnep::ScenarioSpec spec = sc.game;
-    spec.agents[0].knot_s = knots[0][v / 2];
-    spec.agents[1].knot_s = knots[1][v % 2];
-    games_[v] = cached_game(spec);
-  }
-  // The cached games hold some earlier run's states: start from this scenario's.
+  game_ = cached_game(sc.game);
+  // The cached game holds some earlier run's states: start from this scenario's.
   const gnep::AgentState init[2] = {sc.game.agents[0].initial, sc.game.agents[1].initial};
-  for (gnep::IntersectionGame& g : games_)
-    if (g.set_states(init, 2) != gnep::Errc::kOk) throw std::runtime_error("scenario " + sc.name + ": bad initial states");
+  if (game_.set_states(init, 2) != gnep::Errc::kOk) throw std::runtime_error("scenario " + sc.name + ": bad initial states");
   // The library's solvers: gnep's PSO, or exhaustive enumeration (every pure GNE of the grid,
   // the one of least total cost returned).
   gnep::SolverOptions opt;
   opt.kind = kind_ == GameSolverKind::kPso ? gnep::SolverKind::kPso : gnep::SolverKind::kExhaustive;
   opt.threads = 1;  // Monte Carlo runs use the cores
-  auto s = gnep::Solver::create(games_[0], opt);
+  auto s = gnep::Solver::create(game_, opt);
   if (!s) throw std::runtime_error("solver: " + s.error().message);
   solver_ = std::make_unique<LibrarySolver>(LibrarySolver{std::move(s.value())});
 }
@@ -92,8 +79,8 @@ double GnepPlanner::check_gap(const gnep::IntersectionGame& g, int k_ego, int k_
   return gap;
 }
 
-bool GnepPlanner::safe_against(const gnep::IntersectionGame& g, int k_ego, int k_opp) const noexcept {
-  return check_gap(g, k_ego, k_opp) >= kCheckMargin;
+bool GnepPlanner::safe_against(const gnep::IntersectionGame& g, int k_ego, int k_cv) const noexcept {
+  return check_gap(g, k_ego, k_cv) >= kCheckMargin;
 }
 
 int GnepPlanner::safety_check(const gnep::IntersectionGame& g, int k_ego, int k_opp, int k_cv) const noexcept {
@@ -112,7 +99,7 @@ int GnepPlanner::safety_check(const gnep::IntersectionGame& g, int k_ego, int k_
         best = k;
       }
     }
-    // The strategy keeping the widest gap to both predictions (when none keeps the margin).
+    // The strategy keeping the widest gap to both predictions (when none passes).
     const double gap = std::min(cv_gap, check_gap(g, k, k_opp));
     if (gap > widest_gap) {
       widest_gap = gap;
@@ -120,17 +107,6 @@ int GnepPlanner::safety_check(const gnep::IntersectionGame& g, int k_ego, int k_
     }
   }
   return best >= 0 ? best : widest;
-}
-
-int GnepPlanner::pick_phase(int agent, double s) const noexcept {
-  auto good = [&](int phase) {
-    const auto& k = games_[agent == 0 ? 2 * phase : phase].agent(agent).knot_s;
-    for (double q : k)
-      if (q > s + 0.5 && q < s + kMinBlend) return false;
-    return true;
-  };
-  const int now = phase_[agent];
-  return good(now) ? now : 1 - now;
 }
 
 void GnepPlanner::fill_plan(const gnep::IntersectionGame& game, int k_ego, int k_opp, const PlannerInput& in,
@@ -166,11 +142,7 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
   PlanResult r;
   const gnep::AgentState states[2] = {{in.ego_f.s, in.ego_f.d, in.ego.v, in.ego.a},
                                       {in.opp_f.s, in.opp_f.d, in.opp.v, in.opp.a}};
-  const int pe = pick_phase(0, in.ego_f.s), po = pick_phase(1, in.opp_f.s);
-  if (pe != phase_[0] || po != phase_[1]) have_warm_ = false;  // strategies mean other paths now
-  phase_[0] = pe;
-  phase_[1] = po;
-  gnep::IntersectionGame& game = current();
+  gnep::IntersectionGame& game = game_;
   const gnep::Errc e = game.set_states(states, 2);
   bool ok = e == gnep::Errc::kOk;
   int k_ego = -1, k_opp = -1;
@@ -211,7 +183,7 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
       r.status = "evade(" + r.status + ")";
     }
   }
-  if (ok && k_ego >= 0 && k_opp >= 0 && in.opp.v >= kCheckMinSpeed) {
+  if (ok && k_ego >= 0 && k_opp >= 0) {
     const int k_checked = safety_check(game, k_ego, k_opp, constant_speed_strategy(game, in.opp.v));
     if (k_checked != k_ego) r.status += k_checked < 0 ? "+unsafe" : "+checked";  // "+checked": Ego's strategy changed
     if (k_checked < 0) ok = false;
@@ -224,20 +196,9 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
     have_warm_ = true;
     r.ego_strategy = k_ego;
     r.opp_strategy = k_opp;
-    const double age = in.time - last_time_;
-    const bool same = k_ego == last_k_ && pe == last_phase_ && age < kPersist - 1e-9 && last_.size() > 0 &&
-                      std::fabs(interpolate(last_.t, last_.v, age) - in.ego.v) < kPersistTolerance;
-    if (same) {  // the same manoeuvre again: keep executing it instead of restarting it
-      *plan = last_;
-      for (double& t : plan->t) t -= age;
-      r.status += "+kept";
-    } else {
-      fill_plan(game, k_ego, k_opp, in, plan);
-      last_ = *plan;
-      last_time_ = in.time;
-      last_k_ = k_ego;
-      last_phase_ = pe;
-    }
+    fill_plan(game, k_ego, k_opp, in, plan);
+    last_ = *plan;
+    last_time_ = in.time;
   } else if (!interaction_infeasible(game) && in.time - last_time_ <= kReuseFor + 1e-9 && last_.size() > 0) {
     // A model failure (an agent has no strategy within its own limits): keep the last plan.
     have_warm_ = false;

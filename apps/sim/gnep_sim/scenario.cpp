@@ -11,21 +11,23 @@ namespace {
 
 constexpr double kArmLength = 100.0;  // [m]
 
-// Grid of the reproduced experiments: 5 paths x 12 speeds x 4 reach times = 240 strategies.
+// Grid of the reproduced experiments: 5 paths x 12 speeds x 4 reach times = 240 strategies. The
+// 6 s reach time lets a plan re-made every cycle brake late and gently for the turn.
 gnep::GridSpec experiment_grid() {
   gnep::GridSpec g;
   g.path_amplitudes = {-0.6, -0.3, 0.0, 0.3, 0.6};
-  g.target_speeds = {0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0, 8.0};
-  g.reach_times = {1.0, 2.0, 3.0, 4.5};
+  g.target_speeds = {0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0, 8.0};
+  g.reach_times = {1.0, 2.5, 4.0, 6.0};
   return g;
 }
 
-// The Monte Carlo grid: 3 paths x 5 speeds x 2 reach times = 30 strategies.
+// The Monte Carlo grid: 3 paths x 8 speeds x 3 reach times = 72 strategies (the paper grid's
+// speed and time ranges, coarser).
 gnep::GridSpec monte_carlo_grid() {
   gnep::GridSpec g;
   g.path_amplitudes = {-0.5, 0.0, 0.5};
-  g.target_speeds = {0.5, 2.0, 3.5, 5.0, 7.0};
-  g.reach_times = {2.0, 4.0};
+  g.target_speeds = {0.0, 1.0, 2.0, 3.0, 3.5, 4.0, 5.5, 7.0};
+  g.reach_times = {1.5, 3.0, 6.0};
   return g;
 }
 
@@ -48,6 +50,10 @@ SimScenario paper_case(int which, GridSize grid) {
   // is not expected to brake harder than 4 m/s^2 for Ego.
   opp.vehicle.limits.d_max = 4.0;
   opp.vehicle.limits.a_lat_max = 6.0;
+  // Ego values progress 2.5x the library's default (time weight 1): with the default, the
+  // equilibrium turn speed of an unhindered Ego is about 3 m/s and it crossed 1-2 s later than
+  // the paper's car in both cases.
+  ego.weights.time = 2.5;
   if (case1) {
     // Both arrive together; the human, slightly ahead, claims the zone (assertive), slows for the
     // turn and accelerates out; Ego has to hold back.

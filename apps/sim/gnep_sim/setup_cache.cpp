@@ -57,10 +57,12 @@ std::string game_key(const gnep::ScenarioSpec& s) {
     put_all(o, a.grid.path_shape);
     put_all(o, a.grid.target_speeds);
     put_all(o, a.grid.reach_times);
+    put(o, static_cast<int>(a.grid.speed_shape));
     for (const gnep::Strategy& st : a.grid.explicit_strategies) {
       put_all(o, st.path.offsets);
       put(o, st.speed.v_target);
       put(o, st.speed.t_reach);
+      put(o, static_cast<int>(st.speed.shape));
     }
     put(o, a.completion_margin);
     put_all(o, a.knot_s);
