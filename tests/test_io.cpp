@@ -22,6 +22,33 @@ TEST_CASE("a scenario round-trips through JSON", "[io]") {
     for (int k = 0; k < ga->num_strategies(i); ++k) CHECK(ga->unary_cost(i, k) == Approx(gb->unary_cost(i, k)));
 }
 
+TEST_CASE("the speed ramp's shape is read, written and changes the game", "[io]") {
+  auto quintic = io::scenario_from_json(json::parse(
+      R"({"base": "paper-case1", "agents": [{"grid": {"size": 12, "speed_shape": "quintic"}},
+                                            {"grid": {"strategies": [{"offsets": [0, 0, 0], "v_target": 3, "t_reach": 2,
+                                                                      "speed_shape": "quintic"}]}}]})"));
+  REQUIRE(quintic.ok());
+  CHECK(quintic->agents[0].grid.speed_shape == SpeedShape::kQuintic);
+  CHECK(quintic->agents[1].grid.explicit_strategies[0].speed.shape == SpeedShape::kQuintic);
+  auto back = io::scenario_from_json(io::scenario_to_json(quintic.value()));
+  REQUIRE(back.ok());
+  CHECK(back->agents[0].grid.speed_shape == SpeedShape::kQuintic);
+  CHECK(back->agents[1].grid.explicit_strategies[0].speed.shape == SpeedShape::kQuintic);
+  // The default is quartic, and the two shapes give different trajectories (and costs).
+  auto quartic = io::scenario_from_json(json::parse(R"({"base": "paper-case1", "agents": [{"grid": {"size": 12}}]})"));
+  REQUIRE(quartic.ok());
+  CHECK(quartic->agents[0].grid.speed_shape == SpeedShape::kQuartic);
+  auto g4 = IntersectionGame::create(quartic.value()), g5 = IntersectionGame::create(quintic.value());
+  REQUIRE(g4.ok());
+  REQUIRE(g5.ok());
+  int differ = 0;
+  for (int k = 0; k < 12; ++k) differ += g4->trajectory(0, k).v[5] != g5->trajectory(0, k).v[5];
+  CHECK(differ > 0);
+  auto bad = io::scenario_from_json(json::parse(R"({"base": "paper-case1", "agents": [{"grid": {"speed_shape": "cubic"}}]})"));
+  REQUIRE_FALSE(bad.ok());
+  CHECK(bad.error().message.find("agents[0].grid.speed_shape") != std::string::npos);
+}
+
 TEST_CASE("malformed scenario files get an error naming the field", "[io][bad-input]") {
   auto err = [](const std::string& text) {
     auto sc = io::scenario_from_json(json::parse(text));

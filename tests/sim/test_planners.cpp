@@ -94,8 +94,9 @@ TEST_CASE("gnep: Monte Carlo draws that collided or deadlocked in development tr
   // Seeds of runs that collided (both cars waiting near their lines, then both going) or
   // deadlocked (both waiting for good) with earlier versions of the planner and the model (quintic
   // speed ramps, plan persistence, no stop in the grid, other safety rules): a regression test.
+  // 100369 and 100505 collide without the "a slow Opp may start" hypothesis and the rest rule.
   const SimScenario base = paper_case(1, GridSize::kMonteCarlo);
-  for (std::uint64_t seed : {2, 139, 219, 221, 228, 238, 332, 366, 542, 664, 923, 931}) {
+  for (std::uint64_t seed : {2, 139, 219, 221, 228, 238, 332, 366, 542, 664, 923, 931, 100369, 100505}) {
     const RunSummary s = run_closed_loop(perturbed(base, seed), PlannerKind::kGnep, seed, {}).summary;
     INFO("seed " << seed << " order " << s.order << " clearance " << s.min_clearance_m);
     CHECK_FALSE(s.collision);

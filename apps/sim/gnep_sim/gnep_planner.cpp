@@ -19,8 +19,8 @@ struct GnepPlanner::LibrarySolver {
 
 GnepPlanner::~GnepPlanner() = default;
 
-GnepPlanner::GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64_t seed)
-    : kind_(kind), seed_(seed), deadline_ms_(sc.sim.deadline_ms) {
+GnepPlanner::GnepPlanner(const SimScenario& sc, const ConflictIntervals& zone, GameSolverKind kind, std::uint64_t seed)
+    : kind_(kind), zone_(zone), ego_vehicle_(sc.game.agents[0].vehicle), seed_(seed), deadline_ms_(sc.sim.deadline_ms) {
   game_ = cached_game(sc.game);
   // The cached game holds some earlier run's states: start from this scenario's.
   const gnep::AgentState init[2] = {sc.game.agents[0].initial, sc.game.agents[1].initial};
@@ -79,28 +79,79 @@ double GnepPlanner::check_gap(const gnep::IntersectionGame& g, int k_ego, int k_
   return gap;
 }
 
-bool GnepPlanner::safe_against(const gnep::IntersectionGame& g, int k_ego, int k_cv) const noexcept {
-  return check_gap(g, k_ego, k_cv) >= kCheckMargin;
+int GnepPlanner::goes_strategy(const gnep::IntersectionGame& g) const noexcept {
+  const int last = std::min(g.num_steps(), static_cast<int>(std::lround(kCheckHorizon / g.dt())) + 1) - 1;
+  int best = -1;
+  double best_progress = -1.0, best_amp = 1e300;
+  for (int k = 0; k < g.num_strategies(1); ++k) {
+    if (!g.unary_feasible(1, k)) continue;
+    const gnep::Strategy& st = g.grid(1).strategies[k];
+    double amp = 0.0;
+    for (double o : st.path.offsets) amp = std::max(amp, std::fabs(o));
+    const double progress = g.trajectory(1, k).progress[last];
+    // The straightest path first, then the farthest progress.
+    if (amp < best_amp - 1e-9 || (amp < best_amp + 1e-9 && progress > best_progress)) {
+      best_amp = amp;
+      best_progress = progress;
+      best = k;
+    }
+  }
+  return best;
 }
 
-int GnepPlanner::safety_check(const gnep::IntersectionGame& g, int k_ego, int k_opp, int k_cv) const noexcept {
-  if (safe_against(g, k_ego, k_cv)) return k_ego;
+GnepPlanner::Hypotheses GnepPlanner::hypotheses(const gnep::IntersectionGame& g, const PlannerInput& in) const noexcept {
+  Hypotheses h;
+  h.k[h.count++] = constant_speed_strategy(g, in.opp.v);
+  // A slow Opp that is not braking may start at any moment (it may be waiting at its line, or
+  // creeping up to it): while Ego can still stop with its front outside the zone, it does not
+  // enter in front of it. Once it cannot, clearing the zone is safer than stopping in it.
+  const double ego_stop_s = in.ego_f.s + in.ego.v * in.ego.v / (2.0 * kWaitDecel);
+  const bool braking = in.opp.a < kBrakingBelow;
+  if (in.opp.v < kGoesBelow && !braking && ego_stop_s < occupancy_begin(zone_.self_enter, ego_vehicle_)) {
+    const int k_go = goes_strategy(g);
+    if (k_go >= 0 && k_go != h.k[0]) h.k[h.count++] = k_go;
+  }
+  return h;
+}
+
+bool GnepPlanner::rests_in_zone(const gnep::IntersectionGame& g, int k_ego, double ego_s) const noexcept {
+  const gnep::TrajectoryView e = g.trajectory(0, k_ego);
+  // Resting is allowed with the front kRestMargin or more before the zone (tracking overshoots).
+  const double lo = occupancy_begin(zone_.self_enter, ego_vehicle_) - kRestMargin;
+  const double hi = occupancy_end(zone_.self_exit, ego_vehicle_);
+  for (int t = 1; t < e.steps; ++t) {
+    const double s = ego_s + e.progress[t];
+    if (s >= hi) return false;  // through the zone
+    if (s > lo && e.v[t] < kRestSpeed && e.a[t] <= 0.0) return true;  // stopping (not starting) there
+  }
+  return false;
+}
+
+bool GnepPlanner::passes(const gnep::IntersectionGame& g, int k_ego, const Hypotheses& opp, double ego_s) const noexcept {
+  for (int q = 0; q < opp.count; ++q)
+    if (check_gap(g, k_ego, opp.k[q]) < kCheckMargin) return false;
+  return !rests_in_zone(g, k_ego, ego_s);
+}
+
+int GnepPlanner::safety_check(const gnep::IntersectionGame& g, int k_ego, int k_opp, const Hypotheses& opp,
+                              double ego_s) const noexcept {
+  if (passes(g, k_ego, opp, ego_s)) return k_ego;
   int best = -1, widest = -1;
   double best_cost = 1e300, widest_gap = -1e300;
   for (int k = 0; k < g.num_strategies(0); ++k) {
     if (!g.unary_feasible(0, k)) continue;
-    const double cv_gap = check_gap(g, k, k_cv);
     double c0 = 0.0, c1 = 0.0;
     const bool with_eq = g.pair_costs(0, 1, k, k_opp, &c0, &c1);
-    if (with_eq && cv_gap >= kCheckMargin) {
+    if (with_eq && passes(g, k, opp, ego_s)) {
       const double q = g.unary_cost(0, k) + c0;
       if (q < best_cost) {
         best_cost = q;
         best = k;
       }
     }
-    // The strategy keeping the widest gap to both predictions (when none passes).
-    const double gap = std::min(cv_gap, check_gap(g, k, k_opp));
+    // The strategy keeping the widest gap to every prediction (when none passes).
+    double gap = check_gap(g, k, k_opp);
+    for (int q = 0; q < opp.count; ++q) gap = std::min(gap, check_gap(g, k, opp.k[q]));
     if (gap > widest_gap) {
       widest_gap = gap;
       widest = k;
@@ -184,7 +235,7 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
     }
   }
   if (ok && k_ego >= 0 && k_opp >= 0) {
-    const int k_checked = safety_check(game, k_ego, k_opp, constant_speed_strategy(game, in.opp.v));
+    const int k_checked = safety_check(game, k_ego, k_opp, hypotheses(game, in), in.ego_f.s);
     if (k_checked != k_ego) r.status += k_checked < 0 ? "+unsafe" : "+checked";  // "+checked": Ego's strategy changed
     if (k_checked < 0) ok = false;
     k_ego = k_checked;

@@ -29,9 +29,8 @@ DriverCommand PlanFollower::command(const Plan& plan, double tau, const Frenet& 
     cmd.kappa = tracking_curvature(ref, at, 0.0, 0.0, std::max(4.0, 1.2 * v));
     return cmd;
   }
-  // Speed: reach the plan's speed of one preview time ahead, in that time. Tracking the plan's
-  // acceleration directly would stall: every re-plan restarts a smootherstep whose acceleration
-  // builds up slowly, and the measured acceleration feeds back into the next plan.
+  // Speed: reach the plan's speed of one preview time ahead, in that time (speed feedback; the
+  // plan's own acceleration at its start is the measured one it was made from).
   const double v_ahead = interpolate(plan.t, plan.v, tau + preview_);
   cmd.accel = (v_ahead - v) / preview_;
   if (v_ahead < 0.05) cmd.accel = std::min(cmd.accel, -1.0);  // hold at rest
