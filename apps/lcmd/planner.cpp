@@ -3,6 +3,7 @@
 #include <gnep/model/scenarios.hpp>
 #include <gnep_lcm/planner_status_t.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -17,6 +18,9 @@ template <class... Args>
 void say(PlanOutcome& out, const char* fmt, Args... args) noexcept {
   std::snprintf(out.message.data(), out.message.size(), fmt, args...);
 }
+
+constexpr double kHumanLatAccel = 6.0;  // a human's lateral acceleration in the model [m/s^2]
+constexpr double kHumanDecel = 6.0;     // a human's braking in the model [m/s^2]
 
 AgentSpec agent_spec(const AgentSpec& base, const Route& route, int strategies) {
   AgentSpec a = base;
@@ -57,9 +61,16 @@ std::unique_ptr<Planner> Planner::create(const PlannerOptions& options, std::str
   Expected<IntersectionGame> solo = IntersectionGame::create(spec);
   if (!solo) return fail("ego-alone game: " + solo.error().message);
   p->solo_ = std::move(solo.value());
+  // The opponent is a human: the model must not be stricter than how humans drive, or a human who
+  // enters the turn faster than the Zoe would leaves the game without any feasible profile (seen:
+  // 18-23 % of the closed-loop lists answered ERR_PLANNER with the Zoe's own limits). gnep-sim
+  // models its human the same way.
+  AgentSpec human = paper.agents[1];
+  human.vehicle.limits.a_lat_max = std::max(human.vehicle.limits.a_lat_max, kHumanLatAccel);
+  human.vehicle.limits.d_max = std::max(human.vehicle.limits.d_max, kHumanDecel);
   for (const OpponentRoute& r : p->routes_) {
     spec.name = "lcmd-duel";
-    spec.agents = {ego, agent_spec(paper.agents[1], r.route, options.opp_strategies)};
+    spec.agents = {ego, agent_spec(human, r.route, options.opp_strategies)};
     Expected<IntersectionGame> duel = IntersectionGame::create(spec);
     if (!duel) return fail("two-agent game: " + duel.error().message);
     p->duels_.push_back(std::move(duel.value()));
