@@ -1,5 +1,5 @@
-// What the benchmarks share: statistics, the machine's description, and a counting allocator
-// (bench_alloc.cpp replaces global operator new in the bench executables).
+// What the benchmarks share: statistics and the machine's description (the counting allocator
+// is tests/support/counting_allocator.hpp).
 #pragma once
 
 #include <algorithm>
@@ -50,9 +50,5 @@ inline std::string cpu_model() {
 }
 
 inline int cores() { return static_cast<int>(std::thread::hardware_concurrency()); }
-
-// Allocations counted while armed (every thread).
-void arm_allocation_counter();
-long disarm_allocation_counter();  // returns the count since arming
 
 }  // namespace bench

@@ -4,6 +4,7 @@
 // the whole grid. Exit status 1 if gnep's PSO misses a certificate that exhaustive enumeration
 // proves exists, or (unless --no-timing-gate) if its p99 reaches 50 ms.
 #include "bench_support.hpp"
+#include "counting_allocator.hpp"
 
 #include <gnep/gnep.hpp>
 
@@ -163,11 +164,11 @@ int main(int argc, char** argv) {
       // Rotate the order so that no solver always runs first after another's cache footprint.
       for (std::size_t q = 0; q < solvers.size(); ++q) {
         const std::size_t k = (q + static_cast<std::size_t>(run)) % solvers.size();
-        bench::arm_allocation_counter();
+        gnep_testing::arm_allocation_counter();
         const auto t0 = std::chrono::steady_clock::now();
         const gnep::SolveResult res = solvers[k].solve(game.value(), req);
         const auto t1 = std::chrono::steady_clock::now();
-        const long allocs = bench::disarm_allocation_counter();
+        const long allocs = gnep_testing::disarm_allocation_counter();
         const double J = gnep::exact_criterion(game.value(), res.profile);  // the check, over the whole grid
         Row& r = cfg_rows[k];
         r.times.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());

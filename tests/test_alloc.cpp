@@ -2,6 +2,8 @@
 // counts the allocations of every thread (the solver's worker included).
 #include <gnep/gnep.hpp>
 
+#include "counting_allocator.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <atomic>
@@ -10,32 +12,7 @@
 #include <new>
 #include <thread>
 
-namespace {
-std::atomic<bool> g_armed{false};
-std::atomic<long> g_allocations{0};
-
-void* counted(std::size_t n) {
-  if (g_armed.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-
-struct Armed {
-  Armed() { g_allocations = 0; g_armed = true; }
-  ~Armed() { g_armed = false; }
-  long count() const { return g_allocations.load(); }
-};
-}  // namespace
-
-void* operator new(std::size_t n) { return counted(n); }
-void* operator new[](std::size_t n) { return counted(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return g_armed ? (g_allocations++, std::malloc(n)) : std::malloc(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return g_armed ? (g_allocations++, std::malloc(n)) : std::malloc(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
+using gnep_testing::AllocationScope;
 using namespace gnep;
 
 TEST_CASE("the counting allocator sees allocations, on both threads", "[alloc]") {
@@ -43,13 +20,28 @@ TEST_CASE("the counting allocator sees allocations, on both threads", "[alloc]")
   WARN("skipped under sanitizers: they replace the allocator");
   return;
 #endif
+  static int* volatile sink_int = nullptr;  // volatile: the new/delete pairs cannot be elided
+  static double* volatile sink_double = nullptr;
+  long here = 0, there = 0;
   {
-    Armed a;
-    auto* p = new int(3);
-    delete p;
-    std::thread([] { auto* q = new double(1.0); delete q; }).join();
-    CHECK(a.count() >= 2);
+    AllocationScope a;
+    sink_int = new int(3);
+    delete sink_int;
+    here = a.count();
   }
+  {
+    std::thread t;  // constructed unarmed
+    AllocationScope a;
+    t = std::thread([] {
+      sink_double = new double(1.0);
+      delete sink_double;
+    });
+    t.join();
+    there = a.count();  // the thread's state and its double
+  }
+  CHECK(here == 1);
+  CHECK(there >= 2);
+  CHECK(gnep_testing::counting_available());
 }
 
 TEST_CASE("solve() and set_states() allocate nothing on a warm workspace", "[alloc]") {
@@ -73,7 +65,7 @@ TEST_CASE("solve() and set_states() allocate nothing on a warm workspace", "[all
         AgentState st[2] = {game->state(0), game->state(1)};
         long allocations = 0;
         {
-          Armed a;
+          AllocationScope a;
           for (std::uint64_t seed = 1; seed <= 5; ++seed) {
             for (AgentState& s : st) s.s += 0.2;
             REQUIRE(game->set_states(st, 2) == Errc::kOk);

@@ -22,7 +22,8 @@ add_test(NAME "lcm: fuzz decode-and-check, 1e6 seeded inputs" COMMAND gnep_lcm_f
 set_tests_properties("lcm: fuzz decode-and-check, 1e6 seeded inputs" PROPERTIES LABELS lcm TIMEOUT 600)
 
 add_executable(gnep_lcm_alloc test_alloc.cpp)
-target_link_libraries(gnep_lcm_alloc PRIVATE gnep_lcm_catch_main gnep_lcmd_core Catch2::Catch2 gnep_internal_options)
+target_link_libraries(gnep_lcm_alloc PRIVATE gnep_lcm_catch_main gnep_lcmd_core gnep_counting_allocator Catch2::Catch2
+                      gnep_internal_options)
 add_test(NAME "lcm: no allocation per cycle after warm-up" COMMAND gnep_lcm_alloc)
 set_tests_properties("lcm: no allocation per cycle after warm-up" PROPERTIES LABELS lcm TIMEOUT 300)
 

@@ -1,9 +1,11 @@
-// Allocation-free proof: global operator new/delete replaced by counting versions (this binary
-// only). Armed around warm planning cycles, publishing and the receive path, and around a
-// running daemon (both its threads) on memq://; every count must be zero. LCM's own C code
+// Allocation-free proof: global operator new/delete replaced by counting versions
+// (tests/support/counting_allocator.hpp, this binary only). Armed around warm planning cycles,
+// publishing and the receive path, and around a running daemon (both its threads) on memq://;
+// every count must be zero. LCM's own C code
 // (malloc in the memq queue) is not C++ and not counted. Skipped under sanitizers, which
 // replace the allocator themselves.
 #include "daemon.hpp"
+#include "counting_allocator.hpp"
 #include "lcm_test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -14,46 +16,7 @@
 #include <new>
 #include <thread>
 
-namespace {
-std::atomic<bool> g_armed{false};
-std::atomic<long> g_allocations{0};
-#ifndef GNEP_SANITIZED
-void* counted(std::size_t n) {
-  if (g_armed.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* counted_aligned(std::size_t n, std::align_val_t al) {
-  if (g_armed.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(al);
-  if (void* p = std::aligned_alloc(a, (n + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-#endif
-struct Armed {
-  Armed() { g_allocations = 0; g_armed = true; }
-  ~Armed() { g_armed = false; }
-  long count() const { return g_allocations.load(); }
-};
-}  // namespace
-
-#ifndef GNEP_SANITIZED  // the sanitizers' allocator stays in charge under GNEP_SANITIZED
-void* operator new(std::size_t n) { return counted(n); }
-void* operator new[](std::size_t n) { return counted(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { try { return counted(n); } catch (...) { return nullptr; } }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { try { return counted(n); } catch (...) { return nullptr; } }
-void* operator new(std::size_t n, std::align_val_t a) { return counted_aligned(n, a); }
-void* operator new[](std::size_t n, std::align_val_t a) { return counted_aligned(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-#endif
-
+using gnep_testing::AllocationScope;
 using namespace gnep;
 using namespace gnep::lcmd;
 using namespace gnep::lcmd::test;
@@ -118,7 +81,7 @@ TEST_CASE("a warm planning cycle allocates nothing", "[lcm][alloc]") {
   long allocations = 0;
   int planned = 0;
   {
-    Armed armed;
+    AllocationScope armed;
     for (int i = 10; i < 60; ++i) {
       cycle(lists[static_cast<std::size_t>(i)]);
       planned += out->has_ego_plan;
@@ -140,7 +103,7 @@ TEST_CASE("the receive path allocates nothing, whatever the bytes", "[lcm][alloc
   const auto good = drive(10, 1);
   long allocations = 0;
   {
-    Armed armed;
+    AllocationScope armed;
     for (const auto& g : good) {
       decode_and_check(g.data(), static_cast<int>(g.size()), ws, *s);
       gate.check(*s, wall_utime());
@@ -194,7 +157,7 @@ TEST_CASE("a running daemon allocates nothing per list after warm-up (both threa
   const long answers_before = g_answers.load();
   long allocations = 0;
   {
-    Armed armed;
+    AllocationScope armed;
     for (auto& [bytes, valid] : sequence) send_and_wait(bytes, valid);
     allocations = armed.count();
   }
