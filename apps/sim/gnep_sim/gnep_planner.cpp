@@ -36,6 +36,13 @@ GnepPlanner::GnepPlanner(const SimScenario& sc, const ConflictIntervals& zone, G
 }
 
 namespace {
+// Largest lateral offset of a strategy's path [m].
+double max_offset(const gnep::Strategy& st) {
+  double amp = 0.0;
+  for (double o : st.path.offsets) amp = std::max(amp, std::fabs(o));
+  return amp;
+}
+
 // True when each agent has strategies within its own limits, so that no feasible profile means
 // every pair of them collides: a safety problem, answered by braking.
 bool interaction_infeasible_impl(const gnep::IntersectionGame& g) {
@@ -59,8 +66,7 @@ int GnepPlanner::constant_speed_strategy(const gnep::IntersectionGame& g, double
   for (int k = 0; k < grid.size(); ++k) {
     if (!g.unary_feasible(1, k)) continue;  // within the model's limits (e.g. slowed for the turn)
     const gnep::Strategy& st = grid.strategies[k];
-    double amp = 0.0;
-    for (double o : st.path.offsets) amp = std::max(amp, std::fabs(o));
+    const double amp = max_offset(st);
     // Speed error first, then the straightest path, then the longest reach time (the gentlest).
     const double err = std::fabs(st.speed.v_target - v) + 0.1 * amp - 0.001 * st.speed.t_reach;
     if (err < best_err) {
@@ -85,9 +91,7 @@ int GnepPlanner::goes_strategy(const gnep::IntersectionGame& g) const noexcept {
   double best_progress = -1.0, best_amp = 1e300;
   for (int k = 0; k < g.num_strategies(1); ++k) {
     if (!g.unary_feasible(1, k)) continue;
-    const gnep::Strategy& st = g.grid(1).strategies[k];
-    double amp = 0.0;
-    for (double o : st.path.offsets) amp = std::max(amp, std::fabs(o));
+    const double amp = max_offset(g.grid(1).strategies[k]);
     const double progress = g.trajectory(1, k).progress[last];
     // The straightest path first, then the farthest progress.
     if (amp < best_amp - 1e-9 || (amp < best_amp + 1e-9 && progress > best_progress)) {
@@ -127,22 +131,23 @@ bool GnepPlanner::rests_in_zone(const gnep::IntersectionGame& g, int k_ego, doub
   return false;
 }
 
-bool GnepPlanner::passes(const gnep::IntersectionGame& g, int k_ego, const Hypotheses& opp, double ego_s) const noexcept {
-  for (int q = 0; q < opp.count; ++q)
-    if (check_gap(g, k_ego, opp.k[q]) < kCheckMargin) return false;
-  return !rests_in_zone(g, k_ego, ego_s);
+double GnepPlanner::hypotheses_gap(const gnep::IntersectionGame& g, int k_ego, const Hypotheses& opp) const noexcept {
+  double gap = 1e300;
+  for (int q = 0; q < opp.count; ++q) gap = std::min(gap, check_gap(g, k_ego, opp.k[q]));
+  return gap;
 }
 
 int GnepPlanner::safety_check(const gnep::IntersectionGame& g, int k_ego, int k_opp, const Hypotheses& opp,
                               double ego_s) const noexcept {
-  if (passes(g, k_ego, opp, ego_s)) return k_ego;
+  if (hypotheses_gap(g, k_ego, opp) >= kCheckMargin && !rests_in_zone(g, k_ego, ego_s)) return k_ego;
   int best = -1, widest = -1;
   double best_cost = 1e300, widest_gap = -1e300;
   for (int k = 0; k < g.num_strategies(0); ++k) {
     if (!g.unary_feasible(0, k)) continue;
+    const double hyp_gap = hypotheses_gap(g, k, opp);
     double c0 = 0.0, c1 = 0.0;
     const bool with_eq = g.pair_costs(0, 1, k, k_opp, &c0, &c1);
-    if (with_eq && passes(g, k, opp, ego_s)) {
+    if (with_eq && hyp_gap >= kCheckMargin && !rests_in_zone(g, k, ego_s)) {
       const double q = g.unary_cost(0, k) + c0;
       if (q < best_cost) {
         best_cost = q;
@@ -150,8 +155,7 @@ int GnepPlanner::safety_check(const gnep::IntersectionGame& g, int k_ego, int k_
       }
     }
     // The strategy keeping the widest gap to every prediction (when none passes).
-    double gap = check_gap(g, k, k_opp);
-    for (int q = 0; q < opp.count; ++q) gap = std::min(gap, check_gap(g, k, opp.k[q]));
+    const double gap = std::min(hyp_gap, check_gap(g, k, k_opp));
     if (gap > widest_gap) {
       widest_gap = gap;
       widest = k;

@@ -65,8 +65,8 @@ class GnepPlanner final : public Planner {
   // True when Ego's strategy comes to rest (below kRestSpeed, decelerating) with its front less
   // than kRestMargin before the conflict zone, or inside it, within the horizon.
   bool rests_in_zone(const gnep::IntersectionGame& g, int k_ego, double ego_s) const noexcept;
-  // Keeps kCheckMargin to every hypothesis over kCheckHorizon, and does not rest in the zone.
-  bool passes(const gnep::IntersectionGame& g, int k_ego, const Hypotheses& opp, double ego_s) const noexcept;
+  // Smallest footprint gap [m] of Ego's strategy to every hypothesis over kCheckHorizon.
+  double hypotheses_gap(const gnep::IntersectionGame& g, int k_ego, const Hypotheses& opp) const noexcept;
   // Smallest footprint gap [m] of two strategies over the first kCheckHorizon.
   double check_gap(const gnep::IntersectionGame& g, int k_ego, int k_opp) const noexcept;
   // The checked Ego strategy (k_ego if it passes), or -1 when none passes.
