@@ -23,8 +23,9 @@ struct PathParams {
 //  - kQuartic: S = 6u^2 - 8u^3 + 3u^4. The initial jerk 12 (v_target - v0) / t_reach^2 is free, so a
 //    plan re-made every cycle from the measured (v, a) keeps accelerating (a receding-horizon loop
 //    settles at a = 2 (v_target - v) / t_reach). The default.
-//  - kQuintic: the smootherstep S = 10u^3 - 15u^4 + 6u^5, also zero initial jerk: the smoothest
-//    single plan, but a receding-horizon loop that re-plans from (v, a) never leaves a stop.
+//  - kQuintic: the smootherstep S = 10u^3 - 15u^4 + 6u^5, with zero initial jerk: the smoothest
+//    single plan, but a loop that re-plans every 0.1 s from (v, a) barely leaves a stop (rest to
+//    3 m/s in 13 s instead of 1.4 s).
 enum class SpeedShape : unsigned char { kQuartic, kQuintic };
 const char* to_string(SpeedShape s) noexcept;
 
