@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <optional>
 #include <string>
 #include <utility>
@@ -38,6 +40,8 @@ struct Error {
 };
 
 // Minimal expected<T, Error> for setup calls (C++17 has none). Never used on the hot path.
+// Reaching the value of an Expected that holds an error is a programming error: it prints the
+// error's message to stderr and aborts, in every build type (check ok() first).
 template <class T>
 class Expected {
  public:
@@ -45,15 +49,28 @@ class Expected {
   Expected(Error error) : error_(std::move(error)) {}  // NOLINT(implicit)
   bool ok() const noexcept { return value_.has_value(); }
   explicit operator bool() const noexcept { return ok(); }
-  T& value() & { return *value_; }
-  const T& value() const& { return *value_; }
-  T&& value() && { return std::move(*value_); }
-  T* operator->() { return &*value_; }
-  const T* operator->() const { return &*value_; }
-  T& operator*() & { return *value_; }
+  T& value() & { return checked(); }
+  const T& value() const& { return checked(); }
+  T&& value() && { return std::move(checked()); }
+  T* operator->() { return &checked(); }
+  const T* operator->() const { return &checked(); }
+  T& operator*() & { return checked(); }
+  const T& operator*() const& { return checked(); }
   const Error& error() const noexcept { return error_; }
 
  private:
+  T& checked() {
+    if (!value_.has_value()) fail();
+    return *value_;
+  }
+  const T& checked() const {
+    if (!value_.has_value()) fail();
+    return *value_;
+  }
+  [[noreturn]] void fail() const noexcept {
+    std::fprintf(stderr, "gnep: value of a failed Expected accessed: %s\n", error_.message.c_str());
+    std::abort();
+  }
   std::optional<T> value_;
   Error error_{};
 };
