@@ -3,7 +3,9 @@
 #include "gnep/model/game.hpp"
 #include "gnep/solver/rng.hpp"
 
+#include <cmath>
 #include <string>
+#include <utility>
 
 namespace gnep {
 
@@ -32,16 +34,33 @@ Expected<TableGame> TableGame::create(int agents, const int* sizes) {
   return g;
 }
 
-void TableGame::set_unary(int i, int k, double cost, bool feasible) noexcept {
+Error TableGame::set_unary(int i, int k, double cost, bool feasible) {
+  const std::string at = "unary[" + std::to_string(i) + "][" + std::to_string(k) + "]";
+  if (i < 0 || i >= n_ || k < 0 || k >= sizes_[i]) return make_error(Errc::kOutOfRange, at + ": no such strategy");
+  if (feasible && !std::isfinite(cost)) return make_error(Errc::kNonFinite, at + ".cost: must be finite");
   unary_[i][k] = cost;
   unary_ok_[i][k] = feasible ? 1 : 0;
+  return {};
 }
 
-void TableGame::set_pair(int i, int j, int ki, int kj, double cost_i, double cost_j, bool feasible) noexcept {
+Error TableGame::set_pair(int i, int j, int ki, int kj, double cost_i, double cost_j, bool feasible) {
+  const std::string at = "pair(" + std::to_string(i) + "," + std::to_string(j) + ")[" + std::to_string(ki) + "][" +
+                         std::to_string(kj) + "]";
+  if (i < 0 || j >= n_ || i >= j) return make_error(Errc::kOutOfRange, at + ": needs agents 0 <= i < j < agents");
+  if (ki < 0 || ki >= sizes_[i] || kj < 0 || kj >= sizes_[j])
+    return make_error(Errc::kOutOfRange, at + ": no such strategy pair");
+  for (const auto& [name, c] : {std::pair<const char*, double>{".cost_i", cost_i}, {".cost_j", cost_j}}) {
+    if (!feasible) break;  // an infeasible pair's costs are never read
+    if (!std::isfinite(c)) return make_error(Errc::kNonFinite, at + name + ": must be finite");
+    if (c < 0.0)
+      return make_error(Errc::kOutOfRange, at + name + ": must be >= 0 (the solvers' pruning needs non-negative "
+                                                       "interaction costs), got " + std::to_string(c));
+  }
   const std::size_t q = index(i, j, ki, kj);
   pair_i_[q] = cost_i;
   pair_j_[q] = cost_j;
   pair_ok_[q] = feasible ? 1 : 0;
+  return {};
 }
 
 TableGame TableGame::random(const RandomGameSpec& spec, std::uint64_t seed) {
@@ -50,8 +69,8 @@ TableGame TableGame::random(const RandomGameSpec& spec, std::uint64_t seed) {
   std::array<double, kMaxAgents> weight{};
   for (int i = 0; i < g.n_; ++i) {
     weight[i] = 0.5 + rng.uniform();
-    for (int k = 0; k < g.sizes_[i]; ++k)
-      g.set_unary(i, k, spec.unary_scale * rng.uniform(), rng.uniform() >= spec.infeasible_unary);
+    for (int k = 0; k < g.sizes_[i]; ++k)  // (the draws' order is that of the call: keep its form)
+      (void)g.set_unary(i, k, spec.unary_scale * rng.uniform(), rng.uniform() >= spec.infeasible_unary);
   }
   for (int i = 0; i < g.n_; ++i)
     for (int j = i + 1; j < g.n_; ++j)
@@ -64,27 +83,37 @@ TableGame TableGame::random(const RandomGameSpec& spec, std::uint64_t seed) {
             ci = spec.potential ? weight[i] * shared : shared;
             cj = spec.potential ? weight[j] * shared : spec.pair_scale * rng.uniform();
           }
-          g.set_pair(i, j, a, b, ci, cj, ok);
+          const std::size_t q = g.index(i, j, a, b);  // >= 0 and finite by construction
+          g.pair_i_[q] = ci;
+          g.pair_j_[q] = cj;
+          g.pair_ok_[q] = ok ? 1 : 0;
         }
   return g;
 }
 
-TableGame TableGame::from_game(const IntersectionGame& game) {
+Expected<TableGame> TableGame::from_game(const IntersectionGame& game) {
   const int n = game.num_agents();
   int sizes[kMaxAgents] = {};
   for (int i = 0; i < n; ++i) sizes[i] = game.num_strategies(i);
-  TableGame g = create(n, sizes).value();
+  Expected<TableGame> made = create(n, sizes);
+  if (!made) return made.error();
+  TableGame& g = *made;
   for (int i = 0; i < n; ++i)
-    for (int k = 0; k < sizes[i]; ++k) g.set_unary(i, k, game.unary_cost(i, k), game.unary_feasible(i, k));
+    for (int k = 0; k < sizes[i]; ++k) {
+      Error e = g.set_unary(i, k, game.unary_cost(i, k), game.unary_feasible(i, k));
+      if (e.code != Errc::kOk) return e;
+    }
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j)
       for (int a = 0; a < sizes[i]; ++a)
         for (int b = 0; b < sizes[j]; ++b) {
           double ci = 0.0, cj = 0.0;
           const bool ok = game.pair_costs(i, j, a, b, &ci, &cj);
-          g.set_pair(i, j, a, b, ci, cj, ok);
+          if (!ok) ci = cj = 0.0;  // an infeasible pair's costs are never read
+          Error e = g.set_pair(i, j, a, b, ci, cj, ok);
+          if (e.code != Errc::kOk) return e;
         }
-  return g;
+  return made;
 }
 
 }  // namespace gnep

@@ -1,5 +1,8 @@
 // A game given by explicit tables: unary cost and feasibility of each strategy, interaction costs
-// (>= 0) and feasibility of each strategy pair. It serves tests (random games with or without pure
+// (>= 0) and feasibility of each strategy pair. The solvers' pruned best responses are exact only
+// because every interaction cost is >= 0 (Q_i(k, .) >= U_i(k)), so set_pair refuses a negative or
+// non-finite cost of a feasible pair and set_unary a non-finite cost of a feasible strategy (a
+// negative unary cost is fine: the bound holds; infeasible entries' costs are never read). It serves tests (random games with or without pure
 // equilibria, N players), the .nfg export of an IntersectionGame, and anyone with their own costs.
 #pragma once
 
@@ -29,10 +32,13 @@ class TableGame {
   static Expected<TableGame> create(int agents, const int* sizes);
   static TableGame random(const RandomGameSpec& spec, std::uint64_t seed);
   // Tabulates every unary and pairwise term of an intersection game.
-  static TableGame from_game(const IntersectionGame& game);
+  // Fails (naming the entry) if the game's terms break the preconditions above.
+  static Expected<TableGame> from_game(const IntersectionGame& game);
 
-  void set_unary(int i, int k, double cost, bool feasible) noexcept;
-  void set_pair(int i, int j, int ki, int kj, double cost_i, double cost_j, bool feasible) noexcept;  // i < j
+  // Both refuse, naming the entry, an index out of range, i >= j, or a cost the solvers cannot
+  // prune with (the table is then unchanged); Errc::kOk otherwise.
+  [[nodiscard]] Error set_unary(int i, int k, double cost, bool feasible);
+  [[nodiscard]] Error set_pair(int i, int j, int ki, int kj, double cost_i, double cost_j, bool feasible);
 
   int num_agents() const noexcept { return n_; }
   int num_strategies(int i) const noexcept { return sizes_[i]; }
