@@ -98,11 +98,12 @@ int main(int argc, char** argv) {
       std::vector<double> t;
       long long evals = 0;
       for (int r = 0; r < reps; ++r) {
-        crit.begin(g, gnep::Clock::time_point::max());
+        crit.begin(g, gnep::Clock::time_point::max(), 0);
         const auto t0 = Clock::now();
         for (int i = 0; i < 2; ++i) {
           int k;
-          sink += crit.best_response(0, eq.profile, i, prune, &k);
+          double m;
+          if (crit.best_response(0, eq.profile, i, prune, &m, &k)) sink += m;
         }
         t.push_back(ms_since(t0));
         evals = crit.evaluations();

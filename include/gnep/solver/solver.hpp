@@ -13,12 +13,18 @@ namespace gnep {
 
 using Clock = std::chrono::steady_clock;
 
+// A certificate is only ever given for a profile whose exact J, computed to the end over every
+// agent's whole grid (pruned only where pruning is exact), is <= tolerance. A computation that the
+// deadline or the work budget cut short is discarded, never recorded as exact.
 enum class SolveStatus : std::uint8_t {
   kCertified = 0,    // exact J <= tolerance over every agent's whole grid: a pure GNE of the grid
   kApproximate = 1,  // no certificate: the profile of smallest exact J found; epsilon = j_exact
-  kDeadline = 2,     // the deadline came first: the best profile so far (j_exact if known)
+  kDeadline = 2,     // the deadline or work budget came first, before any certificate: the best
+                     // profile whose exact J was computed to the end (j_exact), else +inf
   kInfeasible = 3,   // no feasible profile was found (exhaustive: none exists)
-  kInvalidInput = 4, // the game does not fit the workspace or a request field is bad
+  kInvalidInput = 4, // the game does not fit the workspace, a request field is bad, or the game
+                     // returned a cost the pruning cannot rest on (negative/NaN interaction cost,
+                     // non-finite unary cost of a feasible strategy)
 };
 const char* to_string(SolveStatus s) noexcept;
 
@@ -44,7 +50,11 @@ struct SolverOptions {
   double c_dev = 1.0;        // (pso) pull towards the best deviation that J_hat found
   double tolerance = 1e-9;   // certified when exact J <= tolerance
   int max_equilibria = 16;   // distinct certified equilibria kept
-  bool collect_equilibria = false;  // keep searching after the first certificate (until max_iterations)
+  // (pso, pso-paper) keep searching after the first certificate, until max_iterations, to list
+  // more equilibria. The returned profile is the one the same solve without collecting returns
+  // (the selection rule over the equilibria found up to the first certificate): collecting only
+  // adds to the list.
+  bool collect_equilibria = false;
   SelectionRule selection = SelectionRule::kMinTotalCost;
   int ego = 0;
   int max_ibr_rounds = 200;  // (ibr) rounds of best responses before giving up (cycling)
@@ -56,16 +66,24 @@ struct SolveRequest {
   std::uint64_t seed = 1;
   Clock::time_point deadline = Clock::time_point::max();
   const Profile* warm_start = nullptr;  // e.g. the previous cycle's equilibrium, on this grid
+  // Pair-cost lookups (memo hits included) after which the solve stops as at its deadline; 0 =
+  // no budget. Checked where the clock is; with threads = 1 the cut is deterministic, so a cut
+  // can be replayed exactly (tests, embedded worst-case studies).
+  std::int64_t work_budget = 0;
 };
 
 struct SolveResult {
   SolveStatus status = SolveStatus::kInvalidInput;
   int num_agents = 0;
   Profile profile{};                    // chosen strategy index per agent
-  double j_hat = 0.0;                   // sampled criterion at profile (pso, pso-paper)
-  double j_exact = 0.0;                 // exact J over the whole grids (+inf if infeasible/unknown)
+  double j_hat = 0.0;                   // sampled criterion at profile (pso, pso-paper): a lower bound of J
+  double j_exact = 0.0;                 // exact J of profile over the whole grids, computed to the
+                                        // end; +inf if infeasible or not known (never a partial value)
   std::array<double, kMaxAgents> cost{};  // Q_i at profile
   std::int64_t evaluations = 0;         // unique pair evaluations (as Table I counts them)
+  std::int64_t work = 0;                // pair-cost lookups, memo hits included (work_budget's unit)
+  bool cut_short = false;               // the deadline or work budget stopped the solve before its
+                                        // own end (exhaustive: the equilibria list may be partial)
   int iterations = 0;
   double time_ms = 0.0;
   int num_equilibria = 0;               // distinct certified equilibria found
@@ -94,7 +112,8 @@ class BasicSolver {
   const double* history_mean() const noexcept;
   const double* history_exact() const noexcept;  // smallest exact J known after each iteration (+inf: none)
   const std::int64_t* history_evaluations() const noexcept;  // unique pair evaluations used so far
-  // Distinct certified equilibria of the last solve (exhaustive: all pure GNE, up to the cap).
+  // Distinct certified equilibria of the last solve (exhaustive: all pure GNE, up to the cap,
+  // unless the result was cut_short). Each one's exact J was computed to the end.
   int num_equilibria() const noexcept;
   const Profile& equilibrium(int e) const noexcept;
   std::size_t workspace_bytes() const noexcept;

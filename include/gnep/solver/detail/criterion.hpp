@@ -3,7 +3,12 @@
 //   min_k Q_i(k, s_-i)    over k feasible against s_-i (exact best response; pruned by U_i),
 //   J(s)                  sum_i max(0, Q_i(s) - min_k Q_i(k, s_-i)), +inf if s is infeasible,
 //   J_hat(s)              the same with the min over sampled deviations S_hat_i (a lower bound).
-// Pruning is exact because every interaction cost is >= 0: Q_i(k, .) >= U_i(k).
+// Pruning is exact because every interaction cost is >= 0: Q_i(k, .) >= U_i(k). That precondition
+// is enforced here, on every cost the game returns: a negative or NaN interaction cost of a
+// feasible pair, or a non-finite unary cost of a feasible strategy, stops the solve as invalid
+// input (no certificate can rest on it).
+// A solve stops early at the caller's deadline or work budget; a best response cut short says so
+// (returns false) and nothing computed from it may be recorded as exact.
 #pragma once
 
 #include "gnep/solver/pair_memo.hpp"
@@ -12,6 +17,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -25,9 +31,18 @@ inline bool same_profile(const Profile& a, const Profile& b, int n) noexcept {
   return true;
 }
 
+// Counters of one thread, written by that thread only (relaxed load + store), read by either.
 struct alignas(64) ThreadCounter {
-  std::int64_t evaluations = 0;
+  std::atomic<std::int64_t> evaluations{0};  // unique pair evaluations (memo entries computed)
+  std::atomic<std::int64_t> lookups{0};      // pair-cost lookups, memo hits included (the work budget's unit)
 };
+
+inline void bump(std::atomic<std::int64_t>& c) noexcept {
+  c.store(c.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+}
+
+// Why a solve stopped before its own end.
+enum class StopReason : std::uint8_t { kNone = 0, kDeadline = 1, kBudget = 2, kInvalidGame = 3 };
 
 template <class Game>
 class Criterion {
@@ -43,17 +58,29 @@ class Criterion {
   }
 
   // Per solve: new memo generation, strategies of each agent sorted by unary cost (feasible ones).
-  void begin(const Game& game, Clock::time_point deadline) noexcept {
+  // work_budget: pair-cost lookups after which the solve stops as at a deadline (0: none).
+  void begin(const Game& game, Clock::time_point deadline, std::int64_t work_budget) noexcept {
     game_ = &game;
     deadline_ = deadline;
-    timed_out_.store(false, std::memory_order_relaxed);
+    budget_ = work_budget;
+    stop_.store(static_cast<std::uint8_t>(StopReason::kNone), std::memory_order_relaxed);
     memo_.begin_generation();
-    for (auto& c : counters_) c.evaluations = 0;
+    for (auto& c : counters_) {
+      c.evaluations.store(0, std::memory_order_relaxed);
+      c.lookups.store(0, std::memory_order_relaxed);
+    }
     for (int i = 0; i < n_; ++i) {
       int m = 0;
       const int K = game.num_strategies(i);
-      for (int k = 0; k < K; ++k)
-        if (game.unary_feasible(i, k)) order_[i][m++] = k;
+      for (int k = 0; k < K; ++k) {
+        if (!game.unary_feasible(i, k)) continue;
+        if (!std::isfinite(game.unary_cost(i, k))) {  // no order, no bound: refuse the game
+          stop(StopReason::kInvalidGame);
+          feasible_count_[i] = 0;
+          return;
+        }
+        order_[i][m++] = k;
+      }
       feasible_count_[i] = m;
       std::sort(order_[i].begin(), order_[i].begin() + m, [&](int a, int b) {
         const double ua = game.unary_cost(i, a), ub = game.unary_cost(i, b);
@@ -66,15 +93,32 @@ class Criterion {
   const Game& game() const noexcept { return *game_; }
   int feasible_count(int i) const noexcept { return feasible_count_[i]; }
   int ordered(int i, int r) const noexcept { return order_[i][r]; }
-  std::int64_t evaluations() const noexcept { return counters_[0].evaluations + counters_[1].evaluations; }
-  bool timed_out() const noexcept { return timed_out_.load(std::memory_order_relaxed); }
+  std::int64_t evaluations() const noexcept {
+    return counters_[0].evaluations.load(std::memory_order_relaxed) +
+           counters_[1].evaluations.load(std::memory_order_relaxed);
+  }
+  std::int64_t lookups() const noexcept {
+    return counters_[0].lookups.load(std::memory_order_relaxed) + counters_[1].lookups.load(std::memory_order_relaxed);
+  }
+  StopReason stop_reason() const noexcept { return static_cast<StopReason>(stop_.load(std::memory_order_relaxed)); }
+  bool stopped() const noexcept { return stop_reason() != StopReason::kNone; }
+  // Records why the solve stops; an invalid game overrides a deadline or budget.
+  void stop(StopReason r) noexcept {
+    if (r == StopReason::kInvalidGame) {
+      stop_.store(static_cast<std::uint8_t>(r), std::memory_order_relaxed);
+      return;
+    }
+    std::uint8_t none = 0;
+    stop_.compare_exchange_strong(none, static_cast<std::uint8_t>(r), std::memory_order_relaxed);
+  }
+  // True once the solve must stop: already stopped, the deadline passed or the budget is spent.
   bool past_deadline() noexcept {
-    if (timed_out()) return true;
-    if (Clock::now() >= deadline_) timed_out_.store(true, std::memory_order_relaxed);
-    return timed_out();
+    if (stopped()) return true;
+    if (budget_ > 0 && lookups() >= budget_) stop(StopReason::kBudget);
+    else if (Clock::now() >= deadline_) stop(StopReason::kDeadline);
+    return stopped();
   }
   PairMemo& memo() noexcept { return memo_; }
-  std::int64_t* counter(int tid) noexcept { return &counters_[tid].evaluations; }
   std::size_t bytes() const noexcept {
     std::size_t b = memo_.bytes();
     for (int i = 0; i < n_; ++i) b += order_[i].size() * sizeof(int);
@@ -83,14 +127,16 @@ class Criterion {
 
   // Pair (i, j) costs seen from agent i, with i's strategy ki and j's kj (any order of i, j).
   bool pair_cost(int tid, int i, int ki, int j, int kj, double* cost) noexcept {
-    if (i < j) {
-      const PairValue v = memo_.get(*game_, i, j, ki, kj, &counters_[tid].evaluations);
-      *cost = v.cost_i;
-      return v.feasible;
+    bump(counters_[tid].lookups);
+    const PairValue v = i < j ? memo_.get(*game_, i, j, ki, kj, &counters_[tid].evaluations)
+                              : memo_.get(*game_, j, i, kj, ki, &counters_[tid].evaluations);
+    if (!v.feasible) return false;
+    if (!(v.cost_i >= 0.0) || !(v.cost_j >= 0.0)) {  // negative or NaN: pruning would be unsound
+      stop(StopReason::kInvalidGame);
+      return false;
     }
-    const PairValue v = memo_.get(*game_, j, i, kj, ki, &counters_[tid].evaluations);
-    *cost = v.cost_j;
-    return v.feasible;
+    *cost = i < j ? v.cost_i : v.cost_j;
+    return true;
   }
 
   // Q_i(k, s_-i); +inf when k is infeasible against s_-i.
@@ -118,31 +164,34 @@ class Criterion {
     return true;
   }
 
-  // min over feasible k of Q_i(k, s_-i), and the first k attaining it in scan order. With prune,
-  // scans by increasing U_i and stops once U_i(k) >= the best cost (exact). On timeout, returns
-  // what it has and sets timed_out().
-  double best_response(int tid, const Profile& s, int i, bool prune, int* best_k) noexcept {
+  // min over feasible k of Q_i(k, s_-i) into *min (+inf: none), and the first k attaining it in
+  // scan order into *best_k (-1: none). With prune, scans by increasing U_i and stops once
+  // U_i(k) >= the best cost (exact). Returns false if the deadline or budget cut the scan short:
+  // then *min is only an upper bound of the true minimum and must not be used as exact.
+  bool best_response(int tid, const Profile& s, int i, bool prune, double* min, int* best_k) noexcept {
     double best = kInf;
     int arg = -1;
+    bool complete = true;
     if (prune) {
       const int m = feasible_count_[i];
       for (int r = 0; r < m; ++r) {
         const int k = order_[i][r];
         if (game_->unary_cost(i, k) >= best) break;
-        if ((r & 31) == 31 && past_deadline()) break;
+        if ((r & 31) == 31 && past_deadline()) { complete = false; break; }
         const double q = cost(tid, s, i, k);
         if (q < best) { best = q; arg = k; }
       }
     } else {  // the plain scan, in index order
       const int K = game_->num_strategies(i);
       for (int k = 0; k < K; ++k) {
-        if ((k & 31) == 31 && past_deadline()) break;
+        if ((k & 31) == 31 && past_deadline()) { complete = false; break; }
         const double q = cost(tid, s, i, k);
         if (q < best) { best = q; arg = k; }
       }
     }
+    *min = best;
     *best_k = arg;
-    return best;
+    return complete && stop_reason() != StopReason::kInvalidGame;
   }
 
   // J_hat(s) with S_hat_i drawn from rng: the elite_size lowest-U strategies, then uniform draws
@@ -179,7 +228,8 @@ class Criterion {
   int feasible_count_[kMaxAgents] = {};
   ThreadCounter counters_[2];
   Clock::time_point deadline_{};
-  std::atomic<bool> timed_out_{false};
+  std::int64_t budget_ = 0;
+  std::atomic<std::uint8_t> stop_{0};
 };
 
 }  // namespace gnep::detail

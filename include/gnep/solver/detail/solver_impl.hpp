@@ -51,6 +51,10 @@ struct BasicSolver<Game>::Impl {
   bool task_prune = true;
   std::array<double, kMaxAgents> task_min{};
   std::array<int, kMaxAgents> task_arg{};
+  std::array<bool, kMaxAgents> task_complete{};
+  // Equilibria the selection rule chooses from: those found up to the first certificate (pso with
+  // collect_equilibria keeps listing after it); -1: all of them.
+  int select_limit = -1;
   // gnep's PSO switches to the exact J once best responses cycle (no potential to descend).
   bool exact_mode = false;
 
@@ -59,24 +63,29 @@ struct BasicSolver<Game>::Impl {
   // ---- exact criterion, both threads ------------------------------------------------------
   static void exact_task(void* ctx, int agent, int thread) noexcept {
     auto* self = static_cast<Impl*>(ctx);
-    self->task_min[agent] =
-        self->crit.best_response(thread, self->task_profile, agent, self->task_prune, &self->task_arg[agent]);
+    self->task_complete[agent] = self->crit.best_response(thread, self->task_profile, agent, self->task_prune,
+                                                          &self->task_min[agent], &self->task_arg[agent]);
   }
-  // J(s) and each agent's exact best response (in br). +inf if s is infeasible.
-  double exact_j(const Profile& s, bool prune, Profile* br, std::array<double, kMaxAgents>* gains) noexcept {
-    if (!crit.feasible(0, s)) return detail::kInf;
+  // J(s) into *j (+inf if s is infeasible) and each agent's exact best response (in br), on both
+  // threads. Returns false if the solve was stopped before J was computed to the end: *j is then
+  // meaningless and must not be recorded.
+  bool exact_j(const Profile& s, bool prune, double* j, Profile* br, std::array<double, kMaxAgents>* gains) noexcept {
+    *j = detail::kInf;
+    if (!crit.feasible(0, s)) return !crit.stopped();
     task_profile = s;
     task_prune = prune;
     worker.run(&exact_task, this, n);
-    double j = 0.0;
+    double total = 0.0;
     for (int i = 0; i < n; ++i) {
+      if (!task_complete[i]) return false;
       const double q = crit.cost(0, s, i, s[i]);
       const double gain = std::max(q - task_min[i], 0.0);
-      j += gain;
+      total += gain;
       if (br != nullptr) (*br)[i] = task_arg[i] >= 0 ? task_arg[i] : s[i];
       if (gains != nullptr) (*gains)[i] = gain;
     }
-    return j;
+    *j = total;
+    return !crit.stopped();
   }
 
   void note_exact(const Profile& s, double j) noexcept {
@@ -120,14 +129,16 @@ struct BasicSolver<Game>::Impl {
     self->cur_val[p] = self->crit.sampled(thread, self->cur[p], self->opt.sample_size, paper ? 0 : self->opt.elite_size,
                                           self->rng[p], &self->dev[p]);
   }
-  // Exact J on one thread (inside a parallel task), with each agent's best response in br.
+  // Exact J on one thread (inside a parallel task), with each agent's best response in br; NaN
+  // if the solve was stopped before it was computed to the end (the caller then discards it).
   double exact_j_local(int thread, const Profile& s, Profile* br) noexcept {
     *br = s;
-    if (!crit.feasible(thread, s)) return detail::kInf;
+    if (!crit.feasible(thread, s)) return crit.stopped() ? std::numeric_limits<double>::quiet_NaN() : detail::kInf;
     double j = 0.0;
     for (int i = 0; i < n; ++i) {
       int k = -1;
-      const double m = crit.best_response(thread, s, i, true, &k);
+      double m;
+      if (!crit.best_response(thread, s, i, true, &m, &k)) return std::numeric_limits<double>::quiet_NaN();
       j += std::max(crit.cost(thread, s, i, s[i]) - m, 0.0);
       if (k >= 0) (*br)[i] = k;
     }
@@ -136,7 +147,7 @@ struct BasicSolver<Game>::Impl {
 
   SolveResult run_pso(const Game& game, const SolveRequest& req, SolveResult& res) noexcept;
   SolveResult run_ibr(const Game& game, const SolveRequest& req, SolveResult& res) noexcept;
-  SolveResult run_exhaustive(const Game& game, SolveResult& res) noexcept;
+  SolveResult run_exhaustive(SolveResult& res) noexcept;
   void finish(SolveResult& res, Clock::time_point start) noexcept;
   Profile unary_best() const noexcept {
     Profile p{};
@@ -181,7 +192,7 @@ SolveResult BasicSolver<Game>::Impl::run_pso(const Game&, const SolveRequest& re
   for (; it < opt.max_iterations; ++it) {
     if (crit.past_deadline()) break;
     worker.run(&evaluate_task, this, P);
-    if (crit.timed_out()) break;
+    if (crit.stopped()) break;  // some values may be partial: discard the whole iteration
     double sum = 0.0;
     int finite = 0;
     for (int p = 0; p < P; ++p) {
@@ -211,11 +222,15 @@ SolveResult BasicSolver<Game>::Impl::run_pso(const Game&, const SolveRequest& re
       Profile cand = gbest, br{};
       std::array<double, kMaxAgents> gains{};
       const int chain = paper ? 1 : 8 * n;
-      for (int step = 0; step < chain && !crit.timed_out(); ++step) {
-        const double j = exact_j(cand, !paper, &br, &gains);
-        if (crit.timed_out()) break;
+      for (int step = 0; step < chain && !crit.stopped(); ++step) {
+        double j;
+        if (!exact_j(cand, !paper, &j, &br, &gains)) break;
         note_exact(cand, j);
-        if (j <= opt.tolerance) { certified = true; break; }
+        if (j <= opt.tolerance) {
+          certified = true;
+          if (select_limit < 0) select_limit = n_eq;
+          break;
+        }
         if (paper || !std::isfinite(j)) break;
         if (step > 0 && detail::same_profile(cand, gbest, n)) break;  // back where it started: a cycle
         int worst = 0;
@@ -240,7 +255,9 @@ SolveResult BasicSolver<Game>::Impl::run_pso(const Game&, const SolveRequest& re
     hist_evals[it] = crit.evaluations();
     hist_n = it + 1;
     if (certified && !opt.collect_equilibria) { ++it; break; }
-    if (opt.collect_equilibria) {  // certify particles whose J_hat is 0, a few per iteration
+    // After the first certificate (so that the search up to it, and the profile returned, are those
+    // of the solve without collecting), certify particles whose J_hat is 0, a few per iteration.
+    if (opt.collect_equilibria && certified) {
       int checks = 0;
       for (int p = 0; p < P && checks < 4 && n_eq < opt.max_equilibria; ++p) {
         if (cur_val[p] > opt.tolerance) continue;
@@ -248,8 +265,8 @@ SolveResult BasicSolver<Game>::Impl::run_pso(const Game&, const SolveRequest& re
         for (int e = 0; e < n_eq && !known; ++e) known = detail::same_profile(eq[e], cur[p], n);
         if (known) continue;
         ++checks;
-        const double j = exact_j(cur[p], !paper, nullptr, nullptr);
-        if (crit.timed_out()) break;
+        double j;
+        if (!exact_j(cur[p], !paper, &j, nullptr, nullptr)) break;
         note_exact(cur[p], j);
       }
     }
@@ -286,10 +303,10 @@ SolveResult BasicSolver<Game>::Impl::run_pso(const Game&, const SolveRequest& re
   }
   res.iterations = it;
   // Without a certificate, report the exact J of the best profile (computed now if need be).
-  if (n_eq == 0 && std::isfinite(gbest_val) && !crit.timed_out()) {
+  if (n_eq == 0 && std::isfinite(gbest_val) && !crit.stopped()) {
     if (!(checked_any && detail::same_profile(gbest, best_exact, n))) {
-      const double j = exact_j(gbest, true, nullptr, nullptr);
-      if (!crit.timed_out()) note_exact(gbest, j);
+      double j;
+      if (exact_j(gbest, true, &j, nullptr, nullptr)) note_exact(gbest, j);
     }
   }
   res.j_hat = gbest_val;
@@ -307,37 +324,39 @@ SolveResult BasicSolver<Game>::Impl::run_ibr(const Game&, const SolveRequest& re
     for (int i = 0; i < n; ++i) {
       if (crit.past_deadline()) break;
       int k = -1;
-      const double best = crit.best_response(0, s, i, false, &k);
-      if (crit.timed_out()) break;
+      double best;
+      if (!crit.best_response(0, s, i, false, &best, &k)) break;
       if (k >= 0 && best < crit.cost(0, s, i, s[i])) {
         s[i] = k;
         stable = false;
       }
     }
-    if (crit.timed_out()) break;
+    if (crit.stopped()) break;
   }
   res.iterations = rounds;
-  if (!crit.timed_out()) {
-    const double j = exact_j(s, false, nullptr, nullptr);
-    if (!crit.timed_out()) note_exact(s, j);
+  if (!crit.stopped()) {
+    double j;
+    if (exact_j(s, false, &j, nullptr, nullptr)) note_exact(s, j);
   }
   res.profile = s;
   return res;
 }
 
 template <class Game>
-SolveResult BasicSolver<Game>::Impl::run_exhaustive(const Game& game, SolveResult& res) noexcept {
-  // Every profile, in mixed radix (agent 0's index changes fastest, as in Gambit's .nfg).
+SolveResult BasicSolver<Game>::Impl::run_exhaustive(SolveResult& res) noexcept {
+  // Every profile, in mixed radix (agent 0's index changes fastest, as in Gambit's .nfg). The
+  // best-response table caches only minima computed to the end; a cut stops the scan there.
   std::int64_t total = 1;
   for (int i = 0; i < n; ++i) total *= K[i];
   std::fill(br_table.begin(), br_table.end(), std::numeric_limits<double>::quiet_NaN());
   Profile s{};
   std::int64_t checked = 0;
-  for (std::int64_t idx = 0; idx < total; ++idx) {
+  for (std::int64_t idx = 0; idx < total && !crit.stopped(); ++idx) {
     if ((idx & 255) == 0 && crit.past_deadline()) break;
     if (crit.feasible(0, s)) {
       double j = 0.0;
-      for (int i = 0; i < n; ++i) {
+      bool complete = true;
+      for (int i = 0; i < n && complete; ++i) {
         // Index of s_-i among the others' profiles.
         std::int64_t o = 0, mul = 1;
         for (int a = 0; a < n; ++a) {
@@ -348,10 +367,13 @@ SolveResult BasicSolver<Game>::Impl::run_exhaustive(const Game& game, SolveResul
         double& m = br_table[static_cast<std::size_t>(br_offset[i] + o)];
         if (std::isnan(m)) {
           int k;
-          m = crit.best_response(0, s, i, false, &k);
+          double min;
+          complete = crit.best_response(0, s, i, false, &min, &k);
+          if (complete) m = min;
         }
-        j += std::max(crit.cost(0, s, i, s[i]) - m, 0.0);
+        if (complete) j += std::max(crit.cost(0, s, i, s[i]) - m, 0.0);
       }
+      if (!complete || crit.stopped()) break;
       note_exact(s, j);
     }
     ++checked;
@@ -360,16 +382,27 @@ SolveResult BasicSolver<Game>::Impl::run_exhaustive(const Game& game, SolveResul
       s[i] = 0;
     }
   }
-  (void)game;
   res.iterations = static_cast<int>(std::min<std::int64_t>(checked, 0x7fffffff));
   return res;
 }
 
 template <class Game>
 void BasicSolver<Game>::Impl::finish(SolveResult& res, Clock::time_point start) noexcept {
+  res.evaluations = crit.evaluations();
+  res.work = crit.lookups();
+  res.cut_short = crit.stopped();
+  res.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  if (crit.stop_reason() == detail::StopReason::kInvalidGame) {  // nothing of this solve holds
+    res.status = SolveStatus::kInvalidInput;
+    res.profile = Profile{};
+    res.j_exact = res.j_hat = detail::kInf;
+    res.num_equilibria = n_eq = 0;
+    return;
+  }
   res.num_equilibria = n_eq;
   if (n_eq > 0) {
-    const int stored = std::min(n_eq, opt.max_equilibria);
+    int stored = std::min(n_eq, opt.max_equilibria);
+    if (select_limit > 0) stored = std::min(stored, select_limit);
     int pick = 0;
     for (int e = 1; e < stored; ++e) {
       if (opt.selection == SelectionRule::kMinTotalCost && eq_total[e] < eq_total[pick]) pick = e;
@@ -379,11 +412,11 @@ void BasicSolver<Game>::Impl::finish(SolveResult& res, Clock::time_point start) 
     res.status = SolveStatus::kCertified;
   } else if (std::isfinite(best_exact_j)) {
     res.profile = best_exact;
-    res.status = crit.timed_out() ? SolveStatus::kDeadline : SolveStatus::kApproximate;
+    res.status = crit.stopped() ? SolveStatus::kDeadline : SolveStatus::kApproximate;
   } else {
-    res.status = crit.timed_out() ? SolveStatus::kDeadline : SolveStatus::kInfeasible;
+    res.status = crit.stopped() ? SolveStatus::kDeadline : SolveStatus::kInfeasible;
   }
-  // Exact J of the answer, as computed when it was evaluated.
+  // Exact J of the answer, as computed (to the end) when it was evaluated.
   res.j_exact = detail::kInf;
   if (n_eq > 0) {
     for (int e = 0; e < std::min(n_eq, opt.max_equilibria); ++e)
@@ -393,8 +426,6 @@ void BasicSolver<Game>::Impl::finish(SolveResult& res, Clock::time_point start) 
   }
   for (int i = 0; i < n; ++i) res.cost[i] = crit.cost(0, res.profile, i, res.profile[i]);
   if (opt.kind == SolverKind::kIbr || opt.kind == SolverKind::kExhaustive) res.j_hat = res.j_exact;
-  res.evaluations = crit.evaluations();
-  res.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
 // ---- BasicSolver ------------------------------------------------------------------------------
@@ -481,18 +512,23 @@ SolveResult BasicSolver<Game>::solve(const Game& game, const SolveRequest& req) 
   res.j_hat = detail::kInf;
   m.hist_n = 0;
   m.n_eq = 0;
+  m.select_limit = -1;
   m.best_exact_j = detail::kInf;
   bool ok = game.num_agents() == m.n;
   for (int i = 0; ok && i < m.n; ++i) ok = game.num_strategies(i) == m.K[i];
   if (ok && req.warm_start != nullptr)
     for (int i = 0; i < m.n; ++i) ok = ok && (*req.warm_start)[i] >= 0 && (*req.warm_start)[i] < m.K[i];
-  if (!ok) return res;
-  m.crit.begin(game, req.deadline);
+  if (!ok || req.work_budget < 0) return res;
+  m.crit.begin(game, req.deadline, req.work_budget);
+  if (m.crit.stop_reason() == detail::StopReason::kInvalidGame) {
+    m.finish(res, start);
+    return res;
+  }
   switch (m.opt.kind) {
     case SolverKind::kPso:
     case SolverKind::kPsoPaper: m.run_pso(game, req, res); break;
     case SolverKind::kIbr: m.run_ibr(game, req, res); break;
-    case SolverKind::kExhaustive: m.run_exhaustive(game, res); break;
+    case SolverKind::kExhaustive: m.run_exhaustive(res); break;
   }
   m.finish(res, start);
   m.worker.park();
