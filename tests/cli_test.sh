@@ -24,9 +24,12 @@ out=$("$solve" --scenario paper-case1 --grid 20 --solver exhaustive --all-equili
 n=$(field 'len(d["equilibria"])' <<<"$out")
 [ "$n" -ge 1 ] || fail "no equilibria listed"
 # Gambit export.
-"$solve" --scenario paper-case1 --grid 6x5 --export-nfg "$work/g.nfg" >/dev/null
+out=$("$solve" --scenario paper-case1 --grid 6x5 --export-nfg "$work/g.nfg")
 head -c 8 "$work/g.nfg" | grep -q "NFG 1 R" || fail "nfg header"
-[ "$(tail -n +2 "$work/g.nfg" | grep -cE '^-?[0-9]')" -ge 30 ] || fail "nfg payload"
+grep -q "how to read it: the pure Nash equilibria" <<<"$out" || fail "nfg reading rule not printed"
+profiles=$(sed -n 's/^wrote .*: \([0-9]*\) profiles.*/\1/p' <<<"$out")
+[ "$profiles" -ge 1 ] || fail "nfg profile count"
+[ "$(grep -cE '^-?[0-9]' "$work/g.nfg")" -eq "$profiles" ] || fail "nfg payload: one payoff line per exported profile"
 # A scenario file, with a base and overrides.
 cat >"$work/ok.json" <<'JSON'
 {"base": "paper-case2", "name": "custom", "agents": [{"grid": {"size": 24}}, {"initial": {"s": 12.0, "v": 7.0}}]}

@@ -78,30 +78,42 @@ TEST_CASE("the .nfg export reads back as the game's payoffs", "[io][nfg]") {
   io::NfgSummary sum;
   std::string error;
   REQUIRE(io::write_nfg(g.value(), out, &sum, &error));
-  CHECK(sum.profiles == 63);
-  // Header: NFG 1 R "title" { "ego" "opp" } then the strategy labels of each player.
+  // Strategies outside their own limits are left out; the others keep their grid index.
+  std::vector<int> kept[2];
+  for (int i = 0; i < 2; ++i) {
+    for (int k = 0; k < g->num_strategies(i); ++k)
+      if (g->unary_feasible(i, k)) kept[i].push_back(k);
+    CHECK(sum.exported[i] == static_cast<int>(kept[i].size()));
+    CHECK(sum.left_out[i] == g->num_strategies(i) - sum.exported[i]);
+  }
+  CHECK(sum.left_out[0] + sum.left_out[1] > 0);  // the case does exercise leaving out
+  CHECK(sum.profiles == static_cast<long long>(kept[0].size() * kept[1].size()));
+  // Header: NFG 1 R "title" { "ego" "opp" }, the strategy labels of each player, the comment.
   std::string text = out.str();
   REQUIRE(text.rfind("NFG 1 R \"", 0) == 0);
   CHECK(text.find("{ \"ego\" \"opp\" }") != std::string::npos);
+  for (int i = 0; i < 2; ++i)
+    for (int k : kept[i]) CHECK(text.find("\"" + std::to_string(k) + ": " + g->grid(i).label(k) + "\"") != std::string::npos);
+  CHECK(text.find(io::kNfgRule) != std::string::npos);
   const std::size_t body = text.find("\n\n");
   REQUIRE(body != std::string::npos);
   std::istringstream payoffs(text.substr(body));
   int infeasible = 0;
-  for (int idx = 0; idx < 63; ++idx) {
-    const int a = idx % 7, b = idx / 7;  // the first player's strategy changes fastest
-    double p0, p1;
-    REQUIRE(payoffs >> p0 >> p1);
-    const ProfileReport r = g->evaluate(Profile{a, b});
-    if (r.feasible) {
-      CHECK(p0 == -r.cost[0]);
-      CHECK(p1 == -r.cost[1]);
-      CHECK(p0 > sum.penalty);
-    } else {
-      CHECK(p0 == sum.penalty);
-      CHECK(p1 == sum.penalty);
-      ++infeasible;
+  for (int b : kept[1])
+    for (int a : kept[0]) {  // the first player's strategy changes fastest
+      double p0, p1;
+      REQUIRE(payoffs >> p0 >> p1);
+      const ProfileReport r = g->evaluate(Profile{a, b});
+      if (r.feasible) {
+        CHECK(p0 == -r.cost[0]);
+        CHECK(p1 == -r.cost[1]);
+        CHECK(p0 > sum.penalty);
+      } else {
+        CHECK(p0 == sum.penalty);
+        CHECK(p1 == sum.penalty);
+        ++infeasible;
+      }
     }
-  }
   double extra;
   CHECK_FALSE(payoffs >> extra);
   CHECK(infeasible == sum.infeasible);

@@ -113,9 +113,13 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "gnep-solve: %s\n", err.empty() ? ("cannot write " + nfg_path).c_str() : err.c_str());
       return kExitBadInput;
     }
-    if (!as_json)
-      std::printf("wrote %s: %lld profiles, %lld infeasible (payoff %.0f)\n", nfg_path.c_str(), sum.profiles,
-                  sum.infeasible, sum.penalty);
+    if (!as_json) {
+      int left_out = 0;
+      for (int i = 0; i < game->num_agents(); ++i) left_out += sum.left_out[i];
+      std::printf("wrote %s: %lld profiles, %lld infeasible (penalty payoff P = %.0f), %d strategies outside "
+                  "their own limits left out\nhow to read it: %s\n",
+                  nfg_path.c_str(), sum.profiles, sum.infeasible, sum.penalty, left_out, gnep::io::kNfgRule);
+    }
   }
   if (game->num_agents() < 2) {
     std::fprintf(stderr, "gnep-solve: the solvers need at least 2 agents\n");
