@@ -103,6 +103,9 @@ class IntersectionGame {
   // Unary part U_i(k) and feasibility of strategy k alone (dynamic limits, road boundary).
   double unary_cost(int i, int k) const noexcept { return banks_[i].unary_cost[k]; }
   bool unary_feasible(int i, int k) const noexcept { return banks_[i].feasible[k] != 0; }
+  // Every interaction cost is >= 0 (weights are validated >= 0, every term is): the solvers may
+  // prune best responses by unary cost.
+  static constexpr bool interaction_costs_nonnegative() noexcept { return true; }
   const UnaryTerms& unary_terms(int i, int k) const noexcept { return banks_[i].terms[k]; }
   const UnaryConstraints& unary_constraints(int i, int k) const noexcept { return banks_[i].constraints[k]; }
 

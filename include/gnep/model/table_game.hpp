@@ -47,6 +47,7 @@ class TableGame {
   int axis_stride(int, int) const noexcept { return 1; }
   double unary_cost(int i, int k) const noexcept { return unary_[i][k]; }
   bool unary_feasible(int i, int k) const noexcept { return unary_ok_[i][k] != 0; }
+  static constexpr bool interaction_costs_nonnegative() noexcept { return true; }  // set_pair enforces it
   bool pair_costs(int i, int j, int ki, int kj, double* cost_i, double* cost_j) const noexcept {
     const std::size_t q = index(i, j, ki, kj);
     *cost_i = pair_i_[q];

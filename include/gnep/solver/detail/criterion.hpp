@@ -3,10 +3,12 @@
 //   min_k Q_i(k, s_-i)    over k feasible against s_-i (exact best response; pruned by U_i),
 //   J(s)                  sum_i max(0, Q_i(s) - min_k Q_i(k, s_-i)), +inf if s is infeasible,
 //   J_hat(s)              the same with the min over sampled deviations S_hat_i (a lower bound).
-// Pruning is exact because every interaction cost is >= 0: Q_i(k, .) >= U_i(k). That precondition
-// is enforced here, on every cost the game returns: a negative or NaN interaction cost of a
-// feasible pair, or a non-finite unary cost of a feasible strategy, stops the solve as invalid
-// input (no certificate can rest on it).
+// Pruning is exact because every interaction cost is >= 0: Q_i(k, .) >= U_i(k). A Game declares
+// that with `interaction_costs_nonnegative()` returning true (IntersectionGame and TableGame do,
+// and enforce it where data enters); a Game that does not declare it is never pruned: every best
+// response scans the whole grid. Checked again here on every cost the game returns: a NaN
+// interaction cost of a feasible pair, a negative one in a game that declared them >= 0, or a
+// non-finite unary cost of a feasible strategy stops the solve as invalid input.
 // A solve stops early at the caller's deadline or work budget; a best response cut short says so
 // (returns false) and nothing computed from it may be recorded as exact.
 #pragma once
@@ -19,9 +21,23 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace gnep::detail {
+
+// Whether Game declares its interaction costs >= 0 (then, and only then, pruning is allowed).
+template <class G, class = void>
+struct declares_nonnegative : std::false_type {};
+template <class G>
+struct declares_nonnegative<G, std::void_t<decltype(std::declval<const G&>().interaction_costs_nonnegative())>>
+    : std::true_type {};
+template <class G>
+bool prunable(const G& game) noexcept {
+  if constexpr (declares_nonnegative<G>::value) return game.interaction_costs_nonnegative();
+  else return false;
+}
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -63,6 +79,7 @@ class Criterion {
     game_ = &game;
     deadline_ = deadline;
     budget_ = work_budget;
+    prunable_ = prunable(game);
     stop_.store(static_cast<std::uint8_t>(StopReason::kNone), std::memory_order_relaxed);
     memo_.begin_generation();
     for (auto& c : counters_) {
@@ -131,7 +148,8 @@ class Criterion {
     const PairValue v = i < j ? memo_.get(*game_, i, j, ki, kj, &counters_[tid].evaluations)
                               : memo_.get(*game_, j, i, kj, ki, &counters_[tid].evaluations);
     if (!v.feasible) return false;
-    if (!(v.cost_i >= 0.0) || !(v.cost_j >= 0.0)) {  // negative or NaN: pruning would be unsound
+    const bool bad = prunable_ ? !(v.cost_i >= 0.0) || !(v.cost_j >= 0.0) : std::isnan(v.cost_i) || std::isnan(v.cost_j);
+    if (bad) {  // NaN, or negative where pruning relies on >= 0
       stop(StopReason::kInvalidGame);
       return false;
     }
@@ -166,25 +184,26 @@ class Criterion {
 
   // min over feasible k of Q_i(k, s_-i) into *min (+inf: none), and the first k attaining it in
   // scan order into *best_k (-1: none). With prune, scans by increasing U_i and stops once
-  // U_i(k) >= the best cost (exact). Returns false if the deadline or budget cut the scan short:
+  // U_i(k) >= the best cost (exact). The clock (and budget) is read before the 1st, 33rd, ...
+  // strategy. Returns false if the deadline or budget cut the scan short:
   // then *min is only an upper bound of the true minimum and must not be used as exact.
   bool best_response(int tid, const Profile& s, int i, bool prune, double* min, int* best_k) noexcept {
     double best = kInf;
     int arg = -1;
     bool complete = true;
-    if (prune) {
+    if (prune && prunable_) {
       const int m = feasible_count_[i];
       for (int r = 0; r < m; ++r) {
         const int k = order_[i][r];
         if (game_->unary_cost(i, k) >= best) break;
-        if ((r & 31) == 31 && past_deadline()) { complete = false; break; }
+        if ((r & 31) == 0 && past_deadline()) { complete = false; break; }
         const double q = cost(tid, s, i, k);
         if (q < best) { best = q; arg = k; }
       }
     } else {  // the plain scan, in index order
       const int K = game_->num_strategies(i);
       for (int k = 0; k < K; ++k) {
-        if ((k & 31) == 31 && past_deadline()) { complete = false; break; }
+        if ((k & 31) == 0 && past_deadline()) { complete = false; break; }
         const double q = cost(tid, s, i, k);
         if (q < best) { best = q; arg = k; }
       }
@@ -229,6 +248,7 @@ class Criterion {
   ThreadCounter counters_[2];
   Clock::time_point deadline_{};
   std::int64_t budget_ = 0;
+  bool prunable_ = false;
   std::atomic<std::uint8_t> stop_{0};
 };
 

@@ -122,6 +122,10 @@ struct BasicSolver<Game>::Impl {
     auto* self = static_cast<Impl*>(ctx);
     const bool paper = self->opt.kind == SolverKind::kPsoPaper;
     self->cur[p] = self->to_profile(&self->X[static_cast<std::size_t>(p) * self->dims]);
+    if (self->crit.past_deadline()) {  // the iteration is discarded
+      self->cur_val[p] = std::numeric_limits<double>::quiet_NaN();
+      return;
+    }
     if (self->exact_mode) {  // the swarm minimises the exact J; deviations are exact best responses
       self->cur_val[p] = self->exact_j_local(thread, self->cur[p], &self->dev[p]);
       return;
