@@ -13,11 +13,18 @@ function(gnep_test name)
 endfunction()
 
 gnep_test(test_geometry test_geometry.cpp)
-gnep_test(test_model test_model.cpp)
-gnep_test(test_solver test_solver.cpp test_solver_random.cpp)
+gnep_test(test_model test_model.cpp test_expected.cpp)
+gnep_test(test_solver test_solver.cpp test_solver_random.cpp test_solver_deadline.cpp
+          test_solver_preconditions.cpp)
 gnep_test(test_alloc test_alloc.cpp)
 target_link_libraries(test_alloc PRIVATE gnep_counting_allocator)
 gnep_test(test_io test_io.cpp)
+
+# The README's example, compiled, run, and compared with the README's text.
+add_executable(example_quickstart ${PROJECT_SOURCE_DIR}/docs/examples/quickstart.cpp)
+target_link_libraries(example_quickstart PRIVATE gnep::gnep gnep_internal_options)
+add_test(NAME readme_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_example_test.sh ${PROJECT_SOURCE_DIR}
+         $<TARGET_FILE:example_quickstart>)
 
 # The CLI, end to end.
 add_test(NAME cli COMMAND ${CMAKE_COMMAND} -E env GNEP_SOLVE=$<TARGET_FILE:gnep-solve>
