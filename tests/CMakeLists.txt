@@ -26,6 +26,13 @@ target_link_libraries(example_quickstart PRIVATE gnep::gnep gnep_internal_option
 add_test(NAME readme_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_example_test.sh ${PROJECT_SOURCE_DIR}
          $<TARGET_FILE:example_quickstart>)
 
+# The .nfg export against Gambit (pygambit's enumpure) on >= 10 games, 2 to 4 agents.
+add_executable(nfg_oracle_cases gambit/make_cases.cpp)
+target_link_libraries(nfg_oracle_cases PRIVATE gnep::gnep gnep::io gnep_internal_options)
+add_test(NAME gambit_oracle COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gambit/run.sh $<TARGET_FILE:nfg_oracle_cases>
+         ${CMAKE_CURRENT_BINARY_DIR}/gambit)
+set_tests_properties(gambit_oracle PROPERTIES TIMEOUT 1800 SKIP_RETURN_CODE 77)
+
 # The CLI, end to end.
 add_test(NAME cli COMMAND ${CMAKE_COMMAND} -E env GNEP_SOLVE=$<TARGET_FILE:gnep-solve>
          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${CMAKE_CURRENT_BINARY_DIR}/cli)

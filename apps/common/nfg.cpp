@@ -97,9 +97,10 @@ bool write_nfg(const TableGame& t, const NfgNames& names, std::ostream& out, Nfg
   for (int i = 0; i < n; ++i) {
     out << "{ ";
     for (int k : kept[i]) {
-      std::string label = std::to_string(k);
+      // Always "<k>:" first: a bare number could clash with Gambit's default labels ("1".."N").
+      std::string label = std::to_string(k) + ":";
       if (i < static_cast<int>(names.labels.size()) && k < static_cast<int>(names.labels[i].size()))
-        label += ": " + names.labels[i][k];
+        label += " " + names.labels[i][k];
       if (!t.unary_feasible(i, k)) label += " (outside its own limits)";
       out << quoted(label) << ' ';
     }

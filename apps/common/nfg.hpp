@@ -6,7 +6,8 @@
 //   - strategies outside their own agent's limits (unary-infeasible) are left out: they can never
 //     be part of a GNE nor a feasible deviation (an agent with none keeps its strategy 0, so the
 //     file stays a game; then no profile is feasible);
-//   - each strategy's label starts with its index in the agent's grid: "<k>: <label>";
+//   - each strategy's label starts with its index in the agent's grid: "<k>: <label>" ("<k>:"
+//     without a label);
 //   - contingency order: the first player's strategy changes fastest.
 #pragma once
 
