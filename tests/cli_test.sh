@@ -19,10 +19,19 @@ for s in pso pso-paper ibr exhaustive; do
   [ "$(field 'd["solver"]' <<<"$out")" = "$s" ] || fail "solver $s"
   [ "$(field 'd["grid"]' <<<"$out")" = "[30, 40]" ] || fail "grid 30x40"
 done
-# Every pure GNE of the grid, from exhaustive enumeration, each with J = 0 on re-solving.
-out=$("$solve" --scenario paper-case1 --grid 20 --solver exhaustive --all-equilibria --json)
-n=$(field 'len(d["equilibria"])' <<<"$out")
-[ "$n" -ge 1 ] || fail "no equilibria listed"
+# Every pure GNE of the grid, from exhaustive enumeration (paper-case1 12x12 has three); the PSO's
+# collected equilibria are all among them, and collecting does not change the PSO's answer.
+ex=$("$solve" --scenario paper-case1 --grid 12 --solver exhaustive --all-equilibria --json)
+[ "$(field 'len(d["equilibria"])' <<<"$ex")" -ge 2 ] || fail "exhaustive: fewer than 2 equilibria listed: $ex"
+plain=$("$solve" --scenario paper-case1 --grid 12 --json)
+all=$("$solve" --scenario paper-case1 --grid 12 --all-equilibria --json)
+[ "$(field 'd["profile"]' <<<"$plain")" = "$(field 'd["profile"]' <<<"$all")" ] || fail "--all-equilibria changed the profile"
+python3 - "$ex" "$all" <<'PY' || fail "a PSO-listed equilibrium is not an exhaustive GNE"
+import json, sys
+ex, ps = (json.loads(a) for a in sys.argv[1:3])
+gne = {tuple(p) for p in ex["equilibria"]}
+assert ps["equilibria"] and all(tuple(p) in gne for p in ps["equilibria"]), (ps["equilibria"], gne)
+PY
 # Gambit export.
 out=$("$solve" --scenario paper-case1 --grid 6x5 --export-nfg "$work/g.nfg")
 head -c 8 "$work/g.nfg" | grep -q "NFG 1 R" || fail "nfg header"

@@ -253,6 +253,8 @@ TEST_CASE("three players: PSO certifies wherever exhaustive finds an equilibrium
       CHECK(ps.status == SolveStatus::kCertified);
       CHECK(exact_criterion(g, ps.profile) == 0.0);
       ++certified;
+    } else {
+      CHECK(ps.status != SolveStatus::kCertified);  // no certificate where no equilibrium exists
     }
   }
   CHECK(certified > 5);
@@ -263,7 +265,10 @@ TEST_CASE("three players: PSO certifies wherever exhaustive finds an equilibrium
     const TableGame g = TableGame::random(spec, seed);
     const SolveResult ex = solve(g, SolverKind::kExhaustive);
     const SolveResult ps = solve(g, SolverKind::kPso, seed + 1);
+    CAPTURE(seed);
     if (ex.status == SolveStatus::kCertified) CHECK(ps.status == SolveStatus::kCertified);
+    else CHECK(ps.status != SolveStatus::kCertified);
+    if (ps.status == SolveStatus::kCertified) CHECK(exact_criterion(g, ps.profile) == 0.0);
   }
 }
 

@@ -12,6 +12,17 @@ using namespace gnep_sim;
 
 namespace {
 RunSummary run_case(int which) { return run_closed_loop(paper_case(which), PlannerKind::kGnep, 1, RunOptions{}).summary; }
+// Every planning cycle's solve was certified (statuses "certified" or "certified+<safety note>").
+void every_solve_certified(const RunSummary& s) {
+  int total = 0, certified = 0;
+  for (const auto& [status, count] : s.status_counts) {
+    total += count;
+    if (status.rfind("certified", 0) == 0) certified += count;
+  }
+  INFO("solves " << total << ", certified " << certified);
+  CHECK(total > 0);
+  CHECK(certified == total);
+}
 void within(double measured, double paper, double tol) {
   INFO("measured " << measured << ", paper " << paper);
   REQUIRE(std::isfinite(measured));
@@ -31,7 +42,7 @@ TEST_CASE("paper case 1: Opp crosses first, Ego slows to a low speed without sto
   within(s.ego_cross_conflict_point_s, 6.8, 1.0);  // Ego crosses, Opp downstream, at about 6.8 s
   within(s.ego_completion_s, 9.0, 1.0);         // turn completed at about 9.0 s
   CHECK(s.opp_min_speed < 6.0);                 // Opp's deceleration-acceleration pattern
-  CHECK(s.status_counts.count("certified") == 1);
+  every_solve_certified(s);
 }
 
 TEST_CASE("paper case 2: Ego turns first without stopping, Opp still upstream") {
@@ -44,4 +55,5 @@ TEST_CASE("paper case 2: Ego turns first without stopping, Opp still upstream") 
   CHECK(s.ego_min_speed <= 4.5);
   within(s.ego_turn_speed, 3.5, 1.0);
   within(s.ego_enter_conflict_s, 6.8, 1.0);     // enters the conflict zone at about 6.8 s
+  every_solve_certified(s);
 }
