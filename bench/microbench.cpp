@@ -7,7 +7,7 @@
 
 #include <gnep/gnep.hpp>
 #include <gnep/solver/detail/criterion.hpp>
-#include <gnep/solver/worker.hpp>
+#include <gnep/solver/detail/worker.hpp>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
   }
   // Worker hand-off: an empty two-chunk task.
   {
-    gnep::Worker w(true);
+    gnep::detail::Worker w(true);
     std::atomic<int> counter{0};
     for (int i = 0; i < 1000; ++i) w.run(&noop_task, &counter, 2);
     const int N = 20000;

@@ -1,7 +1,7 @@
 #include "gnep/model/table_game.hpp"
 
 #include "gnep/model/game.hpp"
-#include "gnep/solver/rng.hpp"
+#include "gnep/solver/detail/rng.hpp"
 
 #include <cmath>
 #include <string>
@@ -65,7 +65,7 @@ Error TableGame::set_pair(int i, int j, int ki, int kj, double cost_i, double co
 
 TableGame TableGame::random(const RandomGameSpec& spec, std::uint64_t seed) {
   TableGame g = create(spec.agents, spec.sizes.data()).value();
-  Rng rng(seed);
+  detail::Rng rng(seed);
   std::array<double, kMaxAgents> weight{};
   for (int i = 0; i < g.n_; ++i) {
     weight[i] = 0.5 + rng.uniform();

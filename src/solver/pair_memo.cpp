@@ -1,6 +1,6 @@
-#include "gnep/solver/pair_memo.hpp"
+#include "gnep/solver/detail/pair_memo.hpp"
 
-namespace gnep {
+namespace gnep::detail {
 
 void PairMemo::reset_shape(int agents, const int* sizes) {
   std::int64_t total = 0;
@@ -25,4 +25,4 @@ void PairMemo::begin_generation() noexcept {
   busy_ = 2 * generation_ + 2;
 }
 
-}  // namespace gnep
+}  // namespace gnep::detail

@@ -1,4 +1,4 @@
-#include "gnep/solver/worker.hpp"
+#include "gnep/solver/detail/worker.hpp"
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -7,7 +7,7 @@
 #define GNEP_PAUSE() std::this_thread::yield()
 #endif
 
-namespace gnep {
+namespace gnep::detail {
 
 namespace {
 constexpr int kSpinBeforeSleep = 1 << 12;  // the worker spins this many pauses (~0.1 ms) before blocking
@@ -96,4 +96,4 @@ void Worker::loop() noexcept {
   }
 }
 
-}  // namespace gnep
+}  // namespace gnep::detail

@@ -13,8 +13,8 @@
 // (returns false) and nothing computed from it may be recorded as exact.
 #pragma once
 
-#include "gnep/solver/pair_memo.hpp"
-#include "gnep/solver/rng.hpp"
+#include "gnep/solver/detail/pair_memo.hpp"
+#include "gnep/solver/detail/rng.hpp"
 #include "gnep/solver/solver.hpp"
 
 #include <algorithm>

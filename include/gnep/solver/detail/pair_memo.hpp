@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace gnep {
+namespace gnep::detail {
 
 struct PairValue {
   double cost_i = 0.0, cost_j = 0.0;  // P_i(ki, kj), P_j(kj, ki) for the pair (i < j)
@@ -61,4 +61,4 @@ class PairMemo {
   std::uint32_t generation_ = 0, done_ = 1, busy_ = 0;
 };
 
-}  // namespace gnep
+}  // namespace gnep::detail

@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-namespace gnep {
+namespace gnep::detail {
 
 class Rng {
  public:
@@ -34,4 +34,4 @@ class Rng {
   std::uint64_t s_[4];
 };
 
-}  // namespace gnep
+}  // namespace gnep::detail

@@ -11,7 +11,7 @@
 #include <mutex>
 #include <thread>
 
-namespace gnep {
+namespace gnep::detail {
 
 class Worker {
  public:
@@ -47,4 +47,4 @@ class Worker {
   void* ctx_ = nullptr;
 };
 
-}  // namespace gnep
+}  // namespace gnep::detail
