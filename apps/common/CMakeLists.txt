@@ -3,4 +3,11 @@
 add_library(gnep_io STATIC scenario_json.cpp nfg.cpp)
 add_library(gnep::io ALIAS gnep_io)
 target_include_directories(gnep_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gnep_io PUBLIC gnep::gnep nlohmann_json::nlohmann_json PRIVATE gnep_internal_options)
+target_link_libraries(gnep_io PUBLIC gnep::gnep nlohmann_json::nlohmann_json PRIVATE gnep_cli gnep_internal_options)
+
+# The command-line convention of every app (docs/cli.md): exit codes, parsing, validators, files.
+add_library(gnep_cli STATIC cli.cpp)
+add_library(gnep::cli ALIAS gnep_cli)
+target_include_directories(gnep_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gnep_cli PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE gnep_internal_options)
+target_compile_features(gnep_cli PUBLIC cxx_std_17)

@@ -1,5 +1,8 @@
 #include "scenario_json.hpp"
 
+#include "cli.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -11,6 +14,7 @@ namespace {
 
 using nlohmann::json;
 constexpr double kDeg = 3.141592653589793 / 180.0;
+constexpr int kMaxGridSize = 1024;  // strategies per agent, as gnep-solve's --grid
 
 // Reads fields of one JSON object, remembering which keys were used so that unknown keys (typos)
 // are reported.
@@ -41,7 +45,9 @@ class Fields {
     const json* v = get(key);
     if (v == nullptr) return;
     if (!v->is_number_integer()) return fail(at(key), "expected an integer");
-    *out = v->get<int>();
+    const long long x = v->get<long long>();
+    if (x < -1000000 || x > 1000000) return fail(at(key), "out of range");
+    *out = static_cast<int>(x);
   }
   void text(const std::string& key, std::string* out) {
     const json* v = get(key);
@@ -53,6 +59,7 @@ class Fields {
     const json* v = get(key);
     if (v == nullptr) return;
     if (!v->is_array()) return fail(at(key), "expected an array of numbers");
+    if (v->size() > 1024) return fail(at(key), "at most 1024 numbers");
     out->clear();
     for (std::size_t i = 0; i < v->size(); ++i) {
       if (!(*v)[i].is_number()) return fail(at(key) + "[" + std::to_string(i) + "]", "expected a number");
@@ -132,7 +139,10 @@ void parse_grid(const json& j, const std::string& path, GridSpec* g, Error* err)
   int size = 0;
   f.integer("size", &size);
   if (f.ok() && f.get("size") != nullptr) {
-    if (size < 1 || size > 100000) return f.fail(f.at("size"), "must be 1..100000");
+    if (size < 1 || size > kMaxGridSize) return f.fail(f.at("size"), "must be 1..1024");
+    // "size" builds the whole paper grid: axes or a list next to it would silently change its size.
+    for (const char* other : {"path_amplitudes", "path_shape", "target_speeds", "reach_times", "strategies"})
+      if (j.contains(other)) return f.fail(f.at("size"), std::string("cannot be combined with \"") + other + "\"");
     *g = paper_grid(size);
   }
   f.numbers("path_amplitudes", &g->path_amplitudes);
@@ -147,6 +157,7 @@ void parse_grid(const json& j, const std::string& path, GridSpec* g, Error* err)
   parse_shape(f, &g->speed_shape);
   if (const json* list = f.get("strategies"); list != nullptr && f.ok()) {
     if (!list->is_array()) return f.fail(f.at("strategies"), "expected an array");
+    if (list->size() > static_cast<std::size_t>(kMaxGridSize)) return f.fail(f.at("strategies"), "at most 1024");
     g->explicit_strategies.clear();
     for (std::size_t i = 0; i < list->size() && f.ok(); ++i) {
       Fields s((*list)[i], f.at("strategies") + "[" + std::to_string(i) + "]", err);
@@ -260,8 +271,9 @@ Expected<ScenarioSpec> scenario_from_json(const json& doc) {
       } else if (agents->size() > static_cast<std::size_t>(kMaxAgents)) {
         f.fail("agents", "at most " + std::to_string(kMaxAgents) + " agents");
       } else {
-        // With a base, agents[i] overrides the base's agent i; extra agents start from defaults.
-        sc.agents.resize(agents->size());
+        // With a base, agents[i] overrides the base's agent i (the others stay); extra agents start
+        // from defaults.
+        sc.agents.resize(std::max(sc.agents.size(), agents->size()));
         for (std::size_t i = 0; i < agents->size() && f.ok(); ++i)
           parse_agent((*agents)[i], "agents[" + std::to_string(i) + "]", &sc.agents[i], &err);
       }
@@ -270,18 +282,15 @@ Expected<ScenarioSpec> scenario_from_json(const json& doc) {
   }
   if (err.code != Errc::kOk) return err;
   if (sc.agents.empty()) return make_error(Errc::kInvalidArgument, "agents: missing (or give a base scenario)");
+  if (sc.agents.size() < 2)
+    return make_error(Errc::kInvalidArgument, "agents: the game needs 2..8 agents, got " + std::to_string(sc.agents.size()));
   return sc;
 }
 
 Expected<ScenarioSpec> load_scenario_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return make_error(Errc::kInvalidArgument, path + ": cannot open");
   json doc;
-  try {
-    in >> doc;
-  } catch (const json::parse_error& e) {
-    return make_error(Errc::kInvalidArgument, path + ": not valid JSON (" + std::string(e.what()) + ")");
-  }
+  std::string error;
+  if (!cli::read_json_file(path, &doc, &error)) return make_error(Errc::kInvalidArgument, error);
   auto sc = scenario_from_json(doc);
   if (!sc) return make_error(sc.error().code, path + ": " + sc.error().message);
   return sc;

@@ -1,8 +1,14 @@
 #include "config.hpp"
 
+#include "cli.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <initializer_list>
+#include <stdexcept>
+#include <utility>
+#include <vector>
 #include <fstream>
 #include <sstream>
 
@@ -10,9 +16,23 @@ namespace gnep::lcmd {
 
 namespace {
 
-template <class T>
-void get_if(const nlohmann::json& j, const char* key, T& value) {
-  if (j.contains(key)) value = j.at(key).get<T>();
+// Reads the numbers `keys` of object `j` (at `where`); every other key is an error.
+void read_numbers(const nlohmann::json& j, const std::string& where,
+                  std::initializer_list<std::pair<const char*, double*>> keys,
+                  std::initializer_list<const char*> also_known = {}) {
+  if (!j.is_object()) throw std::runtime_error(where + ": expected an object");
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    bool known = false;
+    for (const auto& [key, field] : keys) {
+      if (it.key() != key) continue;
+      known = true;
+      if (!it.value().is_number()) throw std::runtime_error(where + "." + key + ": expected a number");
+      *field = it.value().get<double>();
+      if (!std::isfinite(*field)) throw std::runtime_error(where + "." + key + ": must be finite");
+    }
+    for (const char* key : also_known) known = known || it.key() == key;
+    if (!known) throw std::runtime_error(where + "." + it.key() + ": unknown key");
+  }
 }
 
 }  // namespace
@@ -27,16 +47,15 @@ bool parse_manoeuvre(const std::string& name, Manoeuvre& out) {
 
 IntersectionSpec intersection_from_json(const nlohmann::json& j) {
   IntersectionSpec spec;
-  get_if(j, "lane_width", spec.lane_width);
-  get_if(j, "path_ds", spec.path_ds);
+  read_numbers(j, "map", {{"lane_width", &spec.lane_width}, {"path_ds", &spec.path_ds}}, {"arms"});
   if (j.contains("arms")) {
     const nlohmann::json& arms = j.at("arms");
-    if (!arms.is_array() || arms.size() != 4) throw std::runtime_error("map: \"arms\" must be an array of 4 arms");
-    for (std::size_t i = 0; i < 4; ++i) {
-      get_if(arms[i], "heading", spec.arms[i].heading);
-      get_if(arms[i], "length", spec.arms[i].length);
-      get_if(arms[i], "turn_start", spec.arms[i].turn_start);
-    }
+    if (!arms.is_array() || arms.size() != 4) throw std::runtime_error("map.arms: must be an array of 4 arms");
+    for (std::size_t i = 0; i < 4; ++i)
+      read_numbers(arms[i], "map.arms[" + std::to_string(i) + "]",
+                   {{"heading", &spec.arms[i].heading},
+                    {"length", &spec.arms[i].length},
+                    {"turn_start", &spec.arms[i].turn_start}});
   }
   return spec;
 }
@@ -64,7 +83,7 @@ nlohmann::json to_json(const DaemonConfig& c) {
       {"ego-strategies", c.planner.ego_strategies},
       {"opp-strategies", c.planner.opp_strategies},
       {"solver", c.planner.solver},
-      {"solver-threads", c.planner.solver_threads},
+      {"threads", c.planner.solver_threads},
       {"stop-decel", c.stop.decel},
       {"stop-jerk", c.stop.jerk},
       {"match-lateral", c.planner.match.max_lateral},
@@ -72,71 +91,11 @@ nlohmann::json to_json(const DaemonConfig& c) {
   };
 }
 
-void from_json_into(const nlohmann::json& j, DaemonConfig& c) {
-  get_if(j, "lcm-url", c.lcm_url);
-  get_if(j, "object-list-channel", c.object_list_channel);
-  get_if(j, "trajectory-channel", c.trajectory_channel);
-  get_if(j, "prediction-channel", c.prediction_channel);
-  get_if(j, "status-channel", c.status_channel);
-  get_if(j, "map", c.map_file);
-  get_if(j, "ego-arm", c.ego_arm);
-  get_if(j, "ego-manoeuvre", c.ego_manoeuvre);
-  get_if(j, "deadline-ms", c.deadline_ms);
-  get_if(j, "watchdog-ms", c.watchdog_ms);
-  get_if(j, "plan-hold-ms", c.plan_hold_ms);
-  get_if(j, "stale-ms", c.gate.stale_age_ms);
-  get_if(j, "seq-reset-ms", c.gate.seq_reset_ms);
-  get_if(j, "max-bytes", c.caps.max_bytes);
-  get_if(j, "max-objects", c.caps.max_objects);
-  get_if(j, "max-frame-id", c.caps.max_frame_id);
-  get_if(j, "queue-slots", c.queue_slots);
-  get_if(j, "verbose", c.verbose);
-  get_if(j, "ego-strategies", c.planner.ego_strategies);
-  get_if(j, "opp-strategies", c.planner.opp_strategies);
-  get_if(j, "solver", c.planner.solver);
-  get_if(j, "solver-threads", c.planner.solver_threads);
-  get_if(j, "stop-decel", c.stop.decel);
-  get_if(j, "stop-jerk", c.stop.jerk);
-  get_if(j, "match-lateral", c.planner.match.max_lateral);
-  get_if(j, "max-ttc", c.planner.match.max_ttc);
-}
+namespace {
 
-int parse_daemon_config(int argc, const char* const* argv, DaemonConfig& out, std::string& message) {
-  // Pass 1: only --config, so that the file's values become the defaults of pass 2.
-  std::string config_file;
-  {
-    CLI::App pre;
-    pre.allow_extras();
-    pre.set_help_flag();
-    pre.add_option("--config", config_file);
-    try {
-      pre.parse(argc, argv);
-    } catch (const CLI::ParseError&) {
-    }
-  }
-  if (!config_file.empty()) {
-    std::ifstream in(config_file);
-    if (!in) {
-      message = "cannot read --config " + config_file;
-      return 2;
-    }
-    try {
-      from_json_into(nlohmann::json::parse(in), out);
-    } catch (const std::exception& e) {
-      message = "--config " + config_file + ": " + e.what();
-      return 2;
-    }
-  }
-
-  CLI::App app{
-      "gnep-lcmd: plans the ego's trajectory as a Generalized Nash Equilibrium of the intersection game "
-      "against the most critical road user, over LCM.\n"
-      "Subscribes to the object list channel (gnep_lcm.object_list_t); answers every list with one "
-      "gnep_lcm.planner_status_t and, when it has a plan or must fall back, one gnep_lcm.trajectory_t "
-      "(and the opponent's predicted trajectory). Bad input never stops it: each kind gets its own "
-      "status code and, without a recent valid plan, a jerk-limited FALLBACK stop.",
-      "gnep-lcmd"};
-  app.add_option("--config", config_file, "JSON file of these options (keys = long option names); flags win");
+// Every option of the daemon except --config and --print-config, bound to `out`; the config
+// file's keys go through the same options (same names, same ranges).
+void add_options(CLI::App& app, DaemonConfig& out) {
   app.add_option("--lcm-url", out.lcm_url,
                  "LCM provider URL; empty: $LCM_DEFAULT_URL, else LCM's default udpm://239.255.76.67:7667")
       ->capture_default_str();
@@ -154,66 +113,168 @@ int parse_daemon_config(int argc, const char* const* argv, DaemonConfig& out, st
       ->capture_default_str();
   app.add_option("--ego-arm", out.ego_arm, "arm the ego arrives on: 0 NE, 1 NW, 2 SW, 3 SE")
       ->capture_default_str()
-      ->check(CLI::Range(0, 3));
+      ->check(cli::integer_in(0, 3));
   app.add_option("--ego-manoeuvre", out.ego_manoeuvre, "the ego's route: left | straight | right")
       ->capture_default_str()
       ->check(CLI::IsMember({"left", "straight", "right"}));
   app.add_option("--deadline-ms", out.deadline_ms, "planning deadline from a list's reception [ms]")
       ->capture_default_str()
-      ->check(CLI::Range(1.0, 10000.0));
+      ->check(cli::real_in(1.0, 10000.0));
   app.add_option("--stale-ms", out.gate.stale_age_ms, "lists older (or further ahead) than this are refused [ms]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(cli::real_in(0.001, 1e6));
   app.add_option("--seq-reset-ms", out.gate.seq_reset_ms, "after this long without a valid list any seq is accepted [ms]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(cli::real_in(0.0, 1e7));
   app.add_option("--watchdog-ms", out.watchdog_ms, "no valid list for this long: publish the fallback, repeatedly [ms]")
       ->capture_default_str()
-      ->check(CLI::Range(10.0, 1e6));
+      ->check(cli::real_in(10.0, 1e6));
   app.add_option("--plan-hold-ms", out.plan_hold_ms,
                  "after a refused input, a NORMAL plan younger than this stands (no fallback) [ms]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(cli::real_in(0.0, 1e6));
   app.add_option("--max-bytes", out.caps.max_bytes, "size cap of an object list message [bytes]")
       ->capture_default_str()
-      ->check(CLI::Range(64, 1 << 24));
+      ->check(cli::integer_in(64, 1 << 24));
   app.add_option("--max-objects", out.caps.max_objects, "capacity: objects per list")
       ->capture_default_str()
-      ->check(CLI::Range(0, kMaxObjectsHard));
+      ->check(cli::integer_in(0, kMaxObjectsHard));
   app.add_option("--max-frame-id", out.caps.max_frame_id, "cap on frame_id's length [chars]")
       ->capture_default_str()
-      ->check(CLI::Range(0, 4096));
+      ->check(cli::integer_in(0, 4096));
   app.add_option("--queue-slots", out.queue_slots, "hand-off queue slots between the LCM and planner threads")
       ->capture_default_str()
-      ->check(CLI::Range(1, 1024));
+      ->check(cli::integer_in(1, 1024));
   app.add_option("--ego-strategies", out.planner.ego_strategies, "ego's strategy grid size")
       ->capture_default_str()
-      ->check(CLI::Range(1, 1024));
+      ->check(cli::integer_in(1, 1024));
   app.add_option("--opp-strategies", out.planner.opp_strategies, "opponent's strategy grid size")
       ->capture_default_str()
-      ->check(CLI::Range(1, 1024));
+      ->check(cli::integer_in(1, 1024));
   app.add_option("--solver", out.planner.solver,
                  "equilibrium solver: pso (gnep's) | pso-paper | ibr | exhaustive")
       ->capture_default_str()
       ->check(CLI::IsMember({"pso", "pso-paper", "ibr", "exhaustive"}));
-  app.add_option("--solver-threads", out.planner.solver_threads, "solver threads (1 or 2)")
+  app.add_option("--threads,--solver-threads", out.planner.solver_threads, "solver threads (1 or 2)")
       ->capture_default_str()
-      ->check(CLI::Range(1, 2));
-  app.add_option("--stop-decel", out.stop.decel, "fallback stop deceleration [m/s^2]")->capture_default_str();
-  app.add_option("--stop-jerk", out.stop.jerk, "fallback stop jerk [m/s^3]")->capture_default_str();
+      ->check(cli::integer_in(1, 2));
+  app.add_option("--stop-decel", out.stop.decel, "fallback stop deceleration [m/s^2]")
+      ->capture_default_str()
+      ->check(cli::real_in(0.1, 20.0));
+  app.add_option("--stop-jerk", out.stop.jerk, "fallback stop jerk [m/s^3]")->capture_default_str()->check(cli::real_in(0.1, 100.0));
   app.add_option("--match-lateral", out.planner.match.max_lateral, "map matching: max lateral offset [m]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(cli::real_in(0.0, 100.0));
   app.add_option("--max-ttc", out.planner.match.max_ttc, "road users further than this from the conflict are ignored [s]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(cli::real_in(0.0, 1000.0));
   app.add_flag("--verbose", out.verbose, "print every status other than OK to stderr");
+}
+
+// The config file's keys as arguments of those options ({"deadline-ms": 25} -> --deadline-ms 25).
+std::vector<std::string> config_args(const nlohmann::json& j, const CLI::App& app) {
+  if (!j.is_object()) throw std::runtime_error("expected a JSON object of options");
+  std::vector<std::string> args{"gnep-lcmd"};
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string& key = it.key();
+    if (app.get_option_no_throw("--" + key) == nullptr)
+      throw std::runtime_error("\"" + key + "\": unknown key (the keys are the long option names, e.g. deadline-ms)");
+    const nlohmann::json& v = it.value();
+    if (v.is_boolean()) {
+      args.push_back("--" + key + "=" + (v.get<bool>() ? "true" : "false"));
+    } else if (v.is_string()) {
+      args.push_back("--" + key);
+      args.push_back(v.get<std::string>());
+    } else if (v.is_number()) {
+      args.push_back("--" + key);
+      args.push_back(v.dump());
+    } else {
+      throw std::runtime_error("\"" + key + "\": expected a number, a string or true/false, got " + v.type_name());
+    }
+  }
+  return args;
+}
+
+// Applies `j` to `c` through the options; throws std::runtime_error naming the key.
+void apply_config_json(const nlohmann::json& j, DaemonConfig& c) {
+  CLI::App app{"gnep-lcmd config", "gnep-lcmd"};
+  app.set_help_flag();
+  add_options(app, c);
+  std::vector<std::string> args = config_args(j, app);
+  std::vector<const char*> argv;
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  try {
+    app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const CLI::ParseError& e) {
+    throw std::runtime_error(e.what());
+  }
+}
+
+}  // namespace
+
+void from_json_into(const nlohmann::json& j, DaemonConfig& c) { apply_config_json(j, c); }
+
+int parse_daemon_config(int argc, const char* const* argv, DaemonConfig& out, std::string& message) {
+  // Pass 1: only --config, so that the file's values become the defaults of pass 2.
+  std::string config_file;
+  {
+    CLI::App pre;
+    pre.allow_extras();
+    pre.set_help_flag();
+    pre.add_option("--config", config_file);
+    try {
+      pre.parse(argc, argv);
+    } catch (const CLI::ParseError&) {
+    }
+  }
+  if (!config_file.empty()) {
+    nlohmann::json doc;
+    std::string error;
+    if (!cli::read_json_file(config_file, &doc, &error)) {
+      message = "gnep-lcmd: --config " + error + "\n";
+      return cli::kExitUsage;
+    }
+    try {
+      apply_config_json(doc, out);
+    } catch (const std::exception& e) {
+      message = "gnep-lcmd: --config " + config_file + ": " + e.what() + "\n";
+      return cli::kExitUsage;
+    }
+  }
+
+  CLI::App app{
+      "gnep-lcmd: plans the ego's trajectory as a Generalized Nash Equilibrium of the intersection game "
+      "against the most critical road user, over LCM.\n"
+      "Subscribes to the object list channel (gnep_lcm.object_list_t); answers every list with one "
+      "gnep_lcm.planner_status_t and, when it has a plan or must fall back, one gnep_lcm.trajectory_t "
+      "(and the opponent's predicted trajectory). Bad input never stops it: each kind gets its own "
+      "status code and, without a recent valid plan, a jerk-limited FALLBACK stop.",
+      "gnep-lcmd"};
+  app.add_option("--config", config_file,
+                 "JSON file of these options (keys = long option names, same ranges; unknown keys are errors); "
+                 "flags win");
+  add_options(app, out);
   bool print_config = false;
-  app.add_flag("--print-config", print_config, "print the effective configuration as JSON and exit");
+  app.add_flag("--print-config", print_config, "check and print the effective configuration as JSON and exit");
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    message = app.help();
+    return 1;  // print and exit 0
   } catch (const CLI::ParseError& e) {
-    std::ostringstream os, es;
-    const int rc = app.exit(e, os, es);
-    message = os.str() + es.str();
-    return rc == 0 ? 1 : rc;  // --help: print and exit 0 (caller maps 1 to exit 0)
+    std::string what = e.what();
+    for (char& ch : what)
+      if (ch == '\n') ch = ' ';
+    message = "gnep-lcmd: " + what + " (see --help)\n";
+    return cli::kExitUsage;
   }
   if (print_config) {
+    DaemonConfig checked = out;
+    std::string error;
+    if (!finalize_daemon_config(checked, error)) {
+      message = "gnep-lcmd: " + error + "\n";
+      return cli::kExitUsage;
+    }
     message = to_json(out).dump(2);
     return 1;
   }
@@ -239,13 +300,13 @@ bool finalize_daemon_config(DaemonConfig& c, std::string& error) {
     return false;
   }
   if (!c.map_file.empty()) {
-    std::ifstream in(c.map_file);
-    if (!in) {
-      error = "cannot read --map " + c.map_file;
+    nlohmann::json doc;
+    if (!cli::read_json_file(c.map_file, &doc, &error)) {
+      error = "--map " + error;
       return false;
     }
     try {
-      c.planner.map = intersection_from_json(nlohmann::json::parse(in));
+      c.planner.map = intersection_from_json(doc);
     } catch (const std::exception& e) {
       error = "--map " + c.map_file + ": " + e.what();
       return false;

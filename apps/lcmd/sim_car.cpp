@@ -1,5 +1,7 @@
 #include "sim_car.hpp"
 
+#include <gnep/verify/fcl_check.hpp>
+
 #include <gnep_lcm/object_list_t.hpp>
 #include <gnep_lcm/planner_status_t.hpp>
 #include <gnep_lcm/trajectory_t.hpp>
@@ -9,6 +11,7 @@
 #include <cmath>
 #include <exception>
 #include <sstream>
+#include <utility>
 #include <thread>
 
 namespace gnep::lcmd {
@@ -55,13 +58,20 @@ std::string SimReport::text() const {
      << with_one_trajectory << ", by exactly one status " << with_one_status << "; missing trajectory "
      << missing_trajectory << ", missing status " << missing_status << ", duplicate trajectory "
      << duplicate_trajectory << ", duplicate status " << duplicate_status << "\n";
-  os << "status codes:";
-  for (const auto& [code, n] : status_codes) os << ' ' << code << 'x' << n;
-  os << "; trajectory types:";
-  for (const auto& [type, n] : trajectory_types) os << ' ' << type << 'x' << n;
+  os << "status codes (code: lists):";
+  const char* sep = " ";
+  for (const auto& [code, n] : status_codes) os << std::exchange(sep, ", ") << code << ": " << n;
+  os << "; trajectory types (type: trajectories):";
+  sep = " ";
+  for (const auto& [type, n] : trajectory_types) os << std::exchange(sep, ", ") << type << ": " << n;
   os << "\nlatency (object list published -> trajectory received) ms: p50 " << p50_ms << ", p99 " << p99_ms
      << ", max " << max_ms << " over " << latency_ms.size() << " lists\n";
-  os << "closest approach of the two cars' centres: " << min_gap_m << " m";
+  os << "closest approach of the two cars' centres: " << min_gap_m << " m\n";
+  if (collision)
+    os << "collision: YES, the footprints overlapped (first at t = " << collision_first_s << " s of a scenario, "
+       << collision_steps << " steps)";
+  else
+    os << "collision: no (footprints at least " << min_clearance_m << " m apart)";
   return os.str();
 }
 
@@ -193,6 +203,17 @@ void SimCar::step(double dt, std::int64_t now_utime) {
   opp_s_ += opp_v_ * dt;
   const PathPoint op = opp_path_.at(opp_s_);
   report_.min_gap_m = std::min(report_.min_gap_m, std::hypot(op.x - ego_x_, op.y - ego_y_));
+  // The footprints, checked as the library checks them (gnep::fcl_boxes).
+  const Vehicle& ve = spec_.agents[0].vehicle;
+  const Vehicle& vo = spec_.agents[1].vehicle;
+  const FclBoxResult fr = fcl_boxes({ego_x_, ego_y_, ego_yaw_, 0.5 * ve.length, 0.5 * ve.width},
+                                    {op.x, op.y, op.yaw, 0.5 * vo.length, 0.5 * vo.width});
+  report_.min_clearance_m = std::min(report_.min_clearance_m, fr.collide ? 0.0 : fr.distance);
+  if (fr.collide) {
+    if (!report_.collision) report_.collision_first_s = scenario_t_;
+    report_.collision = true;
+    ++report_.collision_steps;
+  }
 }
 
 void SimCar::publish_list(std::int64_t now_utime) {

@@ -44,6 +44,11 @@ struct SimReport {
   std::vector<double> latency_ms;                 // per answered list
   double p50_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;
   double min_gap_m = 1e9;                         // closest centre distance of the two cars [m]
+  // Collision verdict from the footprints (FCL boxes of length x width, as the library's check).
+  bool collision = false;
+  double collision_first_s = -1.0;                // scenario time of the first overlap [s]; -1: none
+  std::int64_t collision_steps = 0;               // simulation steps with overlapping footprints
+  double min_clearance_m = 1e9;                   // smallest footprint distance (0 when colliding) [m]
   bool complete() const noexcept {
     return lists > 0 && missing_trajectory == 0 && missing_status == 0 && duplicate_trajectory == 0 &&
            duplicate_status == 0;

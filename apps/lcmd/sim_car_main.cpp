@@ -1,5 +1,7 @@
-// gnep-sim-car: the paper's scenarios in a closed loop with gnep-lcmd over LCM. Exit code 0 when
-// every object list got exactly one trajectory and one status (3 otherwise).
+// gnep-sim-car: the paper's scenarios in a closed loop with gnep-lcmd over LCM. Exit codes
+// (docs/cli.md): 0 when every object list got exactly one trajectory and one status and the cars'
+// footprints never overlapped; 5 otherwise (a collision, or lists missed); 1 on an LCM or file error.
+#include "cli.hpp"
 #include "sim_car.hpp"
 
 #include <CLI/CLI.hpp>
@@ -8,6 +10,7 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 
 namespace {
 volatile bool g_stop = false;
@@ -16,11 +19,14 @@ extern "C" void on_signal(int) { g_stop = true; }
 
 int main(int argc, char** argv) {
   using namespace gnep::lcmd;
+  using namespace gnep::cli;
   SimOptions o;
-  std::string scenario = "paper-case1", json_out;
+  std::string scenario = "paper-case1";
+  JsonTarget json_out;
   CLI::App app{"gnep-sim-car: publishes object lists of the paper's scenarios, drives the ego along the "
                "received trajectories and the other car by a simple human model; reports how every list was "
-               "answered and the latency (list published -> trajectory received).",
+               "answered, the latency (list published -> trajectory received) and a collision verdict from the "
+               "cars' footprints.",
                "gnep-sim-car"};
   app.add_option("--scenario", scenario, "paper-case1 | paper-case2")
       ->capture_default_str()
@@ -29,47 +35,56 @@ int main(int argc, char** argv) {
   app.add_option("--object-list-channel", o.object_list_channel, "channel the lists go to")->capture_default_str();
   app.add_option("--trajectory-channel", o.trajectory_channel, "ego plan channel")->capture_default_str();
   app.add_option("--status-channel", o.status_channel, "planner status channel")->capture_default_str();
-  app.add_option("--rate-hz", o.rate_hz, "object lists per second")->capture_default_str()->check(CLI::Range(1.0, 200.0));
+  app.add_option("--rate-hz", o.rate_hz, "object lists per second")->capture_default_str()->check(real_in(1.0, 200.0));
   app.add_option("--lists", o.lists, "0: one scenario; N > 0: repeat scenarios until N lists are sent")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(integer_in(0, 10000000));
   app.add_option("--scenario-max-s", o.scenario_max_s, "a scenario ends at the latest after this long [s]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(real_in(0.1, 3600.0));
   app.add_option("--answer-timeout-ms", o.answer_timeout_ms, "wait for answers after the last list [ms]")
-      ->capture_default_str();
-  app.add_option("--json", json_out, "write the report (with every latency) to this JSON file");
-  CLI11_PARSE(app, argc, argv);
+      ->capture_default_str()
+      ->check(real_in(0.0, 600000.0));
+  add_json(app, &json_out, "the report with every latency as JSON");
+  if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
   o.scenario = scenario == "paper-case2" ? gnep::PaperCase::kEarlyCrossing : gnep::PaperCase::kSimultaneousCrossing;
+  std::string error;
+  if (json_out.to_file() && !check_output_file(json_out.path, &error)) return fail(app, kExitIo, "--json " + error);
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   lcm_t* lcm = lcm_create(o.lcm_url.empty() ? nullptr : o.lcm_url.c_str());
-  if (lcm == nullptr) {
-    std::fprintf(stderr, "gnep-sim-car: lcm_create failed (udpm needs a multicast route)\n");
-    return 1;
-  }
+  if (lcm == nullptr) return fail(app, kExitIo, "--lcm-url: lcm_create failed (udpm needs a multicast route)");
   SimReport report;
   {
     SimCar car(o, lcm);
     if (!car.ok()) {
-      std::fprintf(stderr, "gnep-sim-car: setup failed\n");
       lcm_destroy(lcm);
-      return 1;
+      return fail(app, kExitIo, "setup failed (LCM subscriptions)");
     }
     report = car.run(&g_stop);
   }
   lcm_destroy(lcm);
-  std::printf("gnep-sim-car %s: %s\n", scenario.c_str(), report.text().c_str());
-  if (!json_out.empty()) {
+  if (!json_out.to_stdout()) std::printf("gnep-sim-car %s: %s\n", scenario.c_str(), report.text().c_str());
+  if (json_out.enabled) {
     nlohmann::json j{{"scenario", scenario}, {"lists", report.lists},
                      {"missing_trajectory", report.missing_trajectory}, {"missing_status", report.missing_status},
                      {"duplicate_trajectory", report.duplicate_trajectory},
                      {"duplicate_status", report.duplicate_status}, {"p50_ms", report.p50_ms},
                      {"p99_ms", report.p99_ms}, {"max_ms", report.max_ms}, {"latency_ms", report.latency_ms},
-                     {"min_gap_m", report.min_gap_m}};
+                     {"min_gap_m", report.min_gap_m}, {"collision", report.collision},
+                     {"collision_steps", report.collision_steps}, {"min_clearance_m", report.min_clearance_m}};
     nlohmann::json codes = nlohmann::json::object();
     for (const auto& [c, n] : report.status_codes) codes[std::to_string(c)] = n;
     j["status_codes"] = codes;
-    std::ofstream(json_out) << j.dump(1) << '\n';
+    if (json_out.to_file()) {
+      if (!write_text_file(json_out.path, j.dump(1) + "\n", &error)) return fail(app, kExitIo, error);
+    } else {
+      std::cout << j.dump() << "\n";
+    }
   }
-  return report.complete() ? 0 : 3;
+  if (report.collision) return fail(app, kExitCheckFailed, "collision: the cars' footprints overlapped");
+  if (!report.complete())
+    return fail(app, kExitCheckFailed, "not every object list was answered by exactly one trajectory and one status");
+  return kExitOk;
 }

@@ -1,6 +1,7 @@
 // gnep-sim: closed-loop receding-horizon simulation of the paper's intersection experiments with
 // a human driver model, the gnep planner and rule-based baselines; single runs (traces, summaries)
 // and seeded Monte Carlo (table). docs/sim.md documents every option.
+#include "cli.hpp"
 #include "gnep_sim/closed_loop.hpp"
 #include "gnep_sim/monte_carlo.hpp"
 #include "gnep_sim/scenario_json.hpp"
@@ -10,7 +11,7 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
+#include <map>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -29,44 +30,72 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
+std::string counts_text(const std::map<std::string, int>& counts) {
+  std::string out;
+  for (const auto& [status, n] : counts) out += (out.empty() ? "" : ", ") + status + ": " + std::to_string(n);
+  return out.empty() ? "-" : out;
+}
+
 void print_text(const RunSummary& s) {
   auto f = [](double x) { return std::isnan(x) ? std::string("-") : std::to_string(x).substr(0, 6); };
   std::printf("%s / %s: collision=%s min_clearance=%sm order=%s ego_conflict=[%s, %s]s opp_conflict=[%s, %s]s "
-              "completion=%ss min_speed=%sm/s jerk_long=%s jerk_lat=%s solver_ms p50=%s p99=%s\n",
+              "completion=%ss min_speed=%sm/s jerk_long=%s jerk_lat=%s solver_ms p50=%s p99=%s statuses={%s}\n",
               s.scenario.c_str(), s.planner.c_str(), s.collision ? "yes" : "no", f(s.min_clearance_m).c_str(),
               s.order.c_str(), f(s.ego_enter_conflict_s).c_str(), f(s.ego_exit_conflict_s).c_str(),
               f(s.opp_enter_conflict_s).c_str(), f(s.opp_exit_conflict_s).c_str(), f(s.ego_completion_s).c_str(),
               f(s.ego_min_speed).c_str(), f(s.ego_max_jerk_long).c_str(), f(s.ego_max_jerk_lat).c_str(),
-              f(s.solver_ms.p50).c_str(), f(s.solver_ms.p99).c_str());
+              f(s.solver_ms.p50).c_str(), f(s.solver_ms.p99).c_str(), counts_text(s.status_counts).c_str());
 }
 
-bool write_json_file(const std::string& path, const nlohmann::json& j) {
-  std::ofstream out(path);
-  out << j.dump(2) << "\n";
-  return static_cast<bool>(out);
+void write_json_file(const std::string& path, const nlohmann::json& j) {
+  std::string error;
+  if (!gnep::cli::write_text_file(path, j.dump(2) + "\n", &error)) throw std::runtime_error(error);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"gnep-sim: closed-loop intersection simulation (gnep planner vs rule-based baselines)"};
-  std::string scenarios = "paper-case1", planners = "gnep", out_dir, solver_name, grid_name;
-  int runs = 1, threads = 2, max_traces = 0;
+  using namespace gnep::cli;
+  CLI::App app{"gnep-sim: closed-loop intersection simulation (gnep planner vs rule-based baselines)", "gnep-sim"};
+  std::string scenarios = "paper-case1", planners = "gnep", out_dir, solver_name = "pso", grid_name;
+  int runs = 1, workers = 2, max_traces = 0;
   std::uint64_t seed = 1;
-  bool json_out = false;
-  app.add_option("--scenario", scenarios, "paper-case1|paper-case2|FILE.json (comma-separated list allowed)");
-  app.add_option("--planner", planners, "gnep|constant-speed|always-yield|gap-acceptance, a comma list, or all");
-  app.add_option("--runs", runs, "1: the nominal scenario; N > 1: N seeded Monte Carlo draws")->check(CLI::Range(1, 1000000));
-  app.add_option("--seed", seed, "seed of the human model (and of run 0 of a Monte Carlo)");
-  app.add_option("--out", out_dir, "directory for traces, summaries and tables");
-  app.add_flag("--json", json_out, "print JSON (one object per scenario x planner) instead of text");
-  app.add_option("--threads", threads, "Monte Carlo worker threads")->check(CLI::Range(1, 16));
+  JsonTarget json_out;
+  app.add_option("--scenario", scenarios, "paper-case1|paper-case2|FILE.json (comma-separated list allowed)")
+      ->capture_default_str();
+  app.add_option("--planner", planners, "gnep|constant-speed|always-yield|gap-acceptance, a comma list, or all")
+      ->capture_default_str();
+  app.add_option("--runs", runs, "1: the nominal scenario; N > 1: N seeded Monte Carlo draws")
+      ->capture_default_str()
+      ->check(integer_in(1, 1000000));
+  app.add_option("--seed", seed, "seed of the human model (and of run 0 of a Monte Carlo)")
+      ->capture_default_str()
+      ->check(seed_value());
+  app.add_option("--out", out_dir,
+                 "directory for traces, summaries and tables (created if only its last component is missing)");
+  add_json(app, &json_out, "JSON (one object per scenario x planner, one per line) instead of text");
+  app.add_option("--workers", workers, "Monte Carlo worker threads (runs in parallel; each solve is single-threaded)")
+      ->capture_default_str()
+      ->check(integer_in(1, 16));
   app.add_option("--solver", solver_name, "gnep's game solver: pso (the library's) or exhaustive")
+      ->capture_default_str()
       ->check(CLI::IsMember({"pso", "exhaustive"}));
-  app.add_option("--grid", grid_name, "strategy grid: paper (default for one run) or monte-carlo (default for N runs)")
+  app.add_option("--grid-preset", grid_name,
+                 "strategy grid of a built-in scenario: paper (default for one run) or monte-carlo (default for "
+                 "N runs); a file sets \"grid\" itself")
       ->check(CLI::IsMember({"paper", "monte-carlo"}));
-  app.add_option("--max-traces", max_traces, "Monte Carlo: also write traces of the first K runs");
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--max-traces", max_traces, "Monte Carlo (--runs > 1, with --out): also write traces of the first K runs")
+      ->capture_default_str()
+      ->check(integer_in(0, 1000));
+  if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
+  if (max_traces > 0 && (runs == 1 || out_dir.empty()))
+    return fail(app, kExitUsage, "--max-traces needs --runs > 1 and --out DIR");
+  std::string error;
+  if (json_out.to_file() && !check_output_file(json_out.path, &error)) return fail(app, kExitIo, "--json " + error);
+  if (!grid_name.empty())
+    for (const std::string& name : split(scenarios))
+      if (name != "paper-case1" && name != "paper-case2")
+        return fail(app, kExitUsage, "--grid-preset applies to the built-in scenarios; set \"grid\" in " + name);
 
   std::vector<PlannerKind> kinds;
   for (const std::string& p : split(planners)) {
@@ -76,8 +105,7 @@ int main(int argc, char** argv) {
     }
     PlannerKind k;
     if (!parse_planner(p, &k)) {
-      std::fprintf(stderr, "gnep-sim: unknown planner '%s'\n", p.c_str());
-      return 2;
+      return fail(app, kExitUsage, "--planner: unknown planner '" + p + "' (gnep, constant-speed, always-yield, gap-acceptance, all)");
     }
     kinds.push_back(k);
   }
@@ -89,12 +117,23 @@ int main(int argc, char** argv) {
   }
   const GridSize grid = grid_name.empty() ? (runs > 1 ? GridSize::kMonteCarlo : GridSize::kPaper)
                                           : (grid_name == "paper" ? GridSize::kPaper : GridSize::kMonteCarlo);
-  if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
+  if (!out_dir.empty() && !prepare_output_dir(out_dir, &error)) return fail(app, kExitIo, "--out " + error);
+  std::ostringstream json_lines;
+  auto emit_json = [&](const nlohmann::json& j) {
+    if (json_out.to_file()) json_lines << j.dump() << "\n";
+    else std::cout << j.dump() << "\n";
+  };
+  // Scenario files first: a bad file is a usage error (2), before any run.
+  std::vector<SimScenario> resolved;
+  try {
+    for (const std::string& name : split(scenarios)) resolved.push_back(resolve_scenario(name, grid));
+  } catch (const std::exception& e) {
+    return fail(app, kExitUsage, e.what());
+  }
   try {
     std::vector<McTable> tables;
     nlohmann::json mc_all = nlohmann::json::array();
-    for (const std::string& name : split(scenarios)) {
-      const SimScenario sc = resolve_scenario(name, grid);
+    for (const SimScenario& sc : resolved) {
       if (!out_dir.empty()) write_json_file(out_dir + "/" + sc.name + "_scenario.json", scenario_to_json(sc));
       for (PlannerKind kind : kinds) {
         const std::string stem = out_dir + "/" + sc.name + "_" + to_string(kind);
@@ -104,17 +143,17 @@ int main(int argc, char** argv) {
           const RunRecord rec = run_closed_loop(sc, kind, seed, one);
           const nlohmann::json j = to_json(rec.summary);
           if (!out_dir.empty()) {
-            if (!write_trace(rec, stem) || !write_json_file(stem + "_summary.json", j))
-              throw std::runtime_error("cannot write into " + out_dir);
+            if (!write_trace(rec, stem)) throw std::runtime_error(stem + "_trace.csv: cannot write");
+            write_json_file(stem + "_summary.json", j);
           }
-          if (json_out) std::cout << j.dump() << "\n";
+          if (json_out.enabled) emit_json(j);
           else print_text(rec.summary);
           continue;
         }
         McOptions mo;
         mo.runs = runs;
         mo.seed = seed;
-        mo.threads = threads;
+        mo.threads = workers;
         mo.run = ro;
         const McRuns mc = run_monte_carlo(sc, kind, mo);
         const McTable table = tabulate(mc);
@@ -126,24 +165,26 @@ int main(int argc, char** argv) {
           RunOptions tr = ro;
           tr.keep_trace = true;
           const std::uint64_t si = seed + static_cast<std::uint64_t>(i);
-          write_trace(run_closed_loop(perturbed(sc, si), kind, si, tr), stem + "_run" + std::to_string(i));
+          if (!write_trace(run_closed_loop(perturbed(sc, si), kind, si, tr), stem + "_run" + std::to_string(i)))
+            throw std::runtime_error(stem + "_run" + std::to_string(i) + "_trace.csv: cannot write");
         }
-        if (json_out) std::cout << agg.dump() << "\n";
+        if (json_out.enabled) emit_json(agg);
         if (!out_dir.empty()) write_json_file(stem + "_mc.json", agg);
         mc_all.push_back(agg["table"]);
       }
     }
     if (!tables.empty()) {
       const std::string md = markdown_table(tables);
-      if (!json_out) std::fputs(md.c_str(), stdout);
+      if (!json_out.enabled) std::fputs(md.c_str(), stdout);
       if (!out_dir.empty()) {
-        std::ofstream(out_dir + "/mc_table.md") << md;
+        if (!write_text_file(out_dir + "/mc_table.md", md, &error)) throw std::runtime_error(error);
         write_json_file(out_dir + "/mc_table.json", mc_all);
       }
     }
+    if (json_out.to_file() && !write_text_file(json_out.path, json_lines.str(), &error))
+      throw std::runtime_error(error);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "gnep-sim: %s\n", e.what());
-    return 1;
+    return fail(app, kExitIo, e.what());
   }
-  return 0;
+  return kExitOk;
 }

@@ -1,5 +1,5 @@
 add_executable(gnep-solve main.cpp)
-target_link_libraries(gnep-solve PRIVATE gnep::gnep gnep::io CLI11::CLI11 gnep_internal_options)
+target_link_libraries(gnep-solve PRIVATE gnep::gnep gnep::io gnep::cli gnep_internal_options)
 if(GNEP_INSTALL)
   install(TARGETS gnep-solve RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

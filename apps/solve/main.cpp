@@ -1,6 +1,7 @@
 // gnep-solve: build a scenario's game, solve it, and print the equilibrium (or export the game).
 #include <gnep/gnep.hpp>
 
+#include "cli.hpp"
 #include "nfg.hpp"
 #include "scenario_json.hpp"
 
@@ -10,26 +11,39 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <iostream>
 #include <string>
 
 namespace {
 
 using nlohmann::json;
-constexpr int kExitBadInput = 2, kExitInfeasible = 3;
+using namespace gnep::cli;
+constexpr int kMaxGrid = 1024;  // strategies per agent (docs/cli.md, docs/scenario-schema.md)
 
 json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
-// "N" or "NxM", each 1..999999.
+// "N" or "NxM", each 1..kMaxGrid.
 bool parse_grid(const std::string& text, int* n, int* m) {
   auto number = [](const std::string& t, int* out) {
-    if (t.empty() || t.size() > 6 || t.find_first_not_of("0123456789") != std::string::npos) return false;
+    if (t.empty() || t.size() > 4 || t.find_first_not_of("0123456789") != std::string::npos) return false;
     *out = std::stoi(t);
-    return *out >= 1;
+    return *out >= 1 && *out <= kMaxGrid;
   };
   const std::size_t x = text.find('x');
   if (x == std::string::npos) return number(text, n) && (*m = *n, true);
   return number(text.substr(0, x), n) && number(text.substr(x + 1), m);
+}
+
+// "50x50x12" and the number of profiles (their product).
+std::string grid_text_of(const gnep::IntersectionGame& g, long long* profiles) {
+  std::string text;
+  *profiles = 1;
+  for (int i = 0; i < g.num_agents(); ++i) {
+    text += (i ? "x" : "") + std::to_string(g.num_strategies(i));
+    *profiles *= g.num_strategies(i);
+  }
+  return text;
 }
 
 void describe(const gnep::IntersectionGame& g) {
@@ -52,92 +66,102 @@ void describe(const gnep::IntersectionGame& g) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"gnep-solve: a generalized Nash equilibrium of the intersection game"};
+  CLI::App app{"gnep-solve: a generalized Nash equilibrium of the intersection game", "gnep-solve"};
   std::string scenario = "paper-case1", grid_text = "50", solver_name = "pso", nfg_path, history_path;
   std::uint64_t seed = 1;
   int threads = 2;
   double deadline_ms = 0.0;
-  bool all_eq = false, as_json = false, show = false, dump = false;
-  app.add_option("--scenario", scenario, "paper-case1, paper-case2 or a scenario JSON file (docs/scenario-schema.md)");
-  app.add_option("--grid", grid_text, "strategies per agent: N (N x N) or NxM (built-in scenarios)");
+  bool all_eq = false, show = false, dump = false;
+  JsonTarget json_out;
+  app.add_option("--scenario", scenario, "paper-case1, paper-case2 or a scenario JSON file (docs/scenario-schema.md)")
+      ->capture_default_str();
+  CLI::Option* grid_opt =
+      app.add_option("--grid", grid_text, "strategies per agent of a built-in scenario: N (N x N) or NxM, 1..1024")
+          ->capture_default_str();
   app.add_option("--solver", solver_name, "pso (gnep's), pso-paper (the paper's plain PSO), ibr or exhaustive")
+      ->capture_default_str()
       ->check(CLI::IsMember({"pso", "pso-paper", "ibr", "exhaustive"}));
-  app.add_option("--seed", seed, "random seed");
-  app.add_option("--threads", threads, "solver threads")->check(CLI::Range(1, 2));
-  app.add_option("--deadline-ms", deadline_ms, "time budget of the solve [ms]; 0: none")->check(CLI::NonNegativeNumber);
-  app.add_flag("--all-equilibria", all_eq, "report every pure GNE (exhaustive) or every certified one found (pso)");
+  app.add_option("--seed", seed, "random seed")->capture_default_str()->check(seed_value());
+  app.add_option("--threads", threads, "solver threads")->capture_default_str()->check(integer_in(1, 2));
+  app.add_option("--deadline-ms", deadline_ms, "time budget of the solve [ms]; 0: none")
+      ->capture_default_str()
+      ->check(real_in(0.0, 1e7));
+  app.add_flag("--all-equilibria", all_eq,
+               "list every pure GNE (exhaustive) or every certified one found (pso); the returned profile is "
+               "the same as without it");
   app.add_option("--export-nfg", nfg_path, "write the game in Gambit's .nfg format to this file");
-  app.add_option("--history-csv", history_path, "write the convergence profile (iteration, best J_hat, mean J_hat)");
-  app.add_flag("--json", as_json, "one JSON object on stdout");
+  app.add_option("--history-csv", history_path,
+                 "write the convergence profile (iteration, best J_hat, mean J_hat); pso and pso-paper only");
+  add_json(app, &json_out, "the result as one JSON object");
   app.add_flag("--describe", show, "print every strategy with its cost terms");
-  app.add_flag("--dump-scenario", dump, "print the scenario as JSON and exit");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitBadInput;
-  }
+  app.add_flag("--dump-scenario", dump, "print the scenario as JSON (the format of --scenario FILE) and exit");
+  if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
 
-  int n_ego = 0, n_opp = 0;
+  const bool builtin = scenario == "paper-case1" || scenario == "paper-case2";
   gnep::Expected<gnep::ScenarioSpec> spec = gnep::make_error(gnep::Errc::kInvalidArgument, "");
-  if (scenario == "paper-case1" || scenario == "paper-case2") {
-    if (!parse_grid(grid_text, &n_ego, &n_opp)) {
-      std::fprintf(stderr, "gnep-solve: --grid: expected N or NxM with N, M >= 1, got '%s'\n", grid_text.c_str());
-      return kExitBadInput;
-    }
+  if (builtin) {
+    int n_ego = 0, n_opp = 0;
+    if (!parse_grid(grid_text, &n_ego, &n_opp))
+      return fail(app, kExitUsage, "--grid: expected N or NxM with 1 <= N, M <= 1024, got '" + grid_text + "'");
     spec = gnep::io::builtin_scenario(scenario, n_ego, n_opp);
   } else {
-    spec = gnep::io::load_scenario_file(scenario);
+    if (grid_opt->count() > 0)
+      return fail(app, kExitUsage,
+                  "--grid applies to the built-in scenarios; set agents[i].grid in " + scenario + " instead");
+    json doc;
+    std::string error;
+    if (!read_json_file(scenario, &doc, &error)) {
+      const bool missing = error.find("no such file") != std::string::npos && scenario.find('.') == std::string::npos;
+      return fail(app, kExitUsage,
+                  missing ? "--scenario: '" + scenario + "' is neither paper-case1, paper-case2 nor a file" : error);
+    }
+    spec = gnep::io::scenario_from_json(doc);
+    if (!spec) return fail(app, kExitUsage, scenario + ": " + spec.error().message);
   }
-  if (!spec) {
-    std::fprintf(stderr, "gnep-solve: %s\n", spec.error().message.c_str());
-    return kExitBadInput;
-  }
+  if (!spec) return fail(app, kExitUsage, spec.error().message);
+  const std::string where = builtin ? "" : scenario + ": ";
   if (dump) {
     std::cout << gnep::io::scenario_to_json(spec.value()).dump(2) << "\n";
-    return 0;
+    return kExitOk;
   }
+  gnep::SolverKind kind = gnep::SolverKind::kPso;
+  gnep::parse_solver_kind(solver_name.c_str(), &kind);
+  std::string error;
+  if (!history_path.empty() && kind != gnep::SolverKind::kPso && kind != gnep::SolverKind::kPsoPaper)
+    return fail(app, kExitUsage, "--history-csv: only pso and pso-paper iterate (got --solver " + solver_name + ")");
+  for (const std::string* out : {&nfg_path, &history_path, &json_out.path})
+    if (!out->empty() && !check_output_file(*out, &error)) return fail(app, kExitIo, error);
+
   gnep::GameCapacity cap;
-  cap.max_strategies = 4096;
+  cap.max_strategies = kMaxGrid;
   auto game = gnep::IntersectionGame::create(spec.value(), cap);
-  if (!game) {
-    std::fprintf(stderr, "gnep-solve: %s\n", game.error().message.c_str());
-    return kExitBadInput;
-  }
+  if (!game) return fail(app, kExitUsage, where + game.error().message);
+  if (game->num_agents() < 2)
+    return fail(app, kExitUsage, where + "agents: the solvers need 2..8 agents, got " +
+                                     std::to_string(game->num_agents()));
   if (show) describe(game.value());
   if (!nfg_path.empty()) {
     std::ofstream out(nfg_path);
-    std::string err;
     gnep::io::NfgSummary sum;
-    if (!out || !gnep::io::write_nfg(game.value(), out, &sum, &err)) {
-      std::fprintf(stderr, "gnep-solve: %s\n", err.empty() ? ("cannot write " + nfg_path).c_str() : err.c_str());
-      return kExitBadInput;
-    }
-    if (!as_json)
+    std::string err;
+    if (!out || !gnep::io::write_nfg(game.value(), out, &sum, &err))
+      return fail(app, kExitIo, err.empty() ? nfg_path + ": cannot write" : nfg_path + ": " + err);
+    if (!json_out.to_stdout())
       std::printf("wrote %s: %lld profiles, %lld infeasible (payoff %.0f)\n", nfg_path.c_str(), sum.profiles,
                   sum.infeasible, sum.penalty);
   }
-  if (game->num_agents() < 2) {
-    std::fprintf(stderr, "gnep-solve: the solvers need at least 2 agents\n");
-    return kExitBadInput;
-  }
 
-  gnep::SolverKind kind = gnep::SolverKind::kPso;
-  gnep::parse_solver_kind(solver_name.c_str(), &kind);
+  long long profiles = 1;
+  const std::string grid_label = grid_text_of(game.value(), &profiles);
   gnep::SolverOptions opt = kind == gnep::SolverKind::kPsoPaper ? gnep::SolverOptions::paper() : gnep::SolverOptions{};
   opt.kind = kind;
   opt.threads = threads;
   if (all_eq) {
-    long long total = 1;
-    for (int i = 0; i < game->num_agents(); ++i) total *= game->num_strategies(i);
-    opt.max_equilibria = static_cast<int>(std::min<long long>(total, 1000000));
+    opt.max_equilibria = static_cast<int>(std::min<long long>(profiles, 1000000));
     opt.collect_equilibria = true;
   }
   auto solver = gnep::Solver::create(game.value(), opt);
-  if (!solver) {
-    std::fprintf(stderr, "gnep-solve: %s\n", solver.error().message.c_str());
-    return kExitBadInput;
-  }
+  if (!solver) return fail(app, kExitUsage, solver.error().message);
   gnep::SolveRequest req;
   req.seed = seed;
   if (deadline_ms > 0.0)
@@ -146,13 +170,14 @@ int main(int argc, char** argv) {
   const gnep::SolveResult r = solver->solve(game.value(), req);
 
   if (!history_path.empty()) {
-    std::ofstream h(history_path);
+    std::ostringstream h;
     h << "iteration,best_j_hat,mean_j_hat\n";
     for (int it = 0; it < solver->history_size(); ++it)
       h << it << ',' << solver->history_best()[it] << ',' << solver->history_mean()[it] << '\n';
+    if (!write_text_file(history_path, h.str(), &error)) return fail(app, kExitIo, error);
   }
   const int n = r.num_agents;
-  if (as_json) {
+  if (json_out.enabled) {
     json out;
     out["status"] = gnep::to_string(r.status);
     out["solver"] = gnep::to_string(kind);
@@ -163,6 +188,7 @@ int main(int argc, char** argv) {
       out["costs"].push_back(number_or_null(r.cost[i]));
       out["strategies"].push_back(game->grid(i).label(r.profile[i]));
     }
+    out["profiles"] = profiles;
     out["j_hat"] = number_or_null(r.j_hat);
     out["j_exact"] = number_or_null(r.j_exact);
     out["evaluations"] = r.evaluations;
@@ -177,20 +203,45 @@ int main(int argc, char** argv) {
       out["equilibria"].push_back(tuple);
     }
     out["equilibria_found"] = r.num_equilibria;
-    std::cout << out.dump() << "\n";
-  } else {
-    std::printf("%s on %s (%dx%d), seed %llu, %d thread(s)\n", gnep::to_string(kind), spec->name.c_str(),
-                game->num_strategies(0), game->num_strategies(1), static_cast<unsigned long long>(seed), threads);
+    if (json_out.to_file()) {
+      if (!write_text_file(json_out.path, out.dump() + "\n", &error)) return fail(app, kExitIo, error);
+    } else {
+      std::cout << out.dump() << "\n";
+    }
+  }
+  if (!json_out.to_stdout()) {
+    std::printf("%s on %s (%s), seed %llu, %d thread(s)\n", gnep::to_string(kind), spec->name.c_str(),
+                grid_label.c_str(), static_cast<unsigned long long>(seed), threads);
     std::printf("status      %s\n", gnep::to_string(r.status));
     for (int i = 0; i < n; ++i)
       std::printf("agent %d     %-6s strategy %3d  %s  Q=%.4f\n", i, game->agent(i).name.c_str(), r.profile[i],
                   game->grid(i).label(r.profile[i]).c_str(), r.cost[i]);
     std::printf("J exact     %.6g   J_hat %.6g\n", r.j_exact, r.j_hat);
-    std::printf("evaluations %lld of %lld pairs, %d iterations, %.3f ms\n", static_cast<long long>(r.evaluations),
-                static_cast<long long>(game->num_strategies(0)) * game->num_strategies(1), r.iterations, r.time_ms);
+    std::printf("evaluations %lld of %lld profiles, %d iterations, %.3f ms\n", static_cast<long long>(r.evaluations),
+                profiles, r.iterations, r.time_ms);
     std::printf("equilibria  %d found\n", r.num_equilibria);
+    if (all_eq) {
+      // Every equilibrium kept, with its costs and total (* marks the returned one).
+      for (int e = 0; e < solver->num_equilibria(); ++e) {
+        const gnep::Profile& p = solver->equilibrium(e);
+        const gnep::ProfileReport rep = game->evaluate(p);
+        double total = 0.0;
+        std::string costs, strategies;
+        bool same = true;
+        for (int i = 0; i < n; ++i) {
+          total += rep.cost[i];
+          char buf[48];
+          std::snprintf(buf, sizeof buf, "%sQ%d=%.4f", i ? " " : "", i, rep.cost[i]);
+          costs += buf;
+          strategies += (i ? ", " : "") + std::to_string(p[i]);
+          same = same && p[i] == r.profile[i];
+        }
+        std::printf("  %s [%s]  %s  total %.4f\n", same ? "*" : " ", strategies.c_str(), costs.c_str(), total);
+      }
+    }
   }
-  if (r.status == gnep::SolveStatus::kInvalidInput) return kExitBadInput;
-  if (r.status == gnep::SolveStatus::kInfeasible) return kExitInfeasible;
-  return 0;
+  if (r.status == gnep::SolveStatus::kInvalidInput) return kExitUsage;
+  if (r.status == gnep::SolveStatus::kInfeasible) return kExitNoPlan;
+  if (r.status == gnep::SolveStatus::kDeadline) return kExitDeadline;
+  return kExitOk;
 }

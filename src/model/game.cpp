@@ -147,7 +147,12 @@ Expected<IntersectionGame> IntersectionGame::create(const ScenarioSpec& spec, co
       const std::string f = "agents[" + std::to_string(i) + "].initial";
       if (e == Errc::kNonFinite) return make_error(e, f + ": must be finite");
       if (e == Errc::kOffRoad) return make_error(e, f + ": the start is off the road");
-      return make_error(e, f + ": v in [0, 70] m/s, |a| <= 20 m/s^2, |d| <= 5 m, s in [0, path length]");
+      const AgentState& st = init[i];
+      if (st.v < 0.0 || st.v > 70.0) return make_error(e, f + ".v: must be in [0, 70] m/s");
+      if (std::fabs(st.a) > 20.0) return make_error(e, f + ".a: |a| must be <= 20 m/s^2");
+      if (std::fabs(st.d) > 5.0) return make_error(e, f + ".d: |d| must be <= 5 m");
+      return make_error(e, f + ".s: must be in [-50, path length + 50] m (path length " +
+                               std::to_string(static_cast<int>(g.paths_[i].length())) + " m)");
     }
   }
   g.set_states(init.data(), n);

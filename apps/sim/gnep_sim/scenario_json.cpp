@@ -1,6 +1,14 @@
 #include "gnep_sim/scenario_json.hpp"
 
-#include <fstream>
+#include "cli.hpp"
+
+#include <gnep/model/game.hpp>
+#include <gnep/model/scenarios.hpp>
+
+#include <cmath>
+
+#include <cstdio>
+#include <type_traits>
 #include <initializer_list>
 #include <stdexcept>
 #include <utility>
@@ -10,6 +18,14 @@ namespace gnep_sim {
 namespace {
 
 using nlohmann::json;
+
+template <class T>
+const char* expected_kind() {
+  if constexpr (std::is_same_v<T, bool>) return "true or false";
+  else if constexpr (std::is_same_v<T, std::string>) return "a string";
+  else if constexpr (std::is_same_v<T, json>) return "an object";
+  else return "a number";
+}
 
 // Binds JSON keys of one object to fields; refuses keys it does not know.
 class Fields {
@@ -21,11 +37,13 @@ class Fields {
   Fields& bind(const char* key, T* field) {
     known_.push_back(key);
     if (j_.contains(key)) {
-      try {
-        *field = j_.at(key).get<T>();
-      } catch (const json::exception& e) {
-        throw std::runtime_error(where_ + "." + key + ": " + e.what());
-      }
+      const json& v = j_.at(key);
+      const bool ok = std::is_same_v<T, bool>          ? v.is_boolean()
+                      : std::is_same_v<T, std::string> ? v.is_string()
+                      : std::is_same_v<T, json>        ? v.is_object()
+                                                       : v.is_number();
+      if (!ok) throw std::runtime_error(where_ + "." + key + ": expected " + expected_kind<T>() + ", got " + v.type_name());
+      *field = v.get<T>();
     }
     return *this;
   }
@@ -77,6 +95,57 @@ void read_ranges(const json& j, ScenarioRanges* r) {
       .bind("assertiveness", &r->assertiveness).done();
 }
 
+// Ranges of the simulation's own numbers (the game's are checked by IntersectionGame::create).
+void check_range(double x, double lo, double hi, const std::string& field) {
+  if (!(x >= lo && x <= hi)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, ": must be in [%g, %g], got %g", lo, hi, x);
+    throw std::runtime_error(field + buf);
+  }
+}
+
+void validate(const SimScenario& sc) {
+  const HumanParams& h = sc.human;
+  check_range(h.desired_speed, 0.1, 30.0, "human.desired_speed");
+  check_range(h.lat_accel_comfort, 0.1, 10.0, "human.lat_accel_comfort");
+  check_range(h.accel, 0.01, 10.0, "human.accel");
+  check_range(h.decel, 0.01, 10.0, "human.decel");
+  check_range(h.max_decel, h.decel, 15.0, "human.max_decel");
+  check_range(h.speed_gain, 0.01, 100.0, "human.speed_gain");
+  check_range(h.reaction_time, 0.0, 5.0, "human.reaction_time");
+  check_range(h.accel_noise, 0.0, 5.0, "human.accel_noise");
+  check_range(h.lateral_sigma, 0.0, 2.0, "human.lateral_sigma");
+  check_range(h.lateral_tau, 0.01, 100.0, "human.lateral_tau");
+  check_range(h.critical_gap, 0.0, 20.0, "human.critical_gap");
+  check_range(h.assertiveness, 0.0, 1.0, "human.assertiveness");
+  const SimSettings& m = sc.sim;
+  check_range(m.sim_dt, 0.001, 1.0, "sim.sim_dt");
+  check_range(m.plan_period, m.sim_dt, 10.0, "sim.plan_period");
+  check_range(m.duration, 0.1, 3600.0, "sim.duration");
+  check_range(m.completion_margin, 0.0, 100.0, "sim.completion_margin");
+  check_range(m.stop_speed, 0.0, 10.0, "sim.stop_speed");
+  check_range(m.deadline_ms, 0.0, 1e6, "sim.deadline_ms");
+  const ScenarioRanges& r = sc.ranges;
+  for (const auto& [x, name] : {std::pair{r.ego_s, "ego_s"}, {r.ego_v, "ego_v"}, {r.opp_s, "opp_s"}, {r.opp_v, "opp_v"},
+                                {r.desired_speed, "desired_speed"}, {r.lat_accel_comfort, "lat_accel_comfort"},
+                                {r.accel, "accel"}, {r.decel, "decel"}, {r.reaction_time, "reaction_time"},
+                                {r.lateral_sigma, "lateral_sigma"}, {r.critical_gap, "critical_gap"},
+                                {r.assertiveness, "assertiveness"}})
+    check_range(x, 0.0, 100.0, std::string("ranges.") + name);
+  // Starts, horizon, vehicles and weights, as every planner (the baselines too) needs them: the
+  // game built on a one-strategy grid (cheap), so that its messages name the field.
+  gnep::ScenarioSpec game = sc.game;
+  for (gnep::AgentSpec& a : game.agents) a.grid = gnep::paper_grid(1);
+  auto g = gnep::IntersectionGame::create(game);
+  if (!g) {
+    std::string msg = g.error().message;
+    for (const auto& [from, to] : {std::pair<std::string, std::string>{"agents[0].initial", "ego"}, {"agents[1].initial", "opp"},
+                                   {"agents[0].weights", "ego_weights"}, {"agents[1].weights", "opp_weights"}})
+      if (msg.rfind(from, 0) == 0) msg = to + msg.substr(from.size());
+    throw std::runtime_error(msg);
+  }
+}
+
 json weights_json(const gnep::CostWeights& c) {
   return {{"proximity", c.proximity}, {"overlap", c.overlap}, {"jerk_lon", c.jerk_lon}, {"jerk_lat", c.jerk_lat},
           {"time", c.time}, {"jerk_limit", c.jerk_limit}, {"offset", c.offset}};
@@ -108,19 +177,22 @@ SimScenario scenario_from_json(const json& j) {
   read_sim(sim, &sc.sim);
   read_ranges(ranges, &sc.ranges);
   Fields(horizon, "horizon").bind("dt", &sc.game.horizon.dt).bind("duration", &sc.game.horizon.duration).done();
+  validate(sc);
   return sc;
 }
 
 SimScenario load_scenario_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open scenario file " + path);
   json j;
+  std::string error;
+  if (!gnep::cli::read_json_file(path, &j, &error)) throw std::runtime_error(error);
+  if (j.is_object() && j.contains("agents"))
+    throw std::runtime_error(path + ": a gnep-solve scenario (\"agents\"); gnep-sim reads its own format "
+                             "(docs/sim.md: base, ego, opp, human, sim, ...)");
   try {
-    in >> j;
-  } catch (const json::exception& e) {
+    return scenario_from_json(j);
+  } catch (const std::exception& e) {
     throw std::runtime_error(path + ": " + e.what());
   }
-  return scenario_from_json(j);
 }
 
 json scenario_to_json(const SimScenario& sc) {
