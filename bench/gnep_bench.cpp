@@ -1,9 +1,10 @@
 // gnep-bench: the paper's Table I (50x50 .. 160x160 strategy grids, both paper cases), with
 // gnep's PSO, the paper's plain PSO, iterated best response and exhaustive enumeration solving
 // the same problems in the same run, interleaved. Every answer is checked with the exact J over
-// the whole grid. Exit status 1 if gnep's PSO misses a certificate that exhaustive enumeration
-// proves exists, or (unless --no-timing-gate) if its p99 reaches 50 ms.
+// the whole grid. Exit status 5 (docs/cli.md) if gnep's PSO misses a certificate that exhaustive
+// enumeration proves exists, or (unless --no-timing-gate) if its p99 reaches 50 ms.
 #include "bench_support.hpp"
+#include "cli.hpp"
 #include "counting_allocator.hpp"
 
 #include <gnep/gnep.hpp>
@@ -14,6 +15,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -55,7 +57,8 @@ gnep::SolverOptions options_for(SolverKind kind, int threads) {
 
 json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
-void write_convergence(const gnep::IntersectionGame& game, int threads, std::uint64_t seed, const std::string& path) {
+bool write_convergence(const gnep::IntersectionGame& game, int threads, std::uint64_t seed, const std::string& path,
+                       std::string* error) {
   struct Trace {
     std::vector<double> best, mean, exact, evals;
   };
@@ -75,7 +78,7 @@ void write_convergence(const gnep::IntersectionGame& game, int threads, std::uin
     traces.push_back(t);
     longest = std::max(longest, n);
   }
-  std::ofstream out(path);
+  std::ostringstream out;
   out << "iteration";
   for (const char* who : {"pso", "pso_paper"})
     out << ',' << who << "_best_j_hat," << who << "_mean_j_hat," << who << "_best_exact_j," << who << "_evaluations";
@@ -89,37 +92,49 @@ void write_convergence(const gnep::IntersectionGame& game, int threads, std::uin
       }
     out << '\n';
   }
+  return gnep::cli::write_text_file(path, out.str(), error);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"gnep-bench: the paper's Table I, side by side with the baselines"};
+  using namespace gnep::cli;
+  CLI::App app{"gnep-bench: the paper's Table I, side by side with the baselines", "gnep-bench"};
   int runs = 100, threads = 2;
   std::uint64_t seed = 1;
   bool quick = false, no_gate = false, convergence_only = false;
-  std::string json_path, convergence_path;
-  std::vector<int> cases{1, 2};
-  app.add_option("--runs", runs, "runs per configuration (distinct seeds)")->check(CLI::Range(1, 100000));
-  app.add_flag("--quick", quick, "5 runs per configuration (CI smoke)");
-  app.add_option("--seed", seed, "first seed");
-  app.add_option("--threads", threads, "solver threads")->check(CLI::Range(1, 2));
-  app.add_option("--cases", cases, "paper cases to run (1, 2)")->check(CLI::Range(1, 2));
-  app.add_option("--json", json_path, "write the figures as JSON");
+  std::string convergence_path;
+  JsonTarget json_out;
+  std::vector<std::string> scenarios{"paper-case1", "paper-case2"};
+  CLI::Option* runs_opt = app.add_option("--runs", runs, "runs per configuration (distinct seeds)")
+                              ->capture_default_str()
+                              ->check(integer_in(1, 100000));
+  app.add_flag("--quick", quick, "5 runs per configuration (CI smoke)")->excludes(runs_opt);
+  app.add_option("--seed", seed, "first seed")->capture_default_str()->check(seed_value());
+  app.add_option("--threads", threads, "solver threads")->capture_default_str()->check(integer_in(1, 2));
+  app.add_option("--scenario", scenarios, "paper cases to run (comma list)")
+      ->capture_default_str()
+      ->delimiter(',')
+      ->check(CLI::IsMember({"paper-case1", "paper-case2"}));
+  add_json(app, &json_out, "the figures as JSON");
   app.add_option("--convergence", convergence_path, "write the convergence profile of use case 2 (160x160) as CSV");
   app.add_flag("--no-timing-gate", no_gate, "do not fail on p99 >= 50 ms (shared CI machines); certification still gates");
   app.add_flag("--convergence-only", convergence_only, "only write the --convergence CSV");
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
+  std::FILE* text = json_out.to_stdout() ? stderr : stdout;  // stdout: the JSON document only
   if (quick) runs = 5;
+  std::string error;
+  if (convergence_only && convergence_path.empty())
+    return fail(app, kExitUsage, "--convergence-only needs --convergence FILE");
+  for (const std::string* out : {&convergence_path, &json_out.path})
+    if (!out->empty() && !check_output_file(*out, &error)) return fail(app, kExitIo, error);
   if (convergence_only) {
-    if (convergence_path.empty()) {
-      std::fprintf(stderr, "gnep-bench: --convergence-only needs --convergence FILE\n");
-      return 2;
-    }
     auto game = gnep::IntersectionGame::create(gnep::paper_scenario(gnep::PaperCase::kEarlyCrossing, 160, 160));
-    write_convergence(game.value(), threads, seed, convergence_path);
-    return 0;
+    if (!write_convergence(game.value(), threads, seed, convergence_path, &error)) return fail(app, kExitIo, error);
+    return kExitOk;
   }
+  std::vector<int> cases;
+  for (const std::string& sc : scenarios) cases.push_back(sc == "paper-case1" ? 1 : 2);
 
   std::vector<Config> configs;
   for (int c : cases)
@@ -133,16 +148,14 @@ int main(int argc, char** argv) {
     const Config& cfg = configs[ci];
     auto game = gnep::IntersectionGame::create(gnep::paper_scenario(cfg.which, cfg.n, cfg.m));
     if (!game) {
-      std::fprintf(stderr, "gnep-bench: %s\n", game.error().message.c_str());
-      return 2;
+      return fail(app, kExitUsage, game.error().message);
     }
     std::vector<gnep::Solver> solvers;
     std::vector<Row> cfg_rows;
     for (SolverKind kind : kSolvers) {
       auto s = gnep::Solver::create(game.value(), options_for(kind, threads));
       if (!s) {
-        std::fprintf(stderr, "gnep-bench: %s\n", s.error().message.c_str());
-        return 2;
+        return fail(app, kExitUsage, s.error().message);
       }
       s->solve(game.value(), gnep::SolveRequest{});  // warm-up: caches, worker thread awake
       Row r;
@@ -197,9 +210,9 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "\r%60s\r", "");
 
   // The table, in the paper's columns and more.
-  std::printf("gnep-bench: %d runs per configuration, %d solver thread(s); %s, %d cores; %s build\n\n", runs, threads,
+  std::fprintf(text, "gnep-bench: %d runs per configuration, %d solver thread(s); %s, %d cores; %s build\n\n", runs, threads,
               bench::cpu_model().c_str(), bench::cores(), GNEP_BUILD_TYPE);
-  std::printf("%-4s %-9s %-10s %16s %9s %9s %17s %8s %8s %8s %7s %9s\n", "case", "grid", "solver", "evals/grid",
+  std::fprintf(text, "%-4s %-9s %-10s %16s %9s %9s %17s %8s %8s %8s %7s %9s\n", "case", "grid", "solver", "evals/grid",
               "J max", "certified", "time ms mean±95%", "p50", "p99", "max", "allocs", "memory kB");
   for (const Row& r : rows) {
     char grid[32], evals[48], cert[32], mean[48];
@@ -207,26 +220,26 @@ int main(int argc, char** argv) {
     std::snprintf(evals, sizeof evals, "%.0f/%d", r.evaluations_mean, r.n * r.m);
     std::snprintf(cert, sizeof cert, "%d/%d", r.certified, r.runs);
     std::snprintf(mean, sizeof mean, "%.3f±%.3f", r.time.mean, r.time.ci95);
-    std::printf("%-4d %-9s %-10s %16s %9.3g %9s %17s %8.3f %8.3f %8.3f %7ld %9.0f\n", r.scenario, grid,
+    std::fprintf(text, "%-4d %-9s %-10s %16s %9.3g %9s %17s %8.3f %8.3f %8.3f %7ld %9.0f\n", r.scenario, grid,
                 r.solver.c_str(), evals, r.j_exact_max, cert, mean, r.time.p50, r.time.p99, r.time.max, r.allocations,
                 static_cast<double>(r.workspace_bytes + r.game_bytes) / 1024.0);
   }
-  std::printf("\nspeed-up of gnep's PSO (ratio of medians, this run):\n");
+  std::fprintf(text, "\nspeed-up of gnep's PSO (ratio of medians, this run):\n");
   json speedups = json::array();
   bool gate_failed = false;
   for (std::size_t i = 0; i < rows.size(); i += 4) {
     const Row& p = rows[i];
     if (p.time.p99 >= kGateMs) gate_failed = true;
-    std::printf("  case %d %dx%d:", p.scenario, p.n, p.m);
+    std::fprintf(text, "  case %d %dx%d:", p.scenario, p.n, p.m);
     for (std::size_t k = 1; k < 4; ++k) {
       const double ratio = rows[i + k].time.p50 / p.time.p50;
-      std::printf("  %s %.1fx", rows[i + k].solver.c_str(), ratio);
+      std::fprintf(text, "  %s %.1fx", rows[i + k].solver.c_str(), ratio);
       speedups.push_back({{"scenario", p.scenario}, {"grid", {p.n, p.m}}, {"baseline", rows[i + k].solver}, {"ratio_of_medians", ratio}});
     }
-    std::printf("\n");
+    std::fprintf(text, "\n");
   }
 
-  if (!json_path.empty()) {
+  if (json_out.enabled) {
     json out;
     out["machine"] = {{"cores", bench::cores()}, {"cpu", bench::cpu_model()}, {"compiler", std::string("gcc ") + __VERSION__},
                       {"build_type", GNEP_BUILD_TYPE}, {"threads", threads}};
@@ -241,17 +254,21 @@ int main(int argc, char** argv) {
     out["speedups"] = speedups;
     out["gates"] = {{"pso_certified_wherever_exhaustive_did", !missed_certificate},
                     {"pso_p99_below_50ms", !gate_failed}, {"timing_gate_enforced", !no_gate}};
-    std::ofstream(json_path) << out.dump(2) << "\n";
+    if (json_out.to_file()) {
+      if (!write_text_file(json_out.path, out.dump(2) + "\n", &error)) return fail(app, kExitIo, error);
+    } else {
+      std::cout << out.dump() << "\n";
+    }
   }
   if (!convergence_path.empty()) {
     auto game = gnep::IntersectionGame::create(gnep::paper_scenario(gnep::PaperCase::kEarlyCrossing, 160, 160));
-    write_convergence(game.value(), threads, seed, convergence_path);
-    std::printf("\nconvergence profile (use case 2, 160x160, seed %llu): %s\n", static_cast<unsigned long long>(seed),
+    if (!write_convergence(game.value(), threads, seed, convergence_path, &error)) return fail(app, kExitIo, error);
+    std::fprintf(text, "\nconvergence profile (use case 2, 160x160, seed %llu): %s\n", static_cast<unsigned long long>(seed),
                 convergence_path.c_str());
   }
-  if (missed_certificate) std::printf("\nFAIL: gnep's PSO missed a certificate that exhaustive enumeration found\n");
+  if (missed_certificate) std::fprintf(text, "\nFAIL: gnep's PSO missed a certificate that exhaustive enumeration found\n");
   if (gate_failed)
-    std::printf("\n%s: gnep's PSO p99 reached %.0f ms in some configuration\n", no_gate ? "note" : "FAIL", kGateMs);
-  if (!missed_certificate && !gate_failed) std::printf("\ngates: every run certified where exhaustive found an equilibrium; p99 < %.0f ms\n", kGateMs);
-  return (missed_certificate || (gate_failed && !no_gate)) ? 1 : 0;
+    std::fprintf(text, "\n%s: gnep's PSO p99 reached %.0f ms in some configuration\n", no_gate ? "note" : "FAIL", kGateMs);
+  if (!missed_certificate && !gate_failed) std::fprintf(text, "\ngates: every run certified where exhaustive found an equilibrium; p99 < %.0f ms\n", kGateMs);
+  return (missed_certificate || (gate_failed && !no_gate)) ? kExitCheckFailed : kExitOk;
 }

@@ -4,6 +4,7 @@
 //   alone (exact J at the equilibrium, cold memo: pruned as gnep does it, and the full n + m scan),
 //   and the two-thread hand-off.
 #include "bench_support.hpp"
+#include "cli.hpp"
 
 #include <gnep/gnep.hpp>
 #include <gnep/solver/detail/criterion.hpp>
@@ -14,6 +15,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <iostream>
 #include <fstream>
 #include <random>
 
@@ -29,16 +31,20 @@ void noop_task(void* ctx, int, int) { static_cast<std::atomic<int>*>(ctx)->fetch
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"gnep-microbench: the parts that set the solver's speed"};
+  using namespace gnep::cli;
+  CLI::App app{"gnep-microbench: the parts that set the solver's speed", "gnep-microbench"};
   int reps = 30, n = 160;
-  std::string json_path;
-  app.add_option("--reps", reps, "repetitions per measurement")->check(CLI::Range(1, 100000));
-  app.add_option("--grid", n, "strategies per agent")->check(CLI::Range(2, 1024));
-  app.add_option("--json", json_path, "write the figures as JSON");
-  CLI11_PARSE(app, argc, argv);
+  JsonTarget json_out;
+  app.add_option("--reps", reps, "repetitions per measurement")->capture_default_str()->check(integer_in(1, 100000));
+  app.add_option("--grid", n, "strategies per agent (N x N)")->capture_default_str()->check(integer_in(2, 1024));
+  add_json(app, &json_out, "the figures as JSON");
+  if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
+  std::FILE* text = json_out.to_stdout() ? stderr : stdout;  // stdout: the JSON document only
+  std::string error;
+  if (json_out.to_file() && !check_output_file(json_out.path, &error)) return fail(app, kExitIo, error);
   json out;
   out["machine"] = {{"cores", bench::cores()}, {"cpu", bench::cpu_model()}};
-  std::printf("gnep-microbench on %s (%d cores), %dx%d grids, %d repetitions\n\n", bench::cpu_model().c_str(),
+  std::fprintf(text, "gnep-microbench on %s (%d cores), %dx%d grids, %d repetitions\n\n", bench::cpu_model().c_str(),
               bench::cores(), n, n, reps);
   for (gnep::PaperCase c : {gnep::PaperCase::kSimultaneousCrossing, gnep::PaperCase::kEarlyCrossing}) {
     auto game = gnep::IntersectionGame::create(gnep::paper_scenario(c, n, n));
@@ -66,7 +72,7 @@ int main(int argc, char** argv) {
         feasible_pairs += g.pair_costs_counted(0, 1, a, b, &ci, &cj, &bp);
       }
     const bench::Summary pp = bench::summarize(per_pair);
-    std::printf("case %d pair evaluation: %.0f ns per pair (p50; p99 %.0f), %.1f ns per time step of %d;\n"
+    std::fprintf(text, "case %d pair evaluation: %.0f ns per pair (p50; p99 %.0f), %.1f ns per time step of %d;\n"
                 "       broad phase: %.1f%% of steps in overlapping windows, %.1f%% reach the ellipse metric, "
                 "%.1f%% the box test; %d of %d pairs collision-free\n",
                 static_cast<int>(c), pp.p50, pp.p99, pp.p50 / T, T,
@@ -86,7 +92,7 @@ int main(int argc, char** argv) {
       prep.push_back(ms_since(t0));
     }
     const bench::Summary ps = bench::summarize(prep);
-    std::printf("       per-strategy precomputation (set_states, %d + %d strategies x %d steps): %.3f ms p50, %.3f ms p99\n",
+    std::fprintf(text, "       per-strategy precomputation (set_states, %d + %d strategies x %d steps): %.3f ms p50, %.3f ms p99\n",
                 K, M, T, ps.p50, ps.p99);
     row["set_states_ms"] = {{"p50", ps.p50}, {"p99", ps.p99}};
     // The certificate alone at the equilibrium, with a cold memo.
@@ -108,14 +114,14 @@ int main(int argc, char** argv) {
         evals = crit.evaluations();
       }
       const bench::Summary cs = bench::summarize(t);
-      std::printf("       certificate at the equilibrium (%s): %lld pair evaluations, %.3f ms p50, %.3f ms p99 (one thread)\n",
+      std::fprintf(text, "       certificate at the equilibrium (%s): %lld pair evaluations, %.3f ms p50, %.3f ms p99 (one thread)\n",
                   prune ? "pruned by unary cost, as gnep's PSO does" : "full n + m scan", evals, cs.p50, cs.p99);
       row[prune ? "certificate_pruned" : "certificate_full"] = {{"evaluations", evals}, {"ms_p50", cs.p50}, {"ms_p99", cs.p99}};
     }
-    std::printf("       gnep's PSO on this grid: %lld evaluations, %.3f ms\n\n", static_cast<long long>(eq.evaluations),
+    std::fprintf(text, "       gnep's PSO on this grid: %lld evaluations, %.3f ms\n\n", static_cast<long long>(eq.evaluations),
                 eq.time_ms);
     out["scenarios"].push_back(row);
-    if (sink == 42.0) std::printf(" ");
+    if (sink == 42.0) std::fprintf(text, " ");
   }
   // Contact scale alone, on random ellipses like the safety zones.
   {
@@ -134,7 +140,7 @@ int main(int argc, char** argv) {
     const auto t0 = Clock::now();
     for (int i = 0; i < N; ++i) s += gnep::contact_scale(rx[i], ry[i], A[i], B[i]);
     const double ns = ms_since(t0) * 1e6 / N;
-    std::printf("contact scale (Perram-Wertheim, full solve): %.1f ns per call%s\n", ns, s == 0 ? " " : "");
+    std::fprintf(text, "contact scale (Perram-Wertheim, full solve): %.1f ns per call%s\n", ns, s == 0 ? " " : "");
     out["contact_scale_ns"] = ns;
   }
   // Worker hand-off: an empty two-chunk task.
@@ -146,9 +152,10 @@ int main(int argc, char** argv) {
     const auto t0 = Clock::now();
     for (int i = 0; i < N; ++i) w.run(&noop_task, &counter, 2);
     const double ns = ms_since(t0) * 1e6 / N;
-    std::printf("two-thread hand-off (empty task, 2 chunks): %.0f ns per run\n", ns);
+    std::fprintf(text, "two-thread hand-off (empty task, 2 chunks): %.0f ns per run\n", ns);
     out["handoff_ns"] = ns;
   }
-  if (!json_path.empty()) std::ofstream(json_path) << out.dump(2) << "\n";
-  return 0;
+  if (json_out.to_file() && !write_text_file(json_out.path, out.dump(2) + "\n", &error)) return fail(app, kExitIo, error);
+  if (json_out.to_stdout()) std::cout << out.dump() << "\n";
+  return kExitOk;
 }
