@@ -24,6 +24,19 @@ add_test(NAME cli COMMAND ${CMAKE_COMMAND} -E env GNEP_SOLVE=$<TARGET_FILE:gnep-
          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${CMAKE_CURRENT_BINARY_DIR}/cli)
 set_tests_properties(cli PROPERTIES TIMEOUT 300)
 
+# Careless input to every app: the documented exit code and a one-line message (docs/cli.md).
+set(gnep_bad_inputs_env GNEP_SOLVE=$<TARGET_FILE:gnep-solve>)
+foreach(app IN ITEMS gnep-sim gnep-bench gnep-microbench gnep-lcmd gnep-sim-car)
+  if(TARGET ${app})
+    string(TOUPPER "${app}" var)
+    string(REPLACE "-" "_" var "${var}")
+    list(APPEND gnep_bad_inputs_env "${var}=$<TARGET_FILE:${app}>")
+  endif()
+endforeach()
+add_test(NAME cli_bad_inputs COMMAND ${CMAKE_COMMAND} -E env ${gnep_bad_inputs_env}
+         bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs.sh ${CMAKE_CURRENT_BINARY_DIR}/cli-bad-inputs)
+set_tests_properties(cli_bad_inputs PROPERTIES TIMEOUT 120)
+
 # A consumer project built against the installed package and via add_subdirectory.
 if(GNEP_INSTALL AND NOT GNEP_SANITIZE)
   add_test(NAME consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
