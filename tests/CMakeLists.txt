@@ -36,6 +36,11 @@ endforeach()
 add_test(NAME cli_bad_inputs COMMAND ${CMAKE_COMMAND} -E env ${gnep_bad_inputs_env}
          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs.sh ${CMAKE_CURRENT_BINARY_DIR}/cli-bad-inputs)
 set_tests_properties(cli_bad_inputs PROPERTIES TIMEOUT 120)
+if(TARGET gnep-sim-car)
+  add_test(NAME sim_car_collision_verdict COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sim_car_verdict.sh
+           $<TARGET_FILE:gnep-sim-car> ${CMAKE_CURRENT_BINARY_DIR}/sim-car-verdict)
+  set_tests_properties(sim_car_collision_verdict PROPERTIES TIMEOUT 120)
+endif()
 
 # A consumer project built against the installed package and via add_subdirectory.
 if(GNEP_INSTALL AND NOT GNEP_SANITIZE)
