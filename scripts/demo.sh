@@ -9,8 +9,9 @@ cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build/release -j "${GNEP_JOBS:-2}" --target gnep-solve gnep-sim
 solve=build/release/apps/solve/gnep-solve
 echo
-echo "=== the paper's case 1 on a 12 x 12 grid: every strategy, its cost terms, and the equilibrium ==="
-"$solve" --scenario paper-case1 --grid 12 --describe
+echo "=== the paper's case 1 on a 12 x 12 grid: every strategy, its cost terms, and every equilibrium ==="
+echo "    (exhaustive enumeration lists every pure GNE; * marks the returned one, the smallest total cost)"
+"$solve" --scenario paper-case1 --grid 12 --describe --solver exhaustive --all-equilibria
 echo
 echo "=== case 1, 160 x 160: gnep's PSO, then the paper's plain PSO ==="
 "$solve" --scenario paper-case1 --grid 160
