@@ -23,6 +23,23 @@ done
 out=$("$solve" --scenario paper-case1 --grid 20 --solver exhaustive --all-equilibria --json)
 n=$(field 'len(d["equilibria"])' <<<"$out")
 [ "$n" -ge 1 ] || fail "no equilibria listed"
+# Text mode lists the equilibria, marks the returned one, and matches the JSON listing.
+txt=$("$solve" --scenario paper-case1 --grid 12 --solver exhaustive --all-equilibria)
+[ "$(grep -cE '^  [* ] \[' <<<"$txt")" -eq "$(field 'len(d["equilibria"])' <<<"$("$solve" --scenario paper-case1 --grid 12 --solver exhaustive --all-equilibria --json)")" ] \
+  || fail "text listing differs from the JSON one: $txt"
+[ "$(grep -c '^  \* \[' <<<"$txt")" -eq 1 ] || fail "exactly one listed equilibrium is the returned one: $txt"
+# Any number of agents in text mode: the grid as n1xn2xn3 and the profile count as their product.
+cat >"$work/three.json" <<'JSON'
+{"base": "paper-case1", "agents": [{"grid": {"size": 6}}, {"grid": {"size": 5}},
+ {"name": "third", "route": {"from_arm": 2, "manoeuvre": "straight"}, "grid": {"size": 4}, "initial": {"s": 10, "v": 3}}]}
+JSON
+txt=$("$solve" --scenario "$work/three.json" --solver exhaustive)
+grep -q "(6x5x4)" <<<"$txt" || fail "3-agent grid: $txt"
+grep -q "of 120 profiles" <<<"$txt" || fail "3-agent profile count: $txt"
+grep -q "^agent 2 " <<<"$txt" || fail "3-agent text lacks agent 2: $txt"
+# --json FILE writes the same object into the file.
+"$solve" --scenario paper-case1 --grid 8 --json "$work/r.json" >/dev/null
+[ "$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["grid"])' "$work/r.json")" = "[8, 8]" ] || fail "--json FILE"
 # Gambit export.
 "$solve" --scenario paper-case1 --grid 6x5 --export-nfg "$work/g.nfg" >/dev/null
 head -c 8 "$work/g.nfg" | grep -q "NFG 1 R" || fail "nfg header"
