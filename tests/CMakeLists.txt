@@ -36,6 +36,12 @@ endforeach()
 add_test(NAME cli_bad_inputs COMMAND ${CMAKE_COMMAND} -E env ${gnep_bad_inputs_env}
          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs.sh ${CMAKE_CURRENT_BINARY_DIR}/cli-bad-inputs)
 set_tests_properties(cli_bad_inputs PROPERTIES TIMEOUT 120)
+# Every command of README.md, docs/*.md and bench/README.md (docs/cli.md: skip and replace markers).
+if(TARGET gnep-sim AND TARGET gnep-bench)
+  add_test(NAME docs_commands COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_doc_commands.py
+           ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/docs-commands)
+  set_tests_properties(docs_commands PROPERTIES TIMEOUT 600)
+endif()
 if(TARGET gnep-sim-car)
   add_test(NAME sim_car_collision_verdict COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sim_car_verdict.sh
            $<TARGET_FILE:gnep-sim-car> ${CMAKE_CURRENT_BINARY_DIR}/sim-car-verdict)
