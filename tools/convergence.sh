@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # The convergence profile figure: runs gnep-bench --convergence and draws it with matplotlib,
-# installed in a virtual environment this script makes (tools/.venv).
-#   tools/convergence.sh [build-dir] [out.png]
+# installed in a virtual environment this script makes ($GNEP_SIM_VENV, default tools/.venv).
+#   tools/convergence.sh [build-dir] [out.png]   (relative paths: from the current directory)
 set -euo pipefail
-cd "$(dirname "$0")/.."
-build=${1:-build/release}
-out=${2:-docs/figures/convergence-case2.png}
-venv=tools/.venv
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=$(realpath -m "${1:-$root/build/release}")
+out=$(realpath -m "${2:-$root/docs/figures/convergence-case2.png}")
+venv=${GNEP_SIM_VENV:-$root/tools/.venv}
 if [ ! -x "$venv/bin/python" ]; then
   python3 -m venv "$venv"
   "$venv/bin/pip" install -q matplotlib
@@ -14,4 +14,4 @@ fi
 mkdir -p "$(dirname "$out")"
 csv="${out%.png}.csv"
 "$build/bench/gnep-bench" --convergence-only --convergence "$csv"
-"$venv/bin/python" tools/plot_convergence.py "$csv" "$out"
+"$venv/bin/python" "$root/tools/plot_convergence.py" "$csv" "$out"

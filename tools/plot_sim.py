@@ -21,6 +21,24 @@ EGO, OPP = "#c0392b", "#2e5fa8"  # the paper's colours: Ego red, Opp blue
 LENGTH, WIDTH = 4.09, 1.73  # Renault Zoe footprint [m]
 
 
+def stamp():
+    """'date, machine, commit' for the corner of every figure."""
+    import datetime
+    import platform
+    import subprocess
+    try:
+        commit = subprocess.run(["git", "-C", os.path.dirname(os.path.abspath(__file__)), "rev-parse", "--short", "HEAD"],
+                                stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True).stdout.strip()
+    except OSError:
+        commit = ""
+    cpu = ""
+    try:
+        cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "")
+    except OSError:
+        pass
+    return f"{datetime.date.today().isoformat()}, {cpu or platform.machine()} ({os.cpu_count()} cores), commit {commit or '?'}"
+
+
 def read_csv(path):
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
@@ -51,27 +69,75 @@ def footprint(ax, x, y, yaw, color):
 
 
 def instants(trace, summary):
-    """The four instants: initial positions, beginning of the manoeuvre (Ego has slowed down by
-    1 m/s), conflict-zone interaction (closest approach while one of them is in the zone) and end
-    of the manoeuvre (Ego completes the turn)."""
+    """The four instants, distinct (at least MIN_GAP_S apart): initial positions; beginning of the
+    manoeuvre (Ego has slowed down by 1 m/s, else the first car reaching the zone, else a fifth of
+    the run); the conflict-zone interaction (closest footprint approach while a car is in the zone);
+    end of the manoeuvre (both cars have left the zone and Ego has completed the turn)."""
     t = [num(r, "t") for r in trace]
+    t_end = t[-1]
     v0 = num(trace[0], "ego_v")
-    begin = next((num(r, "t") for r in trace if num(r, "ego_v") < v0 - 1.0), t[len(t) // 5])
-    lo = min(x for x in (summary.get("ego_enter_conflict_s"), summary.get("opp_enter_conflict_s")) if x is not None) \
-        if summary else t[len(t) // 2]
-    hi = max(x for x in (summary.get("ego_exit_conflict_s"), summary.get("opp_exit_conflict_s")) if x is not None) \
-        if summary else t[-1]
+    enters = [x for x in (summary.get("ego_enter_conflict_s"), summary.get("opp_enter_conflict_s")) if x is not None]
+    exits = [x for x in (summary.get("ego_exit_conflict_s"), summary.get("opp_exit_conflict_s")) if x is not None]
+    lo, hi = (min(enters), max(exits)) if enters and exits else (t[len(t) // 3], t_end)
+    slowed = next((num(r, "t") for r in trace if num(r, "ego_v") < v0 - 1.0), None)
+    begin = slowed if slowed is not None and slowed < lo else max(0.0, lo - 2.0)
     window = [r for r in trace if lo <= num(r, "t") <= hi] or trace
-    conflict = min(window, key=lambda r: num(r, "clearance"))["t"]
-    end = summary.get("ego_completion_s") or t[-1]
-    picks = [0.0, begin, float(conflict), float(end)]
+    conflict = float(min(window, key=lambda r: num(r, "clearance"))["t"])
+    done = [x for x in [summary.get("ego_completion_s")] + exits if x is not None]
+    end = min(t_end, max(done) + 0.5) if done else t_end
+    picks = [0.0, begin, conflict, end]
+    # Spread them: each at least MIN_GAP_S after the previous one, and the last within the run.
+    gap = min(MIN_GAP_S, t_end / 4.0)
+    for k in range(1, 4):
+        picks[k] = max(picks[k], picks[k - 1] + gap)
+    for k in range(3, 0, -1):
+        picks[k] = min(picks[k], t_end - (3 - k) * gap)
+        picks[k - 1] = min(picks[k - 1], picks[k] - gap)
     return [min(range(len(t)), key=lambda i: abs(t[i] - p)) for p in picks]
+
+
+MIN_GAP_S = 1.0      # the four top views are at least this far apart [s]
+HALF_VIEW_M = 22.0   # smallest half width of a top view [m]
+
+
+def view_window(trace, idx, layers):
+    """A square window holding both cars (with margin) and the conflict zone."""
+    row = trace[idx]
+    xs = [num(row, "ego_x"), num(row, "opp_x")] + [p[0] for p in layers["ego_zone"] + layers["opp_zone"]]
+    ys = [num(row, "ego_y"), num(row, "opp_y")] + [p[1] for p in layers["ego_zone"] + layers["opp_zone"]]
+    cx, cy = (min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2
+    half = max(HALF_VIEW_M, (max(xs) - min(xs)) / 2 + 7.0, (max(ys) - min(ys)) / 2 + 7.0)
+    return cx - half, cx + half, cy - half, cy + half
+
+
+def arrow(ax, x, y, yaw, color):
+    """Direction of travel: an arrow ahead of the car."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    x0, y0 = x + 0.5 * LENGTH * c, y + 0.5 * LENGTH * s
+    ax.annotate("", xy=(x0 + 3.5 * c, y0 + 3.5 * s), xytext=(x0, y0), zorder=6,
+                arrowprops=dict(arrowstyle="-|>", color=color, lw=1.8, mutation_scale=14))
+
+
+def legend_handles():
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    h = []
+    for who, color in (("Ego", EGO), ("Opp", OPP)):
+        h += [Patch(facecolor=color, edgecolor="black", label=f"{who}: footprint (arrow: direction of travel)"),
+              Line2D([], [], color=color, lw=2.0, label=f"{who}: path driven so far"),
+              Line2D([], [], color=color, lw=0.8, ls="--", alpha=0.6, label=f"{who}: reference path (lane centre)"),
+              Patch(facecolor=color, alpha=0.15, edgecolor=color, label=f"{who}: safety ellipse (as Ego sizes it)")]
+    h += [Line2D([], [], color=EGO, lw=2.0, ls=":", label="Ego: plan of this cycle"),
+          Line2D([], [], color=OPP, lw=2.0, ls=":", label="Opp: Ego's prediction of it"),
+          Line2D([], [], color="black", marker="x", ls="", ms=7, mew=2, label="conflict-zone entry / exit (per path)"),
+          Patch(facecolor="#d9d9d9", edgecolor="#555555", label="road")]
+    return h
 
 
 def top_views(trace, plans, layers, summary, title, path):
     names = ["(a) initial positions", "(b) beginning of manoeuvre", "(c) conflict-zone interaction",
              "(d) end of manoeuvre"]
-    fig, axes = plt.subplots(2, 2, figsize=(10, 10))
+    fig, axes = plt.subplots(2, 2, figsize=(10, 11.2))
     for ax, idx, name in zip(axes.flat, instants(trace, summary), names):
         row = trace[idx]
         ax.add_patch(Polygon(layers["boundary"], closed=True, facecolor="#d9d9d9", edgecolor="#555555", lw=1.0))
@@ -89,44 +155,61 @@ def top_views(trace, plans, layers, summary, title, path):
             ax.add_patch(Ellipse((x, y), 2 * a, 2 * b, angle=math.degrees(yaw), facecolor=color, alpha=0.15,
                                  edgecolor=color, lw=1.0, zorder=4))
             footprint(ax, x, y, yaw, color)
+            arrow(ax, x, y, yaw, color)
         plan = plans.get(idx, {})
         if plan.get("ego"):
             xs, ys = zip(*plan["ego"])
-            ax.plot(xs, ys, ":", color=EGO, lw=2.0, label="Ego plan")
+            ax.plot(xs, ys, ":", color=EGO, lw=2.0)
         if plan.get("opp"):
             xs, ys = zip(*plan["opp"])
-            ax.plot(xs, ys, ":", color=OPP, lw=2.0, label="Opp as predicted")
-        ax.set_xlim(-25, 25)
-        ax.set_ylim(-25, 25)
+            ax.plot(xs, ys, ":", color=OPP, lw=2.0)
+        x0, x1, y0, y1 = view_window(trace, idx, layers)
+        ax.set_xlim(x0, x1)
+        ax.set_ylim(y0, y1)
         ax.set_aspect("equal")
-        ax.set_title(f"{name}, t = {num(row, 't'):.1f} s  (Ego {num(row, 'ego_v'):.1f} m/s, "
-                     f"Opp {num(row, 'opp_v'):.1f} m/s)", fontsize=9)
+        ax.set_title(f"{name}, t = {num(row, 't'):.1f} s\nEgo {num(row, 'ego_v'):.1f} m/s, "
+                     f"Opp {num(row, 'opp_v'):.1f} m/s, footprint gap {num(row, 'clearance'):.1f} m", fontsize=9)
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
-        if plan.get("ego"):
-            ax.legend(loc="lower left", fontsize=8)
-    fig.suptitle(title + ": top views (Ego red, Opp blue; ellipses: safety zones as Ego sizes them; "
-                 "x: conflict-zone ends)", fontsize=10)
-    fig.tight_layout()
+    verdict = ""
+    if "collision" in summary:
+        verdict = (" - collision (footprints overlapped)" if summary["collision"] else
+                   f" - no collision (min footprint gap {summary.get('min_clearance_m', float('nan')):.2f} m)")
+    fig.suptitle(f"{title}: top views{verdict}", fontsize=11)
+    fig.legend(handles=legend_handles(), loc="lower center", ncol=3, fontsize=7.5, frameon=False)
+    fig.tight_layout(rect=(0, 0.1, 1, 0.97), h_pad=3.0)
+    fig.text(0.995, 0.003, stamp(), ha="right", va="bottom", fontsize=6, color="#777777")
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
 def speeds(trace, summary, title, path):
+    """Both cars' speeds on one axis (from 0), each car's conflict-zone occupancy shaded in its colour."""
     t = [num(r, "t") for r in trace]
-    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8), sharey=True)
-    for ax, who, color, label in ((axes[0], "ego", EGO, "(e) Ego"), (axes[1], "opp", OPP, "(f) Opp")):
-        ax.plot(t, [num(r, who + "_v") for r in trace], color=color, lw=2)
+    fig, ax = plt.subplots(figsize=(11, 4.2))
+    top = 0.0
+    for who, color, name in (("ego", EGO, "Ego"), ("opp", OPP, "Opp")):
+        v = [num(r, who + "_v") for r in trace]
+        top = max(top, max(v))
+        ax.plot(t, v, color=color, lw=2, label=f"{name} speed")
         enter, leave = summary.get(who + "_enter_conflict_s"), summary.get(who + "_exit_conflict_s")
         if enter is not None:
-            ax.axvspan(enter, leave if leave is not None else t[-1], color=color, alpha=0.12, label="in conflict zone")
-            ax.legend(loc="upper right", fontsize=8)
-        ax.set_title(f"{label} speed over time", fontsize=10)
-        ax.set_xlabel("t [s]")
-        ax.grid(alpha=0.3)
-    axes[0].set_ylabel("v [m/s]")
-    fig.suptitle(title, fontsize=10)
+            end = leave if leave is not None else t[-1]
+            ax.axvspan(enter, end, color=color, alpha=0.13,
+                       label=f"{name} in the conflict zone ({enter:.1f}-{end:.1f} s)")
+    done = summary.get("ego_completion_s")
+    if done is not None:
+        ax.axvline(done, color=EGO, ls="--", lw=1, label=f"Ego completes the turn ({done:.1f} s)")
+    ax.set_ylim(0, top * 1.15 + 0.5)
+    ax.set_xlim(0, t[-1])
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("v [m/s]")
+    order = summary.get("order")
+    ax.set_title(f"{title}: speeds and conflict-zone occupancy" + (f" (order: {order})" if order else ""), fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
     fig.tight_layout()
+    fig.text(0.995, 0.003, stamp(), ha="right", va="bottom", fontsize=6, color="#777777")
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
@@ -145,6 +228,7 @@ def solver_time(trace, title, path):
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
+    fig.text(0.995, 0.003, stamp(), ha="right", va="bottom", fontsize=6, color="#777777")
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
