@@ -176,7 +176,7 @@ def top_views(trace, plans, layers, summary, title, path):
         verdict = (" - collision (footprints overlapped)" if summary["collision"] else
                    f" - no collision (min footprint gap {summary.get('min_clearance_m', float('nan')):.2f} m)")
     fig.suptitle(f"{title}: top views{verdict}", fontsize=11)
-    fig.legend(handles=legend_handles(), loc="lower center", ncol=3, fontsize=7.5, frameon=False)
+    fig.legend(handles=legend_handles(), loc="lower center", bbox_to_anchor=(0.5, 0.012), ncol=3, fontsize=7.5, frameon=False)
     fig.tight_layout(rect=(0, 0.1, 1, 0.97), h_pad=3.0)
     fig.text(0.995, 0.003, stamp(), ha="right", va="bottom", fontsize=6, color="#777777")
     fig.savefig(path, dpi=110)
