@@ -87,11 +87,11 @@ def resolve(cmd, src, build):
     def word(w):
         if w in APPS:
             return shlex.quote(os.path.join(build, APPS[w]))
-        m = re.match(r"^build[^/ ]*/(?:release/)?(.*)$", w)
-        if m and not w.startswith("build-lcm/lcmtypes"):
-            return shlex.quote(os.path.join(build, m.group(1)))
-        if re.match(r"^build[^/ ]*$", w):
+        if re.match(r"^build[^/ ]*(/release)?/?$", w):
             return shlex.quote(build)
+        m = re.match(r"^build[^/ ]*/(?:release/)?(.*)$", w)
+        if m:
+            return shlex.quote(os.path.join(build, m.group(1)))
         if w.startswith(("scripts/", "tools/")):
             return shlex.quote(os.path.join(src, w))
         return w
