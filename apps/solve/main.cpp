@@ -87,8 +87,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(real_in(0.0, 1e7));
   app.add_flag("--all-equilibria", all_eq,
-               "list every pure GNE (exhaustive) or every certified one found (pso); the returned profile is "
-               "the same as without it");
+               "list every pure GNE (exhaustive) or every certified one found (pso), the returned one marked *");
   app.add_option("--export-nfg", nfg_path, "write the game in Gambit's .nfg format to this file");
   app.add_option("--history-csv", history_path,
                  "write the convergence profile (iteration, best J_hat, mean J_hat); pso and pso-paper only");
