@@ -3,8 +3,7 @@
 #include "gnep_sim/rule_planners.hpp"
 #include "gnep_sim/setup_cache.hpp"
 
-#include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/distance.h>
+#include <gnep/verify/fcl_check.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -20,39 +19,21 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kExactDistanceRange = 12.0;  // centre distance below which FCL measures [m]
 constexpr double kEndAfter = 1.0;             // keep simulating this long after both are done [s]
 
-fcl::Transform3d pose(const CarState& c) {
-  fcl::Transform3d tf = fcl::Transform3d::Identity();
-  tf.linear() = Eigen::AngleAxisd(c.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  tf.translation() = Eigen::Vector3d(c.x, c.y, 0.0);
-  return tf;
-}
-
-// FCL footprint check of two cars: distance [m], 0 when they collide.
+// Footprint check of two cars with the library's FCL box verifier (gnep::fcl_boxes, as
+// gnep-sim-car and fcl_verify_pair): distance [m], 0 when they collide.
 struct FootprintChecker {
-  fcl::Boxd a, b;
+  gnep::Vehicle va, vb;
   double reach;  // sum of half diagonals [m]
-  FootprintChecker(const gnep::Vehicle& va, const gnep::Vehicle& vb)
-      : a(va.length, va.width, 1.5), b(vb.length, vb.width, 1.5), reach(va.half_diagonal() + vb.half_diagonal()) {}
+  FootprintChecker(const gnep::Vehicle& a, const gnep::Vehicle& b)
+      : va(a), vb(b), reach(a.half_diagonal() + b.half_diagonal()) {}
   double distance(const CarState& ca, const CarState& cb, bool* collide) const {
     const double centre = std::hypot(cb.x - ca.x, cb.y - ca.y);
     *collide = false;
     if (centre > kExactDistanceRange) return centre - reach;  // lower bound, far from the minimum
-    const auto ta = pose(ca), tb = pose(cb);
-    if (centre < reach) {
-      fcl::CollisionRequestd req;
-      req.gjk_solver_type = fcl::GST_INDEP;
-      fcl::CollisionResultd res;
-      fcl::collide(&a, ta, &b, tb, req, res);
-      if (res.isCollision()) {
-        *collide = true;
-        return 0.0;
-      }
-    }
-    fcl::DistanceRequestd dreq;
-    dreq.gjk_solver_type = fcl::GST_INDEP;
-    fcl::DistanceResultd dres;
-    fcl::distance(&a, ta, &b, tb, dreq, dres);
-    return dres.min_distance;
+    const gnep::FclBoxResult r = gnep::fcl_boxes({ca.x, ca.y, ca.yaw, 0.5 * va.length, 0.5 * va.width},
+                                                 {cb.x, cb.y, cb.yaw, 0.5 * vb.length, 0.5 * vb.width});
+    *collide = r.collide;
+    return r.collide ? 0.0 : r.distance;
   }
 };
 
