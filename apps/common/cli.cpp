@@ -27,13 +27,17 @@ int parse(CLI::App& app, int argc, const char* const* argv) {
     std::cout << e.what() << "\n";
     return kExitOk;
   } catch (const CLI::ParseError& e) {
-    std::string what = e.what();
-    for (char& c : what)
-      if (c == '\n') c = ' ';
-    std::fprintf(stderr, "%s: %s (see --help)\n", app.get_name().c_str(), what.c_str());
+    std::fprintf(stderr, "%s\n", parse_error_line(app, e).c_str());
     return kExitUsage;
   }
   return -1;
+}
+
+std::string parse_error_line(const CLI::App& app, const CLI::ParseError& e) {
+  std::string what = e.what();
+  for (char& c : what)
+    if (c == '\n') c = ' ';
+  return app.get_name() + ": " + what + " (see --help)";
 }
 
 int fail(const CLI::App& app, int code, const std::string& message) {

@@ -25,6 +25,9 @@ enum Exit : int {
 // a usage error (one line "prog: message (see --help)" on stderr).
 int parse(CLI::App& app, int argc, const char* const* argv);
 
+// The one-line message of a parse error: "prog: message (see --help)".
+std::string parse_error_line(const CLI::App& app, const CLI::ParseError& e);
+
 // Prints "prog: message" on stderr (one line) and returns `code`.
 int fail(const CLI::App& app, int code, const std::string& message);
 

@@ -262,10 +262,7 @@ int parse_daemon_config(int argc, const char* const* argv, DaemonConfig& out, st
     message = app.help();
     return 1;  // print and exit 0
   } catch (const CLI::ParseError& e) {
-    std::string what = e.what();
-    for (char& ch : what)
-      if (ch == '\n') ch = ' ';
-    message = "gnep-lcmd: " + what + " (see --help)\n";
+    message = cli::parse_error_line(app, e) + "\n";
     return cli::kExitUsage;
   }
   if (print_config) {
