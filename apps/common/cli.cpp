@@ -189,7 +189,9 @@ bool prepare_output_dir(const std::string& path, std::string* error) {
       return false;
     }
   } else {
-    const fs::path parent = fs::path(path).lexically_normal().parent_path();
+    fs::path dir = fs::path(path).lexically_normal();
+    if (!dir.has_filename()) dir = dir.parent_path();  // "out/" names "out"
+    const fs::path parent = dir.parent_path();
     if (!parent.empty() && !fs::is_directory(parent, ec)) {
       *error = path + ": its parent " + parent.string() + " does not exist (only the last component is created)";
       return false;
