@@ -71,6 +71,31 @@ TEST_CASE("malformed scenario files get an error naming the field", "[io][bad-in
   CHECK(g.error().message.find("agents[0].vehicle") != std::string::npos);
 }
 
+TEST_CASE("a base's agents stay when the file overrides fewer; grids keep their stated size", "[io][bad-input]") {
+  auto one = io::scenario_from_json(json::parse(R"({"base": "paper-case1", "agents": [{"grid": {"size": 12}}]})"));
+  REQUIRE(one.ok());
+  REQUIRE(one->agents.size() == 2);  // agent 1 is the base's, untouched
+  CHECK(one->agents[1].name == paper_scenario(PaperCase::kSimultaneousCrossing, 50, 50).agents[1].name);
+  auto err = [](const std::string& text) {
+    auto sc = io::scenario_from_json(json::parse(text));
+    REQUIRE_FALSE(sc.ok());
+    return sc.error().message;
+  };
+  // "size" is the whole paper grid: an axis next to it would silently change the count.
+  CHECK(err(R"({"base": "paper-case1", "agents": [{"grid": {"size": 50, "target_speeds": [1, 2]}}]})")
+            .find("agents[0].grid.size: cannot be combined") != std::string::npos);
+  CHECK(err(R"({"base": "paper-case1", "agents": [{"grid": {"size": 1025}}]})").find("1..1024") != std::string::npos);
+  CHECK(err(R"({"base": "paper-case1", "agents": [{"grid": {"size": 4294967297}}]})").find("agents[0].grid.size") !=
+        std::string::npos);
+  CHECK(err(R"({"agents": [{"name": "alone"}]})").find("2..8 agents") != std::string::npos);
+  // The start's message names the field that is out of range.
+  auto sc = io::scenario_from_json(json::parse(R"({"base": "paper-case1", "agents": [{"initial": {"v": -7}}]})"));
+  REQUIRE(sc.ok());
+  auto g = IntersectionGame::create(sc.value());
+  REQUIRE_FALSE(g.ok());
+  CHECK(g.error().message.find("agents[0].initial.v") != std::string::npos);
+}
+
 TEST_CASE("the .nfg export reads back as the game's payoffs", "[io][nfg]") {
   auto g = IntersectionGame::create(paper_scenario(PaperCase::kSimultaneousCrossing, 7, 9));
   REQUIRE(g.ok());
