@@ -25,7 +25,7 @@ struct DaemonConfig {
   double deadline_ms = 40.0;            // from reception of a list to the solve's end [ms]
   double watchdog_ms = 300.0;           // no valid list for this long: fallback [ms]
   double plan_hold_ms = 500.0;          // a NORMAL plan younger than this is still followed [ms]
-  int queue_slots = 8;                  // hand-off queue between the LCM and planner threads
+  int queue_slots = 1024;               // hand-off notes (superseded or refused inputs awaiting a status)
   bool verbose = false;                 // one stderr line per status that is not OK
   PlannerOptions planner;
   InboundCaps caps;

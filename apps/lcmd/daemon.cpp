@@ -3,6 +3,7 @@
 #include <gnep_lcm/planner_status_t.hpp>
 #include <gnep_lcm/trajectory_t.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <sstream>
@@ -62,6 +63,7 @@ std::unique_ptr<Daemon> Daemon::create(const DaemonConfig& config, std::string* 
   d->publisher_ = std::make_unique<Publisher>(*d->sink_, config.trajectory_channel, config.prediction_channel,
                                               config.status_channel);
   d->queue_ = std::make_unique<HandoffQueue>(config.queue_slots);
+  d->notes_.resize(d->queue_->note_capacity());
   d->decode_ = std::make_unique<DecodeWorkspace>(config.caps);
   d->gate_ = std::make_unique<InputGate>(config.gate);
   d->staging_ = std::make_unique<InputSnapshot>();
@@ -70,7 +72,7 @@ std::unique_ptr<Daemon> Daemon::create(const DaemonConfig& config, std::string* 
   d->fallback_ = std::make_unique<PlanTrajectory>();
   d->subscription_ = lcm_subscribe(d->lcm_, config.object_list_channel.c_str(), &on_object_list, d.get());
   if (d->subscription_ == nullptr) return fail("lcm_subscribe failed");
-  lcm_subscription_set_queue_capacity(d->subscription_, 64);
+  lcm_subscription_set_queue_capacity(d->subscription_, 1024);  // LCM's own queue: bursts
   return d;
 }
 
@@ -84,8 +86,10 @@ void Daemon::on_object_list_bytes(const void* data, int size) noexcept {
   InputSnapshot& s = *staging_;
   decode_and_check(data, size, *decode_, s);
   s.received = MonoClock::now();
+  s.age_ms = 0.0;
   gate_->check(s, wall_utime());
-  if (!queue_->push(s)) dropped_.fetch_add(1, std::memory_order_relaxed);
+  if (s.code == Status::ERR_SECOND_PUBLISHER) second_publisher_.fetch_add(1, std::memory_order_relaxed);
+  queue_->push(s, s.code == Status::OK);
 }
 
 void Daemon::run(const std::atomic<bool>& stop) {
@@ -113,7 +117,7 @@ void Daemon::remember_ego(const InputSnapshot& in, bool matched, double s, doubl
 }
 
 // Status for a refused input; a FALLBACK stop when no NORMAL plan is recent enough (or forced).
-void Daemon::refuse(const InputSnapshot& in, std::int16_t code, const char* why, bool force_fallback) noexcept {
+void Daemon::refuse(const InputNote& in, std::int16_t code, const char* why, bool force_fallback) noexcept {
   const MonoClock::time_point now = MonoClock::now();
   const bool plan_stands = !force_fallback && have_plan_ && ms_between(plan_time_, now) <= config_.plan_hold_ms;
   StatusFields st;
@@ -151,8 +155,32 @@ void Daemon::refuse(const InputSnapshot& in, std::int16_t code, const char* why,
     std::fprintf(stderr, "gnep-lcmd: seq %lld: code %d: %s\n", static_cast<long long>(in.seq), code, text_.data());
 }
 
+// A valid list replaced by a newer one before the planner took it: its status, no trajectory
+// (the plan of the newer list, published before, is the answer to follow).
+void Daemon::report_superseded(const InputNote& in) noexcept {
+  StatusFields st;
+  st.source_seq = in.seq;
+  st.source_utime = in.utime;
+  st.code = Status::ERR_OVERLOAD;
+  st.message = "superseded: a newer list arrived before the planner was free (planned on the newest)";
+  st.num_objects = in.num_objects;
+  st.cycle_ms = ms_between(in.received, MonoClock::now());
+  publisher_->publish_status(st);
+  count(Status::ERR_OVERLOAD);
+  superseded_++;
+}
+
 void Daemon::handle(const InputSnapshot& in) noexcept {
-  if (in.code != Status::OK) return refuse(in, in.code, in.detail, false);
+  if (in.code != Status::OK) return refuse(note_of(in, false), in.code, in.detail, false);
+  // Judged again when the planner takes it: its age at reception plus its wait here (our
+  // monotonic clock), so that nothing that waited through a stall is planned on as fresh.
+  const double age_now_ms = in.age_ms + ms_between(in.received, MonoClock::now());
+  if (age_now_ms > config_.gate.stale_age_ms) {
+    stale_at_take_++;
+    std::snprintf(overload_text_.data(), overload_text_.size(),
+                  "older than --stale-ms when the planner took it (%.0f ms): not planned on", age_now_ms);
+    return refuse(note_of(in, false), Status::ERR_STALE, overload_text_.data(), false);
+  }
   PlanOutcome& out = *outcome_;
   const MonoClock::time_point deadline = in.received + ms(config_.deadline_ms);
   planner_->plan(in, deadline, out);
@@ -162,7 +190,7 @@ void Daemon::handle(const InputSnapshot& in) noexcept {
     // A finite ego state that cannot be planned from still is the latest known one.
     // A list with a fresh ego state is always answered by a trajectory: the stop from that state.
     remember_ego(in, out.ego_matched, out.ego_s, out.ego_d);
-    return refuse(in, out.code, out.message.data(), true);
+    return refuse(note_of(in, false), out.code, out.message.data(), true);
   }
   remember_ego(in, true, out.ego_s, out.ego_d);
   const MonoClock::time_point now = MonoClock::now();
@@ -172,7 +200,7 @@ void Daemon::handle(const InputSnapshot& in) noexcept {
   StatusFields st;
   st.source_seq = in.seq;
   st.source_utime = in.utime;
-  st.code = out.code;
+  st.code = late ? Status::DEADLINE_MISSED : out.code;  // a plan published late says so in its code
   if (late) {
     std::snprintf(text_.data(), text_.size(), "%s (published %.1f ms after the deadline)", out.message.data(),
                   ms_between(deadline, now));
@@ -190,34 +218,66 @@ void Daemon::handle(const InputSnapshot& in) noexcept {
   st.num_objects = in.num_objects;
   st.num_conflicting = out.num_conflicting;
   publisher_->publish_status(st);
-  count(out.code);
+  count(st.code);
   planned_++;
   have_plan_ = true;
   plan_time_ = now;
 }
 
+// The planner thread's own liveness (a gap between its wake-ups: SIGSTOP, a starved or paused
+// process), then the watchdog.
+void Daemon::watch(MonoClock::time_point now) noexcept {
+  const double gap_ms = ms_between(last_wake_, now);
+  last_wake_ = now;
+  if (gap_ms > stall_ms_) {
+    stalled_ = true;
+    last_stall_ = now;
+    last_stall_ms_ = gap_ms;
+    stalls_++;
+    if (gap_ms > longest_stall_ms_.load()) longest_stall_ms_.store(gap_ms);
+  }
+  if (armed_ && ms_between(last_valid_, now) > config_.watchdog_ms &&
+      (watchdog_.load() == 0 || ms_between(last_watchdog_, now) >= config_.watchdog_ms)) {
+    InputNote marker;
+    marker.received = now;  // answers no list: source_seq -1
+    const bool recent_stall = stalled_ && ms_between(last_stall_, now) <= config_.watchdog_ms;
+    if (recent_stall)
+      std::snprintf(overload_text_.data(), overload_text_.size(),
+                    "no valid object list within --watchdog-ms (the daemon itself did not run for %.0f ms)",
+                    last_stall_ms_);
+    refuse(marker, Status::ERR_WATCHDOG,
+           recent_stall ? overload_text_.data() : "no valid object list within --watchdog-ms", true);
+    last_watchdog_ = now;
+    watchdog_++;
+  }
+}
+
 void Daemon::planner_loop(const std::atomic<bool>& stop) noexcept {
   const MonoClock::duration tick = ms(std::min(50.0, config_.watchdog_ms / 4.0));
+  // Longer than any wake-up gap of a running planner thread (a tick, or a solve to its deadline).
+  stall_ms_ = std::max(config_.gate.stale_age_ms, 2.0 * (std::min(50.0, config_.watchdog_ms / 4.0) + config_.deadline_ms));
+  last_wake_ = MonoClock::now();
   InputSnapshot& in = *current_;
   while (!stop.load(std::memory_order_relaxed)) {
-    if (queue_->pop_until(in, MonoClock::now() + tick)) handle(in);
-    std::int64_t last_dropped = -1;
-    if (const std::int64_t n = queue_->take_dropped(&last_dropped); n > 0) {
-      InputSnapshot marker;  // header only (objects untouched): no allocation, on the stack
-      marker.seq = last_dropped;
-      marker.received = MonoClock::now();
-      std::snprintf(overload_text_.data(), overload_text_.size(), "%lld inputs dropped (hand-off queue full)",
-                    static_cast<long long>(n));
-      refuse(marker, Status::ERR_OVERLOAD, overload_text_.data(), false);
+    int num_notes = 0;
+    std::int64_t unreported = 0;
+    const bool got = queue_->pop_until(in, notes_, num_notes, unreported, MonoClock::now() + tick);
+    watch(MonoClock::now());
+    // The newest list first; then the statuses of what it superseded and of refused inputs.
+    if (got) handle(in);
+    for (int i = 0; i < num_notes; ++i) {
+      const InputNote& n = notes_[static_cast<std::size_t>(i)];
+      if (n.superseded) report_superseded(n);
+      else refuse(n, n.code, n.detail, false);
     }
-    const MonoClock::time_point now = MonoClock::now();
-    if (armed_ && ms_between(last_valid_, now) > config_.watchdog_ms &&
-        (watchdog_.load() == 0 || ms_between(last_watchdog_, now) >= config_.watchdog_ms)) {
-      InputSnapshot marker;
-      marker.received = now;  // answers no list: source_seq -1
-      refuse(marker, Status::ERR_WATCHDOG, "no valid object list within --watchdog-ms", true);
-      last_watchdog_ = now;
-      watchdog_++;
+    if (unreported > 0) {
+      unreported_ += unreported;
+      InputNote marker;
+      marker.received = MonoClock::now();
+      std::snprintf(overload_text_.data(), overload_text_.size(),
+                    "%lld inputs got no status of their own (hand-off ring full, --queue-slots)",
+                    static_cast<long long>(unreported));
+      refuse(marker, Status::ERR_OVERLOAD, overload_text_.data(), false);
     }
   }
 }
@@ -229,7 +289,12 @@ DaemonCounters Daemon::counters() const noexcept {
   c.fallbacks = fallbacks_.load();
   c.watchdog = watchdog_.load();
   c.late = late_.load();
-  c.dropped = dropped_.load();
+  c.superseded = superseded_.load();
+  c.stale_at_take = stale_at_take_.load();
+  c.second_publisher = second_publisher_.load();
+  c.unreported = unreported_.load();
+  c.stalls = stalls_.load();
+  c.longest_stall_ms = longest_stall_ms_.load();
   for (std::size_t i = 0; i < by_code_.size(); ++i) c.by_code[i] = by_code_[i].load();
   return c;
 }
@@ -238,7 +303,9 @@ std::string Daemon::summary() const {
   const DaemonCounters c = counters();
   std::ostringstream os;
   os << "received " << c.received << ", planned " << c.planned << ", fallbacks " << c.fallbacks << ", watchdog "
-     << c.watchdog << ", late " << c.late << ", dropped " << c.dropped << "; statuses by code:";
+     << c.watchdog << ", late " << c.late << ", superseded " << c.superseded << ", stale at take " << c.stale_at_take
+     << ", second publisher " << c.second_publisher << ", unreported " << c.unreported << ", stalls " << c.stalls
+     << " (longest " << c.longest_stall_ms << " ms); statuses by code:";
   for (std::size_t i = 0; i < c.by_code.size(); ++i)
     if (c.by_code[i] > 0) os << ' ' << i << 'x' << c.by_code[i];
   return os.str();

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace gnep::lcmd {
 
@@ -21,8 +22,13 @@ struct DaemonCounters {
   std::int64_t planned = 0;    // answered with a NORMAL plan
   std::int64_t fallbacks = 0;  // FALLBACK (or ESTOP) trajectories published
   std::int64_t watchdog = 0;   // watchdog firings
-  std::int64_t late = 0;       // plans published after their deadline
-  std::int64_t dropped = 0;    // inputs dropped by a full hand-off queue
+  std::int64_t late = 0;       // plans published after their deadline (as DEADLINE_MISSED)
+  std::int64_t superseded = 0; // valid lists replaced by a newer one before planning (ERR_OVERLOAD)
+  std::int64_t stale_at_take = 0;    // valid lists older than --stale-ms when the planner took them
+  std::int64_t second_publisher = 0; // inputs refused as ERR_SECOND_PUBLISHER
+  std::int64_t unreported = 0; // notes overwritten in a full hand-off ring (no status of their own)
+  std::int64_t stalls = 0;     // the planner thread found itself not run for longer than stall_ms
+  double longest_stall_ms = 0.0;
   std::array<std::int64_t, 128> by_code{};  // statuses published per code
 };
 
@@ -51,7 +57,9 @@ class Daemon {
   Daemon() = default;
   void planner_loop(const std::atomic<bool>& stop) noexcept;
   void handle(const InputSnapshot& in) noexcept;
-  void refuse(const InputSnapshot& in, std::int16_t code, const char* why, bool force_fallback) noexcept;
+  void refuse(const InputNote& in, std::int16_t code, const char* why, bool force_fallback) noexcept;
+  void report_superseded(const InputNote& in) noexcept;
+  void watch(MonoClock::time_point now) noexcept;
   void remember_ego(const InputSnapshot& in, bool matched, double s, double d) noexcept;
   void count(std::int16_t code) noexcept;
 
@@ -63,6 +71,7 @@ class Daemon {
   std::unique_ptr<Publisher> publisher_;
   std::unique_ptr<Planner> planner_;
   std::unique_ptr<HandoffQueue> queue_;
+  std::vector<InputNote> notes_;  // planner thread: the notes taken with each wake-up
   // LCM thread only.
   std::unique_ptr<DecodeWorkspace> decode_;
   std::unique_ptr<InputGate> gate_;
@@ -76,12 +85,15 @@ class Daemon {
   double ego_s_ = 0.0, ego_d_ = 0.0;
   std::int64_t ego_utime_ = 0, ego_seq_ = -1, ego_id_ = 0;
   bool have_plan_ = false;
-  MonoClock::time_point plan_time_{}, last_valid_{}, last_watchdog_{};
-  bool armed_ = false;
+  MonoClock::time_point plan_time_{}, last_valid_{}, last_watchdog_{}, last_wake_{}, last_stall_{};
+  double stall_ms_ = 0.0, last_stall_ms_ = 0.0;  // threshold; length of the last stall [ms]
+  bool armed_ = false, stalled_ = false;
   std::array<char, 256> text_{};
-  std::array<char, 96> overload_text_{};
+  std::array<char, 160> overload_text_{};
   // Shared counters.
-  std::atomic<std::int64_t> received_{0}, planned_{0}, fallbacks_{0}, watchdog_{0}, late_{0}, dropped_{0};
+  std::atomic<std::int64_t> received_{0}, planned_{0}, fallbacks_{0}, watchdog_{0}, late_{0}, superseded_{0},
+      stale_at_take_{0}, second_publisher_{0}, unreported_{0}, stalls_{0};
+  std::atomic<double> longest_stall_ms_{0.0};
   std::array<std::atomic<std::int64_t>, 128> by_code_{};
 };
 

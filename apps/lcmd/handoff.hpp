@@ -1,6 +1,11 @@
-// The hand-off between the LCM thread (producer) and the planner thread (consumer): a ring of
-// snapshots allocated once, guarded by a mutex (lock and wait never allocate). When the ring is
-// full the newest input is dropped and counted; the planner reports drops as ERR_OVERLOAD.
+// The hand-off between the LCM thread (producer) and the planner thread (consumer), allocated once,
+// guarded by a mutex (lock and wait never allocate):
+//  * a latest-value slot for valid lists: a valid list that the planner has not taken yet is
+//    replaced by a newer one (the planner always plans on the newest list), and the replaced
+//    one's header becomes a note "superseded";
+//  * a ring of notes (headers only): superseded lists and refused inputs, each answered by its own
+//    status after the plan. A refused input never replaces a waiting valid list. When the ring is
+//    full the oldest notes are overwritten and counted as unreported.
 #pragma once
 
 #include "snapshot.hpp"
@@ -20,53 +25,69 @@ inline void copy_snapshot(const InputSnapshot& from, InputSnapshot& to) noexcept
   to.seq = from.seq;
   to.utime = from.utime;
   to.received = from.received;
+  to.age_ms = from.age_ms;
   to.has_ego = from.has_ego;
   to.ego = from.ego;
   to.num_objects = from.num_objects;
   for (int i = 0; i < from.num_objects; ++i) to.objects[static_cast<std::size_t>(i)] = from.objects[static_cast<std::size_t>(i)];
 }
 
+// What a status needs about an input that gets no plan.
+struct InputNote {
+  std::int16_t code = 0;
+  const char* detail = "";
+  std::int64_t seq = -1, utime = 0;
+  MonoClock::time_point received{};
+  int num_objects = 0;
+  bool superseded = false;  // a valid list replaced by a newer one before the planner took it
+};
+
+inline InputNote note_of(const InputSnapshot& s, bool superseded) noexcept {
+  return InputNote{s.code, s.detail, s.seq, s.utime, s.received, s.num_objects, superseded};
+}
+
 class HandoffQueue {
  public:
-  explicit HandoffQueue(int slots) : slots_(static_cast<std::size_t>(slots < 1 ? 1 : slots)) {
-    for (auto& s : slots_) s = std::make_unique<InputSnapshot>();
-  }
+  explicit HandoffQueue(int note_slots) : notes_(static_cast<std::size_t>(note_slots < 1 ? 1 : note_slots)) {}
 
-  // Producer. False (and counted) when full.
-  bool push(const InputSnapshot& in) noexcept {
+  // Producer: a valid list goes to the slot (superseding a waiting one), anything else to the notes.
+  void push(const InputSnapshot& in, bool valid) noexcept {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (count_ == slots_.size()) {
-        ++dropped_;
-        last_dropped_seq_ = in.seq;
-        return false;
+      if (valid) {
+        if (have_latest_) add_note(note_of(*latest_, true));
+        copy_snapshot(in, *latest_);
+        have_latest_ = true;
+      } else {
+        add_note(note_of(in, false));
       }
-      copy_snapshot(in, *slots_[(head_ + count_) % slots_.size()]);
-      ++count_;
     }
     ready_.notify_one();
-    return true;
   }
 
-  // Consumer: waits until `until` for an input; true when `out` got one.
-  bool pop_until(InputSnapshot& out, MonoClock::time_point until) noexcept {
+  // Consumer: waits until `until` for something to do. Returns true when `out` got the newest
+  // valid list; `notes`/`num_notes` get the pending notes either way (oldest first), `unreported`
+  // the notes overwritten since the last call.
+  bool pop_until(InputSnapshot& out, std::vector<InputNote>& notes, int& num_notes, std::int64_t& unreported,
+                 MonoClock::time_point until) noexcept {
+    num_notes = 0;
+    unreported = 0;
     std::unique_lock<std::mutex> lock(mutex_);
-    if (!ready_.wait_until(lock, until, [&] { return count_ > 0 || stopping_; })) return false;
-    if (count_ == 0) return false;
-    copy_snapshot(*slots_[head_], out);
-    head_ = (head_ + 1) % slots_.size();
-    --count_;
-    return true;
+    ready_.wait_until(lock, until, [&] { return have_latest_ || count_ > 0 || lost_ > 0 || stopping_; });
+    const bool got = have_latest_;
+    if (got) copy_snapshot(*latest_, out);
+    have_latest_ = false;
+    const std::size_t n = std::min(count_, notes.size());
+    for (std::size_t i = 0; i < n; ++i) notes[i] = notes_[(head_ + i) % notes_.size()];
+    head_ = (head_ + n) % notes_.size();
+    count_ -= n;
+    num_notes = static_cast<int>(n);
+    unreported = lost_;
+    lost_ = 0;
+    return got;
   }
 
-  // Drops since the last call (and the seq of the last one dropped).
-  std::int64_t take_dropped(std::int64_t* last_seq) noexcept {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const std::int64_t d = dropped_;
-    dropped_ = 0;
-    if (last_seq != nullptr) *last_seq = last_dropped_seq_;
-    return d;
-  }
+  std::size_t note_capacity() const noexcept { return notes_.size(); }
 
   void stop() noexcept {
     {
@@ -77,11 +98,23 @@ class HandoffQueue {
   }
 
  private:
+  void add_note(const InputNote& n) noexcept {
+    if (count_ == notes_.size()) {  // full: overwrite the oldest
+      head_ = (head_ + 1) % notes_.size();
+      --count_;
+      ++lost_;
+    }
+    notes_[(head_ + count_) % notes_.size()] = n;
+    ++count_;
+  }
+
   std::mutex mutex_;
   std::condition_variable ready_;
-  std::vector<std::unique_ptr<InputSnapshot>> slots_;
+  std::unique_ptr<InputSnapshot> latest_ = std::make_unique<InputSnapshot>();
+  bool have_latest_ = false;
+  std::vector<InputNote> notes_;
   std::size_t head_ = 0, count_ = 0;
-  std::int64_t dropped_ = 0, last_dropped_seq_ = -1;
+  std::int64_t lost_ = 0;
   bool stopping_ = false;
 };
 

@@ -18,6 +18,7 @@ const int16_t planner_status_t::OK, planner_status_t::OK_APPROXIMATE, planner_st
     planner_status_t::ERR_NON_FINITE, planner_status_t::ERR_INVALID_FIELD, planner_status_t::ERR_EGO_MISSING,
     planner_status_t::ERR_EGO_OFF_MAP, planner_status_t::ERR_STALE, planner_status_t::ERR_FUTURE,
     planner_status_t::ERR_REPEATED_SEQ, planner_status_t::ERR_OUT_OF_ORDER, planner_status_t::ERR_TOO_MANY_OBJECTS,
-    planner_status_t::ERR_WATCHDOG, planner_status_t::ERR_OVERLOAD, planner_status_t::ERR_PLANNER;
+    planner_status_t::ERR_WATCHDOG, planner_status_t::ERR_OVERLOAD, planner_status_t::ERR_PLANNER,
+    planner_status_t::ERR_SECOND_PUBLISHER;
 
 }  // namespace gnep_lcm

@@ -29,7 +29,8 @@ struct InputSnapshot {
   const char* detail = "";      // static string naming the check that failed
   std::int64_t seq = -1;        // -1 when the bytes did not say
   std::int64_t utime = 0;       // list utime [us]; 0 when unknown
-  MonoClock::time_point received{};
+  MonoClock::time_point received{};  // the daemon's monotonic clock when the bytes arrived
+  double age_ms = 0.0;          // our wall clock minus utime at reception [ms] (the input gate's)
   bool has_ego = false;         // ego fields below are finite and checked
   TrackedObject ego;
   int num_objects = 0;
