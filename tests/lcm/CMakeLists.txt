@@ -12,6 +12,7 @@ add_executable(gnep_lcm_tests
   test_planner.cpp
   test_config.cpp
   test_daemon_memq.cpp
+  test_handoff.cpp
 )
 target_link_libraries(gnep_lcm_tests PRIVATE gnep_lcm_catch_main gnep_lcmd_core Catch2::Catch2 gnep_internal_options)
 catch_discover_tests(gnep_lcm_tests TEST_PREFIX "lcm: " PROPERTIES LABELS lcm TIMEOUT 120)

@@ -230,3 +230,39 @@ TEST_CASE("memq: with a 1 ms deadline every list is still answered, by a plan or
     CHECK(d.answers.trajectories[i].type == (s.code == S::ERR_PLANNER ? T::TYPE_FALLBACK : T::TYPE_NORMAL));
   }
 }
+
+TEST_CASE("memq: a burst faster than the planner: planned on the newest, every list one status, plans in order",
+          "[lcm][daemon]") {
+  DaemonConfig config;
+  config.deadline_ms = 200.0;
+  config.gate.stale_age_ms = 5000.0;  // slow sanitizer builds: no list may age out here
+  RunningDaemon d{config};
+  const int n = 300;
+  std::vector<std::vector<std::uint8_t>> lists;
+  for (int i = 1; i <= n; ++i) lists.push_back(encode(paper_list(i, kNow, 20.0 + 0.02 * i, 7.0, 25.0 + 0.02 * i, 7.5)));
+  for (const auto& b : lists) d.send(b);
+  REQUIRE(d.wait([&](Answers& a) { return a.statuses.size() >= static_cast<std::size_t>(n); }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::lock_guard<std::mutex> lock(d.answers.mutex);
+  std::vector<int> per_seq(n + 1, 0);
+  int superseded = 0;
+  for (const S& s : d.answers.statuses) {
+    REQUIRE(s.source_seq >= 1);
+    REQUIRE(s.source_seq <= n);
+    per_seq[static_cast<std::size_t>(s.source_seq)]++;
+    if (s.code == S::ERR_OVERLOAD) {
+      ++superseded;
+      CHECK(s.trajectory_type == -1);
+    }
+  }
+  for (int i = 1; i <= n; ++i) CHECK(per_seq[static_cast<std::size_t>(i)] == 1);
+  std::int64_t last = 0;
+  for (const T& t : d.answers.trajectories) {
+    CHECK(t.source_seq > last);  // never a plan of an older list after a newer one
+    last = t.source_seq;
+  }
+  CHECK(last == n);  // the newest list is planned on
+  CHECK(superseded > 0);
+  CHECK(superseded == d.daemon().counters().superseded);
+  CHECK(static_cast<std::size_t>(superseded) + d.answers.trajectories.size() == static_cast<std::size_t>(n));
+}
