@@ -54,7 +54,9 @@ std::string SimReport::text() const {
   os << "lists " << lists << " (scenarios " << scenarios << "), answered by exactly one trajectory "
      << with_one_trajectory << ", by exactly one status " << with_one_status << "; missing trajectory "
      << missing_trajectory << ", missing status " << missing_status << ", duplicate trajectory "
-     << duplicate_trajectory << ", duplicate status " << duplicate_status << "\n";
+     << duplicate_trajectory << ", duplicate status " << duplicate_status << "; superseded (ERR_OVERLOAD) "
+     << superseded << ", deadline missed " << deadline_missed << ", plans out of order " << plans_out_of_order
+     << ", silences " << silences.size() << " (lists lost in them " << lost_in_silence << ")\n";
   os << "status codes:";
   for (const auto& [code, n] : status_codes) os << ' ' << code << 'x' << n;
   os << "; trajectory types:";
@@ -77,6 +79,13 @@ SimCar::SimCar(const SimOptions& options, lcm_t* lcm) : options_(options), lcm_(
   opp_path_ = std::move(op.value());
   const double half = 0.5 * spec_.agents[0].vehicle.width + spec_.agents[0].zone.lat_margin;
   zone_ = map_.conflict_zone(ego_path_, half, opp_path_, half);
+  Expected<ReferencePath> q1 = map_.reference_path(Route{1, Manoeuvre::kStraight});
+  Expected<ReferencePath> q3 = map_.reference_path(Route{3, Manoeuvre::kStraight});
+  if (!q1 || !q3) return;
+  for (int k = 0; k < 8; ++k) {  // up to 8 cars per arm, 7 m apart from 1 m into the arm
+    queued_.push_back(q1.value().at(1.0 + 7.0 * k));
+    queued_.push_back(q3.value().at(1.0 + 7.0 * k));
+  }
   sub_traj_ = lcm_subscribe(lcm_, options_.trajectory_channel.c_str(), &traj_cb, this);
   sub_status_ = lcm_subscribe(lcm_, options_.status_channel.c_str(), &status_cb, this);
   ok_ = sub_traj_ != nullptr && sub_status_ != nullptr;
@@ -107,6 +116,11 @@ void SimCar::on_trajectory(const void* data, int size) noexcept {
     return;
   }
   report_.trajectory_types[m.type]++;
+  if (m.type == gnep_lcm::trajectory_t::TYPE_NORMAL && m.source_seq >= 1) {
+    if (m.source_seq < last_plan_seq_) report_.plans_out_of_order++;
+    last_plan_seq_ = std::max(last_plan_seq_, m.source_seq);
+  }
+  self_stop_ = false;  // a trajectory from a live daemon replaces the car's own stop
   const std::int64_t i = m.source_seq - 1;
   if (i >= 0 && i < static_cast<std::int64_t>(trajectories_.size())) {
     if (trajectories_[static_cast<std::size_t>(i)]++ == 0) {
@@ -137,17 +151,53 @@ void SimCar::on_status(const void* data, int size) noexcept {
   } catch (const std::exception&) {
     return;
   }
+  have_status_ = true;
+  last_status_ = MonoClock::now();
+  last_status_utime_ = wall_utime();
+  if (silent_) {  // answers again: the silence ends
+    silent_ = false;
+    Silence& s = report_.silences.back();
+    s.resumed_utime = last_status_utime_;
+    s.first_code = m.code;
+    s.first_source_seq = m.source_seq;
+    s.v_resumed = ego_v_;
+    silence_spans_.back().second = last_status_;
+  }
   const std::int64_t i = m.source_seq - 1;
   if (i >= 0 && i < static_cast<std::int64_t>(statuses_.size())) {
-    statuses_[static_cast<std::size_t>(i)]++;
+    if (statuses_[static_cast<std::size_t>(i)]++ == 0) codes_[static_cast<std::size_t>(i)] = m.code;
     report_.status_codes[m.code]++;
   }
 }
 
+void SimCar::check_heartbeat() {
+  if (!have_status_ || silent_) return;
+  const MonoClock::time_point now = MonoClock::now();
+  if (std::chrono::duration<double, std::milli>(now - last_status_).count() <= options_.status_timeout_ms) return;
+  // The daemon is gone (or stalled): stop by ourselves, forget its last plan.
+  silent_ = true;
+  self_stop_ = true;
+  have_plan_ = false;
+  Silence s;
+  s.last_status_utime = last_status_utime_;
+  s.detected_utime = wall_utime();
+  s.last_seq_before = next_seq_ - 1;
+  s.v_detected = ego_v_;
+  report_.silences.push_back(s);
+  silence_spans_.emplace_back(last_status_, MonoClock::time_point::max());
+}
+
 void SimCar::step(double dt, std::int64_t now_utime) {
   scenario_t_ += dt;
-  // Ego: follow the latest plan at the current time; before any plan, keep speed along the lane.
-  if (have_plan_) {
+  // Ego: its own stop after a silence; else follow the latest plan at the current time; before any
+  // plan, keep speed along the lane.
+  if (self_stop_) {
+    ego_a_ = ego_v_ > 0.0 ? -options_.self_stop_decel : 0.0;
+    ego_v_ = std::max(0.0, ego_v_ - options_.self_stop_decel * dt);
+    ego_s_ += ego_v_ * dt;
+    const PathPoint p = ego_path_.at(ego_s_);
+    ego_x_ = p.x; ego_y_ = p.y; ego_yaw_ = p.yaw;
+  } else if (have_plan_) {
     const double tau = (static_cast<double>(now_utime) - static_cast<double>(plan_.source_utime)) * 1e-6;
     const std::size_t n = plan_.t.size();
     if (tau <= plan_.t.front()) {
@@ -205,12 +255,18 @@ void SimCar::publish_list(std::int64_t now_utime) {
   m.ego = car(kEgoId, ego_x_, ego_y_, ego_yaw_, ego_v_, ego_a_, veh);
   const PathPoint op = opp_path_.at(opp_s_);
   m.objects.push_back(car(kOppId, op.x, op.y, op.yaw, opp_v_, opp_a_, spec_.agents[1].vehicle));
+  // Cars queued, standing, at the outer ends of arms 1 and 3 (no conflict with the ego's turn).
+  for (std::size_t k = 0; k < queued_.size() && static_cast<int>(m.objects.size()) < options_.objects; ++k) {
+    const PathPoint& q = queued_[k];
+    m.objects.push_back(car(kOppId + 1 + static_cast<std::int64_t>(k), q.x, q.y, q.yaw, 0.0, 0.0, veh));
+  }
   m.num_objects = static_cast<std::int32_t>(m.objects.size());
   std::vector<std::uint8_t> buf(static_cast<std::size_t>(m.getEncodedSize()));
   m.encode(buf.data(), 0, static_cast<int>(buf.size()));
   published_at_.push_back(MonoClock::now());
   trajectories_.push_back(0);
   statuses_.push_back(0);
+  codes_.push_back(-1);
   lcm_publish(lcm_, options_.object_list_channel.c_str(), buf.data(), static_cast<unsigned int>(buf.size()));
 }
 
@@ -223,7 +279,8 @@ SimReport SimCar::run(const volatile bool* stop) {
     for (;;) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - MonoClock::now()).count();
       if (left <= 0) break;
-      lcm_handle_timeout(lcm_, static_cast<int>(left));
+      lcm_handle_timeout(lcm_, static_cast<int>(std::min<long long>(left, 10)));
+      check_heartbeat();
     }
   };
   for (;;) {
@@ -245,23 +302,41 @@ SimReport SimCar::run(const volatile bool* stop) {
     pump_until(next);
   }
   // Late answers.
+  auto expects_trajectory = [](int code) {  // planned from the list itself: a plan, or the stop from its state
+    return code >= 0 && (code < 100 || code == gnep_lcm::planner_status_t::ERR_EGO_OFF_MAP ||
+                         code == gnep_lcm::planner_status_t::ERR_PLANNER);
+  };
   const MonoClock::time_point until =
       MonoClock::now() + std::chrono::duration_cast<MonoClock::duration>(
                              std::chrono::duration<double, std::milli>(options_.answer_timeout_ms));
   for (;;) {
     bool all = true;
-    for (std::size_t i = 0; i < statuses_.size() && all; ++i) all = statuses_[i] > 0 && trajectories_[i] > 0;
+    for (std::size_t i = 0; i < statuses_.size() && all; ++i)
+      all = statuses_[i] > 0 && (!expects_trajectory(codes_[i]) || trajectories_[i] > 0);
     if (all || MonoClock::now() >= until) break;
     lcm_handle_timeout(lcm_, 20);
+    check_heartbeat();
   }
+  auto in_silence = [&](MonoClock::time_point t) {
+    for (const auto& [from, to] : silence_spans_)
+      if (t >= from && t <= to) return true;
+    return false;
+  };
   report_.lists = static_cast<std::int64_t>(statuses_.size());
   for (std::size_t i = 0; i < statuses_.size(); ++i) {
-    report_.with_one_trajectory += trajectories_[i] == 1;
+    if (statuses_[i] == 0 && in_silence(published_at_[i])) {
+      report_.lost_in_silence++;
+      continue;
+    }
+    const bool wants = expects_trajectory(codes_[i]);
     report_.with_one_status += statuses_[i] == 1;
-    report_.missing_trajectory += trajectories_[i] == 0;
     report_.missing_status += statuses_[i] == 0;
-    report_.duplicate_trajectory += trajectories_[i] > 1;
     report_.duplicate_status += statuses_[i] > 1;
+    report_.superseded += codes_[i] == gnep_lcm::planner_status_t::ERR_OVERLOAD;
+    report_.deadline_missed += codes_[i] == gnep_lcm::planner_status_t::DEADLINE_MISSED;
+    report_.with_one_trajectory += trajectories_[i] == 1;
+    report_.missing_trajectory += wants && trajectories_[i] == 0;
+    report_.duplicate_trajectory += trajectories_[i] > 1;
   }
   report_.latency_ms = latency_;
   report_.p50_ms = percentile(latency_, 50.0);

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace gnep::lcmd {
@@ -31,6 +32,22 @@ struct SimOptions {
   double scenario_max_s = 25.0;        // a scenario ends at the latest after this long [s]
   double answer_timeout_ms = 3000.0;   // wait for late answers after the last list [ms]
   double human_decel = 3.0;            // the human driver's yielding deceleration [m/s^2]
+  int objects = 1;                     // objects per list: the other car, plus cars queued on arms 1 and 3
+  // Heartbeat: the daemon publishes a status per list (and one per --watchdog-ms when lists stop);
+  // no status for this long means it is gone: the car stops by itself [ms].
+  double status_timeout_ms = 500.0;
+  double self_stop_decel = 2.5;        // the car's own stop [m/s^2]
+};
+
+// A time without any GNEP_STATUS longer than the status timeout.
+struct Silence {
+  std::int64_t last_status_utime = 0;   // wall clock of the last status before it [us]
+  std::int64_t detected_utime = 0;      // when the car noticed it and started its own stop [us]
+  std::int64_t resumed_utime = 0;       // first status after it (0: none until the end) [us]
+  int first_code = -1;                  // that status's code
+  std::int64_t first_source_seq = -1;   // and the list it answers
+  std::int64_t last_seq_before = 0;     // last list published before it was noticed
+  double v_detected = 0.0, v_resumed = 0.0;  // ego speed when noticed and when answers resumed [m/s]
 };
 
 struct SimReport {
@@ -38,15 +55,22 @@ struct SimReport {
   std::int64_t with_one_trajectory = 0, with_one_status = 0;
   std::int64_t missing_trajectory = 0, missing_status = 0;
   std::int64_t duplicate_trajectory = 0, duplicate_status = 0;
+  std::int64_t superseded = 0;          // answered ERR_OVERLOAD: replaced by a newer list (no plan)
+  std::int64_t deadline_missed = 0;     // plans with code DEADLINE_MISSED
+  std::int64_t plans_out_of_order = 0;  // a trajectory for an older list after one for a newer
+  std::int64_t lost_in_silence = 0;     // lists published during a silence, never answered
   std::int64_t scenarios = 0;
+  std::vector<Silence> silences;
   std::map<int, std::int64_t> status_codes;       // code -> count (answers to our lists)
   std::map<int, std::int64_t> trajectory_types;   // type -> count
   std::vector<double> latency_ms;                 // per answered list
   double p50_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;
   double min_gap_m = 1e9;                         // closest centre distance of the two cars [m]
+  // Every list published outside a silence answered by exactly one status, and by exactly one
+  // trajectory when that status says it was planned from it; plans in list order.
   bool complete() const noexcept {
     return lists > 0 && missing_trajectory == 0 && missing_status == 0 && duplicate_trajectory == 0 &&
-           duplicate_status == 0;
+           duplicate_status == 0 && plans_out_of_order == 0;
   }
   std::string text() const;
 };
@@ -73,6 +97,7 @@ class SimCar {
   void reset_scenario();
   void step(double dt, std::int64_t now_utime);
   void publish_list(std::int64_t now_utime);
+  void check_heartbeat();
 
   SimOptions options_;
   lcm_t* lcm_ = nullptr;
@@ -83,6 +108,7 @@ class SimCar {
   ScenarioSpec spec_;
   ReferencePath ego_path_, opp_path_;
   ConflictZone zone_;
+  std::vector<PathPoint> queued_;  // where the standing extra cars are
   // Simulated state.
   double ego_x_ = 0, ego_y_ = 0, ego_yaw_ = 0, ego_v_ = 0, ego_a_ = 0, ego_s_ = 0;
   double opp_s_ = 0, opp_v_ = 0, opp_a_ = 0, opp_v_desired_ = 0;
@@ -93,7 +119,13 @@ class SimCar {
   std::int64_t next_seq_ = 1;
   std::vector<MonoClock::time_point> published_at_;
   std::vector<int> trajectories_, statuses_;
+  std::vector<std::int16_t> codes_;  // first status code per list
   std::vector<double> latency_;
+  std::int64_t last_plan_seq_ = 0;
+  bool have_status_ = false, silent_ = false, self_stop_ = false;
+  MonoClock::time_point last_status_{};
+  std::int64_t last_status_utime_ = 0;
+  std::vector<std::pair<MonoClock::time_point, MonoClock::time_point>> silence_spans_;  // published-in windows
   SimReport report_;
 };
 

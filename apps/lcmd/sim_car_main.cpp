@@ -36,6 +36,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--answer-timeout-ms", o.answer_timeout_ms, "wait for answers after the last list [ms]")
       ->capture_default_str();
+  app.add_option("--objects", o.objects, "objects per list: the other car plus up to 16 standing cars on arms 1, 3")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 17));
+  app.add_option("--status-timeout-ms", o.status_timeout_ms,
+                 "heartbeat: no GNEP_STATUS for this long (after the first) and the car stops by itself [ms]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--json", json_out, "write the report (with every latency) to this JSON file");
   CLI11_PARSE(app, argc, argv);
   o.scenario = scenario == "paper-case2" ? gnep::PaperCase::kEarlyCrossing : gnep::PaperCase::kSimultaneousCrossing;
@@ -65,7 +72,16 @@ int main(int argc, char** argv) {
                      {"duplicate_trajectory", report.duplicate_trajectory},
                      {"duplicate_status", report.duplicate_status}, {"p50_ms", report.p50_ms},
                      {"p99_ms", report.p99_ms}, {"max_ms", report.max_ms}, {"latency_ms", report.latency_ms},
-                     {"min_gap_m", report.min_gap_m}};
+                     {"min_gap_m", report.min_gap_m}, {"superseded", report.superseded},
+                     {"deadline_missed", report.deadline_missed}, {"plans_out_of_order", report.plans_out_of_order},
+                     {"lost_in_silence", report.lost_in_silence}};
+    nlohmann::json silences = nlohmann::json::array();
+    for (const gnep::lcmd::Silence& s : report.silences)
+      silences.push_back({{"last_status_utime", s.last_status_utime}, {"detected_utime", s.detected_utime},
+                          {"resumed_utime", s.resumed_utime}, {"first_code", s.first_code},
+                          {"first_source_seq", s.first_source_seq}, {"last_seq_before", s.last_seq_before},
+                          {"v_detected", s.v_detected}, {"v_resumed", s.v_resumed}});
+    j["silences"] = silences;
     nlohmann::json codes = nlohmann::json::object();
     for (const auto& [c, n] : report.status_codes) codes[std::to_string(c)] = n;
     j["status_codes"] = codes;
