@@ -27,6 +27,8 @@ class Daemon::LcmSink final : public PublishSink {
 
 namespace {
 
+constexpr int kNotesPerRound = 16;  // statuses of notes published between checks for a new list
+
 double ms_between(MonoClock::time_point a, MonoClock::time_point b) noexcept {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
@@ -195,6 +197,15 @@ void Daemon::handle(const InputSnapshot& in) noexcept {
   remember_ego(in, true, out.ego_s, out.ego_d);
   const MonoClock::time_point now = MonoClock::now();
   const bool late = now > deadline;
+  // A plan ready only after its list went stale (the process stopped mid-solve, or overran) starts
+  // from a state too old to follow: not published.
+  const double age_ready_ms = in.age_ms + ms_between(in.received, now);
+  if (age_ready_ms > config_.gate.stale_age_ms) {
+    stale_at_take_++;
+    std::snprintf(overload_text_.data(), overload_text_.size(),
+                  "older than --stale-ms when its plan was ready (%.0f ms): plan not published", age_ready_ms);
+    return refuse(note_of(in, false), Status::ERR_STALE, overload_text_.data(), false);
+  }
   publisher_->publish_trajectory(out.ego_plan);
   if (out.has_prediction) publisher_->publish_prediction(out.prediction);
   StatusFields st;
@@ -258,18 +269,25 @@ void Daemon::planner_loop(const std::atomic<bool>& stop) noexcept {
   stall_ms_ = std::max(config_.gate.stale_age_ms, 2.0 * (std::min(50.0, config_.watchdog_ms / 4.0) + config_.deadline_ms));
   last_wake_ = MonoClock::now();
   InputSnapshot& in = *current_;
+  int num_notes = 0, next_note = 0;
   while (!stop.load(std::memory_order_relaxed)) {
-    int num_notes = 0;
+    if (next_note < num_notes) {
+      // Statuses of superseded and refused inputs, a few at a time: a list that arrives meanwhile
+      // is planned on first (the notes only report; they must not delay a plan).
+      watch(MonoClock::now());
+      if (queue_->take_latest(in)) handle(in);
+      for (int end = std::min(num_notes, next_note + kNotesPerRound); next_note < end; ++next_note) {
+        const InputNote& n = notes_[static_cast<std::size_t>(next_note)];
+        if (n.superseded) report_superseded(n);
+        else refuse(n, n.code, n.detail, false);
+      }
+      continue;
+    }
     std::int64_t unreported = 0;
     const bool got = queue_->pop_until(in, notes_, num_notes, unreported, MonoClock::now() + tick);
+    next_note = 0;
     watch(MonoClock::now());
-    // The newest list first; then the statuses of what it superseded and of refused inputs.
-    if (got) handle(in);
-    for (int i = 0; i < num_notes; ++i) {
-      const InputNote& n = notes_[static_cast<std::size_t>(i)];
-      if (n.superseded) report_superseded(n);
-      else refuse(n, n.code, n.detail, false);
-    }
+    if (got) handle(in);  // the newest list first; then the statuses of what it superseded
     if (unreported > 0) {
       unreported_ += unreported;
       InputNote marker;

@@ -24,7 +24,7 @@ struct DaemonCounters {
   std::int64_t watchdog = 0;   // watchdog firings
   std::int64_t late = 0;       // plans published after their deadline (as DEADLINE_MISSED)
   std::int64_t superseded = 0; // valid lists replaced by a newer one before planning (ERR_OVERLOAD)
-  std::int64_t stale_at_take = 0;    // valid lists older than --stale-ms when the planner took them
+  std::int64_t stale_at_take = 0;    // valid lists older than --stale-ms when taken or when planned
   std::int64_t second_publisher = 0; // inputs refused as ERR_SECOND_PUBLISHER
   std::int64_t unreported = 0; // notes overwritten in a full hand-off ring (no status of their own)
   std::int64_t stalls = 0;     // the planner thread found itself not run for longer than stall_ms

@@ -87,6 +87,15 @@ class HandoffQueue {
     return got;
   }
 
+  // Consumer, without waiting: the newest valid list, if one came (notes stay).
+  bool take_latest(InputSnapshot& out) noexcept {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!have_latest_) return false;
+    copy_snapshot(*latest_, out);
+    have_latest_ = false;
+    return true;
+  }
+
   std::size_t note_capacity() const noexcept { return notes_.size(); }
 
   void stop() noexcept {

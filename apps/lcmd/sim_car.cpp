@@ -89,6 +89,10 @@ SimCar::SimCar(const SimOptions& options, lcm_t* lcm) : options_(options), lcm_(
   sub_traj_ = lcm_subscribe(lcm_, options_.trajectory_channel.c_str(), &traj_cb, this);
   sub_status_ = lcm_subscribe(lcm_, options_.status_channel.c_str(), &status_cb, this);
   ok_ = sub_traj_ != nullptr && sub_status_ != nullptr;
+  if (ok_) {  // LCM's default queue (30 messages) drops answers that come in a burst
+    lcm_subscription_set_queue_capacity(sub_traj_, 10000);
+    lcm_subscription_set_queue_capacity(sub_status_, 10000);
+  }
   reset_scenario();
 }
 

@@ -46,6 +46,9 @@ add_test(NAME "lcm: udpm every bad input to a running daemon"
          COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_inputs.sh ${gnep_lcm_bin}
                  $<TARGET_FILE:gnep_lcm_bad_input_client> ${gnep_lcm_work})
 
+add_executable(gnep_lcm_fault_client fault_client.cpp)
+target_link_libraries(gnep_lcm_fault_client PRIVATE gnep_lcmd_core CLI11::CLI11 gnep_internal_options)
+
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME "lcm: udpm Python lcm client (PyPI lcm 1.5.3 in a venv)"

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Soak: gnep-lcmd and gnep-sim-car over udpm (in the caller's network namespace) at RATE Hz with
+# OBJECTS objects per list for LISTS lists. Every list must be answered (a plan, or a status saying
+# it was superseded by a newer list), plans in list order, no silence; the daemon's resident memory
+# (VmRSS, sampled every 10 s) must not grow after warm-up (the first 2 samples) by more than one page.
+#   run_soak.sh BIN_DIR WORK_DIR LISTS [RATE_HZ] [OBJECTS]
+set -euo pipefail
+BIN=$1 WORK=$2 LISTS=$3 RATE=${4:-100} OBJECTS=${5:-8}
+mkdir -p "$WORK"
+OUT="$WORK/soak-$LISTS.out" RSS="$WORK/soak-$LISTS.rss" JSON="$WORK/soak-$LISTS.json"
+"$BIN/gnep-lcmd" > "$OUT" 2>&1 &
+DAEMON=$!
+for _ in $(seq 600); do grep -q "listening on" "$OUT" 2> /dev/null && break; sleep 0.2; done
+grep -q "listening on" "$OUT" || { echo "FAILED: gnep-lcmd did not start"; cat "$OUT"; exit 1; }
+"$BIN/gnep-sim-car" --scenario paper-case1 --rate-hz "$RATE" --objects "$OBJECTS" --lists "$LISTS" --json "$JSON" &
+CAR=$!
+: > "$RSS"
+t=0
+while kill -0 "$CAR" 2> /dev/null; do
+  for _ in $(seq 100); do kill -0 "$CAR" 2> /dev/null || break; sleep 0.1; done
+  kill -0 "$CAR" 2> /dev/null || break
+  t=$((t + 10))
+  echo "$t $(awk '/^VmRSS/ {print $2}' /proc/$DAEMON/status)" >> "$RSS"
+done
+set +e; wait "$CAR"; CRC=$?; set -e
+kill -TERM "$DAEMON"
+set +e; wait "$DAEMON"; DRC=$?; set -e
+cat "$OUT"
+echo "gnep-lcmd VmRSS [kB] every 10 s: $(awk '{printf "%s ", $2}' "$RSS")"
+[[ $CRC -eq 0 ]] || { echo "FAILED: gnep-sim-car exit $CRC (a list unanswered, answered twice, or plans out of order)"; exit 1; }
+[[ $DRC -eq 0 ]] || { echo "FAILED: gnep-lcmd exit $DRC after SIGTERM"; exit 1; }
+grep -q '"silences": \[\]' "$JSON" || { echo "FAILED: the car noticed a silence of the daemon"; exit 1; }
+n=$(wc -l < "$RSS")
+if [[ $n -ge 3 ]]; then
+  # Page granularity: 4 kB.
+  awk 'NR == 2 {base = $2} NR > 2 {g = $2 - base; if (g > max) max = g} END {
+         printf "VmRSS growth after warm-up (sample 2 -> max of later samples): %d kB\n", max;
+         exit (max > 4) }' "$RSS" || { echo "FAILED: resident memory grew after warm-up"; exit 1; }
+else
+  echo "VmRSS: fewer than 3 samples (run shorter than 30 s): growth not judged"
+fi
+echo "PASSED"
