@@ -49,6 +49,33 @@ add_test(NAME "lcm: udpm every bad input to a running daemon"
 add_executable(gnep_lcm_fault_client fault_client.cpp)
 target_link_libraries(gnep_lcm_fault_client PRIVATE gnep_lcmd_core CLI11::CLI11 gnep_internal_options)
 
+# Load and faults (docs/lcm.md, "Under load and faults"). A 1000-list burst needs a socket buffer
+# larger than Linux's default: the URL asks for 4 MB (capped by net.core.rmem_max).
+set(gnep_lcm_burst_url "GNEP_LCM_URL=udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304")
+if(GNEP_SANITIZE)  # slower builds: a shorter soak, and no RSS judgment (the sanitizer's quarantine grows)
+  set(gnep_lcm_soak_lists 2000)
+  set(gnep_lcm_soak_rss 0)
+else()
+  set(gnep_lcm_soak_lists 10000)
+  set(gnep_lcm_soak_rss 1)
+endif()
+set(gnep_lcm_soak_test "lcm: udpm soak, ${gnep_lcm_soak_lists} lists at 100 Hz with 8 objects, RSS flat")
+add_test(NAME "${gnep_lcm_soak_test}"
+         COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_soak.sh ${gnep_lcm_bin} ${gnep_lcm_work}
+                 ${gnep_lcm_soak_lists} 100 8 ${gnep_lcm_soak_rss})
+set(gnep_lcm_fault_tests "${gnep_lcm_soak_test}")
+foreach(mode overload stall clock two-publishers)
+  add_test(NAME "lcm: udpm fault: ${mode}"
+           COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fault.sh ${gnep_lcm_bin}
+                   $<TARGET_FILE:gnep_lcm_fault_client> ${gnep_lcm_work} ${mode})
+  list(APPEND gnep_lcm_fault_tests "lcm: udpm fault: ${mode}")
+endforeach()
+add_test(NAME "lcm: udpm fault: SIGKILL and restart under gnep-sim-car"
+         COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_restart.sh ${gnep_lcm_bin} ${gnep_lcm_work})
+list(APPEND gnep_lcm_fault_tests "lcm: udpm fault: SIGKILL and restart under gnep-sim-car")
+set_tests_properties(${gnep_lcm_fault_tests} PROPERTIES LABELS "lcm;udpm;faults" SKIP_RETURN_CODE 77 TIMEOUT 600
+                     RUN_SERIAL ON ENVIRONMENT "${gnep_lcm_burst_url}")
+
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME "lcm: udpm Python lcm client (PyPI lcm 1.5.3 in a venv)"

@@ -5,6 +5,11 @@
 set -euo pipefail
 BIN=$1 CLIENT=$2 WORK=$3 MODE=$4
 mkdir -p "$WORK"
+RMEM=$(cat /proc/sys/net/core/rmem_max)
+if [[ $MODE == overload && $RMEM -lt 4194304 ]]; then
+  echo "skipped: net.core.rmem_max is $RMEM bytes; a 1000-list burst needs 4 MB socket buffers (sysctl -w net.core.rmem_max=4194304)"
+  exit 77
+fi
 OUT="$WORK/lcmd-fault-$MODE.out"
 "$BIN/gnep-lcmd" > "$OUT" 2>&1 &
 DAEMON=$!

@@ -3,9 +3,9 @@
 # OBJECTS objects per list for LISTS lists. Every list must be answered (a plan, or a status saying
 # it was superseded by a newer list), plans in list order, no silence; the daemon's resident memory
 # (VmRSS, sampled every 10 s) must not grow after warm-up (the first 2 samples) by more than one page.
-#   run_soak.sh BIN_DIR WORK_DIR LISTS [RATE_HZ] [OBJECTS]
+#   run_soak.sh BIN_DIR WORK_DIR LISTS [RATE_HZ] [OBJECTS] [RSS_CHECK (1; 0: report only)]
 set -euo pipefail
-BIN=$1 WORK=$2 LISTS=$3 RATE=${4:-100} OBJECTS=${5:-8}
+BIN=$1 WORK=$2 LISTS=$3 RATE=${4:-100} OBJECTS=${5:-8} RSS_CHECK=${6:-1}
 mkdir -p "$WORK"
 OUT="$WORK/soak-$LISTS.out" RSS="$WORK/soak-$LISTS.rss" JSON="$WORK/soak-$LISTS.json"
 "$BIN/gnep-lcmd" > "$OUT" 2>&1 &
@@ -33,9 +33,10 @@ grep -q '"silences": \[\]' "$JSON" || { echo "FAILED: the car noticed a silence 
 n=$(wc -l < "$RSS")
 if [[ $n -ge 3 ]]; then
   # Page granularity: 4 kB.
-  awk 'NR == 2 {base = $2} NR > 2 {g = $2 - base; if (g > max) max = g} END {
-         printf "VmRSS growth after warm-up (sample 2 -> max of later samples): %d kB\n", max;
-         exit (max > 4) }' "$RSS" || { echo "FAILED: resident memory grew after warm-up"; exit 1; }
+  awk -v check="$RSS_CHECK" 'NR == 2 {base = $2} NR > 2 {g = $2 - base; if (g > max) max = g} END {
+         printf "VmRSS growth after warm-up (sample 2 -> max of later samples): %d kB%s\n", max,
+                check ? "" : " (not judged in this build)";
+         exit (check && max > 4) }' "$RSS" || { echo "FAILED: resident memory grew after warm-up"; exit 1; }
 else
   echo "VmRSS: fewer than 3 samples (run shorter than 30 s): growth not judged"
 fi
