@@ -171,3 +171,90 @@ TEST_CASE("a running daemon allocates nothing per list after warm-up (both threa
   CHECK(answers == static_cast<long>(sequence.size()));
   CHECK(allocations == 0);
 }
+
+namespace {
+// Writes utime (bytes 8..15) and seq (16..23) of an encoded object_list_t in place, big-endian.
+void patch(std::vector<std::uint8_t>& bytes, std::int64_t utime, std::int64_t seq) {
+  const auto u = static_cast<std::uint64_t>(utime), s = static_cast<std::uint64_t>(seq);
+  for (int i = 0; i < 8; ++i) {
+    bytes[8 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(u >> (56 - 8 * i));
+    bytes[16 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(s >> (56 - 8 * i));
+  }
+}
+}  // namespace
+
+TEST_CASE("a running daemon allocates nothing through bursts, stale, shifted and foreign lists, and its watchdog",
+          "[lcm][alloc]") {
+  SKIP_UNDER_SANITIZERS();
+  lcm_t* lcm = lcm_create("memq://");
+  REQUIRE(lcm != nullptr);
+  DaemonConfig config;
+  config.plan_hold_ms = 0.0;  // refusals publish fallbacks too
+  std::string error;
+  auto daemon = Daemon::create(config, &error, lcm);
+  REQUIRE(daemon);
+  g_answers = 0;
+  lcm_subscribe(lcm, "GNEP_STATUS", &count_answer, nullptr);
+  std::atomic<bool> stop{false};
+  std::thread runner([&] { daemon->run(stop); });
+  auto lists = drive(300, 1);
+  std::int64_t seq = 1;
+  auto send = [&](std::vector<std::uint8_t>& bytes, std::int64_t shift_us, std::int64_t s) {
+    patch(bytes, wall_utime() + shift_us, s);
+    lcm_publish(lcm, "GNEP_OBJECT_LIST", bytes.data(), static_cast<unsigned>(bytes.size()));
+  };
+  auto wait_for = [&](long answers) {
+    for (int i = 0; i < 4000 && g_answers.load() < answers; ++i) std::this_thread::sleep_for(std::chrono::microseconds(500));
+  };
+  // Warm-up through every path once.
+  for (int i = 0; i < 20; ++i) {
+    send(lists[static_cast<std::size_t>(i)], 0, seq++);
+    wait_for(i + 1);
+  }
+  long expected = g_answers.load();
+  for (std::size_t i = 0; i < 100; ++i) send(lists[i], 0, seq++);
+  expected += 100;
+  wait_for(expected);
+  long allocations = 0;
+  {
+    AllocationScope armed;
+    for (std::size_t i = 0; i < 200; ++i) send(lists[i], 0, seq++);  // a burst: planned on the newest
+    expected += 200;
+    wait_for(expected);
+    for (std::size_t i = 0; i < 20; ++i) {  // a stray replay beside the live stream
+      send(lists[i], 0, seq++);
+      send(lists[i + 1], -10'000'000, static_cast<std::int64_t>(i) + 1);
+      expected += 2;
+      wait_for(expected);
+    }
+    for (std::size_t i = 0; i < 20; ++i) {  // a stray with fresh utimes and low seqs
+      send(lists[i], 0, seq++);
+      send(lists[i + 1], 0, static_cast<std::int64_t>(i) + 1);
+      expected += 2;
+      wait_for(expected);
+    }
+    for (std::size_t i = 0; i < 20; ++i) {  // the sender's clock back, then forward 5 s
+      send(lists[i], i < 10 ? -5'000'000 : 5'000'000, seq++);
+      wait_for(++expected);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));  // the watchdog fires
+    expected = g_answers.load();
+    for (std::size_t i = 0; i < 20; ++i) {
+      send(lists[i], 0, seq++);
+      wait_for(++expected);
+    }
+    allocations = armed.count();
+  }
+  stop = true;
+  runner.join();
+  const DaemonCounters c = daemon->counters();
+  std::printf("alloc: %ld allocations in the daemon through faults: %s\n", allocations, daemon->summary().c_str());
+  daemon.reset();
+  lcm_destroy(lcm);
+  CHECK(c.superseded > 0);
+  CHECK(c.second_publisher > 0);
+  CHECK(c.watchdog >= 1);
+  CHECK(c.by_code[S::ERR_STALE] > 0);
+  CHECK(c.by_code[S::ERR_FUTURE] == 10);
+  CHECK(allocations == 0);
+}
