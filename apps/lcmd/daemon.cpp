@@ -179,9 +179,9 @@ void Daemon::handle(const InputSnapshot& in) noexcept {
   const double age_now_ms = in.age_ms + ms_between(in.received, MonoClock::now());
   if (age_now_ms > config_.gate.stale_age_ms) {
     stale_at_take_++;
-    std::snprintf(overload_text_.data(), overload_text_.size(),
+    std::snprintf(note_text_.data(), note_text_.size(),
                   "older than --stale-ms when the planner took it (%.0f ms): not planned on", age_now_ms);
-    return refuse(note_of(in, false), Status::ERR_STALE, overload_text_.data(), false);
+    return refuse(note_of(in, false), Status::ERR_STALE, note_text_.data(), false);
   }
   PlanOutcome& out = *outcome_;
   const MonoClock::time_point deadline = in.received + ms(config_.deadline_ms);
@@ -202,9 +202,9 @@ void Daemon::handle(const InputSnapshot& in) noexcept {
   const double age_ready_ms = in.age_ms + ms_between(in.received, now);
   if (age_ready_ms > config_.gate.stale_age_ms) {
     stale_at_take_++;
-    std::snprintf(overload_text_.data(), overload_text_.size(),
+    std::snprintf(note_text_.data(), note_text_.size(),
                   "older than --stale-ms when its plan was ready (%.0f ms): plan not published", age_ready_ms);
-    return refuse(note_of(in, false), Status::ERR_STALE, overload_text_.data(), false);
+    return refuse(note_of(in, false), Status::ERR_STALE, note_text_.data(), false);
   }
   publisher_->publish_trajectory(out.ego_plan);
   if (out.has_prediction) publisher_->publish_prediction(out.prediction);
@@ -253,11 +253,11 @@ void Daemon::watch(MonoClock::time_point now) noexcept {
     marker.received = now;  // answers no list: source_seq -1
     const bool recent_stall = stalled_ && ms_between(last_stall_, now) <= config_.watchdog_ms;
     if (recent_stall)
-      std::snprintf(overload_text_.data(), overload_text_.size(),
+      std::snprintf(note_text_.data(), note_text_.size(),
                     "no valid object list within --watchdog-ms (the daemon itself did not run for %.0f ms)",
                     last_stall_ms_);
     refuse(marker, Status::ERR_WATCHDOG,
-           recent_stall ? overload_text_.data() : "no valid object list within --watchdog-ms", true);
+           recent_stall ? note_text_.data() : "no valid object list within --watchdog-ms", true);
     last_watchdog_ = now;
     watchdog_++;
   }
@@ -292,10 +292,10 @@ void Daemon::planner_loop(const std::atomic<bool>& stop) noexcept {
       unreported_ += unreported;
       InputNote marker;
       marker.received = MonoClock::now();
-      std::snprintf(overload_text_.data(), overload_text_.size(),
+      std::snprintf(note_text_.data(), note_text_.size(),
                     "%lld inputs got no status of their own (hand-off ring full, --queue-slots)",
                     static_cast<long long>(unreported));
-      refuse(marker, Status::ERR_OVERLOAD, overload_text_.data(), false);
+      refuse(marker, Status::ERR_OVERLOAD, note_text_.data(), false);
     }
   }
 }

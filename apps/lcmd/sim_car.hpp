@@ -1,8 +1,9 @@
 // gnep-sim-car: the paper's scenarios as a closed loop over LCM. Publishes object lists at a fixed
 // rate, moves the ego along the trajectories it receives (at constant speed along its lane before
 // the first one) and the other car by a simple human model, and measures how every list was
-// answered (one trajectory and one status each) and how fast (list published -> trajectory
-// received).
+// answered (one status each; one trajectory each unless superseded by a newer list) and how fast
+// (list published -> trajectory received). A heartbeat on GNEP_STATUS: no status for
+// --status-timeout-ms and the car drops the last plan and stops by itself.
 #pragma once
 
 #include "snapshot.hpp"
