@@ -222,7 +222,7 @@ void Daemon::handle(const InputSnapshot& in) noexcept {
   }
   st.trajectory_type = Traj::TYPE_NORMAL;
   st.solve_ms = out.solve_ms;
-  st.cycle_ms = ms_between(in.received, MonoClock::now());
+  st.cycle_ms = ms_between(in.received, now);  // the instant judged against the deadline above
   st.j_exact = out.j_exact;
   st.evaluations = out.evaluations;
   st.opponent_id = out.opponent_id;
