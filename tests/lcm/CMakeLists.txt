@@ -55,9 +55,11 @@ set(gnep_lcm_burst_url "GNEP_LCM_URL=udpm://239.255.76.67:7667?ttl=0&recv_buf_si
 if(GNEP_SANITIZE)  # slower builds: a shorter soak, and no RSS judgment (the sanitizer's quarantine grows)
   set(gnep_lcm_soak_lists 2000)
   set(gnep_lcm_soak_rss 0)
+  set(gnep_lcm_timing_checks 0)  # the fault client reports, not asserts, deadline-bound latencies
 else()
   set(gnep_lcm_soak_lists 10000)
   set(gnep_lcm_soak_rss 1)
+  set(gnep_lcm_timing_checks 1)
 endif()
 set(gnep_lcm_soak_test "lcm: udpm soak, ${gnep_lcm_soak_lists} lists at 100 Hz with 8 objects, RSS flat")
 add_test(NAME "${gnep_lcm_soak_test}"
@@ -67,7 +69,7 @@ set(gnep_lcm_fault_tests "${gnep_lcm_soak_test}")
 foreach(mode overload stall clock two-publishers)
   add_test(NAME "lcm: udpm fault: ${mode}"
            COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fault.sh ${gnep_lcm_bin}
-                   $<TARGET_FILE:gnep_lcm_fault_client> ${gnep_lcm_work} ${mode})
+                   $<TARGET_FILE:gnep_lcm_fault_client> ${gnep_lcm_work} ${mode} ${gnep_lcm_timing_checks})
   list(APPEND gnep_lcm_fault_tests "lcm: udpm fault: ${mode}")
 endforeach()
 add_test(NAME "lcm: udpm fault: SIGKILL and restart under gnep-sim-car"

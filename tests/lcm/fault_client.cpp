@@ -133,6 +133,7 @@ int main(int argc, char** argv) {
   std::string mode;
   double stale_ms = 250.0, deadline_ms = 40.0, seconds = 6.0;
   int gaps = 0, bursts = 3;
+  bool timing = true;
   CLI::App app{"fault client of gnep-lcmd (tests/lcm)"};
   app.add_option("mode", mode, "overload | stall | clock | two-publishers")->required()
       ->check(CLI::IsMember({"overload", "stall", "clock", "two-publishers"}));
@@ -141,6 +142,8 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", seconds, "stall: how long to send nominal lists")->capture_default_str();
   app.add_option("--gaps", gaps, "stall: silences of the daemon the script makes (SIGSTOP)")->capture_default_str();
   app.add_option("--bursts", bursts, "overload: bursts of 1000 lists")->capture_default_str();
+  app.add_option("--timing-checks", timing, "false: report, not assert, what depends on the machine's speed "
+                 "(sanitizer builds)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   lcm_t* lcm = lcm_create(nullptr);
@@ -251,8 +254,9 @@ int main(int argc, char** argv) {
                   b + 1, planned, 1000 - planned, a.status.code, a.latency_ms, a2.status.code, a2.latency_ms);
       expect(planned >= 1 && planned < 1000, "a burst is planned on, not queued");
       expect(back.latency_ms >= 0.0, "one of the first two lists after a burst gets its own plan");
-      expect(back.latency_ms >= 0.0 && back.status.code != S::DEADLINE_MISSED && back.status.cycle_ms <= deadline_ms,
-             "the first plan after a burst is within its deadline");
+      if (timing)
+        expect(back.latency_ms >= 0.0 && back.status.code != S::DEADLINE_MISSED && back.status.cycle_ms <= deadline_ms,
+               "the first plan after a burst is within its deadline");
     }
   } else if (mode == "stall") {
     // Silences: gaps between statuses; what came first after each.

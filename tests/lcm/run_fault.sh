@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # One fault against a running gnep-lcmd over udpm (in the caller's network namespace): the fault
 # client checks the answers (tests/lcm/fault_client.cpp); the daemon must survive and stop cleanly.
-#   run_fault.sh BIN_DIR CLIENT WORK_DIR MODE      MODE: overload | stall | clock | two-publishers
+#   run_fault.sh BIN_DIR CLIENT WORK_DIR MODE [TIMING_CHECKS]
+#   MODE: overload | stall | clock | two-publishers; TIMING_CHECKS 1 (default), 0 in sanitizer builds
 set -euo pipefail
-BIN=$1 CLIENT=$2 WORK=$3 MODE=$4
+BIN=$1 CLIENT=$2 WORK=$3 MODE=$4 TIMING=${5:-1}
 mkdir -p "$WORK"
 RMEM=$(cat /proc/sys/net/core/rmem_max)
 if [[ $MODE == overload && $RMEM -lt 4194304 ]]; then
@@ -18,13 +19,13 @@ grep -q "listening on" "$OUT" || { echo "FAILED: gnep-lcmd did not start"; cat "
 set +e
 if [[ $MODE == stall ]]; then
   # SIGSTOP for 0.5 s, then for 2 s, while lists come at 100 Hz.
-  "$CLIENT" stall --seconds 7 --gaps 2 &
+  "$CLIENT" stall --seconds 7 --gaps 2 --timing-checks "$TIMING" &
   C=$!
   sleep 2; kill -STOP "$DAEMON"; sleep 0.5; kill -CONT "$DAEMON"
   sleep 2; kill -STOP "$DAEMON"; sleep 2; kill -CONT "$DAEMON"
   wait "$C"; RC=$?
 else
-  "$CLIENT" "$MODE"; RC=$?
+  "$CLIENT" "$MODE" --timing-checks "$TIMING"; RC=$?
 fi
 kill -0 "$DAEMON" 2> /dev/null; ALIVE=$?
 kill -TERM "$DAEMON"; wait "$DAEMON"; DRC=$?
