@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Crash and restart: gnep-lcmd is SIGKILLed mid-run under gnep-sim-car (20 Hz) and restarted 1 s
-# later. The car must notice the silence by its GNEP_STATUS heartbeat (--status-timeout-ms) and
+# Crash and restart: gnep-lcmd is SIGKILLed 4 s into a run under gnep-sim-car (20 Hz) and restarted
+# 1 s later; the car drives 3 s more once the new daemon is ready. The car must notice the silence by its GNEP_STATUS heartbeat (--status-timeout-ms) and
 # stop by itself; the new daemon must answer within 1 s of being ready, accept the car's running
 # seq at once (no ERR_OUT_OF_ORDER / REPEATED / SECOND_PUBLISHER), and nothing from before the
 # crash may be answered again (no duplicate answer; the first answer is for a list sent after it).
@@ -18,7 +18,7 @@ start_daemon() {  # log file; prints the wall clock [us] when it is ready
   READY_US=$(date +%s%6N)
 }
 start_daemon "$WORK/lcmd-restart-1.out"
-"$BIN/gnep-sim-car" --scenario paper-case1 --rate-hz 20 --lists 240 --status-timeout-ms 500 --json "$JSON" &
+"$BIN/gnep-sim-car" --scenario paper-case1 --rate-hz 20 --lists 1000000 --status-timeout-ms 500 --json "$JSON" &
 CAR=$!
 sleep 4
 kill -KILL "$DAEMON"
@@ -26,6 +26,8 @@ set +e; wait "$DAEMON"; set -e
 KILLED_US=$(date +%s%6N)
 sleep 1
 start_daemon "$WORK/lcmd-restart-2.out"
+sleep 3  # the car drives on with the new daemon, then stops (SIGINT: it reports and exits)
+kill -INT "$CAR"
 set +e; wait "$CAR"; CRC=$?; set -e
 kill -TERM "$DAEMON"
 set +e; wait "$DAEMON"; DRC=$?; set -e
