@@ -61,6 +61,7 @@ nlohmann::json to_json(const DaemonConfig& c) {
       {"max-frame-id", c.caps.max_frame_id},
       {"queue-slots", c.queue_slots},
       {"verbose", c.verbose},
+      {"lock-memory", c.lock_memory},
       {"ego-strategies", c.planner.ego_strategies},
       {"opp-strategies", c.planner.opp_strategies},
       {"solver", c.planner.solver},
@@ -91,6 +92,7 @@ void from_json_into(const nlohmann::json& j, DaemonConfig& c) {
   get_if(j, "max-frame-id", c.caps.max_frame_id);
   get_if(j, "queue-slots", c.queue_slots);
   get_if(j, "verbose", c.verbose);
+  get_if(j, "lock-memory", c.lock_memory);
   get_if(j, "ego-strategies", c.planner.ego_strategies);
   get_if(j, "opp-strategies", c.planner.opp_strategies);
   get_if(j, "solver", c.planner.solver);
@@ -203,6 +205,9 @@ int parse_daemon_config(int argc, const char* const* argv, DaemonConfig& out, st
   app.add_option("--max-ttc", out.planner.match.max_ttc, "road users further than this from the conflict are ignored [s]")
       ->capture_default_str();
   app.add_flag("--verbose", out.verbose, "print every status other than OK to stderr");
+  app.add_flag("--lock-memory", out.lock_memory,
+               "lock all memory (mlockall) and prefault the stacks at start: no page faults, resident memory "
+               "flat (needs CAP_IPC_LOCK or RLIMIT_MEMLOCK; exits 1 when refused)");
   bool print_config = false;
   app.add_flag("--print-config", print_config, "print the effective configuration as JSON and exit");
   try {

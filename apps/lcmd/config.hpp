@@ -27,6 +27,7 @@ struct DaemonConfig {
   double plan_hold_ms = 500.0;          // a NORMAL plan younger than this is still followed [ms]
   int queue_slots = 1024;               // hand-off notes (superseded or refused inputs awaiting a status)
   bool verbose = false;                 // one stderr line per status that is not OK
+  bool lock_memory = false;             // mlockall + a prefaulted stack: resident memory flat from the start
   PlannerOptions planner;
   InboundCaps caps;
   GateOptions gate;

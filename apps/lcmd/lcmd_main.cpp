@@ -2,13 +2,27 @@
 #include "config.hpp"
 #include "daemon.hpp"
 
+#include <sys/mman.h>
+
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 
 namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
+
+// Touches this much of the calling thread's stack so that no later call faults a page in [bytes].
+constexpr std::size_t kStackPrefault = 512 * 1024;
+__attribute__((noinline)) unsigned prefault_stack() {
+  volatile unsigned char pages[kStackPrefault];
+  unsigned sum = 0;
+  for (std::size_t i = 0; i < kStackPrefault; i += 4096) pages[i] = static_cast<unsigned char>(i);
+  for (std::size_t i = 0; i < kStackPrefault; i += 4096) sum += pages[i];
+  return sum;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -31,6 +45,15 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
+  if (config.lock_memory) {
+    // Every page mapped now and later stays resident (the planner thread's stack is populated
+    // when it is created); the LCM thread (this one) touches its stack ahead of use.
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+      std::fprintf(stderr, "gnep-lcmd: --lock-memory: mlockall failed: %s\n", std::strerror(errno));
+      return 1;
+    }
+    (void)prefault_stack();
+  }
   std::string error;
   std::unique_ptr<Daemon> daemon = Daemon::create(config, &error);
   if (!daemon) {

@@ -3,16 +3,21 @@
 # OBJECTS objects per list for LISTS lists. Every list must be answered (a plan, or a status saying
 # it was superseded by a newer list), plans in list order, no silence; the daemon's anonymous resident
 # memory (RssAnon: heap and stacks, sampled every 10 s) must not grow after warm-up (the first 2
-# samples) by more than one page. VmRSS is reported too: it also counts file-backed code pages,
-# which a code path maps in the first time it runs.
+# samples) by more than one page; the daemon runs with --lock-memory (mlockall, stacks prefaulted), as
+# a real-time deployment would, because without it a path that runs for the first time after hours
+# faults in pages of stack or reserved capacity (seen: +8 to +16 kB steps, with no allocation at all).
+# VmRSS is reported too.
 #   run_soak.sh BIN_DIR WORK_DIR LISTS [RATE_HZ] [OBJECTS] [RSS_CHECK (1; 0: report only)]
 set -euo pipefail
 BIN=$1 WORK=$2 LISTS=$3 RATE=${4:-100} OBJECTS=${5:-8} RSS_CHECK=${6:-1}
 mkdir -p "$WORK"
 OUT="$WORK/soak-$LISTS.out" RSS="$WORK/soak-$LISTS.rss" JSON="$WORK/soak-$LISTS.json"
-"$BIN/gnep-lcmd" > "$OUT" 2>&1 &
+LOCK=()
+[[ $RSS_CHECK == 1 ]] && LOCK=(--lock-memory)  # no page faulted in after start (not under sanitizers)
+"$BIN/gnep-lcmd" "${LOCK[@]}" > "$OUT" 2>&1 &
 DAEMON=$!
-for _ in $(seq 600); do grep -q "listening on" "$OUT" 2> /dev/null && break; sleep 0.2; done
+for _ in $(seq 600); do grep -q "listening on\|mlockall failed" "$OUT" 2> /dev/null && break; sleep 0.2; done
+if grep -q "mlockall failed" "$OUT"; then echo "skipped: $(cat "$OUT")"; exit 77; fi
 grep -q "listening on" "$OUT" || { echo "FAILED: gnep-lcmd did not start"; cat "$OUT"; exit 1; }
 "$BIN/gnep-sim-car" --scenario paper-case1 --rate-hz "$RATE" --objects "$OBJECTS" --lists "$LISTS" --json "$JSON" &
 CAR=$!
