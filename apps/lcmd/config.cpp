@@ -80,6 +80,7 @@ nlohmann::json to_json(const DaemonConfig& c) {
       {"max-frame-id", c.caps.max_frame_id},
       {"queue-slots", c.queue_slots},
       {"verbose", c.verbose},
+      {"lock-memory", c.lock_memory},
       {"ego-strategies", c.planner.ego_strategies},
       {"opp-strategies", c.planner.opp_strategies},
       {"solver", c.planner.solver},
@@ -142,7 +143,7 @@ void add_options(CLI::App& app, DaemonConfig& out) {
   app.add_option("--max-frame-id", out.caps.max_frame_id, "cap on frame_id's length [chars]")
       ->capture_default_str()
       ->check(cli::integer_in(0, 4096));
-  app.add_option("--queue-slots", out.queue_slots, "hand-off queue slots between the LCM and planner threads")
+  app.add_option("--queue-slots", out.queue_slots, "slots of the ring of refusal notes between the LCM and planner threads (valid lists go through a latest-value slot)")
       ->capture_default_str()
       ->check(cli::integer_in(1, 1024));
   app.add_option("--ego-strategies", out.planner.ego_strategies, "ego's strategy grid size")
@@ -169,6 +170,9 @@ void add_options(CLI::App& app, DaemonConfig& out) {
       ->capture_default_str()
       ->check(cli::real_in(0.0, 1000.0));
   app.add_flag("--verbose", out.verbose, "print every status other than OK to stderr");
+  app.add_flag("--lock-memory", out.lock_memory,
+               "lock all memory (mlockall) and prefault the stacks at start: no page faults, resident memory "
+               "flat (needs CAP_IPC_LOCK or RLIMIT_MEMLOCK; exits 1 when refused)");
 }
 
 // The config file's keys as arguments of those options ({"deadline-ms": 25} -> --deadline-ms 25).

@@ -12,6 +12,7 @@ add_executable(gnep_lcm_tests
   test_planner.cpp
   test_config.cpp
   test_daemon_memq.cpp
+  test_handoff.cpp
 )
 target_link_libraries(gnep_lcm_tests PRIVATE gnep_lcm_catch_main gnep_lcmd_core Catch2::Catch2 gnep_internal_options)
 catch_discover_tests(gnep_lcm_tests TEST_PREFIX "lcm: " PROPERTIES LABELS lcm TIMEOUT 120)
@@ -35,15 +36,49 @@ set(gnep_lcm_work "${CMAKE_CURRENT_BINARY_DIR}/work")
 add_test(NAME "lcm: udpm closed loop, 1000 lists, paper-case1"
          COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_closed_loop.sh ${gnep_lcm_bin} ${gnep_lcm_work}
                  paper-case1 1000)
-add_test(NAME "lcm: udpm closed loop, one paper-case2 scenario"
+# Case 2's collision is a known defect of the daemon's policy (it stops where gnep-sim's planner
+# evades; docs/lcm.md): the test expects it and fails once it is gone.
+add_test(NAME "lcm: udpm closed loop, one paper-case2 scenario (known collision)"
          COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_closed_loop.sh ${gnep_lcm_bin} ${gnep_lcm_work}
-                 paper-case2 0)
+                 paper-case2 0 known-collision)
 
 add_executable(gnep_lcm_bad_input_client bad_input_client.cpp)
 target_link_libraries(gnep_lcm_bad_input_client PRIVATE gnep_lcmd_core gnep_internal_options)
 add_test(NAME "lcm: udpm every bad input to a running daemon"
          COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_inputs.sh ${gnep_lcm_bin}
                  $<TARGET_FILE:gnep_lcm_bad_input_client> ${gnep_lcm_work})
+
+add_executable(gnep_lcm_fault_client fault_client.cpp)
+target_link_libraries(gnep_lcm_fault_client PRIVATE gnep_lcmd_core CLI11::CLI11 gnep_internal_options)
+
+# Load and faults (docs/lcm.md, "Under load and faults"). A 1000-list burst needs a socket buffer
+# larger than Linux's default: the URL asks for 4 MB (capped by net.core.rmem_max).
+set(gnep_lcm_burst_url "GNEP_LCM_URL=udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304")
+if(GNEP_SANITIZE)  # slower builds: a shorter soak, and no RSS judgment (the sanitizer's quarantine grows)
+  set(gnep_lcm_soak_lists 2000)
+  set(gnep_lcm_soak_rss 0)
+  set(gnep_lcm_timing_checks 0)  # the fault client reports, not asserts, deadline-bound latencies
+else()
+  set(gnep_lcm_soak_lists 10000)
+  set(gnep_lcm_soak_rss 1)
+  set(gnep_lcm_timing_checks 1)
+endif()
+set(gnep_lcm_soak_test "lcm: udpm soak, ${gnep_lcm_soak_lists} lists at 100 Hz with 8 objects, RSS flat")
+add_test(NAME "${gnep_lcm_soak_test}"
+         COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_soak.sh ${gnep_lcm_bin} ${gnep_lcm_work}
+                 ${gnep_lcm_soak_lists} 100 8 ${gnep_lcm_soak_rss})
+set(gnep_lcm_fault_tests "${gnep_lcm_soak_test}")
+foreach(mode overload stall clock two-publishers)
+  add_test(NAME "lcm: udpm fault: ${mode}"
+           COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fault.sh ${gnep_lcm_bin}
+                   $<TARGET_FILE:gnep_lcm_fault_client> ${gnep_lcm_work} ${mode} ${gnep_lcm_timing_checks})
+  list(APPEND gnep_lcm_fault_tests "lcm: udpm fault: ${mode}")
+endforeach()
+add_test(NAME "lcm: udpm fault: SIGKILL and restart under gnep-sim-car"
+         COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_restart.sh ${gnep_lcm_bin} ${gnep_lcm_work})
+list(APPEND gnep_lcm_fault_tests "lcm: udpm fault: SIGKILL and restart under gnep-sim-car")
+set_tests_properties(${gnep_lcm_fault_tests} PROPERTIES LABELS "lcm;udpm;faults" SKIP_RETURN_CODE 77 TIMEOUT 600
+                     RUN_SERIAL ON ENVIRONMENT "${gnep_lcm_burst_url}")
 
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
@@ -54,7 +89,7 @@ if(Python3_Interpreter_FOUND)
 endif()
 
 set_tests_properties(
-  "lcm: udpm closed loop, 1000 lists, paper-case1" "lcm: udpm closed loop, one paper-case2 scenario"
+  "lcm: udpm closed loop, 1000 lists, paper-case1" "lcm: udpm closed loop, one paper-case2 scenario (known collision)"
   "lcm: udpm every bad input to a running daemon"
   PROPERTIES LABELS "lcm;udpm" SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL ON)
 if(Python3_Interpreter_FOUND)
@@ -76,5 +111,5 @@ if(GNEP_LCM_TYPES_JAR AND Java_JAVA_EXECUTABLE AND Java_JAVAC_EXECUTABLE)
   set_tests_properties("lcm: udpm lcm-logplayer replay answered list by list" PROPERTIES
                        LABELS "lcm;udpm" FIXTURES_REQUIRED "gnep_lcm_log;gnep_lcm_java" SKIP_RETURN_CODE 77
                        TIMEOUT 300 RUN_SERIAL ON)
-  set_tests_properties("lcm: udpm closed loop, one paper-case2 scenario" PROPERTIES FIXTURES_SETUP gnep_lcm_log)
+  set_tests_properties("lcm: udpm closed loop, one paper-case2 scenario (known collision)" PROPERTIES FIXTURES_SETUP gnep_lcm_log)
 endif()

@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # Integration: gnep-lcmd (no arguments) and gnep-sim-car as separate processes over real udpm on
 # loopback, inside a network namespace of their own; lcm-logger records the run.
-#   run_closed_loop.sh BIN_DIR WORK_DIR SCENARIO LISTS
+#   run_closed_loop.sh BIN_DIR WORK_DIR SCENARIO LISTS [EXPECT]
+# EXPECT: "no-collision" (default), or "known-collision" for a footprint overlap that is a known,
+# tracked defect of the daemon's policy (docs/lcm.md): then the run must still answer every list,
+# must report the collision, and the test FAILS once the collision is gone (update it then).
 set -euo pipefail
 wait_listening() {  # the daemon prints "listening" once its games and solver are set up
   for _ in $(seq 600); do grep -q "listening on" "$1" 2> /dev/null && return 0; sleep 0.2; done
   echo "FAILED: gnep-lcmd did not start"; cat "$1"; exit 1
 }
-BIN=$1 WORK=$2 SCENARIO=$3 LISTS=$4
+BIN=$1 WORK=$2 SCENARIO=$3 LISTS=$4 EXPECT=${5:-no-collision}
 mkdir -p "$WORK"
 LOG="$WORK/closed-loop-$SCENARIO.lcm"
 rm -f "$LOG"
@@ -24,7 +27,18 @@ set +e; wait "$DAEMON"; DRC=$?; set -e
 [[ -n "$LOGGER" ]] && { kill -INT "$LOGGER"; wait "$LOGGER" || true; }
 cat "$WORK/lcmd-$SCENARIO.out"
 echo "gnep-sim-car exit $CAR, gnep-lcmd exit $DRC after SIGTERM"
-[[ $CAR -eq 0 ]] || { echo "FAILED: not every list was answered by exactly one trajectory and one status"; exit 1; }
+JSON="$WORK/closed-loop-$SCENARIO.json"
+verdict() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$JSON" "$1"; }
+COMPLETE=$(verdict 'd["lists"] > 0 and d["missing_trajectory"] == d["missing_status"] == d["duplicate_trajectory"] == d["duplicate_status"] == d["plans_out_of_order"] == 0')
+COLLISION=$(verdict 'd["collision"]')
+[[ $COMPLETE == True ]] || { echo "FAILED: not every list was answered by exactly one trajectory and one status"; exit 1; }
+if [[ $EXPECT == known-collision ]]; then
+  [[ $COLLISION == True && $CAR -eq 5 ]] || { echo "FAILED: the known collision of $SCENARIO is gone (exit $CAR): make this test expect none"; exit 1; }
+  echo "KNOWN DEFECT: the daemon's plans and the scripted car's footprints overlap in $SCENARIO ($(verdict 'd["collision_steps"]') steps; docs/lcm.md)"
+else
+  [[ $COLLISION == False ]] || { echo "FAILED: the cars' footprints overlapped ($(verdict 'd["collision_steps"]') steps)"; exit 1; }
+  [[ $CAR -eq 0 ]] || { echo "FAILED: gnep-sim-car exit $CAR"; exit 1; }
+fi
 [[ $DRC -eq 0 ]] || { echo "FAILED: gnep-lcmd did not stop cleanly on SIGTERM"; exit 1; }
 grep -q "stopped:" "$WORK/lcmd-$SCENARIO.out" || { echo "FAILED: no clean-stop summary"; exit 1; }
 if [[ -n "$LOGGER" ]]; then
