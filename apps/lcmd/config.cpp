@@ -121,12 +121,14 @@ void add_options(CLI::App& app, DaemonConfig& out) {
   app.add_option("--deadline-ms", out.deadline_ms, "planning deadline from a list's reception [ms]")
       ->capture_default_str()
       ->check(cli::real_in(1.0, 10000.0));
-  app.add_option("--stale-ms", out.gate.stale_age_ms, "lists older (or further ahead) than this are refused [ms]")
+  app.add_option("--stale-ms", out.gate.stale_age_ms,
+                 "lists older (or further ahead) than this are refused [ms]; up to 1e12 to replay an old log")
       ->capture_default_str()
-      ->check(cli::real_in(0.001, 1e6));
-  app.add_option("--seq-reset-ms", out.gate.seq_reset_ms, "after this long without a valid list any seq is accepted [ms]")
+      ->check(cli::real_in(0.001, 1e12));
+  app.add_option("--seq-reset-ms", out.gate.seq_reset_ms,
+                 "after this long without a valid list any seq is accepted [ms]; up to 1e12 (log replay)")
       ->capture_default_str()
-      ->check(cli::real_in(0.0, 1e7));
+      ->check(cli::real_in(0.0, 1e12));
   app.add_option("--watchdog-ms", out.watchdog_ms, "no valid list for this long: publish the fallback, repeatedly [ms]")
       ->capture_default_str()
       ->check(cli::real_in(10.0, 1e6));
