@@ -47,15 +47,14 @@ inline bool same_profile(const Profile& a, const Profile& b, int n) noexcept {
   return true;
 }
 
-// Counters of one thread, written by that thread only (relaxed load + store), read by either.
+// Counters of one thread: plain, written and read by that thread only while a solve runs (read
+// by the caller after a parallel region, which the worker's hand-off orders); the lookups are
+// published to `published` at each deadline check, where the other thread reads them.
 struct alignas(64) ThreadCounter {
-  std::atomic<std::int64_t> evaluations{0};  // unique pair evaluations (memo entries computed)
-  std::atomic<std::int64_t> lookups{0};      // pair-cost lookups, memo hits included (the work budget's unit)
+  std::int64_t evaluations = 0;  // unique pair evaluations (memo entries computed)
+  std::int64_t lookups = 0;      // pair-cost lookups, memo hits included (the work budget's unit)
+  std::atomic<std::int64_t> published{0};
 };
-
-inline void bump(std::atomic<std::int64_t>& c) noexcept {
-  c.store(c.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
-}
 
 // Why a solve stopped before its own end.
 enum class StopReason : std::uint8_t { kNone = 0, kDeadline = 1, kBudget = 2, kInvalidGame = 3 };
@@ -83,8 +82,8 @@ class Criterion {
     stop_.store(static_cast<std::uint8_t>(StopReason::kNone), std::memory_order_relaxed);
     memo_.begin_generation();
     for (auto& c : counters_) {
-      c.evaluations.store(0, std::memory_order_relaxed);
-      c.lookups.store(0, std::memory_order_relaxed);
+      c.evaluations = c.lookups = 0;
+      c.published.store(0, std::memory_order_relaxed);
     }
     for (int i = 0; i < n_; ++i) {
       int m = 0;
@@ -110,13 +109,9 @@ class Criterion {
   const Game& game() const noexcept { return *game_; }
   int feasible_count(int i) const noexcept { return feasible_count_[i]; }
   int ordered(int i, int r) const noexcept { return order_[i][r]; }
-  std::int64_t evaluations() const noexcept {
-    return counters_[0].evaluations.load(std::memory_order_relaxed) +
-           counters_[1].evaluations.load(std::memory_order_relaxed);
-  }
-  std::int64_t lookups() const noexcept {
-    return counters_[0].lookups.load(std::memory_order_relaxed) + counters_[1].lookups.load(std::memory_order_relaxed);
-  }
+  // Both threads' counts: call from the caller's thread outside a parallel region.
+  std::int64_t evaluations() const noexcept { return counters_[0].evaluations + counters_[1].evaluations; }
+  std::int64_t lookups() const noexcept { return counters_[0].lookups + counters_[1].lookups; }
   StopReason stop_reason() const noexcept { return static_cast<StopReason>(stop_.load(std::memory_order_relaxed)); }
   bool stopped() const noexcept { return stop_reason() != StopReason::kNone; }
   // Records why the solve stops; an invalid game overrides a deadline or budget.
@@ -128,11 +123,16 @@ class Criterion {
     std::uint8_t none = 0;
     stop_.compare_exchange_strong(none, static_cast<std::uint8_t>(r), std::memory_order_relaxed);
   }
-  // True once the solve must stop: already stopped, the deadline passed or the budget is spent.
-  bool past_deadline() noexcept {
+  // True once the solve must stop: already stopped, the deadline passed or the budget is spent
+  // (this thread's lookups and the other's as last published). tid: the calling thread.
+  bool past_deadline(int tid) noexcept {
     if (stopped()) return true;
-    if (budget_ > 0 && lookups() >= budget_) stop(StopReason::kBudget);
-    else if (Clock::now() >= deadline_) stop(StopReason::kDeadline);
+    if (budget_ > 0) {
+      ThreadCounter& own = counters_[tid];
+      own.published.store(own.lookups, std::memory_order_relaxed);
+      if (own.lookups + counters_[1 - tid].published.load(std::memory_order_relaxed) >= budget_) stop(StopReason::kBudget);
+    }
+    if (!stopped() && Clock::now() >= deadline_) stop(StopReason::kDeadline);
     return stopped();
   }
   PairMemo& memo() noexcept { return memo_; }
@@ -144,7 +144,7 @@ class Criterion {
 
   // Pair (i, j) costs seen from agent i, with i's strategy ki and j's kj (any order of i, j).
   bool pair_cost(int tid, int i, int ki, int j, int kj, double* cost) noexcept {
-    bump(counters_[tid].lookups);
+    ++counters_[tid].lookups;
     const PairValue v = i < j ? memo_.get(*game_, i, j, ki, kj, &counters_[tid].evaluations)
                               : memo_.get(*game_, j, i, kj, ki, &counters_[tid].evaluations);
     if (!v.feasible) return false;
@@ -196,14 +196,14 @@ class Criterion {
       for (int r = 0; r < m; ++r) {
         const int k = order_[i][r];
         if (game_->unary_cost(i, k) >= best) break;
-        if ((r & 31) == 0 && past_deadline()) { complete = false; break; }
+        if ((r & 31) == 0 && past_deadline(tid)) { complete = false; break; }
         const double q = cost(tid, s, i, k);
         if (q < best) { best = q; arg = k; }
       }
     } else {  // the plain scan, in index order
       const int K = game_->num_strategies(i);
       for (int k = 0; k < K; ++k) {
-        if ((k & 31) == 0 && past_deadline()) { complete = false; break; }
+        if ((k & 31) == 0 && past_deadline(tid)) { complete = false; break; }
         const double q = cost(tid, s, i, k);
         if (q < best) { best = q; arg = k; }
       }

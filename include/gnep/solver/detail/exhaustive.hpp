@@ -36,7 +36,7 @@ class Enumeration {
     Profile s{};
     std::int64_t checked = 0;
     for (std::int64_t idx = 0; idx < total_ && !core.crit.stopped(); ++idx) {
-      if ((idx & 255) == 0 && core.crit.past_deadline()) break;
+      if ((idx & 255) == 0 && core.crit.past_deadline(0)) break;
       if (core.crit.feasible(0, s)) {
         double j;
         if (!exact_j(core, s, &j)) break;

@@ -15,7 +15,7 @@ void run_ibr(SolverCore<Game>& core, const SolveRequest& req, SolveResult& res) 
   for (; rounds < core.opt.max_ibr_rounds && !stable; ++rounds) {
     stable = true;
     for (int i = 0; i < core.n; ++i) {
-      if (crit.past_deadline()) break;
+      if (crit.past_deadline(0)) break;
       int k = -1;
       double best;
       if (!crit.best_response(0, s, i, false, &best, &k)) break;

@@ -25,10 +25,10 @@ class PairMemo {
   std::size_t bytes() const noexcept { return entries_.size() * sizeof(Entry); }
   std::int64_t entries() const noexcept { return static_cast<std::int64_t>(entries_.size()); }
 
-  // The pair (i < j, ki, kj), computed with game.pair_costs on a miss. counter: count of the
-  // entries this thread computed (written by this thread only, read by any).
+  // The pair (i < j, ki, kj), computed with game.pair_costs on a miss. counter: per-thread count
+  // of entries this thread computed.
   template <class Game>
-  PairValue get(const Game& game, int i, int j, int ki, int kj, std::atomic<std::int64_t>* counter) noexcept {
+  PairValue get(const Game& game, int i, int j, int ki, int kj, std::int64_t* counter) noexcept {
     Entry& e = entries_[static_cast<std::size_t>(offset_[i][j]) + static_cast<std::size_t>(ki) * stride_[i][j] + kj];
     std::uint32_t tag = e.tag.load(std::memory_order_acquire);
     if (tag == done_) return {e.cost_i, e.cost_j, e.feasible != 0};
@@ -41,7 +41,7 @@ class PairMemo {
       e.cost_j = v.cost_j;
       e.feasible = v.feasible ? 1u : 0u;
       e.tag.store(done_, std::memory_order_release);
-      counter->store(counter->load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+      ++*counter;
     }
     return v;
   }

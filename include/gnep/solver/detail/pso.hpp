@@ -65,7 +65,7 @@ class Swarm {
     init<Policy>(req);
     int it = 0;
     for (; it < core.opt.max_iterations; ++it) {
-      if (core.crit.past_deadline()) break;
+      if (core.crit.past_deadline(0)) break;
       core.worker.run(&evaluate_task, this, P_);
       if (core.crit.stopped()) break;  // some values may be partial: discard the whole iteration
       hist_mean[it] = update_bests();
@@ -153,7 +153,7 @@ class Swarm {
     auto* self = static_cast<Swarm*>(ctx);
     SolverCore<Game>& core = *self->core_;
     self->cur_[p] = self->to_profile(self->x(p));
-    if (core.crit.past_deadline()) {
+    if (core.crit.past_deadline(thread)) {
       self->cur_val_[p] = kNaN;
       return;
     }
