@@ -16,27 +16,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Ellipse, Polygon  # noqa: E402
+from figure_stamp import stamp  # noqa: E402  (tools/ is on sys.path: the scripts run by path)
 
 EGO, OPP = "#c0392b", "#2e5fa8"  # the paper's colours: Ego red, Opp blue
 LENGTH, WIDTH = 4.09, 1.73  # Renault Zoe footprint [m]
-
-
-def stamp():
-    """'date, machine, commit' for the corner of every figure."""
-    import datetime
-    import platform
-    import subprocess
-    try:
-        commit = subprocess.run(["git", "-C", os.path.dirname(os.path.abspath(__file__)), "rev-parse", "--short", "HEAD"],
-                                stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True).stdout.strip()
-    except OSError:
-        commit = ""
-    cpu = ""
-    try:
-        cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "")
-    except OSError:
-        pass
-    return f"{datetime.date.today().isoformat()}, {cpu or platform.machine()} ({os.cpu_count()} cores), commit {commit or '?'}"
 
 
 def read_csv(path):
