@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <sstream>
+#include <utility>
 #include <thread>
 
 namespace gnep::lcmd {
@@ -323,9 +324,10 @@ std::string Daemon::summary() const {
   os << "received " << c.received << ", planned " << c.planned << ", fallbacks " << c.fallbacks << ", watchdog "
      << c.watchdog << ", late " << c.late << ", superseded " << c.superseded << ", stale at take " << c.stale_at_take
      << ", second publisher " << c.second_publisher << ", unreported " << c.unreported << ", stalls " << c.stalls
-     << " (longest " << c.longest_stall_ms << " ms); statuses by code:";
+     << " (longest " << c.longest_stall_ms << " ms); status codes (code: lists):";
+  const char* sep = " ";
   for (std::size_t i = 0; i < c.by_code.size(); ++i)
-    if (c.by_code[i] > 0) os << ' ' << i << 'x' << c.by_code[i];
+    if (c.by_code[i] > 0) os << std::exchange(sep, ", ") << i << ": " << c.by_code[i];
   return os.str();
 }
 
