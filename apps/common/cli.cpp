@@ -157,8 +157,16 @@ bool check_output_file(const std::string& path, std::string* error) {
     *error = path + ": directory " + parent.string() + " does not exist";
     return false;
   }
-  std::ofstream probe(path, std::ios::app);
-  if (!probe) {
+  // Probe by opening for append; a file the probe created is removed again, so a run that fails
+  // later leaves nothing behind.
+  const bool existed = fs::exists(path, ec);
+  bool ok;
+  {
+    std::ofstream probe(path, std::ios::app);
+    ok = static_cast<bool>(probe);
+  }
+  if (!existed) fs::remove(path, ec);
+  if (!ok) {
     *error = path + ": cannot write (permission denied?)";
     return false;
   }
