@@ -135,7 +135,6 @@ class Criterion {
     if (!stopped() && Clock::now() >= deadline_) stop(StopReason::kDeadline);
     return stopped();
   }
-  PairMemo& memo() noexcept { return memo_; }
   std::size_t bytes() const noexcept {
     std::size_t b = memo_.bytes();
     for (int i = 0; i < n_; ++i) b += order_[i].size() * sizeof(int);
