@@ -57,7 +57,7 @@ gnep::SolverOptions options_for(SolverKind kind, int threads) {
 
 json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
-bool write_convergence(const gnep::IntersectionGame& game, int threads, std::uint64_t seed, const std::string& path,
+bool write_convergence(const gnep::GameModel& game, const gnep::GameData& data, int threads, std::uint64_t seed, const std::string& path,
                        std::string* error) {
   struct Trace {
     std::vector<double> best, mean, exact, evals;
@@ -68,7 +68,7 @@ bool write_convergence(const gnep::IntersectionGame& game, int threads, std::uin
     auto s = gnep::Solver::create(game, options_for(kind, threads));
     gnep::SolveRequest req;
     req.seed = seed;
-    s->solve(game, req);
+    s->solve(game, data, req);
     const int n = s->history_size();
     Trace t;
     t.best.assign(s->history_best(), s->history_best() + n);
@@ -129,8 +129,8 @@ int main(int argc, char** argv) {
   for (const std::string* out : {&convergence_path, &json_out.path})
     if (!out->empty() && !check_output_file(*out, &error)) return fail(app, kExitIo, error);
   if (convergence_only) {
-    auto game = gnep::IntersectionGame::create(gnep::paper_scenario(gnep::PaperCase::kEarlyCrossing, 160, 160));
-    if (!write_convergence(game.value(), threads, seed, convergence_path, &error)) return fail(app, kExitIo, error);
+    auto game = gnep::GameModel::create(gnep::paper_scenario(gnep::PaperCase::kEarlyCrossing, 160, 160));
+    if (!write_convergence(*game, game->create_data(), threads, seed, convergence_path, &error)) return fail(app, kExitIo, error);
     return kExitOk;
   }
   std::vector<int> cases;
@@ -146,25 +146,26 @@ int main(int argc, char** argv) {
   int failures_listed = 0;
   for (std::size_t ci = 0; ci < configs.size(); ++ci) {
     const Config& cfg = configs[ci];
-    auto game = gnep::IntersectionGame::create(gnep::paper_scenario(cfg.which, cfg.n, cfg.m));
+    auto game = gnep::GameModel::create(gnep::paper_scenario(cfg.which, cfg.n, cfg.m));
     if (!game) {
       return fail(app, kExitUsage, game.error().message);
     }
+    const gnep::GameData data = game->create_data();
     std::vector<gnep::Solver> solvers;
     std::vector<Row> cfg_rows;
     for (SolverKind kind : kSolvers) {
-      auto s = gnep::Solver::create(game.value(), options_for(kind, threads));
+      auto s = gnep::Solver::create(*game, options_for(kind, threads));
       if (!s) {
         return fail(app, kExitUsage, s.error().message);
       }
-      s->solve(game.value(), gnep::SolveRequest{});  // warm-up: caches, worker thread awake
+      s->solve(*game, data, gnep::SolveRequest{});  // warm-up: caches, worker thread awake
       Row r;
       r.solver = gnep::to_string(kind);
       r.scenario = static_cast<int>(cfg.which);
       r.n = cfg.n;
       r.m = cfg.m;
       r.workspace_bytes = s->workspace_bytes();
-      r.game_bytes = game->memory_bytes();
+      r.game_bytes = data.memory_bytes();
       solvers.push_back(std::move(s.value()));
       cfg_rows.push_back(r);
     }
@@ -179,10 +180,10 @@ int main(int argc, char** argv) {
         const std::size_t k = (q + static_cast<std::size_t>(run)) % solvers.size();
         gnep_testing::arm_allocation_counter();
         const auto t0 = std::chrono::steady_clock::now();
-        const gnep::SolveResult res = solvers[k].solve(game.value(), req);
+        const gnep::SolveResult res = solvers[k].solve(*game, data, req);
         const auto t1 = std::chrono::steady_clock::now();
         const long allocs = gnep_testing::disarm_allocation_counter();
-        const double J = gnep::exact_criterion(game.value(), res.profile);  // the check, over the whole grid
+        const double J = gnep::exact_criterion(*game, data, res.profile);  // the check, over the whole grid
         Row& r = cfg_rows[k];
         r.times.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
         r.allocations += allocs;
@@ -261,8 +262,8 @@ int main(int argc, char** argv) {
     }
   }
   if (!convergence_path.empty()) {
-    auto game = gnep::IntersectionGame::create(gnep::paper_scenario(gnep::PaperCase::kEarlyCrossing, 160, 160));
-    if (!write_convergence(game.value(), threads, seed, convergence_path, &error)) return fail(app, kExitIo, error);
+    auto game = gnep::GameModel::create(gnep::paper_scenario(gnep::PaperCase::kEarlyCrossing, 160, 160));
+    if (!write_convergence(*game, game->create_data(), threads, seed, convergence_path, &error)) return fail(app, kExitIo, error);
     std::fprintf(text, "\nconvergence profile (use case 2, 160x160, seed %llu): %s\n", static_cast<unsigned long long>(seed),
                 convergence_path.c_str());
   }

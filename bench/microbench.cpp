@@ -7,6 +7,7 @@
 #include "cli.hpp"
 
 #include <gnep/gnep.hpp>
+#include <gnep/model/diagnostics.hpp>
 #include <gnep/solver/detail/criterion.hpp>
 #include <gnep/solver/detail/worker.hpp>
 
@@ -47,8 +48,8 @@ int main(int argc, char** argv) {
   std::fprintf(text, "gnep-microbench on %s (%d cores), %dx%d grids, %d repetitions\n\n", bench::cpu_model().c_str(),
               bench::cores(), n, n, reps);
   for (gnep::PaperCase c : {gnep::PaperCase::kSimultaneousCrossing, gnep::PaperCase::kEarlyCrossing}) {
-    auto game = gnep::IntersectionGame::create(gnep::paper_scenario(c, n, n));
-    const gnep::IntersectionGame& g = game.value();
+    const gnep::GameModel g = gnep::GameModel::create(gnep::paper_scenario(c, n, n)).value();
+    gnep::GameData data = g.create_data();
     const int K = g.num_strategies(0), M = g.num_strategies(1), T = g.num_steps();
     json row;
     row["scenario"] = static_cast<int>(c);
@@ -60,16 +61,16 @@ int main(int argc, char** argv) {
       for (int a = 0; a < K; ++a)
         for (int b = 0; b < M; ++b) {
           double ci = 0, cj = 0;
-          sink += g.pair_costs(0, 1, a, b, &ci, &cj) ? ci + cj : 1.0;
+          sink += gnep::pair_costs(g, data, 0, 1, a, b, &ci, &cj) ? ci + cj : 1.0;
         }
       per_pair.push_back(ms_since(t0) * 1e6 / (static_cast<double>(K) * M));
     }
-    gnep::IntersectionGame::BroadPhaseCounts bp;
+    gnep::BroadPhaseCounts bp;
     int feasible_pairs = 0;
     for (int a = 0; a < K; ++a)
       for (int b = 0; b < M; ++b) {
         double ci, cj;
-        feasible_pairs += g.pair_costs_counted(0, 1, a, b, &ci, &cj, &bp);
+        feasible_pairs += gnep::pair_costs_counted(g, data, 0, 1, a, b, &ci, &cj, &bp);
       }
     const bench::Summary pp = bench::summarize(per_pair);
     std::fprintf(text, "case %d pair evaluation: %.0f ns per pair (p50; p99 %.0f), %.1f ns per time step of %d;\n"
@@ -85,10 +86,10 @@ int main(int argc, char** argv) {
                           {"box_share", static_cast<double>(bp.box_tests) / static_cast<double>(bp.steps)}};
     // Per-strategy precomputation: one planning cycle's set_states.
     std::vector<double> prep;
-    gnep::AgentState st[2] = {g.state(0), g.state(1)};
+    gnep::AgentState st[2] = {data.state(0), data.state(1)};
     for (int r = 0; r < reps; ++r) {
       const auto t0 = Clock::now();
-      game->set_states(st, 2);
+      gnep::set_states(g, data, st, 2);
       prep.push_back(ms_since(t0));
     }
     const bench::Summary ps = bench::summarize(prep);
@@ -97,14 +98,15 @@ int main(int argc, char** argv) {
     row["set_states_ms"] = {{"p50", ps.p50}, {"p99", ps.p99}};
     // The certificate alone at the equilibrium, with a cold memo.
     auto solver = gnep::Solver::create(g, gnep::SolverOptions{});
-    const gnep::SolveResult eq = solver->solve(g, gnep::SolveRequest{});
-    gnep::detail::Criterion<gnep::IntersectionGame> crit;
-    crit.setup(g);
+    const gnep::SolveResult eq = solver->solve(g, data, gnep::SolveRequest{});
+    const gnep::detail::BoundGame<gnep::GameModel> bound{&g, &data};
+    gnep::detail::Criterion<gnep::detail::BoundGame<gnep::GameModel>> crit;
+    crit.setup(bound);
     for (bool prune : {true, false}) {
       std::vector<double> t;
       long long evals = 0;
       for (int r = 0; r < reps; ++r) {
-        crit.begin(g, gnep::Clock::time_point::max(), 0);
+        crit.begin(bound, gnep::Clock::time_point::max(), 0);
         const auto t0 = Clock::now();
         for (int i = 0; i < 2; ++i) {
           int k;

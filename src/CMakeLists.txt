@@ -3,10 +3,13 @@ add_library(gnep
   geometry/ellipse.cpp
   geometry/intersection.cpp
   geometry/reference_path.cpp
-  model/game.cpp
+  model/cost.cpp
+  model/game_data.cpp
+  model/game_model.cpp
   model/scenarios.cpp
   model/strategy.cpp
   model/table_game.cpp
+  model/trajectory.cpp
   solver/pair_memo.cpp
   solver/solver.cpp
   solver/worker.cpp

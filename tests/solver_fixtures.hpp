@@ -36,16 +36,22 @@ inline gnep::ScenarioSpec random_scenario(std::uint64_t seed, int agents = 2, bo
   return sc;
 }
 
-template <class Game>
-gnep::SolveResult solve(const Game& g, gnep::SolverKind kind, std::uint64_t seed = 1, int threads = 2,
-                        gnep::SolverOptions opt = {}) {
+template <class Model>
+gnep::SolveResult solve(const Model& m, const typename Model::Data& d, gnep::SolverKind kind, std::uint64_t seed = 1,
+                        int threads = 2, gnep::SolverOptions opt = {}) {
   if (kind == gnep::SolverKind::kPsoPaper) opt = gnep::SolverOptions::paper();
   opt.kind = kind;
   opt.threads = threads;
-  auto s = gnep::BasicSolver<Game>::create(g, opt);
+  auto s = gnep::BasicSolver<Model>::create(m, opt);
   gnep::SolveRequest req;
   req.seed = seed;
-  return s->solve(g, req);
+  return s->solve(m, d, req);
+}
+// For models without per-cycle data (TableGame).
+template <class Model, std::enable_if_t<std::is_empty<typename Model::Data>::value, int> = 0>
+gnep::SolveResult solve(const Model& m, gnep::SolverKind kind, std::uint64_t seed = 1, int threads = 2,
+                        gnep::SolverOptions opt = {}) {
+  return solve(m, typename Model::Data{}, kind, seed, threads, opt);
 }
 
 }  // namespace fixtures

@@ -3,6 +3,7 @@
 #include <gnep/gnep.hpp>
 
 #include "counting_allocator.hpp"
+#include "support/game_fixture.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -50,7 +51,7 @@ TEST_CASE("solve() and set_states() allocate nothing on a warm workspace", "[all
   return;
 #endif
   for (PaperCase c : {PaperCase::kSimultaneousCrossing, PaperCase::kEarlyCrossing}) {
-    auto game = IntersectionGame::create(paper_scenario(c, 160, 160));
+    auto game = gnep_testing::make_game(paper_scenario(c, 160, 160));
     REQUIRE(game.ok());
     for (SolverKind kind : {SolverKind::kPso, SolverKind::kPsoPaper, SolverKind::kIbr, SolverKind::kExhaustive})
       for (int threads : {1, 2}) {
@@ -58,19 +59,19 @@ TEST_CASE("solve() and set_states() allocate nothing on a warm workspace", "[all
         o.kind = kind;
         o.threads = threads;
         o.collect_equilibria = kind == SolverKind::kPso;
-        auto solver = Solver::create(game.value(), o);
+        auto solver = Solver::create(game->model, o);
         REQUIRE(solver.ok());
         SolveRequest req;
-        solver->solve(game.value(), req);  // warm-up (the worker thread is already running)
-        AgentState st[2] = {game->state(0), game->state(1)};
+        solver->solve(game->model, game->data, req);  // warm-up (the worker thread is already running)
+        AgentState st[2] = {game->data.state(0), game->data.state(1)};
         long allocations = 0;
         {
           AllocationScope a;
           for (std::uint64_t seed = 1; seed <= 5; ++seed) {
             for (AgentState& s : st) s.s += 0.2;
-            REQUIRE(game->set_states(st, 2) == Errc::kOk);
+            REQUIRE(set_states(game->model, game->data, st, 2) == Errc::kOk);
             req.seed = seed;
-            const SolveResult r = solver->solve(game.value(), req);
+            const SolveResult r = solver->solve(game->model, game->data, req);
             req.warm_start = nullptr;
             (void)r;
           }

@@ -2,6 +2,7 @@
 #include <gnep/gnep.hpp>
 
 #include "nfg.hpp"
+#include "support/game_fixture.hpp"
 #include "scenario_json.hpp"
 
 #include <catch2/catch.hpp>
@@ -15,11 +16,11 @@ TEST_CASE("a scenario round-trips through JSON", "[io]") {
   const ScenarioSpec a = paper_scenario(PaperCase::kEarlyCrossing, 12, 18);
   auto b = io::scenario_from_json(io::scenario_to_json(a));
   REQUIRE(b.ok());
-  auto ga = IntersectionGame::create(a), gb = IntersectionGame::create(b.value());
+  auto ga = gnep_testing::make_game(a), gb = gnep_testing::make_game(b.value());
   REQUIRE(gb.ok());
-  REQUIRE(gb->num_strategies(1) == 18);
+  REQUIRE(gb->model.num_strategies(1) == 18);
   for (int i = 0; i < 2; ++i)
-    for (int k = 0; k < ga->num_strategies(i); ++k) CHECK(ga->unary_cost(i, k) == Approx(gb->unary_cost(i, k)));
+    for (int k = 0; k < ga->model.num_strategies(i); ++k) CHECK(ga->data.unary_cost(i, k) == Approx(gb->data.unary_cost(i, k)));
 }
 
 TEST_CASE("the speed ramp's shape is read, written and changes the game", "[io]") {
@@ -38,11 +39,11 @@ TEST_CASE("the speed ramp's shape is read, written and changes the game", "[io]"
   auto quartic = io::scenario_from_json(json::parse(R"({"base": "paper-case1", "agents": [{"grid": {"size": 12}}]})"));
   REQUIRE(quartic.ok());
   CHECK(quartic->agents[0].grid.speed_shape == SpeedShape::kQuartic);
-  auto g4 = IntersectionGame::create(quartic.value()), g5 = IntersectionGame::create(quintic.value());
+  auto g4 = gnep_testing::make_game(quartic.value()), g5 = gnep_testing::make_game(quintic.value());
   REQUIRE(g4.ok());
   REQUIRE(g5.ok());
   int differ = 0;
-  for (int k = 0; k < 12; ++k) differ += g4->trajectory(0, k).v[5] != g5->trajectory(0, k).v[5];
+  for (int k = 0; k < 12; ++k) differ += g4->data.trajectory(0, k).v[5] != g5->data.trajectory(0, k).v[5];
   CHECK(differ > 0);
   auto bad = io::scenario_from_json(json::parse(R"({"base": "paper-case1", "agents": [{"grid": {"speed_shape": "cubic"}}]})"));
   REQUIRE_FALSE(bad.ok());
@@ -66,7 +67,7 @@ TEST_CASE("malformed scenario files get an error naming the field", "[io][bad-in
   // Parsed but invalid values are then refused by the model, by field.
   auto sc = io::scenario_from_json(json::parse(R"({"base": "paper-case1", "agents": [{"vehicle": {"width": -1}}]})"));
   REQUIRE(sc.ok());
-  auto g = IntersectionGame::create(sc.value());
+  auto g = GameModel::create(sc.value());
   REQUIRE_FALSE(g.ok());
   CHECK(g.error().message.find("agents[0].vehicle") != std::string::npos);
 }
@@ -91,25 +92,25 @@ TEST_CASE("a base's agents stay when the file overrides fewer; grids keep their 
   // The start's message names the field that is out of range.
   auto sc = io::scenario_from_json(json::parse(R"({"base": "paper-case1", "agents": [{"initial": {"v": -7}}]})"));
   REQUIRE(sc.ok());
-  auto g = IntersectionGame::create(sc.value());
+  auto g = GameModel::create(sc.value());
   REQUIRE_FALSE(g.ok());
   CHECK(g.error().message.find("agents[0].initial.v") != std::string::npos);
 }
 
 TEST_CASE("the .nfg export reads back as the game's payoffs", "[io][nfg]") {
-  auto g = IntersectionGame::create(paper_scenario(PaperCase::kSimultaneousCrossing, 7, 9));
+  auto g = gnep_testing::make_game(paper_scenario(PaperCase::kSimultaneousCrossing, 7, 9));
   REQUIRE(g.ok());
   std::stringstream out;
   io::NfgSummary sum;
   std::string error;
-  REQUIRE(io::write_nfg(g.value(), out, &sum, &error));
+  REQUIRE(io::write_nfg(g->model, g->data, out, &sum, &error));
   // Strategies outside their own limits are left out; the others keep their grid index.
   std::vector<int> kept[2];
   for (int i = 0; i < 2; ++i) {
-    for (int k = 0; k < g->num_strategies(i); ++k)
-      if (g->unary_feasible(i, k)) kept[i].push_back(k);
+    for (int k = 0; k < g->model.num_strategies(i); ++k)
+      if (g->data.unary_feasible(i, k)) kept[i].push_back(k);
     CHECK(sum.exported[i] == static_cast<int>(kept[i].size()));
-    CHECK(sum.left_out[i] == g->num_strategies(i) - sum.exported[i]);
+    CHECK(sum.left_out[i] == g->model.num_strategies(i) - sum.exported[i]);
   }
   CHECK(sum.left_out[0] + sum.left_out[1] > 0);  // the case does exercise leaving out
   CHECK(sum.profiles == static_cast<long long>(kept[0].size() * kept[1].size()));
@@ -118,7 +119,7 @@ TEST_CASE("the .nfg export reads back as the game's payoffs", "[io][nfg]") {
   REQUIRE(text.rfind("NFG 1 R \"", 0) == 0);
   CHECK(text.find("{ \"ego\" \"opp\" }") != std::string::npos);
   for (int i = 0; i < 2; ++i)
-    for (int k : kept[i]) CHECK(text.find("\"" + std::to_string(k) + ": " + g->grid(i).label(k) + "\"") != std::string::npos);
+    for (int k : kept[i]) CHECK(text.find("\"" + std::to_string(k) + ": " + g->model.grid(i).label(k) + "\"") != std::string::npos);
   CHECK(text.find(io::kNfgRule) != std::string::npos);
   const std::size_t body = text.find("\n\n");
   REQUIRE(body != std::string::npos);
@@ -128,7 +129,7 @@ TEST_CASE("the .nfg export reads back as the game's payoffs", "[io][nfg]") {
     for (int a : kept[0]) {  // the first player's strategy changes fastest
       double p0, p1;
       REQUIRE(payoffs >> p0 >> p1);
-      const ProfileReport r = g->evaluate(Profile{a, b});
+      const ProfileReport r = evaluate(g->model, g->data, Profile{a, b});
       if (r.feasible) {
         CHECK(p0 == -r.cost[0]);
         CHECK(p1 == -r.cost[1]);

@@ -1,6 +1,8 @@
 // The game model: sampled trajectories, cost terms, shared constraints, bad input.
 #include <gnep/gnep.hpp>
 
+#include "support/game_fixture.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -40,8 +42,8 @@ ScenarioSpec crossing_scenario(int n) {
   return sc;
 }
 
-IntersectionGame make(const ScenarioSpec& sc) {
-  auto g = IntersectionGame::create(sc);
+gnep_testing::ModelData make(const ScenarioSpec& sc) {
+  auto g = gnep_testing::make_game(sc);
   INFO((g.ok() ? std::string() : g.error().message));
   REQUIRE(g.ok());
   return std::move(g.value());
@@ -56,16 +58,16 @@ double min_speed(const TrajectoryView& tr) {
 }  // namespace
 
 TEST_CASE("sampled trajectories agree with finite differences", "[model]") {
-  const IntersectionGame g = make(paper_scenario(PaperCase::kSimultaneousCrossing, 100, 100));
-  const double dt = g.dt();
+  const gnep_testing::ModelData g = make(paper_scenario(PaperCase::kSimultaneousCrossing, 100, 100));
+  const double dt = g.model.dt();
   int checked = 0;
-  for (int i = 0; i < g.num_agents(); ++i)
-    for (int k = 0; k < g.num_strategies(i); ++k) {
-      const TrajectoryView tr = g.trajectory(i, k);
+  for (int i = 0; i < g.model.num_agents(); ++i)
+    for (int k = 0; k < g.model.num_strategies(i); ++k) {
+      const TrajectoryView tr = g.data.trajectory(i, k);
       // Realistic dynamics only (violent profiles are infeasible anyway), and no stop (the profile
       // is clamped there, not differentiable).
-      if (min_speed(tr) < 0.2 || !g.unary_feasible(i, k)) continue;
-      CAPTURE(i, k, g.grid(i).label(k));
+      if (min_speed(tr) < 0.2 || !g.data.unary_feasible(i, k)) continue;
+      CAPTURE(i, k, g.model.grid(i).label(k));
       for (int t = 1; t + 1 < tr.steps; ++t) {
         const double v_fd = (tr.progress[t + 1] - tr.progress[t - 1]) / (2 * dt);
         const double a_fd = (tr.v[t + 1] - tr.v[t - 1]) / (2 * dt);
@@ -152,12 +154,12 @@ TEST_CASE("re-planning every cycle from the measured state makes progress with t
 
 TEST_CASE("safety cost rises as the cars come closer", "[model][cost]") {
   // Offsets toward the other lane (> 0 is left, i.e. towards the oncoming car for both).
-  const IntersectionGame g = make(passing_scenario({-0.4, 0.0, 0.4}));
+  const gnep_testing::ModelData g = make(passing_scenario({-0.4, 0.0, 0.4}));
   double prev_i = -1.0, prev_j = -1.0, prev_sep = 1e9;
   for (int k = 0; k < 3; ++k) {
     double ci, cj;
-    REQUIRE(g.pair_costs(0, 1, k, k, &ci, &cj));
-    const PairTerms pt = g.pair_terms(0, 1, k, k);
+    REQUIRE(pair_costs(g.model, g.data, 0, 1, k, k, &ci, &cj));
+    const PairTerms pt = pair_terms(g.model, g.data, 0, 1, k, k);
     CAPTURE(k, ci, pt.min_separation, pt.min_scale);
     CHECK(pt.min_separation < prev_sep);
     CHECK(ci > prev_i);
@@ -184,9 +186,9 @@ TEST_CASE("comfort and efficiency terms point the right way", "[model][cost]") {
       {{{0.6, 0.6, 0.6}}, {3.0, 5.0}},  // 2: gentle, with a lateral manoeuvre
       {{{0.0, 0.0, 0.0}}, {8.0, 5.0}},  // 3: faster
   };
-  const IntersectionGame g = make(sc);
-  const UnaryTerms abrupt = g.unary_terms(0, 0), gentle = g.unary_terms(0, 1), lateral = g.unary_terms(0, 2),
-                   fast = g.unary_terms(0, 3);
+  const gnep_testing::ModelData g = make(sc);
+  const UnaryTerms abrupt = g.data.unary_terms(0, 0), gentle = g.data.unary_terms(0, 1), lateral = g.data.unary_terms(0, 2),
+                   fast = g.data.unary_terms(0, 3);
   CHECK(abrupt.jerk_lon > gentle.jerk_lon);
   CHECK(lateral.jerk_lat > gentle.jerk_lat);
   CHECK(gentle.jerk_lat == Approx(0.0).margin(1e-9));  // straight lane, no offset
@@ -194,25 +196,25 @@ TEST_CASE("comfort and efficiency terms point the right way", "[model][cost]") {
   CHECK(fast.time < gentle.time);
   CHECK(abrupt.jerk_limit > 0.0);  // about 4.7 m/s^3 peak, over the 2.5 limit
   CHECK(gentle.jerk_limit == 0.0);
-  CHECK(g.unary_cost(0, 0) > g.unary_cost(0, 1));
-  CHECK(g.unary_cost(0, 3) < g.unary_cost(0, 1));
+  CHECK(g.data.unary_cost(0, 0) > g.data.unary_cost(0, 1));
+  CHECK(g.data.unary_cost(0, 3) < g.data.unary_cost(0, 1));
 }
 
 TEST_CASE("footprint collisions: the hot-path verdict agrees with FCL on every pair", "[model][fcl]") {
-  const IntersectionGame g = make(crossing_scenario(12));
+  const gnep_testing::ModelData g = make(crossing_scenario(12));
   int collisions = 0, disagreements = 0;
-  for (int a = 0; a < g.num_strategies(0); ++a)
-    for (int b = 0; b < g.num_strategies(1); ++b) {
+  for (int a = 0; a < g.model.num_strategies(0); ++a)
+    for (int b = 0; b < g.model.num_strategies(1); ++b) {
       double ci, cj;
-      const bool free = g.pair_costs(0, 1, a, b, &ci, &cj);
-      const FclVerdict v = fcl_verify_pair(g, 0, a, 1, b);
+      const bool free = pair_costs(g.model, g.data, 0, 1, a, b, &ci, &cj);
+      const FclVerdict v = fcl_verify_pair(g.model, g.data, 0, a, 1, b);
       if (free != v.collision_free) ++disagreements;
       collisions += !free;
-      const PairTerms pt = g.pair_terms(0, 1, a, b);
+      const PairTerms pt = pair_terms(g.model, g.data, 0, 1, a, b);
       CHECK(pt.feasible == free);
     }
   CHECK(collisions > 0);  // the grid contains real collisions
-  CHECK(collisions < g.num_strategies(0) * g.num_strategies(1));
+  CHECK(collisions < g.model.num_strategies(0) * g.model.num_strategies(1));
   CHECK(disagreements == 0);
 }
 
@@ -224,41 +226,41 @@ TEST_CASE("road boundary and dynamic limits make strategies infeasible", "[model
       {{{0.0, 0.0, 0.0}}, {20.0, 3.0}},   // 2: above v_max and a_max
       {{{0.0, 0.0, 0.0}}, {0.0, 1.0}},    // 3: brakes beyond d_max
   };
-  const IntersectionGame g = make(sc);
-  CHECK(g.unary_feasible(0, 0));
-  CHECK(g.unary_constraints(0, 0).worst() <= 0.0);
-  CHECK_FALSE(g.unary_feasible(0, 1));
-  CHECK(g.unary_constraints(0, 1).road > 0.0);
-  CHECK_FALSE(g.unary_feasible(0, 2));
-  CHECK(g.unary_constraints(0, 2).speed > 0.0);
-  CHECK(g.unary_constraints(0, 2).accel > 0.0);
-  CHECK_FALSE(g.unary_feasible(0, 3));
-  CHECK(g.unary_constraints(0, 3).decel > 0.0);
+  const gnep_testing::ModelData g = make(sc);
+  CHECK(g.data.unary_feasible(0, 0));
+  CHECK(g.data.unary_constraints(0, 0).worst() <= 0.0);
+  CHECK_FALSE(g.data.unary_feasible(0, 1));
+  CHECK(g.data.unary_constraints(0, 1).road > 0.0);
+  CHECK_FALSE(g.data.unary_feasible(0, 2));
+  CHECK(g.data.unary_constraints(0, 2).speed > 0.0);
+  CHECK(g.data.unary_constraints(0, 2).accel > 0.0);
+  CHECK_FALSE(g.data.unary_feasible(0, 3));
+  CHECK(g.data.unary_constraints(0, 3).decel > 0.0);
   // A left turn taken too fast breaks the lateral acceleration limit.
   ScenarioSpec turn = paper_scenario(PaperCase::kSimultaneousCrossing, 1, 1);
   turn.agents[0].grid.explicit_strategies = {{{{0, 0, 0}}, {9.0, 2.0}}, {{{0, 0, 0}}, {3.0, 3.0}}};
-  const IntersectionGame gt = make(turn);
-  CHECK(gt.unary_constraints(0, 0).lat_accel > 0.0);
-  CHECK(gt.unary_constraints(0, 1).lat_accel <= 0.0);
+  const gnep_testing::ModelData gt = make(turn);
+  CHECK(gt.data.unary_constraints(0, 0).lat_accel > 0.0);
+  CHECK(gt.data.unary_constraints(0, 1).lat_accel <= 0.0);
 }
 
 TEST_CASE("every profile of the paper's scenarios has Q_v, Q_o and h", "[model][paper]") {
   for (PaperCase c : {PaperCase::kSimultaneousCrossing, PaperCase::kEarlyCrossing}) {
-    const IntersectionGame g = make(paper_scenario(c, 50, 50));
+    const gnep_testing::ModelData g = make(paper_scenario(c, 50, 50));
     int feasible = 0;
     for (int a = 0; a < 50; ++a)
       for (int b = 0; b < 50; ++b) {
         const Profile p{a, b};
-        const ProfileReport r = g.evaluate(p);
+        const ProfileReport r = evaluate(g.model, g.data, p);
         double ci, cj;
-        const bool pair_ok = g.pair_costs(0, 1, a, b, &ci, &cj);
-        REQUIRE(r.feasible == (pair_ok && g.unary_feasible(0, a) && g.unary_feasible(1, b)));
+        const bool pair_ok = pair_costs(g.model, g.data, 0, 1, a, b, &ci, &cj);
+        REQUIRE(r.feasible == (pair_ok && g.data.unary_feasible(0, a) && g.data.unary_feasible(1, b)));
         REQUIRE((r.worst_collision < 0.0) == pair_ok);
         REQUIRE(std::isfinite(r.cost[0]));
         REQUIRE(std::isfinite(r.cost[1]));
         if (pair_ok) {
-          REQUIRE(r.cost[0] == g.unary_cost(0, a) + ci);
-          REQUIRE(r.cost[1] == g.unary_cost(1, b) + cj);
+          REQUIRE(r.cost[0] == g.data.unary_cost(0, a) + ci);
+          REQUIRE(r.cost[1] == g.data.unary_cost(1, b) + cj);
           REQUIRE(ci >= 0.0);
           REQUIRE(cj >= 0.0);
         }
@@ -283,21 +285,21 @@ TEST_CASE("grids of every size from 1 to 256, exactly", "[model][grid]") {
           ++hit[a * built->axis_stride[0] + b * built->axis_stride[1] + c * built->axis_stride[2]];
     for (int k = 0; k < n; ++k) REQUIRE(hit[k] == 1);
   }
-  for (int n : {50, 100, 160}) CHECK(make(paper_scenario(PaperCase::kEarlyCrossing, n, n)).num_strategies(1) == n);
+  for (int n : {50, 100, 160}) CHECK(make(paper_scenario(PaperCase::kEarlyCrossing, n, n)).model.num_strategies(1) == n);
 }
 
 TEST_CASE("perspective-dependent safety zones give each agent its own interaction cost", "[model][cost]") {
   ScenarioSpec sc = passing_scenario({0.0, 0.3});
   sc.agents[1].zone.lat_margin = 0.8;  // a cautious human
   sc.agents[1].zone.long_headway = 0.9;
-  const IntersectionGame g = make(sc);
-  const PairTerms t = g.pair_terms(0, 1, 1, 1);
+  const gnep_testing::ModelData g = make(sc);
+  const PairTerms t = pair_terms(g.model, g.data, 0, 1, 1, 1);
   CHECK(t.proximity_j > t.proximity_i);
 }
 
 TEST_CASE("bad input is rejected at setup with a message naming the field", "[model][bad-input]") {
   auto expect = [](ScenarioSpec sc, Errc code, const std::string& field) {
-    auto g = IntersectionGame::create(sc);
+    auto g = GameModel::create(sc);
     REQUIRE_FALSE(g.ok());
     CHECK(g.error().code == code);
     CHECK(g.error().message.find(field) != std::string::npos);
@@ -360,24 +362,24 @@ TEST_CASE("bad input is rejected at setup with a message naming the field", "[mo
 }
 
 TEST_CASE("set_states rejects bad states and keeps the game as it was", "[model][bad-input]") {
-  IntersectionGame g = make(paper_scenario(PaperCase::kEarlyCrossing, 20, 20));
-  const double x_before = g.trajectory(0, 5).x[40];
-  AgentState st[2] = {g.state(0), g.state(1)};
+  gnep_testing::ModelData g = make(paper_scenario(PaperCase::kEarlyCrossing, 20, 20));
+  const double x_before = g.data.trajectory(0, 5).x[40];
+  AgentState st[2] = {g.data.state(0), g.data.state(1)};
   st[1].v = std::nan("");
-  CHECK(g.set_states(st, 2) == Errc::kNonFinite);
-  st[1] = g.state(1);
+  CHECK(set_states(g.model, g.data, st, 2) == Errc::kNonFinite);
+  st[1] = g.data.state(1);
   st[0].d = -4.9;
-  CHECK(g.set_states(st, 2) == Errc::kOffRoad);
-  st[0] = g.state(0);
+  CHECK(set_states(g.model, g.data, st, 2) == Errc::kOffRoad);
+  st[0] = g.data.state(0);
   st[0].v = -1.0;
-  CHECK(g.set_states(st, 2) == Errc::kOutOfRange);
-  CHECK(g.set_states(st, 1) == Errc::kInvalidArgument);
-  CHECK(g.set_states(nullptr, 2) == Errc::kInvalidArgument);
-  CHECK(g.trajectory(0, 5).x[40] == x_before);
+  CHECK(set_states(g.model, g.data, st, 2) == Errc::kOutOfRange);
+  CHECK(set_states(g.model, g.data, st, 1) == Errc::kInvalidArgument);
+  CHECK(set_states(g.model, g.data, nullptr, 2) == Errc::kInvalidArgument);
+  CHECK(g.data.trajectory(0, 5).x[40] == x_before);
   // A valid new state re-samples in place.
-  st[0] = g.state(0);
+  st[0] = g.data.state(0);
   st[0].s += 5.0;
-  CHECK(g.set_states(st, 2) == Errc::kOk);
-  CHECK(g.trajectory(0, 5).x[40] != x_before);
-  CHECK(g.state(0).s == Approx(st[0].s));
+  CHECK(set_states(g.model, g.data, st, 2) == Errc::kOk);
+  CHECK(g.data.trajectory(0, 5).x[40] != x_before);
+  CHECK(g.data.state(0).s == Approx(st[0].s));
 }

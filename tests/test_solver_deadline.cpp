@@ -3,6 +3,7 @@
 // no memo, no pruning) is within tolerance, never reports a j_exact other than the true J, and
 // lists only true equilibria. Deadlines are spread over each solve's own undisturbed duration.
 #include "solver_fixtures.hpp"
+#include "support/game_fixture.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -30,15 +31,15 @@ SolverOptions options_for(SolverKind kind, int threads) {
 // Exact J of profiles, computed once each.
 class Oracle {
  public:
-  explicit Oracle(const IntersectionGame& g) : g_(g) {}
+  explicit Oracle(const gnep_testing::ModelData& g) : g_(g) {}
   double J(const Profile& s) {
     auto it = cache_.find(s);
     if (it != cache_.end()) return it->second;
-    return cache_[s] = exact_criterion(g_, s);
+    return cache_[s] = exact_criterion(g_.model, g_.data, s);
   }
 
  private:
-  const IntersectionGame& g_;
+  const gnep_testing::ModelData& g_;
   std::map<Profile, double> cache_;
 };
 
@@ -97,10 +98,10 @@ std::vector<Case> cases() {
   return c;
 }
 
-double undisturbed_ms(Solver& s, const IntersectionGame& g, SolveResult* full) {
+double undisturbed_ms(Solver& s, const gnep_testing::ModelData& g, SolveResult* full) {
   double best = 1e300;
   for (int rep = 0; rep < 3; ++rep) {
-    *full = s.solve(g, SolveRequest{});
+    *full = s.solve(g.model, g.data, SolveRequest{});
     best = std::min(best, full->time_ms);
   }
   return best;
@@ -124,22 +125,22 @@ TEST_CASE("no false certificate under any deadline: every solver, 1 and 2 thread
     std::mt19937_64 rng(static_cast<std::uint64_t>(kind) + 1);
     std::uniform_real_distribution<double> U(0.0, 1.15);  // a few deadlines after the solve's own end
     for (const Case& c : all) {
-      auto g = IntersectionGame::create(c.spec);
+      auto g = gnep_testing::make_game(c.spec);
       REQUIRE(g.ok());
-      Oracle oracle(g.value());
+      Oracle oracle(*g);
       for (int threads : {1, 2}) {
         const SolverOptions o = options_for(kind, threads);
-        auto s = Solver::create(g.value(), o);
+        auto s = Solver::create(g->model, o);
         REQUIRE(s.ok());
         SolveResult full;
-        const double T = undisturbed_ms(s.value(), g.value(), &full);
+        const double T = undisturbed_ms(s.value(), *g, &full);
         verify(s.value(), full, o.tolerance, oracle, &t);
         for (int d = 0; d < kPerThreadCount; ++d) {
           SolveRequest req;
           req.seed = static_cast<std::uint64_t>(d) + 1;
           const auto offset = std::chrono::duration<double, std::milli>(U(rng) * T);
           req.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(offset);
-          const SolveResult r = s->solve(g.value(), req);
+          const SolveResult r = s->solve(g->model, g->data, req);
           verify(s.value(), r, o.tolerance, oracle, &t);
         }
       }
@@ -159,12 +160,12 @@ TEST_CASE("no false certificate under any work budget, and a budget's cut replay
     Tally t;
     long replays = 0, replay_mismatch = 0;
     for (const Case& c : all) {
-      auto g = IntersectionGame::create(c.spec);
+      auto g = gnep_testing::make_game(c.spec);
       REQUIRE(g.ok());
-      Oracle oracle(g.value());
-      auto s1 = Solver::create(g.value(), options_for(kind, 1));
-      auto s2 = Solver::create(g.value(), options_for(kind, 2));
-      const SolveResult full = s1->solve(g.value(), SolveRequest{});
+      Oracle oracle(*g);
+      auto s1 = Solver::create(g->model, options_for(kind, 1));
+      auto s2 = Solver::create(g->model, options_for(kind, 2));
+      const SolveResult full = s1->solve(g->model, g->data, SolveRequest{});
       REQUIRE_FALSE(full.cut_short);
       CAPTURE(c.name, to_string(full.status));
       if (full.work == 0) {  // nothing to cut: some agent has no strategy within its own limits
@@ -174,16 +175,16 @@ TEST_CASE("no false certificate under any work budget, and a budget's cut replay
       for (int b = 0; b < kBudgets; ++b) {
         SolveRequest req;
         req.work_budget = 1 + (full.work * b) / kBudgets;  // cuts spread over the whole run
-        const SolveResult r = s1->solve(g.value(), req);
+        const SolveResult r = s1->solve(g->model, g->data, req);
         verify(s1.value(), r, 1e-9, oracle, &t);
-        const SolveResult again = s1->solve(g.value(), req);  // the same cut, replayed
+        const SolveResult again = s1->solve(g->model, g->data, req);  // the same cut, replayed
         ++replays;
         const bool same = again.status == r.status && again.profile == r.profile &&
                           std::memcmp(&again.j_exact, &r.j_exact, sizeof(double)) == 0 &&
                           again.evaluations == r.evaluations && again.work == r.work &&
                           again.num_equilibria == r.num_equilibria && again.cut_short == r.cut_short;
         if (!same) ++replay_mismatch;
-        verify(s2.value(), s2->solve(g.value(), req), 1e-9, oracle, &t);  // two threads: a valid cut too
+        verify(s2.value(), s2->solve(g->model, g->data, req), 1e-9, oracle, &t);  // two threads: a valid cut too
       }
     }
     report("budgets  ", kind, t);

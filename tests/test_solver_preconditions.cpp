@@ -2,6 +2,7 @@
 // data enters and again on every cost a game returns; collecting equilibria never changes the
 // answer; no certificate where no equilibrium exists (2 to 4 players).
 #include "solver_fixtures.hpp"
+#include "support/game_fixture.hpp"
 
 #include <gnep/solver/detail/solver_impl.hpp>  // to solve a game type of the test's own
 
@@ -20,6 +21,7 @@ constexpr SolverKind kKinds[] = {SolverKind::kPso, SolverKind::kPsoPaper, Solver
 // The issue's counterexample: 2000 x 1, U_0(k) = 0.001 k, and P_0(1999, 0) = extra. With extra =
 // -10 the only GNE is (1999, 0) (J of (0, 0) is 8.001), which pruning by U cannot see.
 struct Counterexample {
+  struct Data {};  // no per-cycle data
   double extra = -10.0;  // P_0(1999, 0)
   double nan_unary_at = -1;  // >= 0: U_0 of that strategy is NaN (a feasible strategy)
   int num_agents() const noexcept { return 2; }
@@ -38,6 +40,15 @@ struct Counterexample {
     return true;
   }
 };
+// The model concept's free functions.
+double unary_cost(const Counterexample& g, const Counterexample::Data&, int i, int k) noexcept { return g.unary_cost(i, k); }
+bool unary_feasible(const Counterexample& g, const Counterexample::Data&, int i, int k) noexcept {
+  return g.unary_feasible(i, k);
+}
+bool pair_costs(const Counterexample& g, const Counterexample::Data&, int i, int j, int ki, int kj, double* ci,
+                double* cj) noexcept {
+  return g.pair_costs(i, j, ki, kj, ci, cj);
+}
 
 }  // namespace precondition_test
 
@@ -151,19 +162,19 @@ TEST_CASE("collecting equilibria never changes the returned profile, and lists o
   for (std::uint64_t seed = 0; seed < 20; ++seed) specs.push_back(fixtures::random_scenario(700 + seed, 2 + seed % 2));
   int listed_more = 0;
   for (const ScenarioSpec& sc : specs) {
-    auto g = IntersectionGame::create(sc);
+    auto g = gnep_testing::make_game(sc);
     REQUIRE(g.ok());
     for (SolverKind kind : {SolverKind::kPso, SolverKind::kPsoPaper}) {
       for (std::uint64_t seed : {1u, 9u}) {
         SolverOptions o = kind == SolverKind::kPsoPaper ? SolverOptions::paper() : SolverOptions{};
         o.kind = kind;
-        auto plain = Solver::create(g.value(), o);
+        auto plain = Solver::create(g->model, o);
         o.collect_equilibria = true;
         o.max_equilibria = 64;
-        auto collect = Solver::create(g.value(), o);
+        auto collect = Solver::create(g->model, o);
         SolveRequest req;
         req.seed = seed;
-        const SolveResult a = plain->solve(g.value(), req), b = collect->solve(g.value(), req);
+        const SolveResult a = plain->solve(g->model, g->data, req), b = collect->solve(g->model, g->data, req);
         CAPTURE(sc.name, to_string(kind), seed);
         CHECK(b.status == a.status);
         CHECK(b.profile == a.profile);
@@ -171,7 +182,7 @@ TEST_CASE("collecting equilibria never changes the returned profile, and lists o
         if (b.num_equilibria > a.num_equilibria) ++listed_more;
         bool listed = a.status != SolveStatus::kCertified;
         for (int e = 0; e < collect->num_equilibria(); ++e) {
-          CHECK(exact_criterion(g.value(), collect->equilibrium(e)) <= o.tolerance);
+          CHECK(exact_criterion(g->model, g->data, collect->equilibrium(e)) <= o.tolerance);
           listed = listed || collect->equilibrium(e) == b.profile;
         }
         CHECK(listed);
@@ -187,21 +198,21 @@ TEST_CASE("2 to 4 players: a certificate only where an equilibrium exists, and t
     for (std::uint64_t seed = 0; seed < 16; ++seed) {
       const ScenarioSpec sc = fixtures::random_scenario(900 + 100 * agents + seed, agents, seed % 2 == 1,
                                                         agents == 4 ? 4 : 8);
-      auto g = IntersectionGame::create(sc);
+      auto g = gnep_testing::make_game(sc);
       REQUIRE(g.ok());
       SolverOptions o;
       o.kind = SolverKind::kExhaustive;
       o.max_equilibria = 100000;
-      auto ex = Solver::create(g.value(), o);
-      const SolveResult e = ex->solve(g.value(), SolveRequest{});
-      for (int q = 0; q < ex->num_equilibria(); ++q) CHECK(exact_criterion(g.value(), ex->equilibrium(q)) <= o.tolerance);
+      auto ex = Solver::create(g->model, o);
+      const SolveResult e = ex->solve(g->model, g->data, SolveRequest{});
+      for (int q = 0; q < ex->num_equilibria(); ++q) CHECK(exact_criterion(g->model, g->data, ex->equilibrium(q)) <= o.tolerance);
       (e.status == SolveStatus::kCertified ? with_eq : without_eq) += 1;
       for (SolverKind kind : {SolverKind::kPso, SolverKind::kPsoPaper, SolverKind::kIbr}) {
-        const SolveResult r = solve(g.value(), kind, seed + 1);
+        const SolveResult r = solve(g->model, g->data, kind, seed + 1);
         CAPTURE(agents, seed, to_string(kind), to_string(e.status), to_string(r.status));
         if (e.status != SolveStatus::kCertified) CHECK(r.status != SolveStatus::kCertified);
-        if (r.status == SolveStatus::kCertified) CHECK(exact_criterion(g.value(), r.profile) <= o.tolerance);
-        if (std::isfinite(r.j_exact)) CHECK(r.j_exact == Approx(exact_criterion(g.value(), r.profile)).margin(1e-12));
+        if (r.status == SolveStatus::kCertified) CHECK(exact_criterion(g->model, g->data, r.profile) <= o.tolerance);
+        if (std::isfinite(r.j_exact)) CHECK(r.j_exact == Approx(exact_criterion(g->model, g->data, r.profile)).margin(1e-12));
       }
     }
   std::printf("2-4 players: %d scenarios with an equilibrium, %d without\n", with_eq, without_eq);

@@ -3,6 +3,7 @@
 // random tables (no potential, no geometry: neighbouring strategies are unrelated) no sampling
 // search can promise that, so there the rates are measured and bounded.
 #include "solver_fixtures.hpp"
+#include "support/game_fixture.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -19,12 +20,12 @@ struct Tally {
 };
 
 // Solves with exhaustive and PSO, checks what must always hold, and counts the rest.
-template <class Game>
-void compare(const Game& g, std::uint64_t seed, Tally* t) {
-  const SolveResult ex = solve(g, SolverKind::kExhaustive);
-  const SolveResult ps = solve(g, SolverKind::kPso, seed);
+template <class Model>
+void compare(const Model& m, const typename Model::Data& d, std::uint64_t seed, Tally* t) {
+  const SolveResult ex = solve(m, d, SolverKind::kExhaustive);
+  const SolveResult ps = solve(m, d, SolverKind::kPso, seed);
   CAPTURE(seed, to_string(ex.status), to_string(ps.status), ex.j_exact, ps.j_exact);
-  const double J = exact_criterion(g, ps.profile);
+  const double J = exact_criterion(m, d, ps.profile);
   if (std::isfinite(J)) REQUIRE(ps.j_exact == Approx(J).margin(1e-12));  // the reported J is true
   if (ex.status == SolveStatus::kCertified) {
     ++t->with_eq;
@@ -48,9 +49,9 @@ void compare(const Game& g, std::uint64_t seed, Tally* t) {
 TEST_CASE("PSO certifies every random intersection scenario that has an equilibrium (220 seeds)", "[solver][random]") {
   Tally t;
   for (std::uint64_t seed = 0; seed < 220; ++seed) {
-    auto g = IntersectionGame::create(fixtures::random_scenario(seed, 2, seed % 2 == 1));
+    auto g = gnep_testing::make_game(fixtures::random_scenario(seed, 2, seed % 2 == 1));
     REQUIRE(g.ok());
-    compare(g.value(), seed + 1, &t);
+    compare(g->model, g->data, seed + 1, &t);
   }
   std::printf("intersection scenarios: %d with an equilibrium, PSO certified %d; %d without; %d infeasible\n",
               t.with_eq, t.certified, t.without_eq, t.infeasible);
@@ -65,7 +66,7 @@ TEST_CASE("PSO certifies every random potential game (150 seeds)", "[solver][ran
     RandomGameSpec spec;
     spec.sizes = {{5 + static_cast<int>(seed % 23), 5 + static_cast<int>((seed * 7) % 31)}};
     spec.pair_density = 0.3 + 0.7 * static_cast<double>(seed % 5) / 4.0;
-    compare(TableGame::random(spec, seed), seed + 1, &t);
+    compare(TableGame::random(spec, seed), TableData{}, seed + 1, &t);
   }
   std::printf("potential games: %d with an equilibrium, PSO certified %d\n", t.with_eq, t.certified);
   CHECK(t.with_eq == 150);
@@ -80,7 +81,7 @@ TEST_CASE("PSO on unstructured random games without a potential (150 seeds): rat
     spec.sizes = {{5 + static_cast<int>(seed % 23), 5 + static_cast<int>((seed * 7) % 31)}};
     spec.unary_scale = 0.02 + 0.1 * static_cast<double>(seed % 3);  // interaction dominates
     spec.pair_density = 1.0;
-    compare(TableGame::random(spec, 10000 + seed), seed + 1, &t);
+    compare(TableGame::random(spec, 10000 + seed), TableData{}, seed + 1, &t);
   }
   std::printf("non-potential random games: %d with an equilibrium, PSO certified %d; %d without, PSO found the "
               "minimum epsilon in %d\n",

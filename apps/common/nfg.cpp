@@ -125,7 +125,8 @@ bool write_nfg(const TableGame& t, const NfgNames& names, std::ostream& out, Nfg
   return true;
 }
 
-bool write_nfg(const IntersectionGame& game, std::ostream& out, NfgSummary* summary, std::string* error) {
+bool write_nfg(const GameModel& game, const GameData& data, std::ostream& out, NfgSummary* summary,
+               std::string* error) {
   const int n = game.num_agents();
   long long total = 1;
   for (int i = 0; i < n; ++i) total = std::min(total * game.num_strategies(i), 1LL << 40);
@@ -133,7 +134,7 @@ bool write_nfg(const IntersectionGame& game, std::ostream& out, NfgSummary* summ
     *error = "export-nfg: needs 2.." + std::to_string(kMaxAgents) + " agents and at most 2e8 profiles in the grids";
     return false;
   }
-  Expected<TableGame> t = TableGame::from_game(game);
+  Expected<TableGame> t = TableGame::from_game(game, data);
   if (!t) {
     *error = "export-nfg: " + t.error().message;
     return false;

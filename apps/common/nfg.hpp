@@ -45,6 +45,7 @@ struct NfgNames {
 // failure (nothing is promised about what was written then).
 bool write_nfg(const TableGame& game, const NfgNames& names, std::ostream& out, NfgSummary* summary,
                std::string* error);
-bool write_nfg(const IntersectionGame& game, std::ostream& out, NfgSummary* summary, std::string* error);
+bool write_nfg(const GameModel& model, const GameData& data, std::ostream& out, NfgSummary* summary,
+               std::string* error);
 
 }  // namespace gnep::io

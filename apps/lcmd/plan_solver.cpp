@@ -13,13 +13,13 @@ namespace {
 class PsoDuelSolver final : public DuelSolver {
  public:
   explicit PsoDuelSolver(std::unique_ptr<Solver> solver) : solver_(std::move(solver)) {}
-  DuelResult solve(const IntersectionGame& game, std::uint64_t seed, MonoClock::time_point deadline,
+  DuelResult solve(const GameModel& game, const GameData& data, std::uint64_t seed, MonoClock::time_point deadline,
                    const Profile* warm_start) noexcept override {
     SolveRequest request;
     request.seed = seed;
     request.deadline = deadline;
     request.warm_start = warm_start;
-    const SolveResult r = solver_->solve(game, request);
+    const SolveResult r = solver_->solve(game, data, request);
     DuelResult out;
     switch (r.status) {
       case SolveStatus::kCertified: out.status = DuelStatus::kCertified; break;
@@ -41,7 +41,7 @@ class PsoDuelSolver final : public DuelSolver {
 };
 }  // namespace
 
-std::unique_ptr<DuelSolver> DuelSolver::create(const IntersectionGame& game, const std::string& kind, int threads,
+std::unique_ptr<DuelSolver> DuelSolver::create(const GameModel& game, const std::string& kind, int threads,
                                                std::string* error) {
   if (game.num_agents() != 2) {
     if (error != nullptr) *error = "the duel solver needs a two-agent game";
@@ -62,11 +62,11 @@ std::unique_ptr<DuelSolver> DuelSolver::create(const IntersectionGame& game, con
   return std::make_unique<PsoDuelSolver>(std::make_unique<Solver>(std::move(solver.value())));
 }
 
-int best_solo_strategy(const IntersectionGame& solo) noexcept {
+int best_solo_strategy(const GameModel& solo, const GameData& data) noexcept {
   int best = -1;
   for (int k = 0; k < solo.num_strategies(0); ++k) {
-    if (!solo.unary_feasible(0, k)) continue;
-    if (best < 0 || solo.unary_cost(0, k) < solo.unary_cost(0, best)) best = k;
+    if (!data.unary_feasible(0, k)) continue;
+    if (best < 0 || data.unary_cost(0, k) < data.unary_cost(0, best)) best = k;
   }
   return best;
 }

@@ -25,16 +25,16 @@ struct DuelResult {
 class DuelSolver {
  public:
   // Sizes everything for games shaped like `game` (2 agents; setup: allocates).
-  static std::unique_ptr<DuelSolver> create(const IntersectionGame& game, const std::string& kind, int threads,
+  static std::unique_ptr<DuelSolver> create(const GameModel& game, const std::string& kind, int threads,
                                             std::string* error);
   virtual ~DuelSolver() = default;
   // Never allocates; returns by `deadline` with the best profile found.
-  virtual DuelResult solve(const IntersectionGame& game, std::uint64_t seed, MonoClock::time_point deadline,
-                           const Profile* warm_start) noexcept = 0;
+  virtual DuelResult solve(const GameModel& game, const GameData& data, std::uint64_t seed,
+                           MonoClock::time_point deadline, const Profile* warm_start) noexcept = 0;
   virtual const char* name() const noexcept = 0;
 };
 
 // The ego's own optimum in a one-agent game: its min-cost unary-feasible strategy (-1: none).
-int best_solo_strategy(const IntersectionGame& solo) noexcept;
+int best_solo_strategy(const GameModel& solo, const GameData& data) noexcept;
 
 }  // namespace gnep::lcmd

@@ -58,9 +58,10 @@ std::unique_ptr<Planner> Planner::create(const PlannerOptions& options, std::str
   spec.horizon = options.horizon;
   spec.name = "lcmd-solo";
   spec.agents = {ego};
-  Expected<IntersectionGame> solo = IntersectionGame::create(spec);
+  Expected<GameModel> solo = GameModel::create(spec);
   if (!solo) return fail("ego-alone game: " + solo.error().message);
   p->solo_ = std::move(solo.value());
+  p->solo_data_ = p->solo_.create_data();
   // The opponent is a human: the model must not be stricter than how humans drive, or a human who
   // enters the turn faster than the Zoe would leaves the game without any feasible profile (seen:
   // 18-23 % of the closed-loop lists answered ERR_PLANNER with the Zoe's own limits). gnep-sim
@@ -71,9 +72,10 @@ std::unique_ptr<Planner> Planner::create(const PlannerOptions& options, std::str
   for (const OpponentRoute& r : p->routes_) {
     spec.name = "lcmd-duel";
     spec.agents = {ego, agent_spec(human, r.route, options.opp_strategies)};
-    Expected<IntersectionGame> duel = IntersectionGame::create(spec);
+    Expected<GameModel> duel = GameModel::create(spec);
     if (!duel) return fail("two-agent game: " + duel.error().message);
     p->duels_.push_back(std::move(duel.value()));
+    p->duel_data_.push_back(p->duels_.back().create_data());
   }
   if (!p->duels_.empty()) {
     std::string why;
@@ -83,7 +85,7 @@ std::unique_ptr<Planner> Planner::create(const PlannerOptions& options, std::str
   return p;
 }
 
-void Planner::fill(const IntersectionGame& game, int agent, int k, const InputSnapshot& in, std::int64_t id,
+void Planner::fill(const GameData& game, int agent, int k, const InputSnapshot& in, std::int64_t id,
                    PlanTrajectory& out) const noexcept {
   const TrajectoryView tv = game.trajectory(agent, k);
   const int n = std::min(tv.steps, kMaxPlanPoints);
@@ -125,23 +127,23 @@ void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, Plan
   if (choice.object < 0) {
     have_last_ = false;
     const MonoClock::time_point t0 = MonoClock::now();
-    const Errc e = solo_.set_states(&ego_state, 1);
+    const Errc e = set_states(solo_, solo_data_, &ego_state, 1);
     if (e != Errc::kOk) {
       out.code = e == Errc::kOffRoad ? Status::ERR_EGO_OFF_MAP : Status::ERR_PLANNER;
       say(out, "ego-alone game refused the ego state: %s", to_string(e));
       return;
     }
-    const int k = best_solo_strategy(solo_);
+    const int k = best_solo_strategy(solo_, solo_data_);
     out.solve_ms = std::chrono::duration<double, std::milli>(MonoClock::now() - t0).count();
     if (k < 0) {
       out.code = Status::ERR_PLANNER;
-      const UnaryConstraints& c = solo_.unary_constraints(0, 0);
+      const UnaryConstraints& c = solo_data_.unary_constraints(0, 0);
       say(out, "no feasible ego strategy (s %.2f d %.2f v %.2f a %.2f; strategy 0 excess: speed %.2f accel %.2f "
           "decel %.2f lat %.2f road %.2f)", ego_state.s, ego_state.d, ego_state.v, ego_state.a, c.speed, c.accel,
           c.decel, c.lat_accel, c.road);
       return;
     }
-    fill(solo_, 0, k, in, in.ego.id, out.ego_plan);
+    fill(solo_data_, 0, k, in, in.ego.id, out.ego_plan);
     out.has_ego_plan = true;
     out.code = Status::OK_EGO_ALONE;
     say(out, "no conflicting road user: ego alone, strategy %d", k);
@@ -149,9 +151,10 @@ void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, Plan
   }
 
   const TrackedObject& opp = in.objects[static_cast<std::size_t>(choice.object)];
-  IntersectionGame& game = duels_[static_cast<std::size_t>(choice.route)];
+  const GameModel& model = duels_[static_cast<std::size_t>(choice.route)];
+  GameData& game = duel_data_[static_cast<std::size_t>(choice.route)];
   const AgentState states[2] = {ego_state, AgentState{choice.lane.s, choice.lane.d, opp.v, opp.a}};
-  const Errc e = game.set_states(states, 2);
+  const Errc e = set_states(model, game, states, 2);
   if (e != Errc::kOk) {
     have_last_ = false;
     out.code = Status::ERR_PLANNER;
@@ -160,14 +163,14 @@ void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, Plan
   }
   const bool warm = have_last_ && last_opponent_ == opp.id && last_route_ == choice.route;
   const DuelResult r =
-      solver_->solve(game, static_cast<std::uint64_t>(in.seq) + 1u, deadline, warm ? &last_profile_ : nullptr);
+      solver_->solve(model, game, static_cast<std::uint64_t>(in.seq) + 1u, deadline, warm ? &last_profile_ : nullptr);
   out.solve_ms = r.time_ms;
   out.j_exact = r.j_exact;
   out.evaluations = r.evaluations;
   out.opponent_id = opp.id;
   const bool usable = r.status == DuelStatus::kCertified || r.status == DuelStatus::kApproximate ||
                       r.status == DuelStatus::kDeadline;
-  if (!usable || !game.evaluate(r.profile).feasible) {
+  if (!usable || !evaluate(model, game, r.profile).feasible) {
     have_last_ = false;
     out.code = Status::ERR_PLANNER;
     say(out, "no feasible profile against opponent %lld (solver status %d; ego s %.2f d %.2f v %.2f a %.2f, "

@@ -59,15 +59,17 @@ class Planner {
 
  private:
   Planner() = default;
-  void fill(const IntersectionGame& game, int agent, int k, const InputSnapshot& in, std::int64_t id,
+  void fill(const GameData& game, int agent, int k, const InputSnapshot& in, std::int64_t id,
             PlanTrajectory& out) const noexcept;
 
   PlannerOptions options_;
   Intersection map_;
   ReferencePath ego_path_;
   std::vector<OpponentRoute> routes_;
-  std::vector<IntersectionGame> duels_;  // one two-agent game per opponent route
-  IntersectionGame solo_;                // the ego alone
+  std::vector<GameModel> duels_;      // one two-agent model per opponent route
+  std::vector<GameData> duel_data_;  // ... and its workspace
+  GameModel solo_;                   // the ego alone
+  GameData solo_data_;
   std::unique_ptr<DuelSolver> solver_;
   // Warm start: the last cycle's equilibrium, valid for the same opponent on the same route.
   bool have_last_ = false;

@@ -36,7 +36,7 @@ bool parse_grid(const std::string& text, int* n, int* m) {
 }
 
 // "50x50x12" and the number of profiles (their product).
-std::string grid_text_of(const gnep::IntersectionGame& g, long long* profiles) {
+std::string grid_text_of(const gnep::GameModel& g, long long* profiles) {
   std::string text;
   *profiles = 1;
   for (int i = 0; i < g.num_agents(); ++i) {
@@ -46,18 +46,18 @@ std::string grid_text_of(const gnep::IntersectionGame& g, long long* profiles) {
   return text;
 }
 
-void describe(const gnep::IntersectionGame& g) {
+void describe(const gnep::GameModel& g, const gnep::GameData& data) {
   for (int i = 0; i < g.num_agents(); ++i) {
     const gnep::AgentSpec& a = g.agent(i);
     int feasible = 0;
-    for (int k = 0; k < g.num_strategies(i); ++k) feasible += g.unary_feasible(i, k);
+    for (int k = 0; k < g.num_strategies(i); ++k) feasible += data.unary_feasible(i, k);
     std::printf("agent %d '%s': from arm %d, %s turn, s=%.1f m v=%.2f m/s; %d strategies (%d feasible alone)\n", i,
-                a.name.c_str(), a.route.from_arm, gnep::to_string(a.route.manoeuvre), g.state(i).s, g.state(i).v,
+                a.name.c_str(), a.route.from_arm, gnep::to_string(a.route.manoeuvre), data.state(i).s, data.state(i).v,
                 g.num_strategies(i), feasible);
     for (int k = 0; k < g.num_strategies(i); ++k) {
-      const gnep::UnaryTerms& u = g.unary_terms(i, k);
+      const gnep::UnaryTerms& u = data.unary_terms(i, k);
       std::printf("  %3d %-40s U=%8.3f %s  jerk_lon=%.2f jerk_lat=%.2f time=%.2fs limit=%.2f offset=%.3f\n", k,
-                  g.grid(i).label(k).c_str(), g.unary_cost(i, k), g.unary_feasible(i, k) ? "ok " : "inf", u.jerk_lon,
+                  g.grid(i).label(k).c_str(), data.unary_cost(i, k), data.unary_feasible(i, k) ? "ok " : "inf", u.jerk_lon,
                   u.jerk_lat, u.time, u.jerk_limit, u.offset);
     }
   }
@@ -134,17 +134,18 @@ int main(int argc, char** argv) {
 
   gnep::GameCapacity cap;
   cap.max_strategies = kMaxGrid;
-  auto game = gnep::IntersectionGame::create(spec.value(), cap);
+  auto game = gnep::GameModel::create(spec.value(), cap);
   if (!game) return fail(app, kExitUsage, where + game.error().message);
+  const gnep::GameData data = game->create_data();
   if (game->num_agents() < 2)
     return fail(app, kExitUsage, where + "agents: the solvers need 2..8 agents, got " +
                                      std::to_string(game->num_agents()));
-  if (show) describe(game.value());
+  if (show) describe(*game, data);
   if (!nfg_path.empty()) {
     std::ofstream out(nfg_path);
     gnep::io::NfgSummary sum;
     std::string err;
-    if (!out || !gnep::io::write_nfg(game.value(), out, &sum, &err))
+    if (!out || !gnep::io::write_nfg(*game, data, out, &sum, &err))
       return fail(app, kExitIo, err.empty() ? nfg_path + ": cannot write" : nfg_path + ": " + err);
     if (!json_out.to_stdout()) {
       int left_out = 0;
@@ -156,7 +157,7 @@ int main(int argc, char** argv) {
   }
 
   long long profiles = 1;
-  const std::string grid_label = grid_text_of(game.value(), &profiles);
+  const std::string grid_label = grid_text_of(*game, &profiles);
   gnep::SolverOptions opt = kind == gnep::SolverKind::kPsoPaper ? gnep::SolverOptions::paper() : gnep::SolverOptions{};
   opt.kind = kind;
   opt.threads = threads;
@@ -164,14 +165,14 @@ int main(int argc, char** argv) {
     opt.max_equilibria = static_cast<int>(std::min<long long>(profiles, 1000000));
     opt.collect_equilibria = true;
   }
-  auto solver = gnep::Solver::create(game.value(), opt);
+  auto solver = gnep::Solver::create(*game, opt);
   if (!solver) return fail(app, kExitUsage, solver.error().message);
   gnep::SolveRequest req;
   req.seed = seed;
   if (deadline_ms > 0.0)
     req.deadline = gnep::Clock::now() + std::chrono::duration_cast<gnep::Clock::duration>(
                                             std::chrono::duration<double, std::milli>(deadline_ms));
-  const gnep::SolveResult r = solver->solve(game.value(), req);
+  const gnep::SolveResult r = solver->solve(*game, data, req);
 
   if (!history_path.empty()) {
     std::ostringstream h;
@@ -228,7 +229,7 @@ int main(int argc, char** argv) {
       // Every equilibrium kept, with its costs and total (* marks the returned one).
       for (int e = 0; e < solver->num_equilibria(); ++e) {
         const gnep::Profile& p = solver->equilibrium(e);
-        const gnep::ProfileReport rep = game->evaluate(p);
+        const gnep::ProfileReport rep = gnep::evaluate(*game, data, p);
         double total = 0.0;
         std::string costs, strategies;
         bool same = true;

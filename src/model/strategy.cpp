@@ -8,31 +8,6 @@ namespace gnep {
 
 const char* to_string(SpeedShape s) noexcept { return s == SpeedShape::kQuintic ? "quintic" : "quartic"; }
 
-SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double t) noexcept {
-  SpeedSample out;
-  const double T = p.t_reach;
-  if (t >= T) {
-    out.v = std::max(p.v_target, 0.0);
-    return out;
-  }
-  const double u = std::max(t, 0.0) / T, m = 1.0 - u, dv = p.v_target - v0;
-  double s0, s1, s2;  // S, dS/du, d2S/du2
-  if (p.shape == SpeedShape::kQuintic) {
-    s0 = smootherstep(u);
-    s1 = smootherstep_d1(u);
-    s2 = smootherstep_d2(u);
-  } else {  // 6u^2 - 8u^3 + 3u^4
-    s0 = u * u * (6.0 + u * (3.0 * u - 8.0));
-    s1 = 12.0 * u * m * m;
-    s2 = 12.0 * m * (1.0 - 3.0 * u);
-  }
-  out.v = v0 + dv * s0 + a0 * T * u * m * m * m;
-  out.a = dv * s1 / T + a0 * m * m * (1.0 - 4.0 * u);
-  out.j = dv * s2 / (T * T) + a0 * 6.0 * m * (2.0 * u - 1.0) / T;
-  if (out.v <= 0.0) out = SpeedSample{};  // stopped: the vehicle does not reverse
-  return out;
-}
-
 int GridSpec::size() const noexcept {
   if (!explicit_strategies.empty()) return static_cast<int>(explicit_strategies.size());
   return static_cast<int>(path_amplitudes.size() * target_speeds.size() * reach_times.size());

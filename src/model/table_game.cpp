@@ -91,16 +91,17 @@ TableGame TableGame::random(const RandomGameSpec& spec, std::uint64_t seed) {
   return g;
 }
 
-Expected<TableGame> TableGame::from_game(const IntersectionGame& game) {
-  const int n = game.num_agents();
+Expected<TableGame> TableGame::from_game(const GameModel& model, const GameData& data) {
+  const int n = model.num_agents();
+  if (!data.fits(model)) return make_error(Errc::kInvalidArgument, "from_game: the data was not made for this model");
   int sizes[kMaxAgents] = {};
-  for (int i = 0; i < n; ++i) sizes[i] = game.num_strategies(i);
+  for (int i = 0; i < n; ++i) sizes[i] = model.num_strategies(i);
   Expected<TableGame> made = create(n, sizes);
   if (!made) return made.error();
   TableGame& g = *made;
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < sizes[i]; ++k) {
-      Error e = g.set_unary(i, k, game.unary_cost(i, k), game.unary_feasible(i, k));
+      Error e = g.set_unary(i, k, data.unary_cost(i, k), data.unary_feasible(i, k));
       if (e.code != Errc::kOk) return e;
     }
   for (int i = 0; i < n; ++i)
@@ -108,7 +109,7 @@ Expected<TableGame> TableGame::from_game(const IntersectionGame& game) {
       for (int a = 0; a < sizes[i]; ++a)
         for (int b = 0; b < sizes[j]; ++b) {
           double ci = 0.0, cj = 0.0;
-          const bool ok = game.pair_costs(i, j, a, b, &ci, &cj);
+          const bool ok = gnep::pair_costs(model, data, i, j, a, b, &ci, &cj);
           if (!ok) ci = cj = 0.0;  // an infeasible pair's costs are never read
           Error e = g.set_pair(i, j, a, b, ci, cj, ok);
           if (e.code != Errc::kOk) return e;

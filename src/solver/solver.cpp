@@ -49,9 +49,9 @@ SolverOptions SolverOptions::paper() {
   return o;
 }
 
-template class BasicSolver<IntersectionGame>;
+template class BasicSolver<GameModel>;
 template class BasicSolver<TableGame>;
-template double exact_criterion<IntersectionGame>(const IntersectionGame&, const Profile&) noexcept;
-template double exact_criterion<TableGame>(const TableGame&, const Profile&) noexcept;
+template double exact_criterion<GameModel>(const GameModel&, const GameData&, const Profile&) noexcept;
+template double exact_criterion<TableGame>(const TableGame&, const TableData&, const Profile&) noexcept;
 
 }  // namespace gnep

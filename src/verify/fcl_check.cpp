@@ -75,10 +75,10 @@ FclBoxResult fcl_boxes(const OrientedBox& a, const OrientedBox& b) {
   return r;
 }
 
-FclVerdict fcl_verify_pair(const IntersectionGame& game, int i, int ki, int j, int kj) {
+FclVerdict fcl_verify_pair(const GameModel& model, const GameData& data, int i, int ki, int j, int kj) {
   FclVerdict v;
-  for (int t = 0; t < game.num_steps(); ++t) {
-    const FclBoxResult r = fcl_boxes(game.footprint(i, ki, t), game.footprint(j, kj, t));
+  for (int t = 0; t < model.num_steps(); ++t) {
+    const FclBoxResult r = fcl_boxes(footprint(model, data, i, ki, t), footprint(model, data, j, kj, t));
     if (r.collide) {
       if (v.collision_free) v.first_collision_step = t;
       v.collision_free = false;

@@ -4,6 +4,7 @@
 #include "nfg.hpp"
 
 #include "../solver_fixtures.hpp"
+#include "../support/game_fixture.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -16,14 +17,15 @@ using namespace gnep;
 namespace {
 
 template <class Game>
-bool write_case(const std::string& dir, int n, const std::string& name, const Game& game, const io::NfgNames* names) {
+bool write_case(const std::string& dir, int n, const std::string& name, const Game& game,
+                const typename Game::Data& data, const io::NfgNames* names) {
   const std::string base = dir + "/case_" + std::to_string(n);
   std::ofstream nfg(base + ".nfg");
   io::NfgSummary sum;
   std::string err;
   bool ok;
   if constexpr (std::is_same_v<Game, TableGame>) ok = io::write_nfg(game, *names, nfg, &sum, &err);
-  else ok = io::write_nfg(game, nfg, &sum, &err);
+  else ok = io::write_nfg(game, data, nfg, &sum, &err);
   if (!ok || !nfg) {
     std::fprintf(stderr, "make_cases: %s: %s\n", name.c_str(), err.c_str());
     return false;
@@ -37,7 +39,7 @@ bool write_case(const std::string& dir, int n, const std::string& name, const Ga
     std::fprintf(stderr, "make_cases: %s: %s\n", name.c_str(), solver.error().message.c_str());
     return false;
   }
-  const SolveResult r = solver->solve(game, SolveRequest{});
+  const SolveResult r = solver->solve(game, data, SolveRequest{});
   nlohmann::json eq = nlohmann::json::array();
   for (int e = 0; e < solver->num_equilibria(); ++e) {
     nlohmann::json p = nlohmann::json::array();
@@ -75,17 +77,17 @@ int main(int argc, char** argv) {
   int n = 0;
   bool ok = true;
   auto scenario = [&](const std::string& name, const ScenarioSpec& sc) {
-    auto g = IntersectionGame::create(sc);
+    auto g = gnep_testing::make_game(sc);
     if (!g) {
       std::fprintf(stderr, "make_cases: %s: %s\n", name.c_str(), g.error().message.c_str());
       ok = false;
       return;
     }
-    ok = write_case(dir, n++, name, g.value(), static_cast<const io::NfgNames*>(nullptr)) && ok;
+    ok = write_case(dir, n++, name, g->model, g->data, static_cast<const io::NfgNames*>(nullptr)) && ok;
   };
   auto table = [&](const std::string& name, const TableGame& g) {
     const io::NfgNames names = table_names(g, name);
-    ok = write_case(dir, n++, name, g, &names) && ok;
+    ok = write_case(dir, n++, name, g, TableData{}, &names) && ok;
   };
   scenario("paper-case1 20x20", paper_scenario(PaperCase::kSimultaneousCrossing, 20, 20));
   scenario("paper-case1 80x80", paper_scenario(PaperCase::kSimultaneousCrossing, 80, 80));

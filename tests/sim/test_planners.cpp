@@ -58,18 +58,19 @@ TEST_CASE("every planner's run stays on its route and reports every summary fiel
 
 TEST_CASE("exhaustive enumeration and the library's PSO agree that the chosen profile is an equilibrium") {
   const SimScenario sc = paper_case(1, GridSize::kMonteCarlo);
-  auto game = gnep::IntersectionGame::create(sc.game).value();
+  const gnep::GameModel model = gnep::GameModel::create(sc.game).value();
+  const gnep::GameData data = model.create_data();
   gnep::SolverOptions ex_opt;
   ex_opt.kind = gnep::SolverKind::kExhaustive;
-  auto ex = gnep::Solver::create(game, ex_opt).value();
-  const gnep::SolveResult r = ex.solve(game, gnep::SolveRequest{});
+  auto ex = gnep::Solver::create(model, ex_opt).value();
+  const gnep::SolveResult r = ex.solve(model, data, gnep::SolveRequest{});
   REQUIRE(r.status == gnep::SolveStatus::kCertified);
-  CHECK(gnep::exact_criterion(game, r.profile) <= 1e-9);
-  auto solver = gnep::Solver::create(game, gnep::SolverOptions{}).value();
-  const gnep::SolveResult s = solver.solve(game, gnep::SolveRequest{});
+  CHECK(gnep::exact_criterion(model, data, r.profile) <= 1e-9);
+  auto solver = gnep::Solver::create(model, gnep::SolverOptions{}).value();
+  const gnep::SolveResult s = solver.solve(model, data, gnep::SolveRequest{});
   REQUIRE(s.status == gnep::SolveStatus::kCertified);
   // Both are pure GNE of the grid; the PSO's is one of those the enumeration lists.
-  CHECK(gnep::exact_criterion(game, s.profile) <= 1e-9);
+  CHECK(gnep::exact_criterion(model, data, s.profile) <= 1e-9);
   bool listed = false;
   for (int e = 0; e < ex.num_equilibria(); ++e) listed = listed || ex.equilibrium(e) == s.profile;
   CHECK(listed);

@@ -88,7 +88,8 @@ RunRecord run_closed_loop(const SimScenario& sc, PlannerKind kind, std::uint64_t
   const int substeps = static_cast<int>(std::lround(cfg.plan_period / cfg.sim_dt));
   if (substeps < 1 || std::fabs(substeps * cfg.sim_dt - cfg.plan_period) > 1e-9)
     throw std::runtime_error("sim.plan_period must be a whole multiple of sim.sim_dt");
-  const gnep::Intersection& inter = cached_intersection(sc.game.intersection);
+  const std::shared_ptr<const gnep::GameModel> model = cached_model(sc.game);
+  const gnep::Intersection& inter = model->intersection();
   const gnep::AgentSpec& ae = sc.game.agents[0];
   const gnep::AgentSpec& ao = sc.game.agents[1];
   auto pe = inter.reference_path(ae.route), po = inter.reference_path(ao.route);

@@ -21,16 +21,18 @@ GnepPlanner::~GnepPlanner() = default;
 
 GnepPlanner::GnepPlanner(const SimScenario& sc, const ConflictIntervals& zone, GameSolverKind kind, std::uint64_t seed)
     : kind_(kind), zone_(zone), ego_vehicle_(sc.game.agents[0].vehicle), seed_(seed), deadline_ms_(sc.sim.deadline_ms) {
-  game_ = cached_game(sc.game);
-  // The cached game holds some earlier run's states: start from this scenario's.
+  model_ = cached_model(sc.game);
+  data_ = model_->create_data();
+  // The cached model was built from some earlier run's spec: start from this scenario's states.
   const gnep::AgentState init[2] = {sc.game.agents[0].initial, sc.game.agents[1].initial};
-  if (game_.set_states(init, 2) != gnep::Errc::kOk) throw std::runtime_error("scenario " + sc.name + ": bad initial states");
+  if (gnep::set_states(*model_, data_, init, 2) != gnep::Errc::kOk)
+    throw std::runtime_error("scenario " + sc.name + ": bad initial states");
   // The library's solvers: gnep's PSO, or exhaustive enumeration (every pure GNE of the grid,
   // the one of least total cost returned).
   gnep::SolverOptions opt;
   opt.kind = kind_ == GameSolverKind::kPso ? gnep::SolverKind::kPso : gnep::SolverKind::kExhaustive;
   opt.threads = 1;  // Monte Carlo runs use the cores
-  auto s = gnep::Solver::create(game_, opt);
+  auto s = gnep::Solver::create(*model_, opt);
   if (!s) throw std::runtime_error("solver: " + s.error().message);
   solver_ = std::make_unique<LibrarySolver>(LibrarySolver{std::move(s.value())});
 }
@@ -45,22 +47,22 @@ double max_offset(const gnep::Strategy& st) {
 
 // True when each agent has strategies within its own limits, so that no feasible profile means
 // every pair of them collides: a safety problem, answered by braking.
-bool interaction_infeasible_impl(const gnep::IntersectionGame& g) {
-  for (int i = 0; i < g.num_agents(); ++i) {
+bool interaction_infeasible_impl(const gnep::GameModel& m, const gnep::GameData& g) {
+  for (int i = 0; i < m.num_agents(); ++i) {
     bool any = false;
-    for (int k = 0; k < g.num_strategies(i) && !any; ++k) any = g.unary_feasible(i, k);
+    for (int k = 0; k < m.num_strategies(i) && !any; ++k) any = g.unary_feasible(i, k);
     if (!any) return false;
   }
   return true;
 }
 }  // namespace
 
-bool GnepPlanner::interaction_infeasible(const gnep::IntersectionGame& g) const noexcept {
-  return interaction_infeasible_impl(g);
+bool GnepPlanner::interaction_infeasible(const gnep::GameData& g) const noexcept {
+  return interaction_infeasible_impl(*model_, g);
 }
 
-int GnepPlanner::constant_speed_strategy(const gnep::IntersectionGame& g, double v) const noexcept {
-  const gnep::StrategyGrid& grid = g.grid(1);
+int GnepPlanner::constant_speed_strategy(const gnep::GameData& g, double v) const noexcept {
+  const gnep::StrategyGrid& grid = model_->grid(1);
   int best = 0;
   double best_err = 1e300;
   for (int k = 0; k < grid.size(); ++k) {
@@ -77,21 +79,21 @@ int GnepPlanner::constant_speed_strategy(const gnep::IntersectionGame& g, double
   return best;
 }
 
-double GnepPlanner::check_gap(const gnep::IntersectionGame& g, int k_ego, int k_opp) const noexcept {
-  const int steps = std::min(g.num_steps(), static_cast<int>(std::lround(kCheckHorizon / g.dt())) + 1);
+double GnepPlanner::check_gap(const gnep::GameData& g, int k_ego, int k_opp) const noexcept {
+  const int steps = std::min(model_->num_steps(), static_cast<int>(std::lround(kCheckHorizon / model_->dt())) + 1);
   double gap = 1e9;
   for (int t = 0; t < steps; ++t)
-    gap = std::min(gap, gnep::box_separation(g.footprint(0, k_ego, t), g.footprint(1, k_opp, t)));
+    gap = std::min(gap, gnep::box_separation(gnep::footprint(*model_, g, 0, k_ego, t), gnep::footprint(*model_, g, 1, k_opp, t)));
   return gap;
 }
 
-int GnepPlanner::goes_strategy(const gnep::IntersectionGame& g) const noexcept {
-  const int last = std::min(g.num_steps(), static_cast<int>(std::lround(kCheckHorizon / g.dt())) + 1) - 1;
+int GnepPlanner::goes_strategy(const gnep::GameData& g) const noexcept {
+  const int last = std::min(model_->num_steps(), static_cast<int>(std::lround(kCheckHorizon / model_->dt())) + 1) - 1;
   int best = -1;
   double best_progress = -1.0, best_amp = 1e300;
-  for (int k = 0; k < g.num_strategies(1); ++k) {
+  for (int k = 0; k < model_->num_strategies(1); ++k) {
     if (!g.unary_feasible(1, k)) continue;
-    const double amp = max_offset(g.grid(1).strategies[k]);
+    const double amp = max_offset(model_->grid(1).strategies[k]);
     const double progress = g.trajectory(1, k).progress[last];
     // The straightest path first, then the farthest progress.
     if (amp < best_amp - 1e-9 || (amp < best_amp + 1e-9 && progress > best_progress)) {
@@ -103,7 +105,7 @@ int GnepPlanner::goes_strategy(const gnep::IntersectionGame& g) const noexcept {
   return best;
 }
 
-GnepPlanner::Hypotheses GnepPlanner::hypotheses(const gnep::IntersectionGame& g, const PlannerInput& in) const noexcept {
+GnepPlanner::Hypotheses GnepPlanner::hypotheses(const gnep::GameData& g, const PlannerInput& in) const noexcept {
   Hypotheses h;
   h.k[h.count++] = constant_speed_strategy(g, in.opp.v);
   // A slow Opp that is not braking may start at any moment (it may be waiting at its line, or
@@ -118,7 +120,7 @@ GnepPlanner::Hypotheses GnepPlanner::hypotheses(const gnep::IntersectionGame& g,
   return h;
 }
 
-bool GnepPlanner::rests_in_zone(const gnep::IntersectionGame& g, int k_ego, double ego_s) const noexcept {
+bool GnepPlanner::rests_in_zone(const gnep::GameData& g, int k_ego, double ego_s) const noexcept {
   const gnep::TrajectoryView e = g.trajectory(0, k_ego);
   // Resting is allowed with the front kRestMargin or more before the zone (tracking overshoots).
   const double lo = occupancy_begin(zone_.self_enter, ego_vehicle_) - kRestMargin;
@@ -131,22 +133,22 @@ bool GnepPlanner::rests_in_zone(const gnep::IntersectionGame& g, int k_ego, doub
   return false;
 }
 
-double GnepPlanner::hypotheses_gap(const gnep::IntersectionGame& g, int k_ego, const Hypotheses& opp) const noexcept {
+double GnepPlanner::hypotheses_gap(const gnep::GameData& g, int k_ego, const Hypotheses& opp) const noexcept {
   double gap = 1e300;
   for (int q = 0; q < opp.count; ++q) gap = std::min(gap, check_gap(g, k_ego, opp.k[q]));
   return gap;
 }
 
-int GnepPlanner::safety_check(const gnep::IntersectionGame& g, int k_ego, int k_opp, const Hypotheses& opp,
+int GnepPlanner::safety_check(const gnep::GameData& g, int k_ego, int k_opp, const Hypotheses& opp,
                               double ego_s) const noexcept {
   if (hypotheses_gap(g, k_ego, opp) >= kCheckMargin && !rests_in_zone(g, k_ego, ego_s)) return k_ego;
   int best = -1, widest = -1;
   double best_cost = 1e300, widest_gap = -1e300;
-  for (int k = 0; k < g.num_strategies(0); ++k) {
+  for (int k = 0; k < model_->num_strategies(0); ++k) {
     if (!g.unary_feasible(0, k)) continue;
     const double hyp_gap = hypotheses_gap(g, k, opp);
     double c0 = 0.0, c1 = 0.0;
-    const bool with_eq = g.pair_costs(0, 1, k, k_opp, &c0, &c1);
+    const bool with_eq = gnep::pair_costs(*model_, g, 0, 1, k, k_opp, &c0, &c1);
     if (with_eq && hyp_gap >= kCheckMargin && !rests_in_zone(g, k, ego_s)) {
       const double q = g.unary_cost(0, k) + c0;
       if (q < best_cost) {
@@ -164,11 +166,11 @@ int GnepPlanner::safety_check(const gnep::IntersectionGame& g, int k_ego, int k_
   return best >= 0 ? best : widest;
 }
 
-void GnepPlanner::fill_plan(const gnep::IntersectionGame& game, int k_ego, int k_opp, const PlannerInput& in,
+void GnepPlanner::fill_plan(const gnep::GameData& game, int k_ego, int k_opp, const PlannerInput& in,
                             Plan* plan) const {
   plan->clear();
   const gnep::TrajectoryView e = game.trajectory(0, k_ego);
-  const gnep::ReferencePath& path = game.path(0);
+  const gnep::ReferencePath& path = model_->path(0);
   double s = in.ego_f.s;
   for (int t = 0; t < e.steps; ++t) {
     if (t > 0) s += e.progress[t] - e.progress[t - 1];  // a guess, refined by the projection
@@ -197,8 +199,8 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
   PlanResult r;
   const gnep::AgentState states[2] = {{in.ego_f.s, in.ego_f.d, in.ego.v, in.ego.a},
                                       {in.opp_f.s, in.opp_f.d, in.opp.v, in.opp.a}};
-  gnep::IntersectionGame& game = game_;
-  const gnep::Errc e = game.set_states(states, 2);
+  gnep::GameData& game = data_;
+  const gnep::Errc e = gnep::set_states(*model_, game, states, 2);
   bool ok = e == gnep::Errc::kOk;
   int k_ego = -1, k_opp = -1;
   if (!ok) {
@@ -209,7 +211,7 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
     if (deadline_ms_ > 0.0)
       req.deadline = gnep::Clock::now() + std::chrono::microseconds(static_cast<long>(deadline_ms_ * 1000.0));
     req.warm_start = have_warm_ && kind_ == GameSolverKind::kPso ? &warm_ : nullptr;
-    const gnep::SolveResult s = solver_->solver.solve(game, req);
+    const gnep::SolveResult s = solver_->solver.solve(*model_, game, req);
     r.status = gnep::to_string(s.status);
     r.j_exact = s.j_exact;
     r.evaluations = s.evaluations;
@@ -224,7 +226,7 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
     // constant-speed strategy rather than brake (braking inside the zone is what gets hit).
     const int k_cv = constant_speed_strategy(game, in.opp.v);
     double widest = -1e300;
-    for (int k = 0; k < game.num_strategies(0); ++k) {
+    for (int k = 0; k < model_->num_strategies(0); ++k) {
       if (!game.unary_feasible(0, k)) continue;
       const double gap = check_gap(game, k, k_cv);
       if (gap > widest) {
@@ -263,8 +265,8 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
     r.status = "reuse(" + r.status + ")";
   } else {  // brake on the lane centre
     have_warm_ = false;
-    const double decel = 0.75 * game.agent(0).vehicle.limits.d_max;
-    speed_plan(game.path(0), in.ego_f.s, in.ego.v, game.num_steps(), game.dt(),
+    const double decel = 0.75 * model_->agent(0).vehicle.limits.d_max;
+    speed_plan(model_->path(0), in.ego_f.s, in.ego.v, model_->num_steps(), model_->dt(),
                [decel](double, double, double) { return -decel; }, plan);
     r.status = "brake(" + r.status + ")";
   }

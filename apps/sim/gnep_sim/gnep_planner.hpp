@@ -45,34 +45,36 @@ class GnepPlanner final : public Planner {
   ~GnepPlanner() override;
   const char* name() const noexcept override { return "gnep"; }
   PlanResult plan(const PlannerInput& in, Plan* plan) override;
-  const gnep::IntersectionGame& game() const noexcept { return game_; }
+  const gnep::GameModel& model() const noexcept { return *model_; }
+  const gnep::GameData& data() const noexcept { return data_; }
 
  private:
   struct LibrarySolver;  // the library's solver (pimpl)
-  void fill_plan(const gnep::IntersectionGame& g, int k_ego, int k_opp, const PlannerInput& in, Plan* plan) const;
+  void fill_plan(const gnep::GameData& g, int k_ego, int k_opp, const PlannerInput& in, Plan* plan) const;
 
-  bool interaction_infeasible(const gnep::IntersectionGame& g) const noexcept;
+  bool interaction_infeasible(const gnep::GameData& g) const noexcept;
   // Opp's strategy nearest to keeping its current speed on the lane centre.
-  int constant_speed_strategy(const gnep::IntersectionGame& g, double v) const noexcept;
+  int constant_speed_strategy(const gnep::GameData& g, double v) const noexcept;
   // What Opp may do besides the equilibrium: keep its speed, and, when slow, start at once.
   struct Hypotheses {
     int k[2] = {-1, -1};
     int count = 0;
   };
-  Hypotheses hypotheses(const gnep::IntersectionGame& g, const PlannerInput& in) const noexcept;
+  Hypotheses hypotheses(const gnep::GameData& g, const PlannerInput& in) const noexcept;
   // Opp's feasible strategy on the straightest path that gets farthest within kCheckHorizon.
-  int goes_strategy(const gnep::IntersectionGame& g) const noexcept;
+  int goes_strategy(const gnep::GameData& g) const noexcept;
   // True when Ego's strategy comes to rest (below kRestSpeed, decelerating) with its front less
   // than kRestMargin before the conflict zone, or inside it, within the horizon.
-  bool rests_in_zone(const gnep::IntersectionGame& g, int k_ego, double ego_s) const noexcept;
+  bool rests_in_zone(const gnep::GameData& g, int k_ego, double ego_s) const noexcept;
   // Smallest footprint gap [m] of Ego's strategy to every hypothesis over kCheckHorizon.
-  double hypotheses_gap(const gnep::IntersectionGame& g, int k_ego, const Hypotheses& opp) const noexcept;
+  double hypotheses_gap(const gnep::GameData& g, int k_ego, const Hypotheses& opp) const noexcept;
   // Smallest footprint gap [m] of two strategies over the first kCheckHorizon.
-  double check_gap(const gnep::IntersectionGame& g, int k_ego, int k_opp) const noexcept;
+  double check_gap(const gnep::GameData& g, int k_ego, int k_opp) const noexcept;
   // The checked Ego strategy (k_ego if it passes), or -1 when none passes.
-  int safety_check(const gnep::IntersectionGame& g, int k_ego, int k_opp, const Hypotheses& opp, double ego_s) const noexcept;
+  int safety_check(const gnep::GameData& g, int k_ego, int k_opp, const Hypotheses& opp, double ego_s) const noexcept;
 
-  gnep::IntersectionGame game_;
+  std::shared_ptr<const gnep::GameModel> model_;  // shared by every planner of the same spec (per thread)
+  gnep::GameData data_;                            // this planner's own
   GameSolverKind kind_;
   std::unique_ptr<LibrarySolver> solver_;
   static constexpr double kCheckMargin = 1.0;   // footprint gap to each Opp hypothesis [m]

@@ -95,7 +95,7 @@ void read_ranges(const json& j, ScenarioRanges* r) {
       .bind("assertiveness", &r->assertiveness).done();
 }
 
-// Ranges of the simulation's own numbers (the game's are checked by IntersectionGame::create).
+// Ranges of the simulation's own numbers (the game's are checked by GameModel::create).
 void check_range(double x, double lo, double hi, const std::string& field) {
   if (!(x >= lo && x <= hi)) {
     char buf[160];
@@ -136,7 +136,7 @@ void validate(const SimScenario& sc) {
   // game built on a one-strategy grid (cheap), so that its messages name the field.
   gnep::ScenarioSpec game = sc.game;
   for (gnep::AgentSpec& a : game.agents) a.grid = gnep::paper_grid(1);
-  auto g = gnep::IntersectionGame::create(game);
+  auto g = gnep::GameModel::create(game);
   if (!g) {
     std::string msg = g.error().message;
     for (const auto& [from, to] : {std::pair<std::string, std::string>{"agents[0].initial", "ego"}, {"agents[1].initial", "opp"},

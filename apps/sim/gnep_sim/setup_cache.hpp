@@ -1,22 +1,22 @@
-// Per-thread caches of what is expensive to set up and the same in every Monte Carlo run of a
-// scenario (the intersection's road raster, the games' memory): runs differ only in initial
-// states and human parameters, which set_states and the human model take at run time.
+// Per-thread cache of what is expensive to set up and the same in every Monte Carlo run of a
+// scenario: the game model (its road raster, routes and grids). Runs differ only in initial
+// states and human parameters, which set_states and the human model take at run time; each user
+// of a model holds its own GameData.
 #pragma once
 
 #include <gnep/model/game.hpp>
 
+#include <memory>
 #include <string>
 
 namespace gnep_sim {
 
-// A text key of everything in the spec except the agents' initial states.
-std::string game_key(const gnep::ScenarioSpec& spec);
-std::string intersection_key(const gnep::IntersectionSpec& spec);
+// The cache key of a spec: its complete JSON form (the scenario writer, tested to round-trip
+// every field) without the agents' initial states.
+std::string model_key(const gnep::ScenarioSpec& spec);
 
-// The intersection of `spec`, built once per thread and key. Throws std::runtime_error.
-const gnep::Intersection& cached_intersection(const gnep::IntersectionSpec& spec);
-// A copy of the game of `spec` (built once per thread and key; the copy's states are the cached
-// game's, so call set_states before use). Throws std::runtime_error.
-gnep::IntersectionGame cached_game(const gnep::ScenarioSpec& spec);
+// The model of `spec`, built once per thread and key (shared, immutable). Throws
+// std::runtime_error naming the scenario when the spec is refused.
+std::shared_ptr<const gnep::GameModel> cached_model(const gnep::ScenarioSpec& spec);
 
 }  // namespace gnep_sim

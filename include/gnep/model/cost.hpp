@@ -1,10 +1,14 @@
 // The cost Q_i of agent i (Sec. III of the paper), split into what depends on its own strategy
 // alone (unary) and what each other agent adds (pairwise interaction):
 //   Q_i(s) = U_i(s_i) + sum_{j != i} P_i(s_i, s_j),  with P_i >= 0.
-// Formulas and units: docs/model.md.
+// Formulas and units: docs/model.md. The shared constraints h <= 0: gnep/model/constraints.hpp.
+// The pair kernel (both agents' P_i over two sampled trajectories): src/model/cost.cpp.
 #pragma once
 
+#include "gnep/model/vehicle.hpp"
+
 #include <algorithm>
+#include <cmath>
 
 namespace gnep {
 
@@ -37,20 +41,24 @@ struct UnaryTerms {
   double offset = 0.0;      // integral of d^2 dt [m^2 s]
 };
 
+// Adds one sample (trapezoidal weight wt [s]) of the jerks [m/s^3] and the lateral offset d [m].
+inline void add_sample(UnaryTerms& u, const VehicleLimits& lim, double wt, double j_lon, double j_lat,
+                       double d) noexcept {
+  u.jerk_lon += wt * j_lon * j_lon;
+  u.jerk_lat += wt * j_lat * j_lat;
+  const double ex_l = std::max(std::fabs(j_lon) - lim.j_lon_max, 0.0), ex_t = std::max(std::fabs(j_lat) - lim.j_lat_max, 0.0);
+  u.jerk_limit += wt * (ex_l * ex_l + ex_t * ex_t);
+  u.offset += wt * d * d;
+}
+
+// Completion time [s]: when the driven distance `progress` (T samples, dt apart from t = 0)
+// reaches goal [m], extrapolated at the final speed v_end (at least 0.5 m/s) past the horizon.
+double completion_time(const double* progress, int T, double dt, double v_end, double goal) noexcept;
+
 inline double weighted(const CostWeights& w, const UnaryTerms& u) noexcept {
   return w.jerk_lon * u.jerk_lon + w.jerk_lat * u.jerk_lat + w.time * u.time + w.jerk_limit * u.jerk_limit +
          w.offset * u.offset;
 }
-
-// Unary components of the shared constraints h <= 0 (each a worst case over the horizon).
-struct UnaryConstraints {
-  double speed = 0.0;      // max v - v_max [m/s]
-  double accel = 0.0;      // max a - a_max [m/s^2]
-  double decel = 0.0;      // max (-a) - d_max [m/s^2]
-  double lat_accel = 0.0;  // max |a_lat| - a_lat_max [m/s^2]
-  double road = 0.0;       // max over footprint corners of minus the road margin [m]
-  double worst() const noexcept { return std::max({speed, accel, decel, lat_accel, road}); }
-};
 
 // Pairwise terms of two strategies from each agent's perspective, before weighting.
 struct PairTerms {

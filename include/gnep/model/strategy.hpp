@@ -1,5 +1,6 @@
 // Strategies of one agent: a lateral-offset path relative to its reference path and a speed
-// profile; and the finite strategy grid the game is played on.
+// profile; and the finite strategy grid the game is played on. How a strategy becomes a
+// trajectory (its path and speed halves, sampled): gnep/model/trajectory.hpp.
 #pragma once
 
 #include "gnep/common.hpp"
@@ -42,12 +43,6 @@ struct Strategy {
   PathParams path;
   SpeedParams speed;
 };
-
-// Speed profile state at time t [s] from the start: speed [m/s], acceleration [m/s^2], jerk [m/s^3].
-struct SpeedSample {
-  double v = 0.0, a = 0.0, j = 0.0;
-};
-SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double t) noexcept;
 
 // A product grid over path amplitude x target speed x reach time. Path control points are
 // amplitude * path_shape. Index k = (i_amplitude * n_speeds + i_speed) * n_times + i_time.

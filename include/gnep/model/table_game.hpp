@@ -13,7 +13,11 @@
 
 namespace gnep {
 
-class IntersectionGame;
+class GameModel;
+class GameData;
+
+// A table game's per-cycle data: none (the tables are the model).
+struct TableData {};
 
 struct RandomGameSpec {
   int agents = 2;
@@ -28,12 +32,14 @@ struct RandomGameSpec {
 
 class TableGame {
  public:
+  using Data = TableData;
   TableGame() = default;
   static Expected<TableGame> create(int agents, const int* sizes);
   static TableGame random(const RandomGameSpec& spec, std::uint64_t seed);
-  // Tabulates every unary and pairwise term of an intersection game.
+  // Tabulates every unary and pairwise term of an intersection game (model at data's states).
   // Fails (naming the entry) if the game's terms break the preconditions above.
-  static Expected<TableGame> from_game(const IntersectionGame& game);
+  static Expected<TableGame> from_game(const GameModel& model, const GameData& data);
+  TableData create_data() const noexcept { return {}; }
 
   // Both refuse, naming the entry, an index out of range, i >= j, or a cost the solvers cannot
   // prune with (the table is then unchanged); Errc::kOk otherwise.
@@ -67,5 +73,12 @@ class TableGame {
   std::vector<double> pair_i_, pair_j_;
   std::vector<unsigned char> pair_ok_;
 };
+
+// The model concept's free functions (gnep/solver/solver.hpp).
+inline double unary_cost(const TableGame& t, const TableData&, int i, int k) noexcept { return t.unary_cost(i, k); }
+inline bool unary_feasible(const TableGame& t, const TableData&, int i, int k) noexcept { return t.unary_feasible(i, k); }
+inline bool pair_costs(const TableGame& t, const TableData&, int i, int j, int ki, int kj, double* ci, double* cj) noexcept {
+  return t.pair_costs(i, j, ki, kj, ci, cj);
+}
 
 }  // namespace gnep

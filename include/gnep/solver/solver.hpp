@@ -4,10 +4,13 @@
 #pragma once
 
 #include "gnep/common.hpp"
+#include "gnep/model/game.hpp"
+#include "gnep/model/table_game.hpp"
 
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <type_traits>
 
 namespace gnep {
 
@@ -89,20 +92,41 @@ struct SolveResult {
   int num_equilibria = 0;               // distinct certified equilibria found
 };
 
-// Exact J of a profile, evaluated directly (no memo): the reference for tests.
-template <class Game>
-double exact_criterion(const Game& game, const Profile& profile) noexcept;
+// The model concept. A Model provides `using Data = ...` (its per-cycle workspace), the sizes
+// num_agents(), num_strategies(i), num_axes(i), axis_size(i, d), axis_stride(i, d), optionally
+// interaction_costs_nonnegative() (true lets the solvers prune best responses by unary cost), and
+// free functions found by argument-dependent lookup, all noexcept:
+//   double unary_cost(const Model&, const Data&, int i, int k);
+//   bool unary_feasible(const Model&, const Data&, int i, int k);
+//   bool pair_costs(const Model&, const Data&, int i, int j, int ki, int kj, double* ci, double* cj);
+//     (i < j; false if the pair is infeasible). GameModel and TableGame are models.
 
-template <class Game>
+// Exact J of a profile, evaluated directly (no memo): the reference for tests.
+template <class Model>
+double exact_criterion(const Model& model, const typename Model::Data& data, const Profile& profile) noexcept;
+
+template <class Model, std::enable_if_t<std::is_empty<typename Model::Data>::value, int> = 0>
+double exact_criterion(const Model& model, const Profile& profile) noexcept {
+  return exact_criterion(model, typename Model::Data{}, profile);
+}
+
+template <class Model>
 class BasicSolver {
  public:
-  // Sizes every buffer for `game`'s agents and grids (any game of the same sizes can be solved).
-  static Expected<BasicSolver> create(const Game& game, const SolverOptions& options);
+  using Data = typename Model::Data;
+  // Sizes every buffer for `model`'s agents and grids (any model of the same sizes can be solved).
+  static Expected<BasicSolver> create(const Model& model, const SolverOptions& options);
   BasicSolver(BasicSolver&&) noexcept;
   BasicSolver& operator=(BasicSolver&&) noexcept;
   ~BasicSolver();
 
-  SolveResult solve(const Game& game, const SolveRequest& request) noexcept;
+  // One solve of the game (model, data): data as the last set_states left it.
+  SolveResult solve(const Model& model, const Data& data, const SolveRequest& request) noexcept;
+  // For models whose data is empty (TableGame).
+  template <class D = Data, std::enable_if_t<std::is_empty<D>::value, int> = 0>
+  SolveResult solve(const Model& model, const SolveRequest& request) noexcept {
+    return solve(model, D{}, request);
+  }
 
   const SolverOptions& options() const noexcept;
   // Convergence profile of the last solve, per iteration (after its certificate step): global best
@@ -125,13 +149,11 @@ class BasicSolver {
   std::unique_ptr<Impl> impl_;
 };
 
-class IntersectionGame;
-class TableGame;
-using Solver = BasicSolver<IntersectionGame>;
+using Solver = BasicSolver<GameModel>;
 
 }  // namespace gnep
 
 namespace gnep {
-extern template class BasicSolver<IntersectionGame>;
+extern template class BasicSolver<GameModel>;
 extern template class BasicSolver<TableGame>;
 }  // namespace gnep

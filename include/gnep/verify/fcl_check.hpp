@@ -29,6 +29,6 @@ struct FclVerdict {
 
 // Checks the footprints of strategies ki (agent i) and kj (agent j) at every sample with FCL
 // boxes. GST_INDEP does not allocate for shapes that are apart.
-FclVerdict fcl_verify_pair(const IntersectionGame& game, int i, int ki, int j, int kj);
+FclVerdict fcl_verify_pair(const GameModel& model, const GameData& data, int i, int ki, int j, int kj);
 
 }  // namespace gnep

@@ -4,7 +4,7 @@
 //   J(s)                  sum_i max(0, Q_i(s) - min_k Q_i(k, s_-i)), +inf if s is infeasible,
 //   J_hat(s)              the same with the min over sampled deviations S_hat_i (a lower bound).
 // Pruning is exact because every interaction cost is >= 0: Q_i(k, .) >= U_i(k). A Game declares
-// that with `interaction_costs_nonnegative()` returning true (IntersectionGame and TableGame do,
+// that with `interaction_costs_nonnegative()` returning true (GameModel and TableGame do,
 // and enforce it where data enters); a Game that does not declare it is never pruned: every best
 // response scans the whole grid. Checked again here on every cost the game returns: a NaN
 // interaction cost of a feasible pair, a negative one in a game that declared them >= 0, or a
@@ -13,6 +13,7 @@
 // (returns false) and nothing computed from it may be recorded as exact.
 #pragma once
 
+#include "gnep/solver/detail/bound_game.hpp"
 #include "gnep/solver/detail/pair_memo.hpp"
 #include "gnep/solver/detail/rng.hpp"
 #include "gnep/solver/solver.hpp"
@@ -26,18 +27,6 @@
 #include <vector>
 
 namespace gnep::detail {
-
-// Whether Game declares its interaction costs >= 0 (then, and only then, pruning is allowed).
-template <class G, class = void>
-struct declares_nonnegative : std::false_type {};
-template <class G>
-struct declares_nonnegative<G, std::void_t<decltype(std::declval<const G&>().interaction_costs_nonnegative())>>
-    : std::true_type {};
-template <class G>
-bool prunable(const G& game) noexcept {
-  if constexpr (declares_nonnegative<G>::value) return game.interaction_costs_nonnegative();
-  else return false;
-}
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 

@@ -1,12 +1,12 @@
-// The template implementation of BasicSolver<Game>. Included by src/solver/solver.cpp, which
-// pre-instantiates it for IntersectionGame and TableGame; include it to solve another Game type.
-// A Game provides: num_agents(), num_strategies(i), num_axes(i), axis_size(i, d), axis_stride(i, d),
-// unary_cost(i, k), unary_feasible(i, k) and pair_costs(i, j, ki, kj, &ci, &cj) (noexcept, i < j,
-// false if the pair is infeasible); and, to let the solvers prune, interaction_costs_nonnegative().
+// The template implementation of BasicSolver<Model>. Included by src/solver/solver.cpp, which
+// pre-instantiates it for GameModel and TableGame; include it to solve another model type (the
+// model concept: gnep/solver/solver.hpp). Internally a solve plays a detail::BoundGame, the
+// (model, data) pair it was given.
 // The rooms: criterion.hpp (Q_i, best responses, J_hat over the memo), certificate.hpp (exact J,
 // the equilibria record), pso.hpp (both PSOs as policies), ibr.hpp, exhaustive.hpp.
 #pragma once
 
+#include "gnep/solver/detail/bound_game.hpp"
 #include "gnep/solver/detail/certificate.hpp"
 #include "gnep/solver/detail/exhaustive.hpp"
 #include "gnep/solver/detail/ibr.hpp"
@@ -18,8 +18,9 @@
 
 namespace gnep {
 
-template <class Game>
-struct BasicSolver<Game>::Impl {
+template <class Model>
+struct BasicSolver<Model>::Impl {
+  using Game = detail::BoundGame<Model>;
   detail::SolverCore<Game> core;
   detail::Swarm<Game> swarm;
   detail::Enumeration enumeration;
@@ -28,8 +29,8 @@ struct BasicSolver<Game>::Impl {
   void finish(SolveResult& res, Clock::time_point start) noexcept;
 };
 
-template <class Game>
-void BasicSolver<Game>::Impl::finish(SolveResult& res, Clock::time_point start) noexcept {
+template <class Model>
+void BasicSolver<Model>::Impl::finish(SolveResult& res, Clock::time_point start) noexcept {
   auto& crit = core.crit;
   auto& record = core.record;
   res.evaluations = crit.evaluations();
@@ -63,8 +64,9 @@ void BasicSolver<Game>::Impl::finish(SolveResult& res, Clock::time_point start) 
 
 // ---- BasicSolver ------------------------------------------------------------------------------
 
-template <class Game>
-Expected<BasicSolver<Game>> BasicSolver<Game>::create(const Game& game, const SolverOptions& o) {
+template <class Model>
+Expected<BasicSolver<Model>> BasicSolver<Model>::create(const Model& model, const SolverOptions& o) {
+  const detail::BoundGame<Model> game{&model, nullptr};  // sizes only
   const int n = game.num_agents();
   if (n < 2 || n > kMaxAgents)
     return make_error(Errc::kOutOfRange, "game: the solvers take 2.." + std::to_string(kMaxAgents) + " agents");
@@ -101,11 +103,12 @@ Expected<BasicSolver<Game>> BasicSolver<Game>::create(const Game& game, const So
   return s;
 }
 
-template <class Game>
-SolveResult BasicSolver<Game>::solve(const Game& game, const SolveRequest& req) noexcept {
+template <class Model>
+SolveResult BasicSolver<Model>::solve(const Model& model, const Data& data, const SolveRequest& req) noexcept {
   const Clock::time_point start = Clock::now();
+  const detail::BoundGame<Model> game{&model, &data};  // lives until the solve returns
   Impl& m = *impl_;
-  detail::SolverCore<Game>& core = m.core;
+  auto& core = m.core;
   SolveResult res;
   res.num_agents = core.n;
   res.status = SolveStatus::kInvalidInput;
@@ -134,38 +137,39 @@ SolveResult BasicSolver<Game>::solve(const Game& game, const SolveRequest& req) 
   return res;
 }
 
-template <class Game>
-BasicSolver<Game>::BasicSolver(BasicSolver&&) noexcept = default;
-template <class Game>
-BasicSolver<Game>& BasicSolver<Game>::operator=(BasicSolver&&) noexcept = default;
-template <class Game>
-BasicSolver<Game>::~BasicSolver() = default;
+template <class Model>
+BasicSolver<Model>::BasicSolver(BasicSolver&&) noexcept = default;
+template <class Model>
+BasicSolver<Model>& BasicSolver<Model>::operator=(BasicSolver&&) noexcept = default;
+template <class Model>
+BasicSolver<Model>::~BasicSolver() = default;
 
-template <class Game>
-const SolverOptions& BasicSolver<Game>::options() const noexcept { return impl_->core.opt; }
-template <class Game>
-int BasicSolver<Game>::history_size() const noexcept { return impl_->swarm.hist_n; }
-template <class Game>
-const double* BasicSolver<Game>::history_best() const noexcept { return impl_->swarm.hist_best.data(); }
-template <class Game>
-const double* BasicSolver<Game>::history_mean() const noexcept { return impl_->swarm.hist_mean.data(); }
-template <class Game>
-const double* BasicSolver<Game>::history_exact() const noexcept { return impl_->swarm.hist_exact.data(); }
-template <class Game>
-const std::int64_t* BasicSolver<Game>::history_evaluations() const noexcept { return impl_->swarm.hist_evals.data(); }
-template <class Game>
-int BasicSolver<Game>::num_equilibria() const noexcept { return impl_->core.record.stored(); }
-template <class Game>
-const Profile& BasicSolver<Game>::equilibrium(int e) const noexcept { return impl_->core.record.eq[e]; }
-template <class Game>
-std::size_t BasicSolver<Game>::workspace_bytes() const noexcept {
+template <class Model>
+const SolverOptions& BasicSolver<Model>::options() const noexcept { return impl_->core.opt; }
+template <class Model>
+int BasicSolver<Model>::history_size() const noexcept { return impl_->swarm.hist_n; }
+template <class Model>
+const double* BasicSolver<Model>::history_best() const noexcept { return impl_->swarm.hist_best.data(); }
+template <class Model>
+const double* BasicSolver<Model>::history_mean() const noexcept { return impl_->swarm.hist_mean.data(); }
+template <class Model>
+const double* BasicSolver<Model>::history_exact() const noexcept { return impl_->swarm.hist_exact.data(); }
+template <class Model>
+const std::int64_t* BasicSolver<Model>::history_evaluations() const noexcept { return impl_->swarm.hist_evals.data(); }
+template <class Model>
+int BasicSolver<Model>::num_equilibria() const noexcept { return impl_->core.record.stored(); }
+template <class Model>
+const Profile& BasicSolver<Model>::equilibrium(int e) const noexcept { return impl_->core.record.eq[e]; }
+template <class Model>
+std::size_t BasicSolver<Model>::workspace_bytes() const noexcept {
   const Impl& m = *impl_;
   return sizeof(Impl) + m.core.crit.bytes() + m.swarm.bytes() + m.core.record.bytes() + m.enumeration.bytes();
 }
 
-template <class Game>
-double exact_criterion(const Game& game, const Profile& s) noexcept {
+template <class Model>
+double exact_criterion(const Model& model, const typename Model::Data& data, const Profile& s) noexcept {
   // Direct evaluation, no memo, no pruning: the tests' reference for J.
+  const detail::BoundGame<Model> game{&model, &data};
   const int n = game.num_agents();
   auto cost = [&](int i, int k, const Profile& p) {
     if (!game.unary_feasible(i, k)) return detail::kInf;

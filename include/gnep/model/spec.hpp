@@ -1,0 +1,54 @@
+// What a game is built from: the scenario (intersection, horizon, agents with their vehicles,
+// zones, weights and grids), each agent's state on its route, and the capacity of the memory.
+#pragma once
+
+#include "gnep/geometry/intersection.hpp"
+#include "gnep/model/cost.hpp"
+#include "gnep/model/strategy.hpp"
+#include "gnep/model/vehicle.hpp"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace gnep {
+
+// State of an agent on its route: arc length s along its reference path [m], lateral offset d
+// [m] (> 0 left), speed v [m/s] and longitudinal acceleration a [m/s^2].
+struct AgentState {
+  double s = 0.0, d = 0.0, v = 0.0, a = 0.0;
+};
+
+struct AgentSpec {
+  std::string name = "agent";
+  Route route;
+  Vehicle vehicle;
+  SafetyZone zone;       // how this agent sizes every car's safety zone (its own caution)
+  CostWeights weights;
+  GridSpec grid;
+  AgentState initial;
+  double completion_margin = 5.0;  // the manoeuvre is complete this far past the turn's end [m]
+  // Arc lengths of the path knots [m]; all 0: turn begin - 4 m, path centre, turn end + 4 m.
+  std::array<double, kPathKnots> knot_s{{0.0, 0.0, 0.0}};
+  double knot_relax = 10.0;  // distance after the last knot over which the offset returns to 0 [m]
+};
+
+struct HorizonSpec {
+  double dt = 0.1;        // [s]
+  double duration = 8.0;  // [s]; samples at t = 0, dt, ..., duration
+};
+
+struct ScenarioSpec {
+  std::string name = "scenario";
+  IntersectionSpec intersection;
+  HorizonSpec horizon;
+  std::vector<AgentSpec> agents;
+};
+
+// What a game's data is sized for (set once; set_states never exceeds it).
+struct GameCapacity {
+  int max_strategies = 256;  // per agent
+  int max_steps = 201;       // samples per trajectory
+};
+
+}  // namespace gnep

@@ -1,0 +1,37 @@
+// A strategy as a trajectory: its path half (the lateral offset d(s) from the reference path) and
+// its speed half (v(t) along the driven path), and the read-only view of a sampled trajectory.
+// How the game samples every strategy of a grid each cycle: src/model/trajectory.cpp.
+#pragma once
+
+#include "gnep/model/strategy.hpp"
+
+#include <array>
+
+namespace gnep {
+
+// Speed profile state at time t [s] from the start: speed [m/s], acceleration [m/s^2], jerk [m/s^3].
+struct SpeedSample {
+  double v = 0.0, a = 0.0, j = 0.0;
+};
+// The speed half of a strategy, from the current speed v0 [m/s] and acceleration a0 [m/s^2].
+SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double t) noexcept;
+
+// The path half: lateral offset d(s) [m] through knots (s_q, d_q), joined by septic smoothstep
+// blends so that d is C3 and the driven curvature and its slope stay continuous. Constant before
+// the first knot and after the last.
+struct OffsetCurve {
+  std::array<double, kPathKnots + 2> s{}, d{};  // knots [m]
+  int n = 0;
+  // d, d' = dd/ds and d'' at arc length x [m].
+  void eval(double x, double* d0, double* d1, double* d2) const noexcept;
+};
+
+// A read-only view of one sampled trajectory (strategy k of agent i): times [s], pose (x, y [m],
+// yaw [rad]), speed [m/s], acceleration [m/s^2], jerks [m/s^3], curvature [1/m], lateral
+// acceleration [m/s^2], driven distance [m] and lateral offset [m], `steps` samples each.
+struct TrajectoryView {
+  const double *t, *x, *y, *yaw, *v, *a, *j_lon, *kappa, *a_lat, *j_lat, *progress, *offset;
+  int steps;
+};
+
+}  // namespace gnep

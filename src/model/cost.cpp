@@ -1,0 +1,151 @@
+#include "gnep/model/cost.hpp"
+
+#include "gnep/geometry/ellipse.hpp"
+#include "gnep/model/diagnostics.hpp"
+#include "gnep/model/game.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gnep {
+
+double completion_time(const double* progress, int T, double dt, double v_end, double goal) noexcept {
+  if (goal <= 0.0) return 0.0;
+  for (int t = 1; t < T; ++t) {
+    const double p0 = progress[t - 1], p1 = progress[t];
+    if (p1 >= goal) return (t - 1) * dt + dt * (goal - p0) / std::max(p1 - p0, 1e-12);
+  }
+  const double rest = goal - progress[T - 1];
+  return (T - 1) * dt + rest / std::max(v_end, 0.5);
+}
+
+namespace {
+
+// The pair kernel: agents i < j on strategies ki, kj, step by step, the footprints' separating
+// axis gap (the shared constraint) and each perspective's contact scale mu (proximity = max of
+// phi(mu), overlap = integral of psi(mu)). kCull (the hot path): windows whose boxes are apart are
+// skipped, the footprint test only runs where the footprints' circles meet, mu only where it can
+// be below mu_cut, and the first collision ends the pair (false). Without kCull every step is
+// evaluated (min_separation, min_scale reported). kCount counts what the broad phase let through.
+template <bool kCull, bool kCount>
+bool pair_kernel(const GameModel& m, const GameData& data, int i, int j, int ki, int kj, PairTerms* out,
+                 BroadPhaseCounts* counts) noexcept {
+  const detail::TrajectoryBank& A = data.bank(i);
+  const detail::TrajectoryBank& B = data.bank(j);
+  const int T = m.num_steps(), W = m.num_windows(), KW = GameModel::kWindow;
+  const int gi = m.group(i), gj = m.group(j);
+  const bool same = gi == gj;
+  const double mci = m.group_zone(gi).mu_cut, mcj = m.group_zone(gj).mu_cut;
+  const double dt = m.dt();
+  const Vehicle& vi = m.agent(i).vehicle;
+  const Vehicle& vj = m.agent(j).vehicle;
+  const double hli = 0.5 * vi.length, hwi = 0.5 * vi.width, hlj = 0.5 * vj.length, hwj = 0.5 * vj.width;
+  const double rfp = vi.half_diagonal() + vj.half_diagonal(), rfp2 = rfp * rfp;
+  const std::size_t ai = static_cast<std::size_t>(ki) * T, bj = static_cast<std::size_t>(kj) * T;
+  const std::size_t gai = (static_cast<std::size_t>(gi) * A.strategies + ki) * T;
+  const std::size_t gbi = (static_cast<std::size_t>(gi) * B.strategies + kj) * T;
+  const std::size_t gaj = (static_cast<std::size_t>(gj) * A.strategies + ki) * T;
+  const std::size_t gbj = (static_cast<std::size_t>(gj) * B.strategies + kj) * T;
+  const double* wa = &A.window_box[static_cast<std::size_t>(ki) * W * 4];
+  const double* wb = &B.window_box[static_cast<std::size_t>(kj) * W * 4];
+  double prox_i = 0.0, ov_i = 0.0, prox_j = 0.0, ov_j = 0.0;
+  double min_sep = 1e9, min_scale = 1e9;
+  bool feasible = true;
+  for (int w = 0; w < W; ++w) {
+    const int t_end = std::min(T, (w + 1) * KW);
+    if constexpr (kCount) counts->steps += t_end - w * KW;
+    if constexpr (kCull) {
+      const double* p = wa + 4 * w;
+      const double* q = wb + 4 * w;
+      if (p[1] < q[0] || q[1] < p[0] || p[3] < q[2] || q[3] < p[2]) continue;
+    }
+    if constexpr (kCount) counts->window_steps += t_end - w * KW;
+    for (int t = w * KW; t < t_end; ++t) {
+      const double dx = B.x[bj + t] - A.x[ai + t], dy = B.y[bj + t] - A.y[ai + t];
+      const double d2 = dx * dx + dy * dy;
+      if (!kCull || d2 < rfp2) {
+        if constexpr (kCount) ++counts->box_tests;
+        const double sep = box_separation(A.x[ai + t], A.y[ai + t], A.c[ai + t], A.s[ai + t], hli, hwi, B.x[bj + t],
+                                          B.y[bj + t], B.c[bj + t], B.s[bj + t], hlj, hwj);
+        if constexpr (kCull) {
+          if (sep < 0.0) return false;
+        } else {
+          min_sep = std::min(min_sep, sep);
+          if (sep < 0.0) feasible = false;
+        }
+      }
+      const double wt = (t == 0 || t == T - 1) ? 0.5 * dt : dt;
+      if constexpr (kCull) {
+        const double ri = A.radius[gai + t] + B.radius[gbi + t];
+        if (d2 < mci * mci * ri * ri) {
+          if constexpr (kCount) ++counts->ellipse_steps;
+          const double mu = contact_scale_if_below(dx, dy, A.shape[gai + t], B.shape[gbi + t], mci);
+          prox_i = std::max(prox_i, proximity_term(mu, mci));
+          ov_i += wt * overlap_term(mu);
+        }
+        if (!same) {
+          const double rj = A.radius[gaj + t] + B.radius[gbj + t];
+          if (d2 < mcj * mcj * rj * rj) {
+            const double mu = contact_scale_if_below(dx, dy, A.shape[gaj + t], B.shape[gbj + t], mcj);
+            prox_j = std::max(prox_j, proximity_term(mu, mcj));
+            ov_j += wt * overlap_term(mu);
+          }
+        }
+      } else {
+        const double mui = contact_scale(dx, dy, A.shape[gai + t], B.shape[gbi + t]);
+        min_scale = std::min(min_scale, mui);
+        prox_i = std::max(prox_i, proximity_term(mui, mci));
+        ov_i += wt * overlap_term(mui);
+        if (!same) {
+          const double muj = contact_scale(dx, dy, A.shape[gaj + t], B.shape[gbj + t]);
+          prox_j = std::max(prox_j, proximity_term(muj, mcj));
+          ov_j += wt * overlap_term(muj);
+        }
+      }
+    }
+  }
+  if (same) {  // one zone for both: the same terms
+    prox_j = prox_i;
+    ov_j = ov_i;
+  }
+  out->feasible = feasible;
+  out->proximity_i = prox_i;
+  out->overlap_i = ov_i;
+  out->proximity_j = prox_j;
+  out->overlap_j = ov_j;
+  out->min_separation = min_sep;
+  out->min_scale = min_scale;
+  return feasible;
+}
+
+template <bool kCount>
+bool weighted_pair_costs(const GameModel& m, const GameData& data, int i, int j, int ki, int kj, double* cost_i,
+                         double* cost_j, BroadPhaseCounts* counts) noexcept {
+  PairTerms pt;
+  if (!pair_kernel<true, kCount>(m, data, i, j, ki, kj, &pt, counts)) return false;
+  const CostWeights& wi = m.agent(i).weights;
+  const CostWeights& wj = m.agent(j).weights;
+  *cost_i = wi.proximity * pt.proximity_i + wi.overlap * pt.overlap_i;
+  *cost_j = wj.proximity * pt.proximity_j + wj.overlap * pt.overlap_j;
+  return true;
+}
+
+}  // namespace
+
+bool pair_costs(const GameModel& m, const GameData& data, int i, int j, int ki, int kj, double* cost_i,
+                double* cost_j) noexcept {
+  return weighted_pair_costs<false>(m, data, i, j, ki, kj, cost_i, cost_j, nullptr);
+}
+
+bool pair_costs_counted(const GameModel& m, const GameData& data, int i, int j, int ki, int kj, double* cost_i,
+                        double* cost_j, BroadPhaseCounts* counts) noexcept {
+  return weighted_pair_costs<true>(m, data, i, j, ki, kj, cost_i, cost_j, counts);
+}
+
+PairTerms pair_terms(const GameModel& m, const GameData& data, int i, int j, int ki, int kj) noexcept {
+  PairTerms out;
+  pair_kernel<false, false>(m, data, i, j, ki, kj, &out, nullptr);
+  return out;
+}
+
+}  // namespace gnep

@@ -1,0 +1,187 @@
+#include "gnep/model/game.hpp"
+
+#include "sampling.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gnep {
+
+namespace {
+
+// Every perspective group's safety ellipse of agent i's car along row k of its bank.
+void sample_zones(const GameModel& m, int i, int k, detail::TrajectoryBank* bank) noexcept {
+  detail::TrajectoryBank& b = *bank;
+  const Vehicle& car = m.agent(i).vehicle;
+  const int T = m.num_steps(), K = b.strategies, G = m.num_groups();
+  const std::size_t base = static_cast<std::size_t>(k) * T;
+  for (int t = 0; t < T; ++t) {
+    const std::size_t q = base + t;
+    for (int gi = 0; gi < G; ++gi) {
+      const SafetyZone& z = m.group_zone(gi);
+      const double ea = z.semi_long(car, b.v[q]), eb = z.semi_lat(car, b.v[q]);
+      const std::size_t gq = (static_cast<std::size_t>(gi) * K + k) * T + t;
+      b.shape[gq] = shape_of_cs(b.c[q], b.s[q], ea, eb);
+      b.radius[gq] = std::max(ea, eb);
+    }
+  }
+}
+
+// Row k's unary terms (trapezoidal weights) and its own constraints, given the footprint's road
+// margin per step [m].
+void sample_unary(const GameModel& m, int i, int k, const double* road, detail::TrajectoryBank* bank) noexcept {
+  detail::TrajectoryBank& b = *bank;
+  const VehicleLimits& lim = m.agent(i).vehicle.limits;
+  const int T = m.num_steps();
+  const double dt = m.dt();
+  const std::size_t base = static_cast<std::size_t>(k) * T;
+  UnaryTerms terms;
+  UnaryConstraints cons = UnaryConstraints::none();
+  for (int t = 0; t < T; ++t) {
+    const std::size_t q = base + t;
+    const double wt = (t == 0 || t == T - 1) ? 0.5 * dt : dt;
+    add_sample(terms, lim, wt, b.j_lon[q], b.j_lat[q], b.offset[q]);
+    note_sample(cons, lim, b.v[q], b.a[q], b.a_lat[q], road[t]);
+  }
+  b.terms[k] = terms;
+  b.constraints[k] = cons;
+}
+
+// Row k's broad-phase window boxes, inflated by the largest reach of any perspective's zone
+// (mu_cut times its larger semi-axis) or the footprint's half diagonal.
+void sample_windows(const GameModel& m, int i, int k, detail::TrajectoryBank* bank) noexcept {
+  detail::TrajectoryBank& b = *bank;
+  const int T = m.num_steps(), K = b.strategies, G = m.num_groups(), W = m.num_windows();
+  const double r_fp = m.agent(i).vehicle.half_diagonal();
+  const std::size_t base = static_cast<std::size_t>(k) * T;
+  for (int w = 0; w < W; ++w) {
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (int t = w * GameModel::kWindow; t < std::min(T, (w + 1) * GameModel::kWindow); ++t) {
+      double r = r_fp;
+      for (int gi = 0; gi < G; ++gi)
+        r = std::max(r, m.group_zone(gi).mu_cut * b.radius[(static_cast<std::size_t>(gi) * K + k) * T + t]);
+      const std::size_t q = base + t;
+      x0 = std::min(x0, b.x[q] - r); x1 = std::max(x1, b.x[q] + r);
+      y0 = std::min(y0, b.y[q] - r); y1 = std::max(y1, b.y[q] + r);
+    }
+    double* box = &b.window_box[(static_cast<std::size_t>(k) * W + w) * 4];
+    box[0] = x0; box[1] = x1; box[2] = y0; box[3] = y1;
+  }
+}
+
+}  // namespace
+
+Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count) noexcept {
+  if (states == nullptr || count != model.num_agents() || !data.fits(model)) return Errc::kInvalidArgument;
+  for (int i = 0; i < count; ++i) {
+    const Errc e = model.check_state(i, states[i]);
+    if (e != Errc::kOk) return e;
+  }
+  const int T = model.num_steps();
+  for (int i = 0; i < count; ++i) {
+    const AgentState& st = states[i];
+    data.states_[i] = st;
+    auto& paths = data.path_tables_[i];
+    auto& speeds = data.speed_tables_[i];
+    for (int p = 0; p < static_cast<int>(paths.size()); ++p) detail::build_path_table(model, i, p, st, &paths[p]);
+    for (int q = 0; q < static_cast<int>(speeds.size()); ++q) detail::build_speed_table(model, i, q, st, &speeds[q]);
+    const StrategyGrid& grid = model.grid(i);
+    detail::TrajectoryBank& b = data.banks_[i];
+    const AgentSpec& a = model.agent(i);
+    const double goal_s = model.path(i).turn_end_s + a.completion_margin;
+    for (int k = 0; k < b.strategies; ++k) {
+      const detail::PathTable& tb = paths[grid.path_index[k]];
+      detail::sample_trajectory(model, tb, speeds[grid.speed_index[k]], k, &b, data.road_.data());
+      sample_zones(model, i, k, &b);
+      sample_unary(model, i, k, data.road_.data(), &b);
+      const std::size_t base = static_cast<std::size_t>(k) * T;
+      const double goal = detail::driven_distance(tb, goal_s - st.s, model.table_step());
+      b.terms[k].time = completion_time(&b.progress[base], T, model.dt(), b.v[base + T - 1], goal);
+      b.unary_cost[k] = weighted(a.weights, b.terms[k]);
+      b.feasible[k] = satisfied(b.constraints[k]) ? 1 : 0;
+      sample_windows(model, i, k, &b);
+    }
+  }
+  return Errc::kOk;
+}
+
+bool GameData::fits(const GameModel& model) const noexcept {
+  const int n = model.num_agents();
+  if (num_agents() != n || steps_ != model.num_steps()) return false;
+  for (int i = 0; i < n; ++i) {
+    const detail::TrajectoryBank& b = banks_[i];
+    const std::size_t kt = static_cast<std::size_t>(b.strategies) * steps_;
+    if (b.strategies != model.num_strategies(i) || b.shape.size() != kt * model.num_groups() ||
+        b.window_box.size() != static_cast<std::size_t>(b.strategies) * model.num_windows() * 4 ||
+        path_tables_[i].size() != model.grid(i).paths.size() || speed_tables_[i].size() != model.grid(i).speeds.size())
+      return false;
+    for (const detail::PathTable& pt : path_tables_[i])
+      if (pt.n != model.table_points()) return false;
+  }
+  return true;
+}
+
+TrajectoryView GameData::trajectory(int i, int k) const noexcept {
+  const detail::TrajectoryBank& b = banks_[i];
+  const std::size_t o = static_cast<std::size_t>(k) * steps_;
+  return {t_.data(), &b.x[o], &b.y[o], &b.yaw[o], &b.v[o], &b.a[o], &b.j_lon[o], &b.kappa[o], &b.a_lat[o],
+          &b.j_lat[o], &b.progress[o], &b.offset[o], steps_};
+}
+
+std::size_t GameData::memory_bytes() const noexcept {
+  std::size_t bytes = 0;
+  for (const detail::TrajectoryBank& b : banks_) {
+    bytes += 13 * b.x.size() * sizeof(double) + b.shape.size() * sizeof(EllipseShape) + b.radius.size() * sizeof(double) +
+             b.window_box.size() * sizeof(double) + b.strategies * (sizeof(double) + sizeof(UnaryTerms) +
+                                                                    sizeof(UnaryConstraints) + 1);
+  }
+  for (const auto& v : path_tables_)
+    for (const detail::PathTable& t : v) bytes += 10 * t.sigma.size() * sizeof(double);
+  return bytes;
+}
+
+ProfileReport evaluate(const GameModel& model, const GameData& data, const Profile& profile) noexcept {
+  ProfileReport r;
+  const int n = model.num_agents();
+  r.num_agents = n;
+  r.feasible = true;
+  for (int i = 0; i < n; ++i) {
+    const int k = profile[i];
+    if (k < 0 || k >= model.num_strategies(i)) {
+      r.feasible = false;
+      return r;
+    }
+    r.unary_cost[i] = data.unary_cost(i, k);
+    r.unary[i] = data.unary_terms(i, k);
+    r.constraints[i] = data.unary_constraints(i, k);
+    if (!data.unary_feasible(i, k)) r.feasible = false;
+  }
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const PairTerms pt = pair_terms(model, data, i, j, profile[i], profile[j]);
+      double ci = 0.0, cj = 0.0;
+      // Costs come from the hot-path routine so that reports match the solver to the bit.
+      if (!pair_costs(model, data, i, j, profile[i], profile[j], &ci, &cj)) r.feasible = false;
+      r.interaction_cost[i] += ci;
+      r.interaction_cost[j] += cj;
+      r.worst_collision = std::max(r.worst_collision, -pt.min_separation);
+      if (i == 0) r.min_scale = std::min(r.min_scale, pt.min_scale);
+    }
+  for (int i = 0; i < n; ++i) r.cost[i] = r.unary_cost[i] + r.interaction_cost[i];
+  return r;
+}
+
+Ellipse safety_ellipse(const GameModel& model, const GameData& data, int perspective, int i, int k, int step) noexcept {
+  const TrajectoryView tr = data.trajectory(i, k);
+  const SafetyZone& z = model.agent(perspective).zone;
+  const Vehicle& car = model.agent(i).vehicle;
+  return {tr.x[step], tr.y[step], tr.yaw[step], z.semi_long(car, tr.v[step]), z.semi_lat(car, tr.v[step])};
+}
+
+OrientedBox footprint(const GameModel& model, const GameData& data, int i, int k, int step) noexcept {
+  const TrajectoryView tr = data.trajectory(i, k);
+  const Vehicle& car = model.agent(i).vehicle;
+  return {tr.x[step], tr.y[step], tr.yaw[step], 0.5 * car.length, 0.5 * car.width};
+}
+
+}  // namespace gnep

@@ -1,0 +1,201 @@
+#include "gnep/model/trajectory.hpp"
+
+#include "sampling.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gnep {
+
+SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double t) noexcept {
+  SpeedSample out;
+  const double T = p.t_reach;
+  if (t >= T) {
+    out.v = std::max(p.v_target, 0.0);
+    return out;
+  }
+  const double u = std::max(t, 0.0) / T, m = 1.0 - u, dv = p.v_target - v0;
+  double s0, s1, s2;  // S, dS/du, d2S/du2
+  if (p.shape == SpeedShape::kQuintic) {
+    s0 = smootherstep(u);
+    s1 = smootherstep_d1(u);
+    s2 = smootherstep_d2(u);
+  } else {  // 6u^2 - 8u^3 + 3u^4
+    s0 = u * u * (6.0 + u * (3.0 * u - 8.0));
+    s1 = 12.0 * u * m * m;
+    s2 = 12.0 * m * (1.0 - 3.0 * u);
+  }
+  out.v = v0 + dv * s0 + a0 * T * u * m * m * m;
+  out.a = dv * s1 / T + a0 * m * m * (1.0 - 4.0 * u);
+  out.j = dv * s2 / (T * T) + a0 * 6.0 * m * (2.0 * u - 1.0) / T;
+  if (out.v <= 0.0) out = SpeedSample{};  // stopped: the vehicle does not reverse
+  return out;
+}
+
+void OffsetCurve::eval(double x, double* d0, double* d1, double* d2) const noexcept {
+  if (x <= s[0]) {
+    *d0 = d[0]; *d1 = 0.0; *d2 = 0.0;
+    return;
+  }
+  for (int q = 0; q + 1 < n; ++q) {
+    if (x < s[q + 1]) {
+      const double h = s[q + 1] - s[q], u = (x - s[q]) / h, dd = d[q + 1] - d[q];
+      *d0 = d[q] + dd * septic_step(u);
+      *d1 = dd * septic_step_d1(u) / h;
+      *d2 = dd * septic_step_d2(u) / (h * h);
+      return;
+    }
+  }
+  *d0 = d[n - 1]; *d1 = 0.0; *d2 = 0.0;
+}
+
+namespace detail {
+
+namespace {
+
+// The offset curve of path p from state st: knots too close ahead would force a sharp lateral
+// blend (every strategy breaking the lateral acceleration limit), so only knots at least
+// max(5 m, 1 s of travel) ahead shape the path; it returns to 0 over knot_relax after the last.
+OffsetCurve offset_curve(const AgentSpec& a, const PathParams& pp, const AgentState& st) noexcept {
+  OffsetCurve oc;
+  oc.s[0] = st.s;
+  oc.d[0] = st.d;
+  oc.n = 1;
+  const double knot_lead = std::max(5.0, st.v * 1.0);
+  for (int q = 0; q < kPathKnots; ++q) {
+    if (a.knot_s[q] > st.s + knot_lead) {
+      oc.s[oc.n] = a.knot_s[q];
+      oc.d[oc.n] = pp.offsets[q];
+      ++oc.n;
+    }
+  }
+  oc.s[oc.n] = oc.s[oc.n - 1] + a.knot_relax;
+  oc.d[oc.n] = 0.0;
+  ++oc.n;
+  return oc;
+}
+
+// Road margin [m] of a footprint (half length hl, half width hw) at (x, y) with heading (c, s).
+double footprint_road_margin(const Intersection& map, double x, double y, double c, double sn, double hl,
+                             double hw) noexcept {
+  double road = 1e9;
+  for (int corner = 0; corner < 4; ++corner) {
+    const double sl = (corner & 1) ? hl : -hl, sw = (corner & 2) ? hw : -hw;
+    road = std::min(road, map.road_margin(Vec2(x + sl * c - sw * sn, y + sl * sn + sw * c)));
+  }
+  return road;
+}
+
+}  // namespace
+
+void build_path_table(const GameModel& model, int i, int p, const AgentState& st, PathTable* table) noexcept {
+  const AgentSpec& a = model.agent(i);
+  const OffsetCurve oc = offset_curve(a, model.grid(i).paths[p], st);
+  PathTable& tb = *table;
+  const ReferencePath& ref = model.path(i);
+  const double step = model.table_step();
+  // Only as far as any strategy can drive: speeds never exceed max(v0, v_target) + a0+ t_reach.
+  double v_bound = st.v + std::max(st.a, 0.0) * 10.0;
+  for (const Strategy& strat : model.grid(i).strategies)
+    v_bound = std::max(v_bound, strat.speed.v_target + std::max(st.a, 0.0) * strat.speed.t_reach);
+  const double reach = v_bound * model.spec().horizon.duration * 1.05 + 5.0;
+  tb.used = std::min(tb.n, static_cast<int>(reach / step) + 3);
+  const double hl = 0.5 * a.vehicle.length, hw = 0.5 * a.vehicle.width;
+  double sigma = 0.0, g_prev = 1.0, yaw_prev = 0.0;
+  for (int n = 0; n < tb.used; ++n) {
+    const double s = st.s + n * step;
+    double d, d1, d2;
+    oc.eval(s, &d, &d1, &d2);
+    const PathPoint r = ref.at(s);
+    const double A = 1.0 - r.kappa * d;
+    const double g = std::sqrt(A * A + d1 * d1);
+    double yaw = r.yaw + std::atan2(d1, A);
+    if (n > 0) yaw = yaw_prev + wrap_angle(yaw - yaw_prev);
+    yaw_prev = yaw;
+    if (n > 0) sigma += 0.5 * (g + g_prev) * step;
+    g_prev = g;
+    tb.sigma[n] = sigma;
+    tb.x[n] = r.x - d * std::sin(r.yaw);
+    tb.y[n] = r.y + d * std::cos(r.yaw);
+    tb.yaw[n] = yaw;
+    tb.kappa[n] = (A * (r.kappa * A + d2) - d1 * (-r.dkappa * d - 2.0 * r.kappa * d1)) / (g * g * g);
+    tb.d[n] = d;
+    const double c = std::cos(yaw), sn = std::sin(yaw);
+    tb.c[n] = c;
+    tb.s[n] = sn;
+    // Past the end of its route the map says nothing: no road constraint there.
+    tb.road[n] = s > ref.length() ? 1e9 : footprint_road_margin(model.intersection(), tb.x[n], tb.y[n], c, sn, hl, hw);
+  }
+  for (int n = 0; n < tb.used; ++n) {
+    const int lo = std::max(n - 1, 0), hi = std::min(n + 1, tb.used - 1);
+    const double dsig = tb.sigma[hi] - tb.sigma[lo];
+    tb.dkappa[n] = dsig > 0.0 ? (tb.kappa[hi] - tb.kappa[lo]) / dsig : 0.0;
+  }
+}
+
+void build_speed_table(const GameModel& model, int i, int q, const AgentState& st, SpeedTable* table) noexcept {
+  const SpeedParams& sp = model.grid(i).speeds[q];
+  SpeedTable& tb = *table;
+  const double dt = model.dt();
+  const double* t_ = model.times();
+  double sigma = 0.0;
+  for (int t = 0; t < model.num_steps(); ++t) {
+    const SpeedSample s = speed_at(sp, st.v, st.a, t_[t]);
+    if (t > 0) {  // Simpson's rule over [t-1, t]
+      const double vm = speed_at(sp, st.v, st.a, t_[t] - 0.5 * dt).v;
+      sigma += dt * (tb.v[t - 1] + 4.0 * vm + s.v) / 6.0;
+    }
+    tb.v[t] = s.v;
+    tb.a[t] = s.a;
+    tb.j[t] = s.j;
+    tb.progress[t] = sigma;
+  }
+}
+
+void sample_trajectory(const GameModel& model, const PathTable& tb, const SpeedTable& spd, int k, TrajectoryBank* bank,
+                       double* road_out) noexcept {
+  TrajectoryBank& b = *bank;
+  const int T = model.num_steps();
+  const std::size_t base = static_cast<std::size_t>(k) * T;
+  int j = 0;  // walking index into the path table
+  for (int t = 0; t < T; ++t) {
+    const SpeedSample sp{spd.v[t], spd.a[t], spd.j[t]};
+    const double sigma = spd.progress[t];
+    while (j + 2 < tb.used && tb.sigma[j + 1] <= sigma) ++j;
+    double x, y, yaw, c, s, kappa, dkappa, d, road;
+    const double span = tb.sigma[j + 1] - tb.sigma[j];
+    const double w = span > 0.0 ? (sigma - tb.sigma[j]) / span : 0.0;
+    if (w <= 1.0) {
+      auto lerp = [&](const std::vector<double>& v) { return v[j] + w * (v[j + 1] - v[j]); };
+      x = lerp(tb.x); y = lerp(tb.y); yaw = lerp(tb.yaw); c = lerp(tb.c); s = lerp(tb.s);
+      kappa = lerp(tb.kappa); dkappa = lerp(tb.dkappa); d = lerp(tb.d);
+      road = std::min(tb.road[j], tb.road[j + 1]);
+    } else {  // past the table: straight along the last heading
+      const int e = tb.used - 1;
+      const double extra = sigma - tb.sigma[e];
+      yaw = tb.yaw[e]; c = tb.c[e]; s = tb.s[e];
+      x = tb.x[e] + extra * c;
+      y = tb.y[e] + extra * s;
+      kappa = 0.0; dkappa = 0.0; d = tb.d[e];
+      road = 1e9;  // beyond the table, i.e. beyond the route's end
+    }
+    const std::size_t q = base + t;
+    b.x[q] = x; b.y[q] = y; b.yaw[q] = yaw; b.c[q] = c; b.s[q] = s;
+    b.v[q] = sp.v; b.a[q] = sp.a; b.j_lon[q] = sp.j; b.kappa[q] = kappa;
+    b.a_lat[q] = sp.v * sp.v * kappa;                                         // [m/s^2]
+    b.j_lat[q] = 2.0 * sp.v * sp.a * kappa + sp.v * sp.v * sp.v * dkappa;     // d/dt (v^2 kappa) [m/s^3]
+    b.progress[q] = sigma; b.offset[q] = d;
+    road_out[t] = road;
+  }
+}
+
+double driven_distance(const PathTable& tb, double ds, double table_step) noexcept {
+  const double f = ds / table_step;
+  if (f <= 0.0) return 0.0;
+  if (f >= tb.used - 1) return tb.sigma[tb.used - 1] + (f - (tb.used - 1)) * table_step;
+  const int fi = static_cast<int>(f);
+  return tb.sigma[fi] + (f - fi) * (tb.sigma[fi + 1] - tb.sigma[fi]);
+}
+
+}  // namespace detail
+}  // namespace gnep
