@@ -23,6 +23,7 @@ gnep_test(test_io test_io.cpp)
 # The README's example, compiled, run, and compared with the README's text.
 add_executable(example_quickstart ${PROJECT_SOURCE_DIR}/docs/examples/quickstart.cpp)
 target_link_libraries(example_quickstart PRIVATE gnep::gnep gnep_internal_options)
+add_test(NAME architecture_layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_layers_test.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME readme_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_example_test.sh ${PROJECT_SOURCE_DIR}
          $<TARGET_FILE:example_quickstart>)
 

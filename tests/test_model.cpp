@@ -383,3 +383,60 @@ TEST_CASE("set_states rejects bad states and keeps the game as it was", "[model]
   CHECK(g.data.trajectory(0, 5).x[40] != x_before);
   CHECK(g.data.state(0).s == Approx(st[0].s));
 }
+
+TEST_CASE("one model serves many workspaces: each data is what a fresh game at its states would be", "[model][data]") {
+  const GameModel model = GameModel::create(paper_scenario(PaperCase::kSimultaneousCrossing, 24, 30)).value();
+  GameData a = model.create_data(), b = model.create_data();
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (int round = 0; round < 20; ++round) {
+    AgentState sa[2] = {model.agent(0).initial, model.agent(1).initial}, sb[2] = {sa[0], sa[1]};
+    for (AgentState* st : {&sa[0], &sa[1], &sb[0], &sb[1]}) {
+      st->s += 10.0 * U(rng);
+      st->v = 1.0 + 8.0 * U(rng);
+      st->a = -1.0 + 2.0 * U(rng);
+    }
+    REQUIRE(set_states(model, a, sa, 2) == Errc::kOk);
+    REQUIRE(set_states(model, b, sb, 2) == Errc::kOk);
+    // The reference: a model built with b's states as its initial ones, and its own data.
+    ScenarioSpec spec = model.spec();
+    spec.agents[0].initial = sb[0];
+    spec.agents[1].initial = sb[1];
+    const gnep_testing::ModelData ref = make(spec);
+    CHECK(b.state(1).v == sb[1].v);
+    CHECK(a.state(1).v == sa[1].v);  // a was not touched by b's cycle
+    for (int i = 0; i < 2; ++i)
+      for (int k = 0; k < model.num_strategies(i); k += 7) {
+        const TrajectoryView x = b.trajectory(i, k), y = ref.data.trajectory(i, k);
+        for (int t = 0; t < x.steps; t += 10) REQUIRE((x.x[t] == y.x[t] && x.v[t] == y.v[t] && x.kappa[t] == y.kappa[t]));
+        REQUIRE(b.unary_cost(i, k) == ref.data.unary_cost(i, k));
+      }
+    double c0, c1, r0, r1;
+    for (int k = 0; k < 24; k += 5) {
+      const bool ok = pair_costs(model, b, 0, 1, k, 29 - k, &c0, &c1);
+      REQUIRE(ok == pair_costs(ref.model, ref.data, 0, 1, k, 29 - k, &r0, &r1));
+      if (ok) REQUIRE((c0 == r0 && c1 == r1));
+    }
+  }
+  // A copy is an independent workspace.
+  GameData c = a;
+  AgentState moved[2] = {a.state(0), a.state(1)};
+  moved[0].s += 1.0;
+  REQUIRE(set_states(model, c, moved, 2) == Errc::kOk);
+  CHECK(c.trajectory(0, 0).x[0] != a.trajectory(0, 0).x[0]);
+}
+
+TEST_CASE("a workspace made for another model is refused, not read out of bounds", "[model][data][bad-input]") {
+  const GameModel small = GameModel::create(paper_scenario(PaperCase::kEarlyCrossing, 20, 20)).value();
+  const GameModel big = GameModel::create(paper_scenario(PaperCase::kEarlyCrossing, 30, 20)).value();
+  GameData data = small.create_data();
+  CHECK(data.fits(small));
+  CHECK_FALSE(data.fits(big));
+  const AgentState st[2] = {data.state(0), data.state(1)};
+  CHECK(set_states(big, data, st, 2) == Errc::kInvalidArgument);
+  CHECK_FALSE(evaluate(big, data, Profile{25, 3}).feasible);
+  auto table = TableGame::from_game(big, data);
+  REQUIRE_FALSE(table.ok());
+  CHECK(table.error().code == Errc::kInvalidArgument);
+  CHECK_FALSE(GameData{}.fits(small));  // an empty workspace fits nothing
+}

@@ -337,3 +337,54 @@ TEST_CASE("iterated best response certifies potential games", "[solver][ibr]") {
     if (ibr.status == SolveStatus::kCertified) CHECK(exact_criterion(g, ibr.profile) == 0.0);
   }
 }
+
+TEST_CASE("one model, a workspace and a solver per thread: concurrent solves equal sequential ones", "[solver][data]") {
+  const GameModel model = GameModel::create(paper_scenario(PaperCase::kSimultaneousCrossing, 60, 60)).value();
+  constexpr int kThreads = 2, kCycles = 12;
+  auto states_of = [&](int thread, int cycle) {
+    AgentState st[2] = {model.agent(0).initial, model.agent(1).initial};
+    st[0].s += 0.4 * cycle + 0.1 * thread;
+    st[1].s += 0.5 * cycle;
+    return std::array<AgentState, 2>{st[0], st[1]};
+  };
+  auto run = [&](int thread, std::vector<SolveResult>* out) {
+    GameData data = model.create_data();
+    SolverOptions o;
+    o.threads = 1;
+    auto solver = Solver::create(model, o);
+    for (int c = 0; c < kCycles; ++c) {
+      const auto st = states_of(thread, c);
+      if (set_states(model, data, st.data(), 2) != Errc::kOk) return;
+      SolveRequest req;
+      req.seed = static_cast<std::uint64_t>(c + 1);
+      out->push_back(solver->solve(model, data, req));
+    }
+  };
+  std::vector<SolveResult> seq[kThreads], par[kThreads];
+  for (int t = 0; t < kThreads; ++t) run(t, &seq[t]);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < kThreads; ++t) pool.emplace_back(run, t, &par[t]);
+  for (std::thread& th : pool) th.join();
+  for (int t = 0; t < kThreads; ++t) {
+    REQUIRE(par[t].size() == static_cast<std::size_t>(kCycles));
+    REQUIRE(seq[t].size() == par[t].size());
+    for (int c = 0; c < kCycles; ++c) {
+      CAPTURE(t, c);
+      CHECK(par[t][c].status == seq[t][c].status);
+      CHECK(par[t][c].profile == seq[t][c].profile);
+      CHECK(par[t][c].j_exact == seq[t][c].j_exact);
+      CHECK(par[t][c].evaluations == seq[t][c].evaluations);
+    }
+  }
+}
+
+TEST_CASE("a solve with a workspace of another model is invalid input", "[solver][data][bad-input]") {
+  const GameModel a = GameModel::create(paper_scenario(PaperCase::kEarlyCrossing, 20, 20)).value();
+  const GameModel b = GameModel::create(paper_scenario(PaperCase::kEarlyCrossing, 30, 20)).value();
+  const GameData data_b = b.create_data();
+  auto s = Solver::create(a, SolverOptions{});
+  REQUIRE(s.ok());
+  CHECK(s->solve(a, data_b, SolveRequest{}).status == SolveStatus::kInvalidInput);
+  CHECK(s->solve(a, GameData{}, SolveRequest{}).status == SolveStatus::kInvalidInput);
+  CHECK(s->solve(a, a.create_data(), SolveRequest{}).status == SolveStatus::kCertified);
+}

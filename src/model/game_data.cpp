@@ -144,7 +144,8 @@ ProfileReport evaluate(const GameModel& model, const GameData& data, const Profi
   ProfileReport r;
   const int n = model.num_agents();
   r.num_agents = n;
-  r.feasible = true;
+  r.feasible = data.fits(model);
+  if (!r.feasible) return r;
   for (int i = 0; i < n; ++i) {
     const int k = profile[i];
     if (k < 0 || k >= model.num_strategies(i)) {

@@ -1,7 +1,7 @@
 #include "gnep/model/table_game.hpp"
 
 #include "gnep/model/game.hpp"
-#include "gnep/solver/detail/rng.hpp"
+#include "gnep/rng.hpp"
 
 #include <cmath>
 #include <string>

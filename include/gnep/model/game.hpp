@@ -20,6 +20,7 @@ Errc set_states(const GameModel& model, GameData& data, const AgentState* states
 
 // Hot path: weighted interaction costs P_i(ki, kj) and P_j(kj, ki) (i < j); false if the
 // footprints collide (the pair is infeasible; costs then undefined). No allocation, thread-safe.
+// Precondition (not checked here: the solver checks it once per solve): data.fits(model).
 bool pair_costs(const GameModel& model, const GameData& data, int i, int j, int ki, int kj, double* cost_i,
                 double* cost_j) noexcept;
 // The same pair with its raw terms, every step evaluated (no culling): for reports and tests.
@@ -42,7 +43,8 @@ struct ProfileReport {
   double worst_collision = -1e9;  // max over pairs of -min footprint separation [m]; <= 0 ok
   double min_scale = 1e9;         // smallest contact scale over pairs (agent 0's perspective)
 };
-// Q_i, terms and constraints of a whole profile (costs bit-identical to pair_costs).
+// Q_i, terms and constraints of a whole profile (costs bit-identical to pair_costs); infeasible
+// if a strategy index is out of range or data was not made for model.
 ProfileReport evaluate(const GameModel& model, const GameData& data, const Profile& profile) noexcept;
 
 // Agent i's car at `step` of strategy k: its safety ellipse as agent `perspective` sizes it, and

@@ -120,7 +120,8 @@ class BasicSolver {
   BasicSolver& operator=(BasicSolver&&) noexcept;
   ~BasicSolver();
 
-  // One solve of the game (model, data): data as the last set_states left it.
+  // One solve of the game (model, data): data as the last set_states left it. kInvalidInput if
+  // the model's sizes differ from create()'s or data was not made for them (data.fits(model)).
   SolveResult solve(const Model& model, const Data& data, const SolveRequest& request) noexcept;
   // For models whose data is empty (TableGame).
   template <class D = Data, std::enable_if_t<std::is_empty<D>::value, int> = 0>

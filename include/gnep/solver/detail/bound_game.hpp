@@ -21,6 +21,19 @@ bool prunable(const G& model) noexcept {
   else return false;
 }
 
+// Whether data was made for model's sizes: data.fits(model) where the data type declares it
+// (GameData does), else true (the model's sizes are all a solve reads).
+template <class D, class M, class = void>
+struct declares_fits : std::false_type {};
+template <class D, class M>
+struct declares_fits<D, M, std::void_t<decltype(std::declval<const D&>().fits(std::declval<const M&>()))>>
+    : std::true_type {};
+template <class M, class D>
+bool data_fits(const M& model, const D& data) noexcept {
+  if constexpr (declares_fits<D, M>::value) return data.fits(model);
+  else return true;
+}
+
 // The model's free functions, called from outside BoundGame's scope (its members share their names).
 template <class M, class D>
 double call_unary_cost(const M& m, const D& d, int i, int k) noexcept { return unary_cost(m, d, i, k); }

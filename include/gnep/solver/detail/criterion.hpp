@@ -15,7 +15,7 @@
 
 #include "gnep/solver/detail/bound_game.hpp"
 #include "gnep/solver/detail/pair_memo.hpp"
-#include "gnep/solver/detail/rng.hpp"
+#include "gnep/rng.hpp"
 #include "gnep/solver/solver.hpp"
 
 #include <algorithm>

@@ -6,7 +6,7 @@
 #pragma once
 
 #include "gnep/solver/detail/certificate.hpp"
-#include "gnep/solver/detail/rng.hpp"
+#include "gnep/rng.hpp"
 
 #include <cmath>
 #include <vector>

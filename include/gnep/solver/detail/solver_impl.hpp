@@ -116,7 +116,7 @@ SolveResult BasicSolver<Model>::solve(const Model& model, const Data& data, cons
   res.j_hat = detail::kInf;
   m.swarm.hist_n = 0;
   core.record.reset();
-  bool ok = game.num_agents() == core.n;
+  bool ok = game.num_agents() == core.n && detail::data_fits(model, data);
   for (int i = 0; ok && i < core.n; ++i) ok = game.num_strategies(i) == core.K[i];
   if (ok && req.warm_start != nullptr)
     for (int i = 0; i < core.n; ++i) ok = ok && (*req.warm_start)[i] >= 0 && (*req.warm_start)[i] < core.K[i];

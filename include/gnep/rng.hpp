@@ -1,5 +1,6 @@
 // xoshiro256** (Blackman & Vigna): small, fast, and the same stream on every platform, so that
-// results are bit-identical across runs, thread counts and machines.
+// results are bit-identical across runs, thread counts and machines. Used by the solvers and by
+// the random test games (TableGame::random).
 #pragma once
 
 #include <cstdint>
