@@ -21,12 +21,33 @@ double completion_time(const double* progress, int T, double dt, double v_end, d
 
 namespace {
 
+// One perspective's zone terms at one step: the contact scale mu of the two zones (shapes A, B;
+// r_sum the sum of their larger semi-axes) folded into proximity = max phi(mu) and overlap +=
+// wt psi(mu). kCull: mu only where the zones' circles (scaled by mu_cut) meet, and only if below
+// mu_cut; otherwise always, and the smallest mu is kept.
+template <bool kCull>
+inline void zone_step(double dx, double dy, double d2, const EllipseShape& A, const EllipseShape& B, double r_sum,
+                      double mu_cut, double wt, double* prox, double* overlap, double* min_scale,
+                      long long* evaluated) noexcept {
+  double mu;
+  if constexpr (kCull) {
+    if (!(d2 < mu_cut * mu_cut * r_sum * r_sum)) return;
+    if (evaluated != nullptr) ++*evaluated;
+    mu = contact_scale_if_below(dx, dy, A, B, mu_cut);
+  } else {
+    mu = contact_scale(dx, dy, A, B);
+    *min_scale = std::min(*min_scale, mu);
+  }
+  *prox = std::max(*prox, proximity_term(mu, mu_cut));
+  *overlap += wt * overlap_term(mu);
+}
+
 // The pair kernel: agents i < j on strategies ki, kj, step by step, the footprints' separating
-// axis gap (the shared constraint) and each perspective's contact scale mu (proximity = max of
-// phi(mu), overlap = integral of psi(mu)). kCull (the hot path): windows whose boxes are apart are
-// skipped, the footprint test only runs where the footprints' circles meet, mu only where it can
-// be below mu_cut, and the first collision ends the pair (false). Without kCull every step is
-// evaluated (min_separation, min_scale reported). kCount counts what the broad phase let through.
+// axis gap (the shared constraint) and each perspective's zone terms. kCull (the hot path):
+// windows whose boxes are apart are skipped, the footprint test only runs where the footprints'
+// circles meet, mu only where it can be below mu_cut, and the first collision ends the pair
+// (false). Without kCull every step is evaluated (min_separation, min_scale reported). kCount
+// counts what the broad phase let through. One loop for both, so the two cannot drift apart.
 template <bool kCull, bool kCount>
 bool pair_kernel(const GameModel& m, const GameData& data, int i, int j, int ki, int kj, PairTerms* out,
                  BroadPhaseCounts* counts) noexcept {
@@ -48,15 +69,14 @@ bool pair_kernel(const GameModel& m, const GameData& data, int i, int j, int ki,
   const std::size_t gbj = (static_cast<std::size_t>(gj) * B.strategies + kj) * T;
   const double* wa = &A.window_box[static_cast<std::size_t>(ki) * W * 4];
   const double* wb = &B.window_box[static_cast<std::size_t>(kj) * W * 4];
-  double prox_i = 0.0, ov_i = 0.0, prox_j = 0.0, ov_j = 0.0;
-  double min_sep = 1e9, min_scale = 1e9;
+  long long* ellipse_count = kCount ? &counts->ellipse_steps : nullptr;
+  double prox_i = 0.0, ov_i = 0.0, prox_j = 0.0, ov_j = 0.0, min_sep = 1e9, min_scale = 1e9, unused = 1e9;
   bool feasible = true;
   for (int w = 0; w < W; ++w) {
     const int t_end = std::min(T, (w + 1) * KW);
     if constexpr (kCount) counts->steps += t_end - w * KW;
     if constexpr (kCull) {
-      const double* p = wa + 4 * w;
-      const double* q = wb + 4 * w;
+      const double *p = wa + 4 * w, *q = wb + 4 * w;
       if (p[1] < q[0] || q[1] < p[0] || p[3] < q[2] || q[3] < p[2]) continue;
     }
     if constexpr (kCount) counts->window_steps += t_end - w * KW;
@@ -67,54 +87,23 @@ bool pair_kernel(const GameModel& m, const GameData& data, int i, int j, int ki,
         if constexpr (kCount) ++counts->box_tests;
         const double sep = box_separation(A.x[ai + t], A.y[ai + t], A.c[ai + t], A.s[ai + t], hli, hwi, B.x[bj + t],
                                           B.y[bj + t], B.c[bj + t], B.s[bj + t], hlj, hwj);
-        if constexpr (kCull) {
-          if (sep < 0.0) return false;
-        } else {
-          min_sep = std::min(min_sep, sep);
-          if (sep < 0.0) feasible = false;
-        }
+        if (kCull && sep < 0.0) return false;
+        min_sep = std::min(min_sep, sep);
+        if (sep < 0.0) feasible = false;
       }
       const double wt = (t == 0 || t == T - 1) ? 0.5 * dt : dt;
-      if constexpr (kCull) {
-        const double ri = A.radius[gai + t] + B.radius[gbi + t];
-        if (d2 < mci * mci * ri * ri) {
-          if constexpr (kCount) ++counts->ellipse_steps;
-          const double mu = contact_scale_if_below(dx, dy, A.shape[gai + t], B.shape[gbi + t], mci);
-          prox_i = std::max(prox_i, proximity_term(mu, mci));
-          ov_i += wt * overlap_term(mu);
-        }
-        if (!same) {
-          const double rj = A.radius[gaj + t] + B.radius[gbj + t];
-          if (d2 < mcj * mcj * rj * rj) {
-            const double mu = contact_scale_if_below(dx, dy, A.shape[gaj + t], B.shape[gbj + t], mcj);
-            prox_j = std::max(prox_j, proximity_term(mu, mcj));
-            ov_j += wt * overlap_term(mu);
-          }
-        }
-      } else {
-        const double mui = contact_scale(dx, dy, A.shape[gai + t], B.shape[gbi + t]);
-        min_scale = std::min(min_scale, mui);
-        prox_i = std::max(prox_i, proximity_term(mui, mci));
-        ov_i += wt * overlap_term(mui);
-        if (!same) {
-          const double muj = contact_scale(dx, dy, A.shape[gaj + t], B.shape[gbj + t]);
-          prox_j = std::max(prox_j, proximity_term(muj, mcj));
-          ov_j += wt * overlap_term(muj);
-        }
-      }
+      zone_step<kCull>(dx, dy, d2, A.shape[gai + t], B.shape[gbi + t], A.radius[gai + t] + B.radius[gbi + t], mci, wt,
+                       &prox_i, &ov_i, &min_scale, ellipse_count);
+      if (!same)  // agent j sizes the zones its own way (min_scale is agent i's)
+        zone_step<kCull>(dx, dy, d2, A.shape[gaj + t], B.shape[gbj + t], A.radius[gaj + t] + B.radius[gbj + t], mcj,
+                         wt, &prox_j, &ov_j, &unused, nullptr);
     }
   }
   if (same) {  // one zone for both: the same terms
     prox_j = prox_i;
     ov_j = ov_i;
   }
-  out->feasible = feasible;
-  out->proximity_i = prox_i;
-  out->overlap_i = ov_i;
-  out->proximity_j = prox_j;
-  out->overlap_j = ov_j;
-  out->min_separation = min_sep;
-  out->min_scale = min_scale;
+  *out = PairTerms{feasible, prox_i, ov_i, prox_j, ov_j, min_sep, min_scale};
   return feasible;
 }
 
