@@ -13,6 +13,7 @@ option(GNEP_BUILD_APPS "Build gnep's apps (gnep-solve, ...)" ${GNEP_IS_TOP_LEVEL
 option(GNEP_BUILD_BENCH "Build gnep's benchmarks" ${GNEP_IS_TOP_LEVEL})
 option(GNEP_BUILD_LCM "Build the LCM daemon and its tests (needs liblcm-dev)" OFF)
 option(GNEP_INSTALL "Generate gnep's install rules" ${GNEP_IS_TOP_LEVEL})
+option(GNEP_EMBEDDED "The embedded profile: the library alone, built with -fno-exceptions -fno-rtti, without FCL (verify/), printf or iostream (docs/embedded.md)" OFF)
 option(GNEP_WARNINGS_AS_ERRORS "Treat warnings in gnep's own targets as errors" OFF)
 set(GNEP_SANITIZE "" CACHE STRING "Sanitizers for gnep's own targets: '', 'address,undefined' or 'thread'")
 
@@ -23,8 +24,16 @@ endif()
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GnepWarnings)
 
+if(GNEP_EMBEDDED)  # the library alone: tests, apps and benches need FCL, CLI11 and exceptions
+  set(GNEP_BUILD_TESTS OFF)
+  set(GNEP_BUILD_APPS OFF)
+  set(GNEP_BUILD_BENCH OFF)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(fcl 0.6 REQUIRED)
+if(NOT GNEP_EMBEDDED)
+  find_package(fcl 0.6 REQUIRED)
+endif()
 find_package(Threads REQUIRED)
 
 add_subdirectory(src)

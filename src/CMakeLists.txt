@@ -1,4 +1,5 @@
-add_library(gnep
+# The planning path (common, geometry, model, solver): every profile.
+set(gnep_sources
   common.cpp
   geometry/ellipse.cpp
   geometry/intersection.cpp
@@ -14,12 +15,21 @@ add_library(gnep
   solver/solver.cpp
   solver/worker.cpp
   model/vehicle.cpp
-  verify/fcl_check.cpp
 )
+if(GNEP_EMBEDDED)
+  add_library(gnep ${gnep_sources})
+  target_compile_options(gnep PRIVATE -fno-exceptions -fno-rtti)
+  target_compile_definitions(gnep PUBLIC GNEP_EMBEDDED=1)
+else()  # reports (printf-formatted labels) and FCL, the reference
+  add_library(gnep ${gnep_sources} model/strategy_label.cpp verify/fcl_check.cpp)
+endif()
 add_library(gnep::gnep ALIAS gnep)
 target_compile_features(gnep PUBLIC cxx_std_17)
 set_target_properties(gnep PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
 target_include_directories(gnep PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(gnep PUBLIC Eigen3::Eigen fcl Threads::Threads PRIVATE $<BUILD_INTERFACE:gnep_internal_options>)
+target_link_libraries(gnep PUBLIC Eigen3::Eigen Threads::Threads PRIVATE $<BUILD_INTERFACE:gnep_internal_options>)
+if(NOT GNEP_EMBEDDED)
+  target_link_libraries(gnep PUBLIC fcl)
+endif()

@@ -68,6 +68,11 @@ if(GNEP_INSTALL AND NOT GNEP_SANITIZE)
   add_test(NAME consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/consumer-work)
   set_tests_properties(consumer PROPERTIES TIMEOUT 900)
+  # The embedded profile: the library built with -fno-exceptions -fno-rtti and without FCL, its
+  # symbols checked, and the consumer built against it the same way.
+  add_test(NAME embedded_profile COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/embedded/run.sh ${PROJECT_SOURCE_DIR}
+           ${CMAKE_CURRENT_BINARY_DIR}/embedded-work)
+  set_tests_properties(embedded_profile PROPERTIES TIMEOUT 900)
 endif()
 
 if(GNEP_BUILD_LCM)

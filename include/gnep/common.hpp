@@ -2,12 +2,19 @@
 // Units everywhere are SI: m, s, rad, m/s, m/s^2, m/s^3.
 #pragma once
 
+// The embedded profile (CMake -DGNEP_EMBEDDED=ON): no exceptions, no RTTI, no printf, no FCL.
+#ifndef GNEP_EMBEDDED
+#define GNEP_EMBEDDED 0
+#endif
+
 #include <Eigen/Core>
 
 #include <array>
 #include <cmath>
 #include <cstdint>
+#if !GNEP_EMBEDDED
 #include <cstdio>
+#endif
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -68,7 +75,9 @@ class Expected {
     return *value_;
   }
   [[noreturn]] void fail() const noexcept {
+#if !GNEP_EMBEDDED  // the embedded profile prints nothing
     std::fprintf(stderr, "gnep: value of a failed Expected accessed: %s\n", error_.message.c_str());
+#endif
     std::abort();
   }
   std::optional<T> value_;

@@ -16,5 +16,7 @@
 #include "gnep/model/trajectory.hpp"
 #include "gnep/model/vehicle.hpp"
 #include "gnep/solver/solver.hpp"
+#if !GNEP_EMBEDDED  // FCL, the reference: not in the embedded profile
 #include "gnep/verify/fcl_check.hpp"
+#endif
 #include "gnep/version.hpp"

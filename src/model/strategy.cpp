@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 namespace gnep {
 
@@ -142,14 +141,6 @@ int StrategyGrid::nearest(const Strategy& s) const noexcept {
     if (d < best_d) { best_d = d; best = k; }
   }
   return best;
-}
-
-std::string StrategyGrid::label(int k) const {
-  const Strategy& s = strategies[k];
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "d=%+.2f/%+.2f/%+.2f v=%.2f T=%.2f", s.path.offsets[0], s.path.offsets[1],
-                s.path.offsets[2], s.speed.v_target, s.speed.t_reach);
-  return buf;
 }
 
 }  // namespace gnep

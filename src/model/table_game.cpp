@@ -52,9 +52,13 @@ Error TableGame::set_pair(int i, int j, int ki, int kj, double cost_i, double co
   for (const auto& [name, c] : {std::pair<const char*, double>{".cost_i", cost_i}, {".cost_j", cost_j}}) {
     if (!feasible) break;  // an infeasible pair's costs are never read
     if (!std::isfinite(c)) return make_error(Errc::kNonFinite, at + name + ": must be finite");
-    if (c < 0.0)
-      return make_error(Errc::kOutOfRange, at + name + ": must be >= 0 (the solvers' pruning needs non-negative "
-                                                       "interaction costs), got " + std::to_string(c));
+    if (c < 0.0) {
+      std::string msg = at + name + ": must be >= 0 (the solvers' pruning needs non-negative interaction costs)";
+#if !GNEP_EMBEDDED  // std::to_string(double) formats with printf
+      msg += ", got " + std::to_string(c);
+#endif
+      return make_error(Errc::kOutOfRange, std::move(msg));
+    }
   }
   const std::size_t q = index(i, j, ki, kj);
   pair_i_[q] = cost_i;

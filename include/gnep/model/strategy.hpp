@@ -79,7 +79,9 @@ struct StrategyGrid {
 
   static Expected<StrategyGrid> build(const GridSpec& spec, int max_strategies, const std::string& field);
   int size() const noexcept { return static_cast<int>(strategies.size()); }
-  std::string label(int k) const;  // e.g. "d=+0.25 v=4.0 T=3.0"
+#if !GNEP_EMBEDDED
+  std::string label(int k) const;  // e.g. "d=+0.25/+0.50/+0.25 v=4.00 T=3.00" (reports; printf)
+#endif
 };
 
 }  // namespace gnep

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The embedded profile (docs/embedded.md): builds the library with -DGNEP_EMBEDDED=ON
+# (-fno-exceptions -fno-rtti, no FCL), installs it, checks that its objects reference no exception
+# machinery, no printf family, no iostream and no FCL, then builds the consumer against it with
+# -fno-exceptions -fno-rtti and runs it (a certified solve).
+# Usage: run.sh SOURCE_DIR WORK_DIR
+set -euo pipefail
+src=${1:?} work=${2:?}
+rm -rf "$work"
+mkdir -p "$work"
+cmake -S "$src" -B "$work/lib" -G Ninja -DCMAKE_BUILD_TYPE=Release -DGNEP_EMBEDDED=ON -DGNEP_WARNINGS_AS_ERRORS=ON \
+      >"$work/configure.log"
+cmake --build "$work/lib" >"$work/build.log" || { cat "$work/build.log"; exit 1; }
+cmake --install "$work/lib" --prefix "$work/prefix" >/dev/null
+lib=$(find "$work/prefix" -name 'libgnep.a' | head -1)
+[ -n "$lib" ] || { echo "no libgnep.a installed"; exit 1; }
+# Undefined symbols of the library's own objects that the profile forbids.
+forbidden='__cxa_throw|__cxa_begin_catch|__cxa_rethrow|__gxx_personality_v0|__cxa_allocate_exception|'\
+'(^| )(printf|fprintf|sprintf|snprintf|vsnprintf|puts|fputs|putchar)($|@)|_ZSt4cout|_ZSt4cerr|_ZNSt8ios_base4Init|fcl|_ZTI'
+if nm -u "$lib" | grep -Eq "$forbidden"; then
+  echo "the embedded libgnep.a references what the profile forbids:"
+  nm -u "$lib" | grep -E "$forbidden" | sort -u | head -20
+  exit 1
+fi
+echo "embedded libgnep.a: $(nm -u "$lib" | sort -u | wc -l) undefined symbols, none of exceptions, printf, iostream, RTTI or FCL"
+cmake -S "$src/tests/consumer" -B "$work/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_CXX_FLAGS="-fno-exceptions -fno-rtti" >/dev/null
+cmake --build "$work/consumer" >/dev/null
+"$work/consumer/consumer"
+echo "embedded profile: built, checked and consumed with -fno-exceptions -fno-rtti"
