@@ -3,6 +3,8 @@
 #   1. Release, warnings as errors, LCM on: every test (ctest), then the bench's quick run.
 #   2. AddressSanitizer + UndefinedBehaviorSanitizer: every test again.
 #   3. ThreadSanitizer: the solver tests (the two-thread PSO).
+#   Between 1 and 2: the aarch64 cross build of the embedded profile, its tests under qemu, and the
+#   comparison of its numbers with x86-64's (scripts/cross-aarch64.sh; GNEP_TEST_SKIP_CROSS=1 skips).
 # Build trees go to build/{release,asan,tsan}. GNEP_TEST_SKIP_SANITIZERS=1 runs step 1 only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,6 +23,10 @@ ctest --test-dir build/release -j "$jobs" --output-on-failure --timeout 900
 if [ -x build/release/bench/gnep-bench ]; then
   step "bench, quick (certification must hold; timing is reported, not asserted here)"
   build/release/bench/gnep-bench --quick --no-timing-gate --json build/release/bench-quick.json
+fi
+if [ "${GNEP_TEST_SKIP_CROSS:-0}" != 1 ]; then
+  step "aarch64: embedded profile cross-built, tests under qemu, numbers compared with x86-64"
+  scripts/cross-aarch64.sh build/release/tests/test_embedded build/aarch64
 fi
 if [ "${GNEP_TEST_SKIP_SANITIZERS:-0}" = 1 ]; then exit 0; fi
 

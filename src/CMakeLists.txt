@@ -24,6 +24,9 @@ else()  # reports (printf-formatted labels) and FCL, the reference
   add_library(gnep ${gnep_sources} model/strategy_label.cpp verify/fcl_check.cpp)
 endif()
 add_library(gnep::gnep ALIAS gnep)
+# No FMA contraction: a*b+c rounds the same on every target, so results are bit-identical across
+# platforms (aarch64 = x86-64, tests/embedded; with contraction they differ at ~1e-14 relative).
+target_compile_options(gnep PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 target_compile_features(gnep PUBLIC cxx_std_17)
 set_target_properties(gnep PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
 target_include_directories(gnep PUBLIC

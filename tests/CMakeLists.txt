@@ -19,6 +19,9 @@ gnep_test(test_solver test_solver.cpp test_solver_random.cpp test_solver_deadlin
 gnep_test(test_alloc test_alloc.cpp)
 target_link_libraries(test_alloc PRIVATE gnep_counting_allocator)
 gnep_test(test_io test_io.cpp)
+# What an embedded target runs (natively here; on aarch64 under qemu: scripts/cross-aarch64.sh).
+gnep_test(test_embedded embedded/test_embedded.cpp)
+target_link_libraries(test_embedded PRIVATE gnep_counting_allocator)
 
 # The README's example, compiled, run, and compared with the README's text.
 add_executable(example_quickstart ${PROJECT_SOURCE_DIR}/docs/examples/quickstart.cpp)
