@@ -12,7 +12,7 @@ scripts/install-cross-aarch64.sh
 cmake -S tests/embedded/cross -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
       -DCMAKE_TOOLCHAIN_FILE="$PWD/cmake/toolchains/aarch64-linux-gnu.cmake" >/dev/null
 cmake --build "$build" -j "$jobs"
-file "$build/test_embedded" | grep -q "ARM aarch64" || { echo "not an aarch64 binary"; exit 1; }
+aarch64-linux-gnu-readelf -h "$build/test_embedded" | grep -q "AArch64" || { echo "not an aarch64 binary"; exit 1; }
 start=$(date +%s)
 ctest --test-dir "$build" --output-on-failure
 GNEP_FINGERPRINT="$build/fingerprint-aarch64.txt" qemu-aarch64 -L /usr/aarch64-linux-gnu "$build/test_embedded" \
