@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
 # The embedded profile (docs/embedded.md): builds the library with -DGNEP_EMBEDDED=ON
 # (-fno-exceptions -fno-rtti, no FCL), installs it, checks that its objects reference no exception
-# machinery, no printf family, no iostream and no FCL, then builds the consumer against it with
-# -fno-exceptions -fno-rtti and runs it (a certified solve).
+# machinery, no printf family, no iostream and no FCL, builds the consumer against it with
+# -fno-exceptions -fno-rtti and runs it (a certified solve); then computes the worst-case stack of
+# set_states and solve from GCC's call graph (tools/stack_bound.py) and runs them on a thread with
+# a painted stack (tests/embedded/probe): the stack they touch must stay within that bound.
 # Usage: run.sh SOURCE_DIR WORK_DIR
 set -euo pipefail
 src=${1:?} work=${2:?}
 rm -rf "$work"
 mkdir -p "$work"
 cmake -S "$src" -B "$work/lib" -G Ninja -DCMAKE_BUILD_TYPE=Release -DGNEP_EMBEDDED=ON -DGNEP_WARNINGS_AS_ERRORS=ON \
-      >"$work/configure.log"
+      -DCMAKE_CXX_FLAGS="-fcallgraph-info=su" >"$work/configure.log"
 cmake --build "$work/lib" >"$work/build.log" || { cat "$work/build.log"; exit 1; }
 cmake --install "$work/lib" --prefix "$work/prefix" >/dev/null
 lib=$(find "$work/prefix" -name 'libgnep.a' | head -1)
@@ -28,3 +30,12 @@ cmake -S "$src/tests/consumer" -B "$work/consumer" -G Ninja -DCMAKE_PREFIX_PATH=
 cmake --build "$work/consumer" >/dev/null
 "$work/consumer/consumer"
 echo "embedded profile: built, checked and consumed with -fno-exceptions -fno-rtti"
+python3 "$src/tools/stack_bound.py" "$work/lib" \
+  "BasicSolver<Model>::solve(const Model&, const Data&, const gnep::SolveRequest&) [with Model = gnep::GameModel]" \
+  "gnep::set_states(const GameModel&" "gnep::detail::Worker::loop()" --json "$work/stack.json" | cut -c1-160
+bound=$(python3 -c "import json,sys; r=json.load(open(sys.argv[1]))['results']; print(max(x['bytes'] for x in r[:2]))" \
+        "$work/stack.json")
+cmake -S "$src/tests/embedded/probe" -B "$work/probe" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" \
+      -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="-fno-exceptions -fno-rtti" >/dev/null
+cmake --build "$work/probe" >/dev/null
+"$work/probe/stack_probe" "$bound"

@@ -87,10 +87,15 @@ class Criterion {
         order_[i][m++] = k;
       }
       feasible_count_[i] = m;
-      std::sort(order_[i].begin(), order_[i].begin() + m, [&](int a, int b) {
+      // A total order (ties by index), so any sort gives the same order; heap sort because it
+      // does not recurse (introsort does), which keeps the solve's stack bound computable
+      // (tools/stack_bound.py).
+      const auto by_unary = [&](int a, int b) {
         const double ua = game.unary_cost(i, a), ub = game.unary_cost(i, b);
         return ua < ub || (ua == ub && a < b);
-      });
+      };
+      std::make_heap(order_[i].begin(), order_[i].begin() + m, by_unary);
+      std::sort_heap(order_[i].begin(), order_[i].begin() + m, by_unary);
     }
   }
 
