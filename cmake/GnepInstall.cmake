@@ -7,6 +7,7 @@ install(TARGETS gnep EXPORT gnepTargets
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/gnep DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/include/gnep/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gnep)
 install(EXPORT gnepTargets NAMESPACE gnep:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gnep)
 
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/gnepConfig.cmake.in

@@ -16,7 +16,10 @@ add_library(gnep
 add_library(gnep::gnep ALIAS gnep)
 target_compile_features(gnep PUBLIC cxx_std_17)
 set_target_properties(gnep PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
+# gnep/version.hpp is generated from project()'s version, the one place it is written.
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/gnep/version.hpp @ONLY)
 target_include_directories(gnep PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gnep PUBLIC Eigen3::Eigen fcl Threads::Threads PRIVATE $<BUILD_INTERFACE:gnep_internal_options>)
