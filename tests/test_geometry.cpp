@@ -150,13 +150,48 @@ TEST_CASE("reference paths are continuous in position, heading and curvature", "
           REQUIRE(x->road_margin(Vec2(q.x, q.y)) > 0.9);
         }
         // Map matching recovers arc length and lateral offset.
-        const PathPoint q = path.at(37.0);
-        const Vec2 off(q.x - 0.4 * std::sin(q.yaw), q.y + 0.4 * std::cos(q.yaw));
-        const auto pr = path.project(off);
+        const auto pr = path.project(path.point(37.0, 0.4));
         CHECK(pr.s == Approx(37.0).margin(0.02));
         CHECK(pr.lateral == Approx(0.4).margin(0.01));
       }
   }
+}
+
+TEST_CASE("point(s, d): Frenet -> world, inverse of project, perpendicular, left positive", "[geometry][paths]") {
+  auto x = Intersection::create(IntersectionSpec{});
+  REQUIRE(x.ok());
+  auto p = x->reference_path({0, Manoeuvre::kLeft});
+  REQUIRE(p.ok());
+  const ReferencePath& path = p.value();
+  // d = 0 is the path itself.
+  for (double s : {-5.0, 0.0, 12.3, path.turn_begin_s, path.center_s, path.length(), path.length() + 4.0}) {
+    const PathPoint q = path.at(s);
+    CHECK(path.point(s, 0.0).x() == q.x);
+    CHECK(path.point(s, 0.0).y() == q.y);
+  }
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> S(1.0, path.length() - 1.0), D(-1.5, 1.5);
+  for (int i = 0; i < 200; ++i) {
+    const double s = S(rng), d = D(rng);
+    const Vec2 w = path.point(s, d);
+    const PathPoint q = path.at(s);
+    CAPTURE(s, d);
+    // |offset| = |d|, perpendicular to the heading, on the left for d > 0 (cross product > 0).
+    const Vec2 off(w.x() - q.x, w.y() - q.y);
+    CHECK(off.norm() == Approx(std::fabs(d)).margin(1e-12));
+    CHECK(off.x() * std::cos(q.yaw) + off.y() * std::sin(q.yaw) == Approx(0.0).margin(1e-12));
+    const double cross = std::cos(q.yaw) * off.y() - std::sin(q.yaw) * off.x();
+    CHECK(cross == Approx(d).margin(1e-12));
+    // Map matching inverts it (the radius of the turn is far larger than |d|).
+    const auto pr = path.project(w);
+    CHECK(pr.s == Approx(s).margin(0.02));
+    CHECK(pr.lateral == Approx(d).margin(0.01));
+  }
+  // Beyond the end: along the straight continuation of the last heading.
+  const PathPoint end = path.at(path.length());
+  const Vec2 past = path.point(path.length() + 10.0, 0.5);
+  CHECK(past.x() == Approx(end.x + 10.0 * std::cos(end.yaw) - 0.5 * std::sin(end.yaw)).margin(1e-3));
+  CHECK(past.y() == Approx(end.y + 10.0 * std::sin(end.yaw) + 0.5 * std::cos(end.yaw)).margin(1e-3));
 }
 
 TEST_CASE("road margin: raster agrees with the exact polygon distance", "[geometry]") {

@@ -63,6 +63,11 @@ PathPoint ReferencePath::at(double s) const noexcept {
   return p;
 }
 
+Vec2 ReferencePath::point(double s, double d) const noexcept {
+  const PathPoint p = at(s);
+  return Vec2(p.x - d * std::sin(p.yaw), p.y + d * std::cos(p.yaw));
+}
+
 ReferencePath::Projection ReferencePath::project(const Vec2& p) const noexcept {
   Projection best;
   const std::size_t n = x_.size();

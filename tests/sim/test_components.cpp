@@ -55,9 +55,8 @@ TEST_CASE("map matching recovers arc length and offset") {
   const Paths p = paths(sc);
   for (double s : {10.0, 95.0, 100.0, 104.0, 150.0}) {
     for (double d : {-0.5, 0.0, 0.4}) {
-      double x, y;
-      frenet_to_world(p.ego, s, d, &x, &y);
-      const Frenet f = project_local(p.ego, x, y, p.ego.at(s).yaw, s + 1.5);
+      const gnep::Vec2 w = p.ego.point(s, d);
+      const Frenet f = project_local(p.ego, w.x(), w.y(), p.ego.at(s).yaw, s + 1.5);
       CHECK(f.s == Approx(s).margin(1e-3));
       CHECK(f.d == Approx(d).margin(1e-3));
     }

@@ -26,12 +26,6 @@ Frenet project_local(const gnep::ReferencePath& path, double x, double y, double
   return f;
 }
 
-void frenet_to_world(const gnep::ReferencePath& path, double s, double d, double* x, double* y) noexcept {
-  const gnep::PathPoint p = path.at(s);
-  *x = p.x - d * std::sin(p.yaw);
-  *y = p.y + d * std::cos(p.yaw);
-}
-
 double curve_speed_limit(const gnep::ReferencePath& path, double s, double v_cap, double lat_accel,
                          double decel) noexcept {
   constexpr double kPreview = 40.0, kPreviewStep = 0.5;  // [m]

@@ -15,9 +15,6 @@ struct Frenet {
 // Projects (x, y, yaw) onto `path` starting from the guess s_hint (within a few metres).
 Frenet project_local(const gnep::ReferencePath& path, double x, double y, double yaw, double s_hint) noexcept;
 
-// World point at arc length s and offset d.
-void frenet_to_world(const gnep::ReferencePath& path, double s, double d, double* x, double* y) noexcept;
-
 // Highest speed [m/s] at arc length s, at most v_cap, from which every curve within the next 40 m
 // can be taken at lat_accel [m/s^2] braking at decel [m/s^2] (checked every 0.5 m).
 double curve_speed_limit(const gnep::ReferencePath& path, double s, double v_cap, double lat_accel,

@@ -8,7 +8,9 @@ namespace gnep_sim {
 void KinematicCar::reset(const gnep::ReferencePath& path, double s, double d, double v) {
   const gnep::PathPoint p = path.at(s);
   st_ = CarState{};
-  frenet_to_world(path, s, d, &st_.x, &st_.y);
+  const gnep::Vec2 w = path.point(s, d);
+  st_.x = w.x();
+  st_.y = w.y();
   st_.yaw = p.yaw;
   st_.v = std::max(v, 0.0);
   st_.steer = std::atan(car_.wheelbase * p.kappa);

@@ -27,6 +27,9 @@ class ReferencePath {
   double ds() const noexcept { return ds_; }
   bool empty() const noexcept { return x_.empty(); }
   PathPoint at(double s) const noexcept;
+  // World position [m] of arc length s [m] and lateral offset d [m] (> 0 left of the path): the
+  // one Frenet -> world conversion (beyond either end, along the straight continuation).
+  Vec2 point(double s, double d) const noexcept;
 
   // Nearest arc length to p and the signed lateral offset [m] (> 0 left of the path).
   struct Projection {
