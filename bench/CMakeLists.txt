@@ -2,6 +2,6 @@
 add_executable(gnep-bench gnep_bench.cpp)
 add_executable(gnep-microbench microbench.cpp)
 foreach(t gnep-bench gnep-microbench)
-  target_link_libraries(${t} PRIVATE gnep::gnep gnep_counting_allocator gnep::cli gnep_internal_options)
+  target_link_libraries(${t} PRIVATE gnep::gnep gnep_counting_allocator gnep::cli gnep::stats gnep_internal_options)
   target_compile_definitions(${t} PRIVATE GNEP_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 endforeach()

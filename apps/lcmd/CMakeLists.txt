@@ -77,7 +77,7 @@ add_library(gnep_lcmd_core STATIC
 target_include_directories(gnep_lcmd_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(gnep_lcmd_core
   PUBLIC gnep::gnep gnep::cli gnep_lcm_types Threads::Threads
-  PRIVATE gnep_internal_options)
+  PRIVATE gnep_stats gnep_internal_options)
 add_executable(gnep-lcmd lcmd_main.cpp)
 target_link_libraries(gnep-lcmd PRIVATE gnep_lcmd_core gnep_internal_options)
 add_executable(gnep-sim-car sim_car_main.cpp)

@@ -6,6 +6,8 @@
 #include <gnep_lcm/planner_status_t.hpp>
 #include <gnep_lcm/trajectory_t.hpp>
 
+#include "statistics.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -43,14 +45,6 @@ gnep_lcm::object_t car(std::int64_t id, double x, double y, double yaw, double v
 }
 
 }  // namespace
-
-double percentile(std::vector<double> values, double pct) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const double rank = std::ceil(pct / 100.0 * static_cast<double>(values.size()));
-  const std::size_t i = static_cast<std::size_t>(std::clamp(rank, 1.0, static_cast<double>(values.size()))) - 1;
-  return values[i];
-}
 
 std::string SimReport::text() const {
   std::ostringstream os;
@@ -364,8 +358,9 @@ SimReport SimCar::run(const volatile bool* stop) {
     report_.duplicate_trajectory += trajectories_[i] > 1;
   }
   report_.latency_ms = latency_;
-  report_.p50_ms = percentile(latency_, 50.0);
-  report_.p99_ms = percentile(latency_, 99.0);
+  // apps/common/statistics.hpp's definition (interpolated, as gnep-bench's); 0 when no list was answered.
+  report_.p50_ms = latency_.empty() ? 0.0 : gnep_stats::percentile(latency_, 50.0);
+  report_.p99_ms = latency_.empty() ? 0.0 : gnep_stats::percentile(latency_, 99.0);
   report_.max_ms = latency_.empty() ? 0.0 : *std::max_element(latency_.begin(), latency_.end());
   return report_;
 }

@@ -81,9 +81,6 @@ struct SimReport {
   std::string text() const;
 };
 
-// Percentile (0..100) of a sample by nearest rank; 0 for an empty one.
-double percentile(std::vector<double> values, double pct);
-
 class SimCar {
  public:
   SimCar(const SimOptions& options, lcm_t* lcm);

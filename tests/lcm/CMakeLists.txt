@@ -49,7 +49,7 @@ add_test(NAME "lcm: udpm every bad input to a running daemon"
                  $<TARGET_FILE:gnep_lcm_bad_input_client> ${gnep_lcm_work})
 
 add_executable(gnep_lcm_fault_client fault_client.cpp)
-target_link_libraries(gnep_lcm_fault_client PRIVATE gnep_lcmd_core CLI11::CLI11 gnep_internal_options)
+target_link_libraries(gnep_lcm_fault_client PRIVATE gnep_lcmd_core gnep_stats CLI11::CLI11 gnep_internal_options)
 
 # Load and faults (docs/lcm.md, "Under load and faults"). A 1000-list burst needs a socket buffer
 # larger than Linux's default: the URL asks for 4 MB (capped by net.core.rmem_max).

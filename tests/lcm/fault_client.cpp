@@ -9,6 +9,7 @@
 // plan is made from a list older than --stale-ms when its solve started (judged from the status:
 // publish time - list utime - solve time). Exit 0 when every check holds.
 #include "lcm_test_support.hpp"
+#include "statistics.hpp"
 
 #include <gnep_lcm/trajectory_t.hpp>
 
@@ -121,11 +122,8 @@ struct Client {
   }
 };
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p / 100.0 * static_cast<double>(v.size())))];
-}
+// apps/common/statistics.hpp's definition; 0 when nothing was measured.
+double percentile(const std::vector<double>& v, double p) { return v.empty() ? 0.0 : gnep_stats::percentile(v, p); }
 
 }  // namespace
 

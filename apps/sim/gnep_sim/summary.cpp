@@ -1,5 +1,7 @@
 #include "gnep_sim/summary.hpp"
 
+#include "statistics.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -7,13 +9,7 @@
 namespace gnep_sim {
 
 double percentile(std::vector<double> xs, double q) {
-  xs.erase(std::remove_if(xs.begin(), xs.end(), [](double x) { return std::isnan(x); }), xs.end());
-  if (xs.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(xs.begin(), xs.end());
-  const double pos = std::clamp(q, 0.0, 100.0) / 100.0 * static_cast<double>(xs.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, xs.size() - 1);
-  return xs[lo] + (pos - static_cast<double>(lo)) * (xs[hi] - xs[lo]);
+  return gnep_stats::percentile(gnep_stats::without_nan(std::move(xs)), q);
 }
 
 namespace {

@@ -13,7 +13,8 @@ namespace gnep_sim {
 struct Percentiles {
   double p50 = 0.0, p99 = 0.0, max = 0.0;
 };
-// Linear-interpolated percentile q in [0, 100] of xs (copied and sorted); NaN when empty.
+// Percentile q in [0, 100] of xs ignoring its NaN entries (NaN marks "missing" in the simulator),
+// by the one definition of apps/common/statistics.hpp; NaN when nothing is left.
 double percentile(std::vector<double> xs, double q);
 
 struct RunSummary {
