@@ -95,122 +95,113 @@ bool write_convergence(const gnep::IntersectionGame& game, int threads, std::uin
   return gnep::cli::write_text_file(path, out.str(), error);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  using namespace gnep::cli;
-  CLI::App app{"gnep-bench: the paper's Table I, side by side with the baselines", "gnep-bench"};
+struct Args {
   int runs = 100, threads = 2;
   std::uint64_t seed = 1;
   bool quick = false, no_gate = false, convergence_only = false;
   std::string convergence_path;
-  JsonTarget json_out;
+  gnep::cli::JsonTarget json_out;
   std::vector<std::string> scenarios{"paper-case1", "paper-case2"};
-  CLI::Option* runs_opt = app.add_option("--runs", runs, "runs per configuration (distinct seeds)")
+};
+
+void add_options(CLI::App& app, Args* a) {
+  using namespace gnep::cli;
+  CLI::Option* runs_opt = app.add_option("--runs", a->runs, "runs per configuration (distinct seeds)")
                               ->capture_default_str()
                               ->check(integer_in(1, 100000));
-  app.add_flag("--quick", quick, "5 runs per configuration (CI smoke)")->excludes(runs_opt);
-  app.add_option("--seed", seed, "first seed")->capture_default_str()->check(seed_value());
-  app.add_option("--threads", threads, "solver threads")->capture_default_str()->check(integer_in(1, 2));
-  app.add_option("--scenario", scenarios, "paper cases to run (comma list)")
+  app.add_flag("--quick", a->quick, "5 runs per configuration (CI smoke)")->excludes(runs_opt);
+  app.add_option("--seed", a->seed, "first seed")->capture_default_str()->check(seed_value());
+  app.add_option("--threads", a->threads, "solver threads")->capture_default_str()->check(integer_in(1, 2));
+  app.add_option("--scenario", a->scenarios, "paper cases to run (comma list)")
       ->capture_default_str()
       ->delimiter(',')
       ->check(CLI::IsMember({"paper-case1", "paper-case2"}));
-  add_json(app, &json_out, "the figures as JSON");
-  app.add_option("--convergence", convergence_path, "write the convergence profile of use case 2 (160x160) as CSV");
-  app.add_flag("--no-timing-gate", no_gate, "do not fail on p99 >= 50 ms (shared CI machines); certification still gates");
-  app.add_flag("--convergence-only", convergence_only, "only write the --convergence CSV");
-  if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
-  std::FILE* text = json_out.to_stdout() ? stderr : stdout;  // stdout: the JSON document only
-  if (quick) runs = 5;
-  std::string error;
-  if (convergence_only && convergence_path.empty())
-    return fail(app, kExitUsage, "--convergence-only needs --convergence FILE");
-  for (const std::string* out : {&convergence_path, &json_out.path})
-    if (!out->empty() && !check_output_file(*out, &error)) return fail(app, kExitIo, error);
-  if (convergence_only) {
-    auto game = gnep::IntersectionGame::create(gnep::paper_scenario(gnep::PaperCase::kEarlyCrossing, 160, 160));
-    if (!write_convergence(game.value(), threads, seed, convergence_path, &error)) return fail(app, kExitIo, error);
-    return kExitOk;
-  }
-  std::vector<int> cases;
-  for (const std::string& sc : scenarios) cases.push_back(sc == "paper-case1" ? 1 : 2);
+  add_json(app, &a->json_out, "the figures as JSON");
+  app.add_option("--convergence", a->convergence_path, "write the convergence profile of use case 2 (160x160) as CSV");
+  app.add_flag("--no-timing-gate", a->no_gate, "do not fail on p99 >= 50 ms (shared CI machines); certification still gates");
+  app.add_flag("--convergence-only", a->convergence_only, "only write the --convergence CSV");
+}
 
+std::vector<Config> configurations(const std::vector<std::string>& scenarios) {
   std::vector<Config> configs;
-  for (int c : cases)
+  for (const std::string& sc : scenarios)
     for (auto [n, m] : {std::pair{50, 50}, {100, 100}, {100, 160}, {160, 160}})
-      configs.push_back({static_cast<gnep::PaperCase>(c), n, m});
+      configs.push_back({sc == "paper-case1" ? gnep::PaperCase::kSimultaneousCrossing : gnep::PaperCase::kEarlyCrossing, n, m});
+  return configs;
+}
 
-  std::vector<Row> rows;
+// What the runs of every configuration found, over all of them.
+struct Outcome {
+  std::vector<Row> rows;  // 4 per configuration, in kSolvers order
   bool missed_certificate = false;
   int failures_listed = 0;
-  for (std::size_t ci = 0; ci < configs.size(); ++ci) {
-    const Config& cfg = configs[ci];
-    auto game = gnep::IntersectionGame::create(gnep::paper_scenario(cfg.which, cfg.n, cfg.m));
-    if (!game) {
-      return fail(app, kExitUsage, game.error().message);
+};
+
+// One configuration: every solver, warmed up, then `runs` seeds with the solvers interleaved.
+// Returns an error message on a setup failure.
+std::string run_configuration(const Config& cfg, std::size_t index, std::size_t count, const Args& a, Outcome* out) {
+  auto game = gnep::IntersectionGame::create(gnep::paper_scenario(cfg.which, cfg.n, cfg.m));
+  if (!game) return game.error().message;
+  std::vector<gnep::Solver> solvers;
+  std::vector<Row> cfg_rows;
+  for (SolverKind kind : kSolvers) {
+    auto s = gnep::Solver::create(game.value(), options_for(kind, a.threads));
+    if (!s) return s.error().message;
+    s->solve(game.value(), gnep::SolveRequest{});  // warm-up: caches, worker thread awake
+    Row r;
+    r.solver = gnep::to_string(kind);
+    r.scenario = static_cast<int>(cfg.which);
+    r.n = cfg.n;
+    r.m = cfg.m;
+    r.workspace_bytes = s->workspace_bytes();
+    r.game_bytes = game->memory_bytes();
+    solvers.push_back(std::move(s.value()));
+    cfg_rows.push_back(r);
+  }
+  for (int run = 0; run < a.runs; ++run) {
+    std::fprintf(stderr, "\r[%zu/%zu] case %d %dx%d  run %d/%d   ", index + 1, count, static_cast<int>(cfg.which), cfg.n,
+                 cfg.m, run + 1, a.runs);
+    gnep::SolveRequest req;
+    req.seed = a.seed + static_cast<std::uint64_t>(run);
+    bool exhaustive_has_eq = false, pso_certified = false;
+    // Rotate the order so that no solver always runs first after another's cache footprint.
+    for (std::size_t q = 0; q < solvers.size(); ++q) {
+      const std::size_t k = (q + static_cast<std::size_t>(run)) % solvers.size();
+      gnep_testing::arm_allocation_counter();
+      const auto t0 = std::chrono::steady_clock::now();
+      const gnep::SolveResult res = solvers[k].solve(game.value(), req);
+      const auto t1 = std::chrono::steady_clock::now();
+      const long allocs = gnep_testing::disarm_allocation_counter();
+      const double J = gnep::exact_criterion(game.value(), res.profile);  // the check, over the whole grid
+      Row& r = cfg_rows[k];
+      r.times.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      r.allocations += allocs;
+      r.evaluations_mean += static_cast<double>(res.evaluations);
+      r.j_exact_max = std::max(r.j_exact_max, J);
+      const bool certified = res.status == gnep::SolveStatus::kCertified && J <= 1e-9;
+      r.certified += certified;
+      ++r.runs;
+      if (kSolvers[k] == SolverKind::kExhaustive) exhaustive_has_eq = certified;
+      if (kSolvers[k] == SolverKind::kPso) pso_certified = certified;
     }
-    std::vector<gnep::Solver> solvers;
-    std::vector<Row> cfg_rows;
-    for (SolverKind kind : kSolvers) {
-      auto s = gnep::Solver::create(game.value(), options_for(kind, threads));
-      if (!s) {
-        return fail(app, kExitUsage, s.error().message);
-      }
-      s->solve(game.value(), gnep::SolveRequest{});  // warm-up: caches, worker thread awake
-      Row r;
-      r.solver = gnep::to_string(kind);
-      r.scenario = static_cast<int>(cfg.which);
-      r.n = cfg.n;
-      r.m = cfg.m;
-      r.workspace_bytes = s->workspace_bytes();
-      r.game_bytes = game->memory_bytes();
-      solvers.push_back(std::move(s.value()));
-      cfg_rows.push_back(r);
-    }
-    for (int run = 0; run < runs; ++run) {
-      std::fprintf(stderr, "\r[%zu/%zu] case %d %dx%d  run %d/%d   ", ci + 1, configs.size(), static_cast<int>(cfg.which), cfg.n,
-                   cfg.m, run + 1, runs);
-      gnep::SolveRequest req;
-      req.seed = seed + static_cast<std::uint64_t>(run);
-      bool exhaustive_has_eq = false, pso_certified = false;
-      // Rotate the order so that no solver always runs first after another's cache footprint.
-      for (std::size_t q = 0; q < solvers.size(); ++q) {
-        const std::size_t k = (q + static_cast<std::size_t>(run)) % solvers.size();
-        gnep_testing::arm_allocation_counter();
-        const auto t0 = std::chrono::steady_clock::now();
-        const gnep::SolveResult res = solvers[k].solve(game.value(), req);
-        const auto t1 = std::chrono::steady_clock::now();
-        const long allocs = gnep_testing::disarm_allocation_counter();
-        const double J = gnep::exact_criterion(game.value(), res.profile);  // the check, over the whole grid
-        Row& r = cfg_rows[k];
-        r.times.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-        r.allocations += allocs;
-        r.evaluations_mean += static_cast<double>(res.evaluations);
-        r.j_exact_max = std::max(r.j_exact_max, J);
-        const bool certified = res.status == gnep::SolveStatus::kCertified && J <= 1e-9;
-        r.certified += certified;
-        ++r.runs;
-        if (kSolvers[k] == SolverKind::kExhaustive) exhaustive_has_eq = certified;
-        if (kSolvers[k] == SolverKind::kPso) pso_certified = certified;
-      }
-      if (exhaustive_has_eq && !pso_certified) {
-        missed_certificate = true;
-        if (failures_listed++ < 10)
-          std::fprintf(stderr, "\ngnep-bench: pso missed a certificate: case %d %dx%d seed %llu\n", static_cast<int>(cfg.which), cfg.n,
-                       cfg.m, static_cast<unsigned long long>(req.seed));
-      }
-    }
-    for (Row& r : cfg_rows) {
-      r.evaluations_mean /= r.runs;
-      r.time = bench::summarize(r.times);
-      rows.push_back(r);
+    if (exhaustive_has_eq && !pso_certified) {
+      out->missed_certificate = true;
+      if (out->failures_listed++ < 10)
+        std::fprintf(stderr, "\ngnep-bench: pso missed a certificate: case %d %dx%d seed %llu\n", static_cast<int>(cfg.which), cfg.n,
+                     cfg.m, static_cast<unsigned long long>(req.seed));
     }
   }
-  std::fprintf(stderr, "\r%60s\r", "");
+  for (Row& r : cfg_rows) {
+    r.evaluations_mean /= r.runs;
+    r.time = bench::summarize(r.times);
+    out->rows.push_back(r);
+  }
+  return {};
+}
 
-  // The table, in the paper's columns and more.
-  std::fprintf(text, "gnep-bench: %d runs per configuration, %d solver thread(s); %s, %d cores; %s build\n\n", runs, threads,
+// The table, in the paper's columns and more.
+void print_table(std::FILE* text, const std::vector<Row>& rows, const Args& a) {
+  std::fprintf(text, "gnep-bench: %d runs per configuration, %d solver thread(s); %s, %d cores; %s build\n\n", a.runs, a.threads,
               bench::cpu_model().c_str(), bench::cores(), GNEP_BUILD_TYPE);
   std::fprintf(text, "%-4s %-9s %-10s %16s %9s %9s %17s %8s %8s %8s %7s %9s\n", "case", "grid", "solver", "evals/grid",
               "J max", "certified", "time ms mean±95%", "p50", "p99", "max", "allocs", "memory kB");
@@ -224,12 +215,17 @@ int main(int argc, char** argv) {
                 r.solver.c_str(), evals, r.j_exact_max, cert, mean, r.time.p50, r.time.p99, r.time.max, r.allocations,
                 static_cast<double>(r.workspace_bytes + r.game_bytes) / 1024.0);
   }
+}
+
+// Prints the speed-ups of gnep's PSO over each baseline (ratio of medians) and returns them as
+// JSON; *gate_failed when some configuration's PSO p99 reached kGateMs.
+json print_speedups(std::FILE* text, const std::vector<Row>& rows, bool* gate_failed) {
   std::fprintf(text, "\nspeed-up of gnep's PSO (ratio of medians, this run):\n");
   json speedups = json::array();
-  bool gate_failed = false;
+  *gate_failed = false;
   for (std::size_t i = 0; i < rows.size(); i += 4) {
     const Row& p = rows[i];
-    if (p.time.p99 >= kGateMs) gate_failed = true;
+    if (p.time.p99 >= kGateMs) *gate_failed = true;
     std::fprintf(text, "  case %d %dx%d:", p.scenario, p.n, p.m);
     for (std::size_t k = 1; k < 4; ++k) {
       const double ratio = rows[i + k].time.p50 / p.time.p50;
@@ -238,37 +234,76 @@ int main(int argc, char** argv) {
     }
     std::fprintf(text, "\n");
   }
+  return speedups;
+}
 
-  if (json_out.enabled) {
-    json out;
-    out["machine"] = {{"cores", bench::cores()}, {"cpu", bench::cpu_model()}, {"compiler", std::string("gcc ") + __VERSION__},
-                      {"build_type", GNEP_BUILD_TYPE}, {"threads", threads}};
-    out["runs_per_configuration"] = runs;
-    for (const Row& r : rows)
-      out["rows"].push_back({{"solver", r.solver}, {"scenario", r.scenario}, {"grid", {r.n, r.m}}, {"runs", r.runs},
-                             {"certified", r.certified}, {"evaluations_mean", r.evaluations_mean}, {"grid_size", r.n * r.m},
-                             {"j_exact_max", number_or_null(r.j_exact_max)}, {"allocations", r.allocations},
-                             {"workspace_bytes", r.workspace_bytes}, {"game_bytes", r.game_bytes},
-                             {"time_ms", {{"mean", r.time.mean}, {"ci95", r.time.ci95}, {"p50", r.time.p50},
-                                          {"p99", r.time.p99}, {"max", r.time.max}}}});
-    out["speedups"] = speedups;
-    out["gates"] = {{"pso_certified_wherever_exhaustive_did", !missed_certificate},
-                    {"pso_p99_below_50ms", !gate_failed}, {"timing_gate_enforced", !no_gate}};
-    if (json_out.to_file()) {
-      if (!write_text_file(json_out.path, out.dump(2) + "\n", &error)) return fail(app, kExitIo, error);
+json to_json(const Outcome& o, const json& speedups, bool gate_failed, const Args& a) {
+  json out;
+  out["machine"] = {{"cores", bench::cores()}, {"cpu", bench::cpu_model()}, {"compiler", std::string("gcc ") + __VERSION__},
+                    {"build_type", GNEP_BUILD_TYPE}, {"threads", a.threads}};
+  out["runs_per_configuration"] = a.runs;
+  for (const Row& r : o.rows)
+    out["rows"].push_back({{"solver", r.solver}, {"scenario", r.scenario}, {"grid", {r.n, r.m}}, {"runs", r.runs},
+                           {"certified", r.certified}, {"evaluations_mean", r.evaluations_mean}, {"grid_size", r.n * r.m},
+                           {"j_exact_max", number_or_null(r.j_exact_max)}, {"allocations", r.allocations},
+                           {"workspace_bytes", r.workspace_bytes}, {"game_bytes", r.game_bytes},
+                           {"time_ms", {{"mean", r.time.mean}, {"ci95", r.time.ci95}, {"p50", r.time.p50},
+                                        {"p99", r.time.p99}, {"max", r.time.max}}}});
+  out["speedups"] = speedups;
+  out["gates"] = {{"pso_certified_wherever_exhaustive_did", !o.missed_certificate},
+                  {"pso_p99_below_50ms", !gate_failed}, {"timing_gate_enforced", !a.no_gate}};
+  return out;
+}
+
+bool write_convergence_of_case2(const Args& a, std::string* error) {
+  auto game = gnep::IntersectionGame::create(gnep::paper_scenario(gnep::PaperCase::kEarlyCrossing, 160, 160));
+  return write_convergence(game.value(), a.threads, a.seed, a.convergence_path, error);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace gnep::cli;
+  CLI::App app{"gnep-bench: the paper's Table I, side by side with the baselines", "gnep-bench"};
+  Args a;
+  add_options(app, &a);
+  if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
+  std::FILE* text = a.json_out.to_stdout() ? stderr : stdout;  // stdout: the JSON document only
+  if (a.quick) a.runs = 5;
+  std::string error;
+  if (a.convergence_only && a.convergence_path.empty())
+    return fail(app, kExitUsage, "--convergence-only needs --convergence FILE");
+  for (const std::string* out : {&a.convergence_path, &a.json_out.path})
+    if (!out->empty() && !check_output_file(*out, &error)) return fail(app, kExitIo, error);
+  if (a.convergence_only) return write_convergence_of_case2(a, &error) ? kExitOk : fail(app, kExitIo, error);
+
+  const std::vector<Config> configs = configurations(a.scenarios);
+  Outcome outcome;
+  for (std::size_t ci = 0; ci < configs.size(); ++ci)
+    if (const std::string e = run_configuration(configs[ci], ci, configs.size(), a, &outcome); !e.empty())
+      return fail(app, kExitUsage, e);
+  std::fprintf(stderr, "\r%60s\r", "");
+
+  print_table(text, outcome.rows, a);
+  bool gate_failed = false;
+  const json speedups = print_speedups(text, outcome.rows, &gate_failed);
+  if (a.json_out.enabled) {
+    const json out = to_json(outcome, speedups, gate_failed, a);
+    if (a.json_out.to_file()) {
+      if (!write_text_file(a.json_out.path, out.dump(2) + "\n", &error)) return fail(app, kExitIo, error);
     } else {
       std::cout << out.dump() << "\n";
     }
   }
-  if (!convergence_path.empty()) {
-    auto game = gnep::IntersectionGame::create(gnep::paper_scenario(gnep::PaperCase::kEarlyCrossing, 160, 160));
-    if (!write_convergence(game.value(), threads, seed, convergence_path, &error)) return fail(app, kExitIo, error);
-    std::fprintf(text, "\nconvergence profile (use case 2, 160x160, seed %llu): %s\n", static_cast<unsigned long long>(seed),
-                convergence_path.c_str());
+  if (!a.convergence_path.empty()) {
+    if (!write_convergence_of_case2(a, &error)) return fail(app, kExitIo, error);
+    std::fprintf(text, "\nconvergence profile (use case 2, 160x160, seed %llu): %s\n", static_cast<unsigned long long>(a.seed),
+                a.convergence_path.c_str());
   }
-  if (missed_certificate) std::fprintf(text, "\nFAIL: gnep's PSO missed a certificate that exhaustive enumeration found\n");
+  const bool missed = outcome.missed_certificate;
+  if (missed) std::fprintf(text, "\nFAIL: gnep's PSO missed a certificate that exhaustive enumeration found\n");
   if (gate_failed)
-    std::fprintf(text, "\n%s: gnep's PSO p99 reached %.0f ms in some configuration\n", no_gate ? "note" : "FAIL", kGateMs);
-  if (!missed_certificate && !gate_failed) std::fprintf(text, "\ngates: every run certified where exhaustive found an equilibrium; p99 < %.0f ms\n", kGateMs);
-  return (missed_certificate || (gate_failed && !no_gate)) ? kExitCheckFailed : kExitOk;
+    std::fprintf(text, "\n%s: gnep's PSO p99 reached %.0f ms in some configuration\n", a.no_gate ? "note" : "FAIL", kGateMs);
+  if (!missed && !gate_failed) std::fprintf(text, "\ngates: every run certified where exhaustive found an equilibrium; p99 < %.0f ms\n", kGateMs);
+  return (missed || (a.no_gate ? false : gate_failed)) ? kExitCheckFailed : kExitOk;
 }

@@ -28,6 +28,120 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 
 void noop_task(void* ctx, int, int) { static_cast<std::atomic<int>*>(ctx)->fetch_add(1, std::memory_order_relaxed); }
 
+// Pair evaluation over every pair of the grid, and what the broad phase lets through.
+void measure_pair_evaluation(std::FILE* text, const gnep::IntersectionGame& g, gnep::PaperCase c, int reps, json* row,
+                             double* sink) {
+  const int K = g.num_strategies(0), M = g.num_strategies(1), T = g.num_steps();
+  std::vector<double> per_pair;
+  for (int r = 0; r < reps; ++r) {
+    const auto t0 = Clock::now();
+    for (int a = 0; a < K; ++a)
+      for (int b = 0; b < M; ++b) {
+        double ci = 0, cj = 0;
+        *sink += g.pair_costs(0, 1, a, b, &ci, &cj) ? ci + cj : 1.0;
+      }
+    per_pair.push_back(ms_since(t0) * 1e6 / (static_cast<double>(K) * M));
+  }
+  gnep::IntersectionGame::BroadPhaseCounts bp;
+  int feasible_pairs = 0;
+  for (int a = 0; a < K; ++a)
+    for (int b = 0; b < M; ++b) {
+      double ci, cj;
+      feasible_pairs += g.pair_costs_counted(0, 1, a, b, &ci, &cj, &bp);
+    }
+  const bench::Summary pp = bench::summarize(per_pair);
+  std::fprintf(text, "case %d pair evaluation: %.0f ns per pair (p50; p99 %.0f), %.1f ns per time step of %d;\n"
+              "       broad phase: %.1f%% of steps in overlapping windows, %.1f%% reach the ellipse metric, "
+              "%.1f%% the box test; %d of %d pairs collision-free\n",
+              static_cast<int>(c), pp.p50, pp.p99, pp.p50 / T, T,
+              100.0 * static_cast<double>(bp.window_steps) / static_cast<double>(bp.steps),
+              100.0 * static_cast<double>(bp.ellipse_steps) / static_cast<double>(bp.steps),
+              100.0 * static_cast<double>(bp.box_tests) / static_cast<double>(bp.steps), feasible_pairs, K * M);
+  (*row)["pair_ns"] = {{"p50", pp.p50}, {"p99", pp.p99}, {"per_step_p50", pp.p50 / T}};
+  (*row)["broad_phase"] = {{"steps", bp.steps}, {"window_share", static_cast<double>(bp.window_steps) / static_cast<double>(bp.steps)},
+                           {"ellipse_share", static_cast<double>(bp.ellipse_steps) / static_cast<double>(bp.steps)},
+                           {"box_share", static_cast<double>(bp.box_tests) / static_cast<double>(bp.steps)}};
+}
+
+// Per-strategy precomputation: one planning cycle's set_states.
+void measure_set_states(std::FILE* text, gnep::IntersectionGame& g, int reps, json* row) {
+  const int K = g.num_strategies(0), M = g.num_strategies(1), T = g.num_steps();
+  std::vector<double> prep;
+  gnep::AgentState st[2] = {g.state(0), g.state(1)};
+  for (int r = 0; r < reps; ++r) {
+    const auto t0 = Clock::now();
+    g.set_states(st, 2);
+    prep.push_back(ms_since(t0));
+  }
+  const bench::Summary ps = bench::summarize(prep);
+  std::fprintf(text, "       per-strategy precomputation (set_states, %d + %d strategies x %d steps): %.3f ms p50, %.3f ms p99\n",
+              K, M, T, ps.p50, ps.p99);
+  (*row)["set_states_ms"] = {{"p50", ps.p50}, {"p99", ps.p99}};
+}
+
+// The certificate alone at gnep's PSO equilibrium, with a cold memo (pruned, then the full scan).
+void measure_certificate(std::FILE* text, const gnep::IntersectionGame& g, int reps, json* row, double* sink) {
+  auto solver = gnep::Solver::create(g, gnep::SolverOptions{});
+  const gnep::SolveResult eq = solver->solve(g, gnep::SolveRequest{});
+  gnep::detail::Criterion<gnep::IntersectionGame> crit;
+  crit.setup(g);
+  for (bool prune : {true, false}) {
+    std::vector<double> t;
+    long long evals = 0;
+    for (int r = 0; r < reps; ++r) {
+      crit.begin(g, gnep::Clock::time_point::max(), 0);
+      const auto t0 = Clock::now();
+      for (int i = 0; i < 2; ++i) {
+        int k;
+        double m;
+        if (crit.best_response(0, eq.profile, i, prune, &m, &k)) *sink += m;
+      }
+      t.push_back(ms_since(t0));
+      evals = crit.evaluations();
+    }
+    const bench::Summary cs = bench::summarize(t);
+    std::fprintf(text, "       certificate at the equilibrium (%s): %lld pair evaluations, %.3f ms p50, %.3f ms p99 (one thread)\n",
+                prune ? "pruned by unary cost, as gnep's PSO does" : "full n + m scan", evals, cs.p50, cs.p99);
+    (*row)[prune ? "certificate_pruned" : "certificate_full"] = {{"evaluations", evals}, {"ms_p50", cs.p50}, {"ms_p99", cs.p99}};
+  }
+  std::fprintf(text, "       gnep's PSO on this grid: %lld evaluations, %.3f ms\n\n", static_cast<long long>(eq.evaluations),
+              eq.time_ms);
+}
+
+// Contact scale alone, on random ellipses like the safety zones [ns per call].
+double measure_contact_scale(std::FILE* text) {
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> U(0, 1);
+  const int N = 100000;
+  std::vector<gnep::EllipseShape> A(N), B(N);
+  std::vector<double> rx(N), ry(N);
+  for (int i = 0; i < N; ++i) {
+    A[i] = gnep::shape_of(U(rng) * 6.28, 2.5 + 3 * U(rng), 1.2 + 0.4 * U(rng));
+    B[i] = gnep::shape_of(U(rng) * 6.28, 2.5 + 3 * U(rng), 1.2 + 0.4 * U(rng));
+    rx[i] = (U(rng) - 0.5) * 14;
+    ry[i] = (U(rng) - 0.5) * 14;
+  }
+  double s = 0;
+  const auto t0 = Clock::now();
+  for (int i = 0; i < N; ++i) s += gnep::contact_scale(rx[i], ry[i], A[i], B[i]);
+  const double ns = ms_since(t0) * 1e6 / N;
+  std::fprintf(text, "contact scale (Perram-Wertheim, full solve): %.1f ns per call%s\n", ns, s == 0 ? " " : "");
+  return ns;
+}
+
+// Worker hand-off: an empty two-chunk task [ns per run].
+double measure_handoff(std::FILE* text) {
+  gnep::detail::Worker w(true);
+  std::atomic<int> counter{0};
+  for (int i = 0; i < 1000; ++i) w.run(&noop_task, &counter, 2);
+  const int N = 20000;
+  const auto t0 = Clock::now();
+  for (int i = 0; i < N; ++i) w.run(&noop_task, &counter, 2);
+  const double ns = ms_since(t0) * 1e6 / N;
+  std::fprintf(text, "two-thread hand-off (empty task, 2 chunks): %.0f ns per run\n", ns);
+  return ns;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -48,114 +162,17 @@ int main(int argc, char** argv) {
               bench::cores(), n, n, reps);
   for (gnep::PaperCase c : {gnep::PaperCase::kSimultaneousCrossing, gnep::PaperCase::kEarlyCrossing}) {
     auto game = gnep::IntersectionGame::create(gnep::paper_scenario(c, n, n));
-    const gnep::IntersectionGame& g = game.value();
-    const int K = g.num_strategies(0), M = g.num_strategies(1), T = g.num_steps();
     json row;
     row["scenario"] = static_cast<int>(c);
-    // Pair evaluation over every pair of the grid.
-    std::vector<double> per_pair;
     double sink = 0;
-    for (int r = 0; r < reps; ++r) {
-      const auto t0 = Clock::now();
-      for (int a = 0; a < K; ++a)
-        for (int b = 0; b < M; ++b) {
-          double ci = 0, cj = 0;
-          sink += g.pair_costs(0, 1, a, b, &ci, &cj) ? ci + cj : 1.0;
-        }
-      per_pair.push_back(ms_since(t0) * 1e6 / (static_cast<double>(K) * M));
-    }
-    gnep::IntersectionGame::BroadPhaseCounts bp;
-    int feasible_pairs = 0;
-    for (int a = 0; a < K; ++a)
-      for (int b = 0; b < M; ++b) {
-        double ci, cj;
-        feasible_pairs += g.pair_costs_counted(0, 1, a, b, &ci, &cj, &bp);
-      }
-    const bench::Summary pp = bench::summarize(per_pair);
-    std::fprintf(text, "case %d pair evaluation: %.0f ns per pair (p50; p99 %.0f), %.1f ns per time step of %d;\n"
-                "       broad phase: %.1f%% of steps in overlapping windows, %.1f%% reach the ellipse metric, "
-                "%.1f%% the box test; %d of %d pairs collision-free\n",
-                static_cast<int>(c), pp.p50, pp.p99, pp.p50 / T, T,
-                100.0 * static_cast<double>(bp.window_steps) / static_cast<double>(bp.steps),
-                100.0 * static_cast<double>(bp.ellipse_steps) / static_cast<double>(bp.steps),
-                100.0 * static_cast<double>(bp.box_tests) / static_cast<double>(bp.steps), feasible_pairs, K * M);
-    row["pair_ns"] = {{"p50", pp.p50}, {"p99", pp.p99}, {"per_step_p50", pp.p50 / T}};
-    row["broad_phase"] = {{"steps", bp.steps}, {"window_share", static_cast<double>(bp.window_steps) / static_cast<double>(bp.steps)},
-                          {"ellipse_share", static_cast<double>(bp.ellipse_steps) / static_cast<double>(bp.steps)},
-                          {"box_share", static_cast<double>(bp.box_tests) / static_cast<double>(bp.steps)}};
-    // Per-strategy precomputation: one planning cycle's set_states.
-    std::vector<double> prep;
-    gnep::AgentState st[2] = {g.state(0), g.state(1)};
-    for (int r = 0; r < reps; ++r) {
-      const auto t0 = Clock::now();
-      game->set_states(st, 2);
-      prep.push_back(ms_since(t0));
-    }
-    const bench::Summary ps = bench::summarize(prep);
-    std::fprintf(text, "       per-strategy precomputation (set_states, %d + %d strategies x %d steps): %.3f ms p50, %.3f ms p99\n",
-                K, M, T, ps.p50, ps.p99);
-    row["set_states_ms"] = {{"p50", ps.p50}, {"p99", ps.p99}};
-    // The certificate alone at the equilibrium, with a cold memo.
-    auto solver = gnep::Solver::create(g, gnep::SolverOptions{});
-    const gnep::SolveResult eq = solver->solve(g, gnep::SolveRequest{});
-    gnep::detail::Criterion<gnep::IntersectionGame> crit;
-    crit.setup(g);
-    for (bool prune : {true, false}) {
-      std::vector<double> t;
-      long long evals = 0;
-      for (int r = 0; r < reps; ++r) {
-        crit.begin(g, gnep::Clock::time_point::max(), 0);
-        const auto t0 = Clock::now();
-        for (int i = 0; i < 2; ++i) {
-          int k;
-          double m;
-          if (crit.best_response(0, eq.profile, i, prune, &m, &k)) sink += m;
-        }
-        t.push_back(ms_since(t0));
-        evals = crit.evaluations();
-      }
-      const bench::Summary cs = bench::summarize(t);
-      std::fprintf(text, "       certificate at the equilibrium (%s): %lld pair evaluations, %.3f ms p50, %.3f ms p99 (one thread)\n",
-                  prune ? "pruned by unary cost, as gnep's PSO does" : "full n + m scan", evals, cs.p50, cs.p99);
-      row[prune ? "certificate_pruned" : "certificate_full"] = {{"evaluations", evals}, {"ms_p50", cs.p50}, {"ms_p99", cs.p99}};
-    }
-    std::fprintf(text, "       gnep's PSO on this grid: %lld evaluations, %.3f ms\n\n", static_cast<long long>(eq.evaluations),
-                eq.time_ms);
+    measure_pair_evaluation(text, game.value(), c, reps, &row, &sink);
+    measure_set_states(text, game.value(), reps, &row);
+    measure_certificate(text, game.value(), reps, &row, &sink);
     out["scenarios"].push_back(row);
     if (sink == 42.0) std::fprintf(text, " ");
   }
-  // Contact scale alone, on random ellipses like the safety zones.
-  {
-    std::mt19937_64 rng(1);
-    std::uniform_real_distribution<double> U(0, 1);
-    const int N = 100000;
-    std::vector<gnep::EllipseShape> A(N), B(N);
-    std::vector<double> rx(N), ry(N);
-    for (int i = 0; i < N; ++i) {
-      A[i] = gnep::shape_of(U(rng) * 6.28, 2.5 + 3 * U(rng), 1.2 + 0.4 * U(rng));
-      B[i] = gnep::shape_of(U(rng) * 6.28, 2.5 + 3 * U(rng), 1.2 + 0.4 * U(rng));
-      rx[i] = (U(rng) - 0.5) * 14;
-      ry[i] = (U(rng) - 0.5) * 14;
-    }
-    double s = 0;
-    const auto t0 = Clock::now();
-    for (int i = 0; i < N; ++i) s += gnep::contact_scale(rx[i], ry[i], A[i], B[i]);
-    const double ns = ms_since(t0) * 1e6 / N;
-    std::fprintf(text, "contact scale (Perram-Wertheim, full solve): %.1f ns per call%s\n", ns, s == 0 ? " " : "");
-    out["contact_scale_ns"] = ns;
-  }
-  // Worker hand-off: an empty two-chunk task.
-  {
-    gnep::detail::Worker w(true);
-    std::atomic<int> counter{0};
-    for (int i = 0; i < 1000; ++i) w.run(&noop_task, &counter, 2);
-    const int N = 20000;
-    const auto t0 = Clock::now();
-    for (int i = 0; i < N; ++i) w.run(&noop_task, &counter, 2);
-    const double ns = ms_since(t0) * 1e6 / N;
-    std::fprintf(text, "two-thread hand-off (empty task, 2 chunks): %.0f ns per run\n", ns);
-    out["handoff_ns"] = ns;
-  }
+  out["contact_scale_ns"] = measure_contact_scale(text);
+  out["handoff_ns"] = measure_handoff(text);
   if (json_out.to_file() && !write_text_file(json_out.path, out.dump(2) + "\n", &error)) return fail(app, kExitIo, error);
   if (json_out.to_stdout()) std::cout << out.dump() << "\n";
   return kExitOk;

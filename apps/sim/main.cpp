@@ -52,137 +52,170 @@ void write_json_file(const std::string& path, const nlohmann::json& j) {
   if (!gnep::cli::write_text_file(path, j.dump(2) + "\n", &error)) throw std::runtime_error(error);
 }
 
+struct Args {
+  std::string scenarios = "paper-case1", planners = "gnep", out_dir, solver_name = "pso", grid_name;
+  int runs = 1, workers = 2, max_traces = 0;
+  std::uint64_t seed = 1;
+  gnep::cli::JsonTarget json_out;
+};
+
+void add_options(CLI::App& app, Args* a) {
+  using namespace gnep::cli;
+  app.add_option("--scenario", a->scenarios, "paper-case1|paper-case2|FILE.json (comma-separated list allowed)")
+      ->capture_default_str();
+  app.add_option("--planner", a->planners, "gnep|constant-speed|always-yield|gap-acceptance, a comma list, or all")
+      ->capture_default_str();
+  app.add_option("--runs", a->runs, "1: the nominal scenario; N > 1: N seeded Monte Carlo draws")
+      ->capture_default_str()
+      ->check(integer_in(1, 1000000));
+  app.add_option("--seed", a->seed, "seed of the human model (and of run 0 of a Monte Carlo)")
+      ->capture_default_str()
+      ->check(seed_value());
+  app.add_option("--out", a->out_dir,
+                 "directory for traces, summaries and tables (created if only its last component is missing)");
+  add_json(app, &a->json_out, "JSON (one object per scenario x planner, one per line) instead of text");
+  app.add_option("--workers", a->workers, "Monte Carlo worker threads (runs in parallel; each solve is single-threaded)")
+      ->capture_default_str()
+      ->check(integer_in(1, 16));
+  app.add_option("--solver", a->solver_name, "gnep's game solver: pso (the library's) or exhaustive")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"pso", "exhaustive"}));
+  app.add_option("--grid-preset", a->grid_name,
+                 "strategy grid of a built-in scenario: paper (default for one run) or monte-carlo (default for "
+                 "N runs); a file sets \"grid\" itself")
+      ->check(CLI::IsMember({"paper", "monte-carlo"}));
+  app.add_option("--max-traces", a->max_traces, "Monte Carlo (--runs > 1, with --out): also write traces of the first K runs")
+      ->capture_default_str()
+      ->check(integer_in(0, 1000));
+}
+
+// --planner's list; false with *error naming the unknown one.
+bool parse_planners(const std::string& list, std::vector<PlannerKind>* kinds, std::string* error) {
+  for (const std::string& p : split(list)) {
+    if (p == "all") {
+      kinds->assign(std::begin(kAllPlanners), std::end(kAllPlanners));
+      continue;
+    }
+    PlannerKind k;
+    if (!parse_planner(p, &k)) {
+      *error = "--planner: unknown planner '" + p + "' (gnep, constant-speed, always-yield, gap-acceptance, all)";
+      return false;
+    }
+    kinds->push_back(k);
+  }
+  return true;
+}
+
+// Where JSON results go: stdout at once, or collected for --json FILE.
+struct JsonSink {
+  const gnep::cli::JsonTarget& target;
+  std::ostringstream lines;
+  void emit(const nlohmann::json& j) {
+    if (target.to_file()) lines << j.dump() << "\n";
+    else std::cout << j.dump() << "\n";
+  }
+};
+
+// One nominal run: its summary (text or JSON) and, with --out, its trace and summary files.
+void single_run(const SimScenario& sc, PlannerKind kind, const Args& a, const RunOptions& ro, const std::string& stem,
+                JsonSink* sink) {
+  RunOptions one = ro;
+  one.keep_trace = !a.out_dir.empty();
+  const RunRecord rec = run_closed_loop(sc, kind, a.seed, one);
+  const nlohmann::json j = to_json(rec.summary);
+  if (!a.out_dir.empty()) {
+    if (!write_trace(rec, stem)) throw std::runtime_error(stem + "_trace.csv: cannot write");
+    write_json_file(stem + "_summary.json", j);
+  }
+  if (a.json_out.enabled) sink->emit(j);
+  else print_text(rec.summary);
+}
+
+// A Monte Carlo of --runs draws: its table, the JSON of every run, the first --max-traces traces.
+McTable monte_carlo(const SimScenario& sc, PlannerKind kind, const Args& a, const RunOptions& ro, const std::string& stem,
+                    JsonSink* sink, nlohmann::json* mc_all) {
+  McOptions mo;
+  mo.runs = a.runs;
+  mo.seed = a.seed;
+  mo.threads = a.workers;
+  mo.run = ro;
+  const McRuns mc = run_monte_carlo(sc, kind, mo);
+  const McTable table = tabulate(mc);
+  nlohmann::json agg = {{"scenario", sc.name}, {"planner", to_string(kind)}, {"runs", a.runs}, {"seed", a.seed},
+                        {"table", to_json(table)}, {"summaries", nlohmann::json::array()}};
+  for (const RunSummary& s : mc.summaries) agg["summaries"].push_back(to_json(s));
+  for (int i = 0; i < a.max_traces && i < a.runs && !a.out_dir.empty(); ++i) {
+    RunOptions tr = ro;
+    tr.keep_trace = true;
+    const std::uint64_t si = a.seed + static_cast<std::uint64_t>(i);
+    if (!write_trace(run_closed_loop(perturbed(sc, si), kind, si, tr), stem + "_run" + std::to_string(i)))
+      throw std::runtime_error(stem + "_run" + std::to_string(i) + "_trace.csv: cannot write");
+  }
+  if (a.json_out.enabled) sink->emit(agg);
+  if (!a.out_dir.empty()) write_json_file(stem + "_mc.json", agg);
+  mc_all->push_back(agg["table"]);
+  return table;
+}
+
+// Every scenario x planner; throws std::runtime_error on an output failure.
+void run_all(const std::vector<SimScenario>& resolved, const std::vector<PlannerKind>& kinds, const Args& a,
+             const RunOptions& ro) {
+  JsonSink sink{a.json_out, {}};
+  std::vector<McTable> tables;
+  nlohmann::json mc_all = nlohmann::json::array();
+  for (const SimScenario& sc : resolved) {
+    if (!a.out_dir.empty()) write_json_file(a.out_dir + "/" + sc.name + "_scenario.json", scenario_to_json(sc));
+    for (PlannerKind kind : kinds) {
+      const std::string stem = a.out_dir + "/" + sc.name + "_" + to_string(kind);
+      if (a.runs == 1) single_run(sc, kind, a, ro, stem, &sink);
+      else tables.push_back(monte_carlo(sc, kind, a, ro, stem, &sink, &mc_all));
+    }
+  }
+  std::string error;
+  if (!tables.empty()) {
+    const std::string md = markdown_table(tables);
+    if (!a.json_out.enabled) std::fputs(md.c_str(), stdout);
+    if (!a.out_dir.empty()) {
+      if (!gnep::cli::write_text_file(a.out_dir + "/mc_table.md", md, &error)) throw std::runtime_error(error);
+      write_json_file(a.out_dir + "/mc_table.json", mc_all);
+    }
+  }
+  if (a.json_out.to_file() && !gnep::cli::write_text_file(a.json_out.path, sink.lines.str(), &error))
+    throw std::runtime_error(error);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace gnep::cli;
   CLI::App app{"gnep-sim: closed-loop intersection simulation (gnep planner vs rule-based baselines)", "gnep-sim"};
-  std::string scenarios = "paper-case1", planners = "gnep", out_dir, solver_name = "pso", grid_name;
-  int runs = 1, workers = 2, max_traces = 0;
-  std::uint64_t seed = 1;
-  JsonTarget json_out;
-  app.add_option("--scenario", scenarios, "paper-case1|paper-case2|FILE.json (comma-separated list allowed)")
-      ->capture_default_str();
-  app.add_option("--planner", planners, "gnep|constant-speed|always-yield|gap-acceptance, a comma list, or all")
-      ->capture_default_str();
-  app.add_option("--runs", runs, "1: the nominal scenario; N > 1: N seeded Monte Carlo draws")
-      ->capture_default_str()
-      ->check(integer_in(1, 1000000));
-  app.add_option("--seed", seed, "seed of the human model (and of run 0 of a Monte Carlo)")
-      ->capture_default_str()
-      ->check(seed_value());
-  app.add_option("--out", out_dir,
-                 "directory for traces, summaries and tables (created if only its last component is missing)");
-  add_json(app, &json_out, "JSON (one object per scenario x planner, one per line) instead of text");
-  app.add_option("--workers", workers, "Monte Carlo worker threads (runs in parallel; each solve is single-threaded)")
-      ->capture_default_str()
-      ->check(integer_in(1, 16));
-  app.add_option("--solver", solver_name, "gnep's game solver: pso (the library's) or exhaustive")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"pso", "exhaustive"}));
-  app.add_option("--grid-preset", grid_name,
-                 "strategy grid of a built-in scenario: paper (default for one run) or monte-carlo (default for "
-                 "N runs); a file sets \"grid\" itself")
-      ->check(CLI::IsMember({"paper", "monte-carlo"}));
-  app.add_option("--max-traces", max_traces, "Monte Carlo (--runs > 1, with --out): also write traces of the first K runs")
-      ->capture_default_str()
-      ->check(integer_in(0, 1000));
+  Args a;
+  add_options(app, &a);
   if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
-  if (max_traces > 0 && (runs == 1 || out_dir.empty()))
+  if (a.max_traces > 0 && (a.runs == 1 || a.out_dir.empty()))
     return fail(app, kExitUsage, "--max-traces needs --runs > 1 and --out DIR");
   std::string error;
-  if (json_out.to_file() && !check_output_file(json_out.path, &error)) return fail(app, kExitIo, "--json " + error);
-  if (!grid_name.empty())
-    for (const std::string& name : split(scenarios))
+  if (a.json_out.to_file() && !check_output_file(a.json_out.path, &error)) return fail(app, kExitIo, "--json " + error);
+  if (!a.grid_name.empty())
+    for (const std::string& name : split(a.scenarios))
       if (name != "paper-case1" && name != "paper-case2")
         return fail(app, kExitUsage, "--grid-preset applies to the built-in scenarios; set \"grid\" in " + name);
-
   std::vector<PlannerKind> kinds;
-  for (const std::string& p : split(planners)) {
-    if (p == "all") {
-      kinds.assign(std::begin(kAllPlanners), std::end(kAllPlanners));
-      continue;
-    }
-    PlannerKind k;
-    if (!parse_planner(p, &k)) {
-      return fail(app, kExitUsage, "--planner: unknown planner '" + p + "' (gnep, constant-speed, always-yield, gap-acceptance, all)");
-    }
-    kinds.push_back(k);
-  }
+  if (!parse_planners(a.planners, &kinds, &error)) return fail(app, kExitUsage, error);
   RunOptions ro;
-  if (solver_name == "pso") {
-    ro.solver = GameSolverKind::kPso;
-  } else if (solver_name == "exhaustive") {
-    ro.solver = GameSolverKind::kExhaustive;
-  }
-  const GridSize grid = grid_name.empty() ? (runs > 1 ? GridSize::kMonteCarlo : GridSize::kPaper)
-                                          : (grid_name == "paper" ? GridSize::kPaper : GridSize::kMonteCarlo);
-  if (!out_dir.empty() && !prepare_output_dir(out_dir, &error)) return fail(app, kExitIo, "--out " + error);
-  std::ostringstream json_lines;
-  auto emit_json = [&](const nlohmann::json& j) {
-    if (json_out.to_file()) json_lines << j.dump() << "\n";
-    else std::cout << j.dump() << "\n";
-  };
+  ro.solver = a.solver_name == "exhaustive" ? GameSolverKind::kExhaustive : GameSolverKind::kPso;
+  const GridSize grid = a.grid_name.empty() ? (a.runs > 1 ? GridSize::kMonteCarlo : GridSize::kPaper)
+                                            : (a.grid_name == "paper" ? GridSize::kPaper : GridSize::kMonteCarlo);
+  if (!a.out_dir.empty() && !prepare_output_dir(a.out_dir, &error)) return fail(app, kExitIo, "--out " + error);
   // Scenario files first: a bad file is a usage error (2), before any run.
   std::vector<SimScenario> resolved;
   try {
-    for (const std::string& name : split(scenarios)) resolved.push_back(resolve_scenario(name, grid));
+    for (const std::string& name : split(a.scenarios)) resolved.push_back(resolve_scenario(name, grid));
   } catch (const std::exception& e) {
     return fail(app, kExitUsage, e.what());
   }
   try {
-    std::vector<McTable> tables;
-    nlohmann::json mc_all = nlohmann::json::array();
-    for (const SimScenario& sc : resolved) {
-      if (!out_dir.empty()) write_json_file(out_dir + "/" + sc.name + "_scenario.json", scenario_to_json(sc));
-      for (PlannerKind kind : kinds) {
-        const std::string stem = out_dir + "/" + sc.name + "_" + to_string(kind);
-        if (runs == 1) {
-          RunOptions one = ro;
-          one.keep_trace = !out_dir.empty();
-          const RunRecord rec = run_closed_loop(sc, kind, seed, one);
-          const nlohmann::json j = to_json(rec.summary);
-          if (!out_dir.empty()) {
-            if (!write_trace(rec, stem)) throw std::runtime_error(stem + "_trace.csv: cannot write");
-            write_json_file(stem + "_summary.json", j);
-          }
-          if (json_out.enabled) emit_json(j);
-          else print_text(rec.summary);
-          continue;
-        }
-        McOptions mo;
-        mo.runs = runs;
-        mo.seed = seed;
-        mo.threads = workers;
-        mo.run = ro;
-        const McRuns mc = run_monte_carlo(sc, kind, mo);
-        const McTable table = tabulate(mc);
-        tables.push_back(table);
-        nlohmann::json agg = {{"scenario", sc.name}, {"planner", to_string(kind)}, {"runs", runs}, {"seed", seed},
-                              {"table", to_json(table)}, {"summaries", nlohmann::json::array()}};
-        for (const RunSummary& s : mc.summaries) agg["summaries"].push_back(to_json(s));
-        for (int i = 0; i < max_traces && i < runs && !out_dir.empty(); ++i) {
-          RunOptions tr = ro;
-          tr.keep_trace = true;
-          const std::uint64_t si = seed + static_cast<std::uint64_t>(i);
-          if (!write_trace(run_closed_loop(perturbed(sc, si), kind, si, tr), stem + "_run" + std::to_string(i)))
-            throw std::runtime_error(stem + "_run" + std::to_string(i) + "_trace.csv: cannot write");
-        }
-        if (json_out.enabled) emit_json(agg);
-        if (!out_dir.empty()) write_json_file(stem + "_mc.json", agg);
-        mc_all.push_back(agg["table"]);
-      }
-    }
-    if (!tables.empty()) {
-      const std::string md = markdown_table(tables);
-      if (!json_out.enabled) std::fputs(md.c_str(), stdout);
-      if (!out_dir.empty()) {
-        if (!write_text_file(out_dir + "/mc_table.md", md, &error)) throw std::runtime_error(error);
-        write_json_file(out_dir + "/mc_table.json", mc_all);
-      }
-    }
-    if (json_out.to_file() && !write_text_file(json_out.path, json_lines.str(), &error))
-      throw std::runtime_error(error);
+    run_all(resolved, kinds, a, ro);
   } catch (const std::exception& e) {
     return fail(app, kExitIo, e.what());
   }

@@ -63,73 +63,204 @@ void describe(const gnep::IntersectionGame& g) {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"gnep-solve: a generalized Nash equilibrium of the intersection game", "gnep-solve"};
+struct Args {
   std::string scenario = "paper-case1", grid_text = "50", solver_name = "pso", nfg_path, history_path;
   std::uint64_t seed = 1;
   int threads = 2;
   double deadline_ms = 0.0;
   bool all_eq = false, show = false, dump = false;
   JsonTarget json_out;
-  app.add_option("--scenario", scenario, "paper-case1, paper-case2 or a scenario JSON file (docs/scenario-schema.md)")
+  CLI::Option* grid_opt = nullptr;
+};
+
+void add_options(CLI::App& app, Args* a) {
+  app.add_option("--scenario", a->scenario, "paper-case1, paper-case2 or a scenario JSON file (docs/scenario-schema.md)")
       ->capture_default_str();
-  CLI::Option* grid_opt =
-      app.add_option("--grid", grid_text, "strategies per agent of a built-in scenario: N (N x N) or NxM, 1..1024")
+  a->grid_opt =
+      app.add_option("--grid", a->grid_text, "strategies per agent of a built-in scenario: N (N x N) or NxM, 1..1024")
           ->capture_default_str();
-  app.add_option("--solver", solver_name, "pso (gnep's), pso-paper (the paper's plain PSO), ibr or exhaustive")
+  app.add_option("--solver", a->solver_name, "pso (gnep's), pso-paper (the paper's plain PSO), ibr or exhaustive")
       ->capture_default_str()
       ->check(CLI::IsMember({"pso", "pso-paper", "ibr", "exhaustive"}));
-  app.add_option("--seed", seed, "random seed")->capture_default_str()->check(seed_value());
-  app.add_option("--threads", threads, "solver threads")->capture_default_str()->check(integer_in(1, 2));
-  app.add_option("--deadline-ms", deadline_ms, "time budget of the solve [ms]; 0: none")
+  app.add_option("--seed", a->seed, "random seed")->capture_default_str()->check(seed_value());
+  app.add_option("--threads", a->threads, "solver threads")->capture_default_str()->check(integer_in(1, 2));
+  app.add_option("--deadline-ms", a->deadline_ms, "time budget of the solve [ms]; 0: none")
       ->capture_default_str()
       ->check(real_in(0.0, 1e7));
-  app.add_flag("--all-equilibria", all_eq,
+  app.add_flag("--all-equilibria", a->all_eq,
                "list every pure GNE (exhaustive) or every certified one found (pso; the returned profile is the "
                "one without this flag), the returned one marked *");
-  app.add_option("--export-nfg", nfg_path, "write the game in Gambit's .nfg format to this file");
-  app.add_option("--history-csv", history_path,
+  app.add_option("--export-nfg", a->nfg_path, "write the game in Gambit's .nfg format to this file");
+  app.add_option("--history-csv", a->history_path,
                  "write the convergence profile (iteration, best J_hat, mean J_hat); pso and pso-paper only");
-  add_json(app, &json_out, "the result as one JSON object");
-  app.add_flag("--describe", show, "print every strategy with its cost terms");
-  app.add_flag("--dump-scenario", dump, "print the scenario as JSON (the format of --scenario FILE) and exit");
+  add_json(app, &a->json_out, "the result as one JSON object");
+  app.add_flag("--describe", a->show, "print every strategy with its cost terms");
+  app.add_flag("--dump-scenario", a->dump, "print the scenario as JSON (the format of --scenario FILE) and exit");
+}
+
+bool is_builtin(const std::string& scenario) { return scenario == "paper-case1" || scenario == "paper-case2"; }
+
+// The scenario of --scenario (and --grid for a built-in one); *usage_error set on failure.
+gnep::Expected<gnep::ScenarioSpec> load_scenario(const Args& a, std::string* usage_error) {
+  const auto failed = [usage_error](std::string message) {
+    *usage_error = std::move(message);
+    return gnep::Expected<gnep::ScenarioSpec>(gnep::make_error(gnep::Errc::kInvalidArgument, *usage_error));
+  };
+  if (is_builtin(a.scenario)) {
+    int n_ego = 0, n_opp = 0;
+    if (!parse_grid(a.grid_text, &n_ego, &n_opp))
+      return failed("--grid: expected N or NxM with 1 <= N, M <= 1024, got '" + a.grid_text + "'");
+    auto spec = gnep::io::builtin_scenario(a.scenario, n_ego, n_opp);
+    if (!spec) return failed(spec.error().message);
+    return spec;
+  }
+  if (a.grid_opt->count() > 0)
+    return failed("--grid applies to the built-in scenarios; set agents[i].grid in " + a.scenario + " instead");
+  json doc;
+  std::string error;
+  if (!read_json_file(a.scenario, &doc, &error)) {
+    const bool missing = error.find("no such file") != std::string::npos && a.scenario.find('.') == std::string::npos;
+    return failed(missing ? "--scenario: '" + a.scenario + "' is neither paper-case1, paper-case2 nor a file" : error);
+  }
+  auto spec = gnep::io::scenario_from_json(doc);
+  if (!spec) return failed(a.scenario + ": " + spec.error().message);
+  return spec;
+}
+
+// --export-nfg: writes the game; false with *error on an I/O failure.
+bool export_nfg(const gnep::IntersectionGame& game, const Args& a, std::string* error) {
+  std::ofstream out(a.nfg_path);
+  gnep::io::NfgSummary sum;
+  std::string err;
+  if (!out || !gnep::io::write_nfg(game, out, &sum, &err)) {
+    *error = err.empty() ? a.nfg_path + ": cannot write" : a.nfg_path + ": " + err;
+    return false;
+  }
+  if (!a.json_out.to_stdout()) {
+    int left_out = 0;
+    for (int i = 0; i < game.num_agents(); ++i) left_out += sum.left_out[i];
+    std::printf("wrote %s: %lld profiles, %lld infeasible (penalty payoff P = %.0f), %d strategies outside "
+                "their own limits left out\nhow to read it: %s\n",
+                a.nfg_path.c_str(), sum.profiles, sum.infeasible, sum.penalty, left_out, gnep::io::kNfgRule);
+  }
+  return true;
+}
+
+bool write_history(const gnep::Solver& solver, const std::string& path, std::string* error) {
+  std::ostringstream h;
+  h << "iteration,best_j_hat,mean_j_hat\n";
+  for (int it = 0; it < solver.history_size(); ++it)
+    h << it << ',' << solver.history_best()[it] << ',' << solver.history_mean()[it] << '\n';
+  return write_text_file(path, h.str(), error);
+}
+
+json result_json(const gnep::IntersectionGame& game, const gnep::Solver& solver, const gnep::SolveResult& r,
+                 gnep::SolverKind kind, const std::string& name, long long profiles, const Args& a) {
+  const int n = r.num_agents;
+  json out;
+  out["status"] = gnep::to_string(r.status);
+  out["solver"] = gnep::to_string(kind);
+  out["scenario"] = name;
+  for (int i = 0; i < n; ++i) {
+    out["grid"].push_back(game.num_strategies(i));
+    out["profile"].push_back(r.profile[i]);
+    out["costs"].push_back(number_or_null(r.cost[i]));
+    out["strategies"].push_back(game.grid(i).label(r.profile[i]));
+  }
+  out["profiles"] = profiles;
+  out["j_hat"] = number_or_null(r.j_hat);
+  out["j_exact"] = number_or_null(r.j_exact);
+  out["evaluations"] = r.evaluations;
+  out["iterations"] = r.iterations;
+  out["time_ms"] = r.time_ms;
+  out["seed"] = a.seed;
+  out["threads"] = a.threads;
+  out["equilibria"] = json::array();
+  for (int e = 0; e < solver.num_equilibria(); ++e) {
+    json tuple = json::array();
+    for (int i = 0; i < n; ++i) tuple.push_back(solver.equilibrium(e)[i]);
+    out["equilibria"].push_back(tuple);
+  }
+  out["equilibria_found"] = r.num_equilibria;
+  return out;
+}
+
+// Every equilibrium kept, with its costs and total (* marks the returned one).
+void print_equilibria(const gnep::IntersectionGame& game, const gnep::Solver& solver, const gnep::SolveResult& r) {
+  const int n = r.num_agents;
+  for (int e = 0; e < solver.num_equilibria(); ++e) {
+    const gnep::Profile& p = solver.equilibrium(e);
+    const gnep::ProfileReport rep = game.evaluate(p);
+    double total = 0.0;
+    std::string costs, strategies;
+    bool same = true;
+    for (int i = 0; i < n; ++i) {
+      total += rep.cost[i];
+      char buf[48];
+      std::snprintf(buf, sizeof buf, "%sQ%d=%.4f", i ? " " : "", i, rep.cost[i]);
+      costs += buf;
+      strategies += (i ? ", " : "") + std::to_string(p[i]);
+      same = same && p[i] == r.profile[i];
+    }
+    std::printf("  %s [%s]  %s  total %.4f\n", same ? "*" : " ", strategies.c_str(), costs.c_str(), total);
+  }
+}
+
+void print_result(const gnep::IntersectionGame& game, const gnep::Solver& solver, const gnep::SolveResult& r,
+                  gnep::SolverKind kind, const std::string& name, const std::string& grid_label, long long profiles,
+                  const Args& a) {
+  std::printf("%s on %s (%s), seed %llu, %d thread(s)\n", gnep::to_string(kind), name.c_str(), grid_label.c_str(),
+              static_cast<unsigned long long>(a.seed), a.threads);
+  std::printf("status      %s\n", gnep::to_string(r.status));
+  for (int i = 0; i < r.num_agents; ++i)
+    std::printf("agent %d     %-6s strategy %3d  %s  Q=%.4f\n", i, game.agent(i).name.c_str(), r.profile[i],
+                game.grid(i).label(r.profile[i]).c_str(), r.cost[i]);
+  std::printf("J exact     %.6g   J_hat %.6g\n", r.j_exact, r.j_hat);
+  std::printf("evaluations %lld of %lld profiles, %d iterations, %.3f ms\n", static_cast<long long>(r.evaluations),
+              profiles, r.iterations, r.time_ms);
+  std::printf("equilibria  %d found\n", r.num_equilibria);
+  if (a.all_eq) print_equilibria(game, solver, r);
+}
+
+gnep::SolverOptions solver_options(gnep::SolverKind kind, long long profiles, const Args& a) {
+  gnep::SolverOptions opt = kind == gnep::SolverKind::kPsoPaper ? gnep::SolverOptions::paper() : gnep::SolverOptions{};
+  opt.kind = kind;
+  opt.threads = a.threads;
+  if (a.all_eq) {
+    opt.max_equilibria = static_cast<int>(std::min<long long>(profiles, 1000000));
+    opt.collect_equilibria = true;
+  }
+  return opt;
+}
+
+int exit_code_of(gnep::SolveStatus status) {
+  if (status == gnep::SolveStatus::kInvalidInput) return kExitUsage;
+  if (status == gnep::SolveStatus::kInfeasible) return kExitNoPlan;
+  if (status == gnep::SolveStatus::kDeadline) return kExitDeadline;
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gnep-solve: a generalized Nash equilibrium of the intersection game", "gnep-solve"};
+  Args a;
+  add_options(app, &a);
   if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
 
-  const bool builtin = scenario == "paper-case1" || scenario == "paper-case2";
-  gnep::Expected<gnep::ScenarioSpec> spec = gnep::make_error(gnep::Errc::kInvalidArgument, "");
-  if (builtin) {
-    int n_ego = 0, n_opp = 0;
-    if (!parse_grid(grid_text, &n_ego, &n_opp))
-      return fail(app, kExitUsage, "--grid: expected N or NxM with 1 <= N, M <= 1024, got '" + grid_text + "'");
-    spec = gnep::io::builtin_scenario(scenario, n_ego, n_opp);
-  } else {
-    if (grid_opt->count() > 0)
-      return fail(app, kExitUsage,
-                  "--grid applies to the built-in scenarios; set agents[i].grid in " + scenario + " instead");
-    json doc;
-    std::string error;
-    if (!read_json_file(scenario, &doc, &error)) {
-      const bool missing = error.find("no such file") != std::string::npos && scenario.find('.') == std::string::npos;
-      return fail(app, kExitUsage,
-                  missing ? "--scenario: '" + scenario + "' is neither paper-case1, paper-case2 nor a file" : error);
-    }
-    spec = gnep::io::scenario_from_json(doc);
-    if (!spec) return fail(app, kExitUsage, scenario + ": " + spec.error().message);
-  }
-  if (!spec) return fail(app, kExitUsage, spec.error().message);
-  const std::string where = builtin ? "" : scenario + ": ";
-  if (dump) {
+  std::string error;
+  const gnep::Expected<gnep::ScenarioSpec> spec = load_scenario(a, &error);
+  if (!spec) return fail(app, kExitUsage, error);
+  const std::string where = is_builtin(a.scenario) ? "" : a.scenario + ": ";
+  if (a.dump) {
     std::cout << gnep::io::scenario_to_json(spec.value()).dump(2) << "\n";
     return kExitOk;
   }
   gnep::SolverKind kind = gnep::SolverKind::kPso;
-  gnep::parse_solver_kind(solver_name.c_str(), &kind);
-  std::string error;
-  if (!history_path.empty() && kind != gnep::SolverKind::kPso && kind != gnep::SolverKind::kPsoPaper)
-    return fail(app, kExitUsage, "--history-csv: only pso and pso-paper iterate (got --solver " + solver_name + ")");
-  for (const std::string* out : {&nfg_path, &history_path, &json_out.path})
+  gnep::parse_solver_kind(a.solver_name.c_str(), &kind);
+  if (!a.history_path.empty() && kind != gnep::SolverKind::kPso && kind != gnep::SolverKind::kPsoPaper)
+    return fail(app, kExitUsage, "--history-csv: only pso and pso-paper iterate (got --solver " + a.solver_name + ")");
+  for (const std::string* out : {&a.nfg_path, &a.history_path, &a.json_out.path})
     if (!out->empty() && !check_output_file(*out, &error)) return fail(app, kExitIo, error);
 
   gnep::GameCapacity cap;
@@ -139,113 +270,29 @@ int main(int argc, char** argv) {
   if (game->num_agents() < 2)
     return fail(app, kExitUsage, where + "agents: the solvers need 2..8 agents, got " +
                                      std::to_string(game->num_agents()));
-  if (show) describe(game.value());
-  if (!nfg_path.empty()) {
-    std::ofstream out(nfg_path);
-    gnep::io::NfgSummary sum;
-    std::string err;
-    if (!out || !gnep::io::write_nfg(game.value(), out, &sum, &err))
-      return fail(app, kExitIo, err.empty() ? nfg_path + ": cannot write" : nfg_path + ": " + err);
-    if (!json_out.to_stdout()) {
-      int left_out = 0;
-      for (int i = 0; i < game->num_agents(); ++i) left_out += sum.left_out[i];
-      std::printf("wrote %s: %lld profiles, %lld infeasible (penalty payoff P = %.0f), %d strategies outside "
-                  "their own limits left out\nhow to read it: %s\n",
-                  nfg_path.c_str(), sum.profiles, sum.infeasible, sum.penalty, left_out, gnep::io::kNfgRule);
-    }
-  }
+  if (a.show) describe(game.value());
+  if (!a.nfg_path.empty() && !export_nfg(game.value(), a, &error)) return fail(app, kExitIo, error);
 
   long long profiles = 1;
   const std::string grid_label = grid_text_of(game.value(), &profiles);
-  gnep::SolverOptions opt = kind == gnep::SolverKind::kPsoPaper ? gnep::SolverOptions::paper() : gnep::SolverOptions{};
-  opt.kind = kind;
-  opt.threads = threads;
-  if (all_eq) {
-    opt.max_equilibria = static_cast<int>(std::min<long long>(profiles, 1000000));
-    opt.collect_equilibria = true;
-  }
-  auto solver = gnep::Solver::create(game.value(), opt);
+  auto solver = gnep::Solver::create(game.value(), solver_options(kind, profiles, a));
   if (!solver) return fail(app, kExitUsage, solver.error().message);
   gnep::SolveRequest req;
-  req.seed = seed;
-  if (deadline_ms > 0.0)
+  req.seed = a.seed;
+  if (a.deadline_ms > 0.0)
     req.deadline = gnep::Clock::now() + std::chrono::duration_cast<gnep::Clock::duration>(
-                                            std::chrono::duration<double, std::milli>(deadline_ms));
+                                            std::chrono::duration<double, std::milli>(a.deadline_ms));
   const gnep::SolveResult r = solver->solve(game.value(), req);
 
-  if (!history_path.empty()) {
-    std::ostringstream h;
-    h << "iteration,best_j_hat,mean_j_hat\n";
-    for (int it = 0; it < solver->history_size(); ++it)
-      h << it << ',' << solver->history_best()[it] << ',' << solver->history_mean()[it] << '\n';
-    if (!write_text_file(history_path, h.str(), &error)) return fail(app, kExitIo, error);
-  }
-  const int n = r.num_agents;
-  if (json_out.enabled) {
-    json out;
-    out["status"] = gnep::to_string(r.status);
-    out["solver"] = gnep::to_string(kind);
-    out["scenario"] = spec->name;
-    for (int i = 0; i < n; ++i) {
-      out["grid"].push_back(game->num_strategies(i));
-      out["profile"].push_back(r.profile[i]);
-      out["costs"].push_back(number_or_null(r.cost[i]));
-      out["strategies"].push_back(game->grid(i).label(r.profile[i]));
-    }
-    out["profiles"] = profiles;
-    out["j_hat"] = number_or_null(r.j_hat);
-    out["j_exact"] = number_or_null(r.j_exact);
-    out["evaluations"] = r.evaluations;
-    out["iterations"] = r.iterations;
-    out["time_ms"] = r.time_ms;
-    out["seed"] = seed;
-    out["threads"] = threads;
-    out["equilibria"] = json::array();
-    for (int e = 0; e < solver->num_equilibria(); ++e) {
-      json tuple = json::array();
-      for (int i = 0; i < n; ++i) tuple.push_back(solver->equilibrium(e)[i]);
-      out["equilibria"].push_back(tuple);
-    }
-    out["equilibria_found"] = r.num_equilibria;
-    if (json_out.to_file()) {
-      if (!write_text_file(json_out.path, out.dump() + "\n", &error)) return fail(app, kExitIo, error);
+  if (!a.history_path.empty() && !write_history(solver.value(), a.history_path, &error)) return fail(app, kExitIo, error);
+  if (a.json_out.enabled) {
+    const json out = result_json(game.value(), solver.value(), r, kind, spec->name, profiles, a);
+    if (a.json_out.to_file()) {
+      if (!write_text_file(a.json_out.path, out.dump() + "\n", &error)) return fail(app, kExitIo, error);
     } else {
       std::cout << out.dump() << "\n";
     }
   }
-  if (!json_out.to_stdout()) {
-    std::printf("%s on %s (%s), seed %llu, %d thread(s)\n", gnep::to_string(kind), spec->name.c_str(),
-                grid_label.c_str(), static_cast<unsigned long long>(seed), threads);
-    std::printf("status      %s\n", gnep::to_string(r.status));
-    for (int i = 0; i < n; ++i)
-      std::printf("agent %d     %-6s strategy %3d  %s  Q=%.4f\n", i, game->agent(i).name.c_str(), r.profile[i],
-                  game->grid(i).label(r.profile[i]).c_str(), r.cost[i]);
-    std::printf("J exact     %.6g   J_hat %.6g\n", r.j_exact, r.j_hat);
-    std::printf("evaluations %lld of %lld profiles, %d iterations, %.3f ms\n", static_cast<long long>(r.evaluations),
-                profiles, r.iterations, r.time_ms);
-    std::printf("equilibria  %d found\n", r.num_equilibria);
-    if (all_eq) {
-      // Every equilibrium kept, with its costs and total (* marks the returned one).
-      for (int e = 0; e < solver->num_equilibria(); ++e) {
-        const gnep::Profile& p = solver->equilibrium(e);
-        const gnep::ProfileReport rep = game->evaluate(p);
-        double total = 0.0;
-        std::string costs, strategies;
-        bool same = true;
-        for (int i = 0; i < n; ++i) {
-          total += rep.cost[i];
-          char buf[48];
-          std::snprintf(buf, sizeof buf, "%sQ%d=%.4f", i ? " " : "", i, rep.cost[i]);
-          costs += buf;
-          strategies += (i ? ", " : "") + std::to_string(p[i]);
-          same = same && p[i] == r.profile[i];
-        }
-        std::printf("  %s [%s]  %s  total %.4f\n", same ? "*" : " ", strategies.c_str(), costs.c_str(), total);
-      }
-    }
-  }
-  if (r.status == gnep::SolveStatus::kInvalidInput) return kExitUsage;
-  if (r.status == gnep::SolveStatus::kInfeasible) return kExitNoPlan;
-  if (r.status == gnep::SolveStatus::kDeadline) return kExitDeadline;
-  return kExitOk;
+  if (!a.json_out.to_stdout()) print_result(game.value(), solver.value(), r, kind, spec->name, grid_label, profiles, a);
+  return exit_code_of(r.status);
 }
