@@ -78,6 +78,7 @@ target_include_directories(gnep_lcmd_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(gnep_lcmd_core
   PUBLIC gnep::gnep gnep::cli gnep_lcm_types Threads::Threads
   PRIVATE gnep_stats gnep_internal_options)
+target_link_libraries(gnep_lcmd_core PUBLIC gnep_sim_world)  # gnep-sim-car's human driver and footprint check
 add_executable(gnep-lcmd lcmd_main.cpp)
 target_link_libraries(gnep-lcmd PRIVATE gnep_lcmd_core gnep_internal_options)
 add_executable(gnep-sim-car sim_car_main.cpp)

@@ -1,7 +1,5 @@
 #include "sim_car.hpp"
 
-#include <gnep/verify/fcl_check.hpp>
-
 #include <gnep_lcm/object_list_t.hpp>
 #include <gnep_lcm/planner_status_t.hpp>
 #include <gnep_lcm/trajectory_t.hpp>
@@ -21,6 +19,7 @@ namespace gnep::lcmd {
 namespace {
 
 constexpr std::int64_t kEgoId = 1, kOppId = 2;
+constexpr double kWorldDt = 0.02;  // largest integration step of the other car (gnep-sim's sim_dt) [s]
 
 void traj_cb(const lcm_recv_buf_t* rbuf, const char*, void* user) {
   static_cast<SimCar*>(user)->on_trajectory(rbuf->data, static_cast<int>(rbuf->data_size));
@@ -81,8 +80,8 @@ SimCar::SimCar(const SimOptions& options, lcm_t* lcm) : options_(options), lcm_(
   if (!ep || !op) return;
   ego_path_ = std::move(ep.value());
   opp_path_ = std::move(op.value());
-  const double half = 0.5 * spec_.agents[0].vehicle.width + spec_.agents[0].zone.lat_margin;
-  zone_ = map_.conflict_zone(ego_path_, half, opp_path_, half);
+  opp_zone_ = gnep_sim::conflict_intervals(map_, opp_path_, spec_.agents[1].vehicle, ego_path_,
+                                           spec_.agents[0].vehicle);
   Expected<ReferencePath> q1 = map_.reference_path(Route{1, Manoeuvre::kStraight});
   Expected<ReferencePath> q3 = map_.reference_path(Route{3, Manoeuvre::kStraight});
   if (!q1 || !q3) return;
@@ -110,7 +109,15 @@ void SimCar::reset_scenario() {
   const PathPoint p = ego_path_.at(e.s);
   ego_x_ = p.x; ego_y_ = p.y; ego_yaw_ = p.yaw; ego_v_ = e.v; ego_a_ = e.a; ego_s_ = e.s;
   const AgentState& o = spec_.agents[1].initial;
-  opp_s_ = o.s; opp_v_ = o.v; opp_a_ = o.a; opp_v_desired_ = o.v;
+  opp_car_ = gnep_sim::KinematicCar(spec_.agents[1].vehicle, gnep_sim::Actuators{});
+  opp_car_.reset(opp_path_, o.s, o.d, o.v);
+  opp_f_ = gnep_sim::project_local(opp_path_, opp_car_.state().x, opp_car_.state().y, opp_car_.state().yaw, o.s);
+  gnep_sim::HumanParams h;  // gnep-sim's defaults, cruising at its initial speed
+  h.desired_speed = o.v;
+  h.decel = options_.human_decel;
+  h.attentive = options_.human_attentive;
+  human_.emplace(h, opp_path_, spec_.agents[1].vehicle, spec_.agents[0].vehicle, opp_zone_,
+                 static_cast<std::uint64_t>(report_.scenarios));
   scenario_t_ = 0.0;
   have_plan_ = false;
   report_.scenarios++;
@@ -232,32 +239,28 @@ void SimCar::step(double dt, std::int64_t now_utime) {
     const PathPoint p = ego_path_.at(ego_s_);
     ego_x_ = p.x; ego_y_ = p.y; ego_yaw_ = p.yaw;
   }
-  // The human driver: tracks its desired speed, brakes for the ego when the ego is in (or about
-  // to enter) the conflict zone and it can still stop before it.
-  // Curve speed: the driver previews the path and keeps |a_lat| <= 2 m/s^2, braking at <= 2 m/s^2.
-  double v_target = opp_v_desired_;
-  for (double ahead = 0.0; ahead <= 40.0; ahead += 1.0) {
-    const double kappa = std::fabs(opp_path_.at(opp_s_ + ahead).kappa);
-    if (kappa < 1e-6) continue;
-    v_target = std::min(v_target, std::sqrt(2.0 / kappa + 2.0 * 2.0 * ahead));
+  // The other car: gnep-sim's human driver on a kinematic car, in steps of at most kWorldDt.
+  const int substeps = std::max(1, static_cast<int>(std::ceil(dt / kWorldDt - 1e-9)));
+  for (int k = 0; k < substeps; ++k) {
+    const double h = dt / substeps;
+    const gnep_sim::DriverCommand cmd =
+        human_->step(scenario_t_ - dt + k * h, opp_f_, opp_car_.state().v, ego_s_, ego_v_, h);
+    opp_car_.step(cmd.accel, cmd.kappa, h);
+    const gnep_sim::CarState& os = opp_car_.state();
+    opp_f_ = gnep_sim::project_local(opp_path_, os.x, os.y, os.yaw, opp_f_.s);
   }
-  double a = std::clamp(1.0 * (v_target - opp_v_), -options_.human_decel, 1.5);
-  const bool ego_in_zone = ego_s_ > zone_.a_enter - 3.0 && ego_s_ < zone_.a_exit;
-  const double to_zone = zone_.b_enter - opp_s_;
-  if (ego_in_zone && to_zone > 0.0 && to_zone < opp_v_ * opp_v_ / (2.0 * options_.human_decel) + 6.0)
-    a = -options_.human_decel;
-  opp_a_ = a;
-  opp_v_ = std::max(0.0, opp_v_ + a * dt);
-  opp_s_ += opp_v_ * dt;
-  const PathPoint op = opp_path_.at(opp_s_);
+  const gnep_sim::CarState& op = opp_car_.state();
   report_.min_gap_m = std::min(report_.min_gap_m, std::hypot(op.x - ego_x_, op.y - ego_y_));
-  // The footprints, checked as the library checks them (gnep::fcl_boxes).
-  const Vehicle& ve = spec_.agents[0].vehicle;
-  const Vehicle& vo = spec_.agents[1].vehicle;
-  const FclBoxResult fr = fcl_boxes({ego_x_, ego_y_, ego_yaw_, 0.5 * ve.length, 0.5 * ve.width},
-                                    {op.x, op.y, op.yaw, 0.5 * vo.length, 0.5 * vo.width});
-  report_.min_clearance_m = std::min(report_.min_clearance_m, fr.collide ? 0.0 : fr.distance);
-  if (fr.collide) {
+  // The footprints, checked as gnep-sim checks them (gnep_sim::FootprintChecker, FCL boxes).
+  gnep_sim::CarState ego;
+  ego.x = ego_x_;
+  ego.y = ego_y_;
+  ego.yaw = ego_yaw_;
+  bool collide = false;
+  const gnep_sim::FootprintChecker checker(spec_.agents[0].vehicle, spec_.agents[1].vehicle);
+  const double clear = checker.distance(ego, op, &collide);
+  report_.min_clearance_m = std::min(report_.min_clearance_m, clear);
+  if (collide) {
     if (!report_.collision) report_.collision_first_s = scenario_t_;
     report_.collision = true;
     ++report_.collision_steps;
@@ -272,8 +275,8 @@ void SimCar::publish_list(std::int64_t now_utime) {
   m.has_ego = 1;
   const Vehicle& veh = spec_.agents[0].vehicle;
   m.ego = car(kEgoId, ego_x_, ego_y_, ego_yaw_, ego_v_, ego_a_, veh);
-  const PathPoint op = opp_path_.at(opp_s_);
-  m.objects.push_back(car(kOppId, op.x, op.y, op.yaw, opp_v_, opp_a_, spec_.agents[1].vehicle));
+  const gnep_sim::CarState& op = opp_car_.state();
+  m.objects.push_back(car(kOppId, op.x, op.y, op.yaw, op.v, op.a, spec_.agents[1].vehicle));
   // Cars queued, standing, at the outer ends of arms 1 and 3 (no conflict with the ego's turn).
   for (std::size_t k = 0; k < queued_.size() && static_cast<int>(m.objects.size()) < options_.objects; ++k) {
     const PathPoint& q = queued_[k];
@@ -308,7 +311,7 @@ SimReport SimCar::run(const volatile bool* stop) {
     if (!first) step(dt, now);
     first = false;
     const bool ego_done = ego_s_ > ego_path_.turn_end_s + 15.0;
-    const bool opp_done = opp_s_ > opp_path_.turn_end_s + 15.0;
+    const bool opp_done = opp_f_.s > opp_path_.turn_end_s + 15.0;
     const bool scenario_over = (ego_done && opp_done) || scenario_t_ > options_.scenario_max_s;
     const std::int64_t sent = next_seq_ - 1;
     if (options_.lists > 0 && sent >= options_.lists) break;

@@ -1,12 +1,16 @@
 // gnep-sim-car: the paper's scenarios as a closed loop over LCM. Publishes object lists at a fixed
 // rate, moves the ego along the trajectories it receives (at constant speed along its lane before
-// the first one) and the other car by a simple human model, and measures how every list was
+// the first one) and the other car by gnep-sim's human driver model (gnep_sim::HumanDriver on a
+// gnep_sim::KinematicCar, library gnep_sim_world), and measures how every list was
 // answered (one status each; one trajectory each unless superseded by a newer list) and how fast
 // (list published -> trajectory received). A heartbeat on GNEP_STATUS: no status for
 // --status-timeout-ms and the car drops the last plan and stops by itself.
 #pragma once
 
 #include "snapshot.hpp"
+
+#include "gnep_sim/footprint.hpp"
+#include "gnep_sim/human_driver.hpp"
 
 #include <gnep/geometry/intersection.hpp>
 #include <gnep/model/game.hpp>
@@ -16,6 +20,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,7 +37,8 @@ struct SimOptions {
   int lists = 0;                       // 0: one scenario run; > 0: repeat scenarios until this many lists
   double scenario_max_s = 25.0;        // a scenario ends at the latest after this long [s]
   double answer_timeout_ms = 3000.0;   // wait for late answers after the last list [ms]
-  double human_decel = 3.0;            // the human driver's yielding deceleration [m/s^2]
+  double human_decel = 3.0;            // the human driver's comfortable (yielding) braking [m/s^2]
+  bool human_attentive = true;         // false: the human driver ignores the ego (HumanParams::attentive)
   int objects = 1;                     // objects per list: the other car, plus cars queued on arms 1 and 3
   // Heartbeat: the daemon publishes a status per list (and one per --watchdog-ms when lists stop);
   // no status for this long means it is gone: the car stops by itself [ms].
@@ -110,11 +116,13 @@ class SimCar {
   Intersection map_;
   ScenarioSpec spec_;
   ReferencePath ego_path_, opp_path_;
-  ConflictZone zone_;
+  gnep_sim::ConflictIntervals opp_zone_;  // the conflict zone seen from the other car
   std::vector<PathPoint> queued_;  // where the standing extra cars are
   // Simulated state.
   double ego_x_ = 0, ego_y_ = 0, ego_yaw_ = 0, ego_v_ = 0, ego_a_ = 0, ego_s_ = 0;
-  double opp_s_ = 0, opp_v_ = 0, opp_a_ = 0, opp_v_desired_ = 0;
+  gnep_sim::KinematicCar opp_car_;           // the other car, driven by human_
+  std::optional<gnep_sim::HumanDriver> human_;  // re-seeded per scenario (seed: its index)
+  gnep_sim::Frenet opp_f_;                   // the other car map-matched on its path
   double scenario_t_ = 0;
   bool have_plan_ = false;
   EgoPlan plan_;

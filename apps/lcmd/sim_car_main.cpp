@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   std::string scenario = "paper-case1";
   JsonTarget json_out;
   CLI::App app{"gnep-sim-car: publishes object lists of the paper's scenarios, drives the ego along the "
-               "received trajectories and the other car by a simple human model; reports how every list was "
+               "received trajectories and the other car by gnep-sim's human driver model; reports how every list was "
                "answered, the latency (list published -> trajectory received) and a collision verdict from the "
                "cars' footprints.",
                "gnep-sim-car"};
@@ -52,8 +52,12 @@ int main(int argc, char** argv) {
                  "heartbeat: no GNEP_STATUS for this long (after the first) and the car stops by itself [ms]")
       ->capture_default_str()
       ->check(real_in(1.0, 600000.0));
+  bool inattentive = false;
+  app.add_flag("--inattentive-human", inattentive,
+               "the other car's human driver ignores the ego (never yields; default: gnep-sim's gap acceptance)");
   add_json(app, &json_out, "the report with every latency as JSON");
   if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
+  o.human_attentive = !inattentive;
   o.scenario = scenario == "paper-case2" ? gnep::PaperCase::kEarlyCrossing : gnep::PaperCase::kSimultaneousCrossing;
   std::string error;
   if (json_out.to_file() && !check_output_file(json_out.path, &error)) return fail(app, kExitIo, "--json " + error);

@@ -1,9 +1,17 @@
 # gnep_sim: the closed-loop simulation (human driver model, kinematic vehicles, rule-based and
 # gnep planners, runner, traces and summaries); gnep-sim: its command line.
-add_library(gnep_sim STATIC
+# gnep_sim_world: the simulated world that gnep-sim and gnep-sim-car share (map matching, the
+# kinematic car, the human driver of Opp, the footprint check).
+add_library(gnep_sim_world STATIC
   gnep_sim/frenet.cpp
   gnep_sim/kinematic_car.cpp
   gnep_sim/human_driver.cpp
+)
+target_include_directories(gnep_sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gnep_sim_world PUBLIC gnep::gnep PRIVATE gnep_internal_options)
+target_compile_features(gnep_sim_world PUBLIC cxx_std_17)
+
+add_library(gnep_sim STATIC
   gnep_sim/plan.cpp
   gnep_sim/rule_planners.cpp
   gnep_sim/gnep_planner.cpp
@@ -16,7 +24,7 @@ add_library(gnep_sim STATIC
   gnep_sim/trace.cpp
 )
 target_include_directories(gnep_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gnep_sim PUBLIC gnep::gnep nlohmann_json::nlohmann_json Threads::Threads
+target_link_libraries(gnep_sim PUBLIC gnep_sim_world gnep::gnep nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE gnep_cli gnep_stats gnep_internal_options)
 target_compile_features(gnep_sim PUBLIC cxx_std_17)
 

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # gnep-sim-car's collision verdict from the cars' footprints, without a daemon (memq://, nobody
-# answers): in paper case 1 an ego that keeps its speed hits the other car -> exit 5 with the
-# collision named; in paper case 2 it passes first -> no collision, exit 5 for the unanswered lists.
+# answers): in paper case 1 an ego that keeps its speed hits the other car when its human driver
+# ignores the ego (--inattentive-human) -> exit 5 with the collision named; with the default
+# (attentive) human it yields -> no collision; in paper case 2 it passes first -> no collision,
+# exit 5 for the unanswered lists.
 #   sim_car_verdict.sh GNEP_SIM_CAR WORK_DIR
 set -uo pipefail
 car=${1:?gnep-sim-car} work=${2:?work dir}
@@ -10,7 +12,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 field() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$1" "$2"; }
 
 "$car" --lcm-url memq:// --scenario paper-case1 --rate-hz 100 --scenario-max-s 6 --answer-timeout-ms 0 \
-  --json "$work/case1.json" > "$work/case1.out" 2> "$work/case1.err"
+  --inattentive-human --json "$work/case1.json" > "$work/case1.out" 2> "$work/case1.err"
 code=$?
 cat "$work/case1.out" "$work/case1.err"
 [[ $code -eq 5 ]] || fail "case 1: exit $code, want 5 (collision)"
@@ -18,6 +20,12 @@ grep -q "collision: the cars' footprints overlapped" "$work/case1.err" || fail "
 grep -q "collision: YES" "$work/case1.out" || fail "case 1: the report lacks the verdict"
 [[ $(field "$work/case1.json" collision) == True ]] || fail "case 1: JSON collision must be true"
 [[ $(field "$work/case1.json" min_clearance_m) == 0.0 ]] || fail "case 1: min_clearance_m must be 0"
+
+"$car" --lcm-url memq:// --scenario paper-case1 --rate-hz 100 --scenario-max-s 6 --answer-timeout-ms 0 \
+  --json "$work/case1-attentive.json" > "$work/case1-attentive.out" 2> "$work/case1-attentive.err"
+code=$?
+[[ $code -eq 5 ]] || fail "case 1, attentive human: exit $code, want 5 (lists unanswered)"
+[[ $(field "$work/case1-attentive.json" collision) == False ]] || fail "case 1: the attentive human must yield (no collision)"
 
 "$car" --lcm-url memq:// --scenario paper-case2 --rate-hz 100 --scenario-max-s 6 --answer-timeout-ms 0 \
   --json "$work/case2.json" > "$work/case2.out" 2> "$work/case2.err"

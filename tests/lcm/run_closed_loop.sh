@@ -1,16 +1,18 @@
 #!/usr/bin/env bash
 # Integration: gnep-lcmd (no arguments) and gnep-sim-car as separate processes over real udpm on
 # loopback, inside a network namespace of their own; lcm-logger records the run.
-#   run_closed_loop.sh BIN_DIR WORK_DIR SCENARIO LISTS [EXPECT]
+#   run_closed_loop.sh BIN_DIR WORK_DIR SCENARIO LISTS [EXPECT [CAR_OPTION...]]
 # EXPECT: "no-collision" (default), or "known-collision" for a footprint overlap that is a known,
 # tracked defect of the daemon's policy (docs/lcm.md): then the run must still answer every list,
 # must report the collision, and the test FAILS once the collision is gone (update it then).
+# CAR_OPTIONs go to gnep-sim-car (e.g. --inattentive-human).
 set -euo pipefail
 wait_listening() {  # the daemon prints "listening" once its games and solver are set up
   for _ in $(seq 600); do grep -q "listening on" "$1" 2> /dev/null && return 0; sleep 0.2; done
   echo "FAILED: gnep-lcmd did not start"; cat "$1"; exit 1
 }
 BIN=$1 WORK=$2 SCENARIO=$3 LISTS=$4 EXPECT=${5:-no-collision}
+CAR_OPTIONS=("${@:6}")
 mkdir -p "$WORK"
 LOG="$WORK/closed-loop-$SCENARIO.lcm"
 rm -f "$LOG"
@@ -19,7 +21,8 @@ DAEMON=$!
 if command -v lcm-logger > /dev/null; then lcm-logger -q -f "$LOG" > /dev/null 2>&1 & LOGGER=$!; else LOGGER=; fi
 wait_listening "$WORK/lcmd-$SCENARIO.out"
 set +e
-"$BIN/gnep-sim-car" --scenario "$SCENARIO" --lists "$LISTS" --rate-hz 20 --json "$WORK/closed-loop-$SCENARIO.json"
+"$BIN/gnep-sim-car" --scenario "$SCENARIO" --lists "$LISTS" --rate-hz 20 --json "$WORK/closed-loop-$SCENARIO.json" \
+  "${CAR_OPTIONS[@]}"
 CAR=$?
 set -e
 kill -TERM "$DAEMON"

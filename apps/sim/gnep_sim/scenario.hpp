@@ -3,34 +3,14 @@
 // draws from. Built-in: the paper's two cases (docs/sim.md explains every number).
 #pragma once
 
+#include "gnep_sim/human_driver.hpp"
+
 #include <gnep/model/game.hpp>
 
 #include <cstdint>
 #include <string>
 
 namespace gnep_sim {
-
-// The human driver of Opp. Longitudinal: a speed law towards min(desired speed, curve speed,
-// stopping speed) with comfortable acceleration/braking, a reaction delay on every decision and a
-// noisy acceleration; lateral: an Ornstein-Uhlenbeck wander of the lane offset; interaction: a
-// gap-acceptance decision at the conflict zone on the (delayed) perception of the other car.
-struct HumanParams {
-  double desired_speed = 8.0;      // cruising speed [m/s]
-  double lat_accel_comfort = 2.0;  // lateral acceleration it accepts in the turn [m/s^2]
-  double accel = 1.5;              // comfortable acceleration [m/s^2]
-  double decel = 2.0;              // comfortable braking [m/s^2]
-  double max_decel = 6.0;          // hardest braking it will use [m/s^2]
-  double speed_gain = 0.8;         // a = gain (v_ref - v), clamped [1/s]
-  double reaction_time = 0.8;      // delay of perception and of the pedal response [s]
-  double accel_noise = 0.15;       // std of a white acceleration disturbance [m/s^2]
-  double lateral_sigma = 0.12;     // stationary std of the lane offset [m]
-  double lateral_tau = 2.5;        // correlation time of the offset wander [s]
-  double critical_gap = 1.5;       // time margin it wants over the other car at the zone [s]
-  // 0: goes first only if it can clear the zone before the other car arrives (cautious);
-  // 1: goes first as soon as it arrives first (assertive); in between: interpolated.
-  double assertiveness = 0.5;
-  bool attentive = true;           // false: ignores the other car entirely
-};
 
 struct SimSettings {
   double plan_period = 0.1;        // planner cycle [s]
