@@ -1,6 +1,7 @@
 // Scenario files and the Gambit export.
 #include <gnep/gnep.hpp>
 
+#include "json_reader.hpp"
 #include "nfg.hpp"
 #include "scenario_json.hpp"
 
@@ -69,6 +70,92 @@ TEST_CASE("malformed scenario files get an error naming the field", "[io][bad-in
   auto g = IntersectionGame::create(sc.value());
   REQUIRE_FALSE(g.ok());
   CHECK(g.error().message.find("agents[0].vehicle") != std::string::npos);
+}
+
+TEST_CASE("the one JSON reader: unknown keys, wrong types and non-finite values refused, by field", "[io][bad-input]") {
+  auto read = [](const std::string& text, std::string* message) {
+    Error err;
+    const json doc = json::parse(text);
+    io::JsonReader f(doc, "agents[1]", &err);
+    double x = 7.0;
+    int n = 3;
+    bool b = false;
+    std::string s = "keep";
+    std::vector<double> xs{1.0};
+    f.number("x", &x);
+    f.integer("n", &n);
+    f.boolean("b", &b);
+    f.text("s", &s);
+    f.numbers("xs", &xs);
+    if (const json* v = f.object("vehicle"); v != nullptr) {
+      io::JsonReader fv(*v, f.at("vehicle"), &err);
+      double width = 0.0;
+      fv.number("width", &width);
+      fv.finish();
+    }
+    f.finish();
+    *message = err.message;
+    return err.code == Errc::kOk && x == 7.0 && n == 3 && !b && s == "keep" && xs.size() == 1;
+  };
+  std::string m;
+  CHECK(read("{}", &m));  // absent keys keep their defaults
+  CHECK(m.empty());
+  for (const auto& [text, want] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"x": "3"})", "agents[1].x: expected a number, got string"},
+           {R"({"n": 2.5})", "agents[1].n: expected an integer, got number"},
+           {R"({"n": 12345678})", "agents[1].n: out of range"},
+           {R"({"b": 1})", "agents[1].b: expected true or false, got number"},
+           {R"({"s": null})", "agents[1].s: expected a string, got null"},
+           {R"({"xs": [1, "2"]})", "agents[1].xs[1]: expected a number, got string"},
+           {R"({"xs": 4})", "agents[1].xs: expected an array of numbers, got number"},
+           {R"({"vehicle": []})", "agents[1].vehicle: expected an object, got array"},
+           {R"({"vehicle": {"width": true}})", "agents[1].vehicle.width: expected a number, got boolean"},
+           {R"({"vehicle": {"widht": 2}})", "agents[1].vehicle.widht: unknown key"},
+           {R"({"x": 1, "y": 2})", "agents[1].y: unknown key"},
+       }) {
+    CAPTURE(text);
+    CHECK_FALSE(read(text, &m));
+    CHECK(m == want);
+  }
+  Error err;
+  const json arr = json::parse("[1]");
+  io::JsonReader root(arr, "", &err);
+  CHECK(err.message == "document: expected an object, got array");
+}
+
+TEST_CASE("the intersection object (scenario files and gnep-lcmd's --map): degrees, round trip, bad input", "[io][bad-input]") {
+  IntersectionSpec spec;
+  Error err;
+  io::parse_intersection(json::parse(R"({"lane_width": 3.5, "arms": [{"heading_deg": 0}, {"heading_deg": 90},
+                                        {"heading_deg": 180}, {"heading_deg": 270, "length": 70}]})"),
+                         "map", &spec, &err);
+  REQUIRE(err.code == Errc::kOk);
+  CHECK(spec.lane_width == 3.5);
+  CHECK(spec.arms[1].heading == Approx(3.141592653589793 / 2));
+  CHECK(spec.arms[3].length == 70.0);
+  CHECK(spec.arms[0].length == IntersectionSpec{}.arms[0].length);  // default kept
+  IntersectionSpec back;
+  io::parse_intersection(io::intersection_to_json(spec), "map", &back, &err);
+  REQUIRE(err.code == Errc::kOk);
+  for (int k = 0; k < 4; ++k) {
+    CHECK(back.arms[k].heading == Approx(spec.arms[k].heading).margin(1e-15));
+    CHECK(back.arms[k].length == spec.arms[k].length);
+    CHECK(back.arms[k].turn_start == spec.arms[k].turn_start);
+  }
+  CHECK(back.lane_width == spec.lane_width);
+  CHECK(back.path_ds == spec.path_ds);
+  for (const auto& [text, want] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"arms": [{"heading": 1.57}, {}, {}, {}]})", "map.arms[0].heading: unknown key"},  // radians: the old key
+           {R"({"arms": [{}, {"heading_deg": "north"}, {}, {}]})", "map.arms[1].heading_deg: expected a number, got string"},
+           {R"({"arms": [{}, {}]})", "map.arms: expected an array of 4 arms"},
+           {R"({"lanes": 2})", "map.lanes: unknown key"},
+       }) {
+    Error e;
+    IntersectionSpec s;
+    io::parse_intersection(json::parse(text), "map", &s, &e);
+    CAPTURE(text);
+    CHECK(e.message == want);
+  }
 }
 
 TEST_CASE("a base's agents stay when the file overrides fewer; grids keep their stated size", "[io][bad-input]") {

@@ -1,6 +1,6 @@
-# Shared pieces of the apps: scenario files (JSON) and the Gambit export. Not part of the core
+# Shared pieces of the apps: the strict JSON reader, scenario files and the Gambit export. Not part of the core
 # library, which depends on Eigen and FCL only.
-add_library(gnep_io STATIC scenario_json.cpp nfg.cpp)
+add_library(gnep_io STATIC json_reader.cpp scenario_json.cpp nfg.cpp)
 add_library(gnep::io ALIAS gnep_io)
 target_include_directories(gnep_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gnep_io PUBLIC gnep::gnep nlohmann_json::nlohmann_json PRIVATE gnep_cli gnep_internal_options)

@@ -1,11 +1,11 @@
 #include "scenario_json.hpp"
 
 #include "cli.hpp"
+#include "json_reader.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <set>
 #include <sstream>
 
 namespace gnep::io {
@@ -16,71 +16,7 @@ using nlohmann::json;
 constexpr double kDeg = 3.141592653589793 / 180.0;
 constexpr int kMaxGridSize = 1024;  // strategies per agent, as gnep-solve's --grid
 
-// Reads fields of one JSON object, remembering which keys were used so that unknown keys (typos)
-// are reported.
-class Fields {
- public:
-  Fields(const json& obj, std::string path, Error* err) : obj_(obj), path_(std::move(path)), err_(err) {
-    if (!obj_.is_object()) fail(path_, "expected an object");
-  }
-  ~Fields() = default;
-  bool ok() const { return err_->code == Errc::kOk; }
-  const std::string& path() const { return path_; }
-  std::string at(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-  const json* get(const std::string& key) {
-    if (!ok() || !obj_.is_object()) return nullptr;
-    used_.insert(key);
-    auto it = obj_.find(key);
-    return it == obj_.end() ? nullptr : &*it;
-  }
-  void number(const std::string& key, double* out) {
-    const json* v = get(key);
-    if (v == nullptr) return;
-    if (!v->is_number()) return fail(at(key), "expected a number");
-    const double x = v->get<double>();
-    if (!std::isfinite(x)) return fail(at(key), "must be finite");
-    *out = x;
-  }
-  void integer(const std::string& key, int* out) {
-    const json* v = get(key);
-    if (v == nullptr) return;
-    if (!v->is_number_integer()) return fail(at(key), "expected an integer");
-    const long long x = v->get<long long>();
-    if (x < -1000000 || x > 1000000) return fail(at(key), "out of range");
-    *out = static_cast<int>(x);
-  }
-  void text(const std::string& key, std::string* out) {
-    const json* v = get(key);
-    if (v == nullptr) return;
-    if (!v->is_string()) return fail(at(key), "expected a string");
-    *out = v->get<std::string>();
-  }
-  void numbers(const std::string& key, std::vector<double>* out) {
-    const json* v = get(key);
-    if (v == nullptr) return;
-    if (!v->is_array()) return fail(at(key), "expected an array of numbers");
-    if (v->size() > 1024) return fail(at(key), "at most 1024 numbers");
-    out->clear();
-    for (std::size_t i = 0; i < v->size(); ++i) {
-      if (!(*v)[i].is_number()) return fail(at(key) + "[" + std::to_string(i) + "]", "expected a number");
-      out->push_back((*v)[i].get<double>());
-    }
-  }
-  void finish() {
-    if (!ok() || !obj_.is_object()) return;
-    for (auto it = obj_.begin(); it != obj_.end(); ++it)
-      if (!used_.count(it.key())) return fail(at(it.key()), "unknown key");
-  }
-  void fail(const std::string& where, const std::string& what) {
-    if (ok()) *err_ = make_error(Errc::kInvalidArgument, where + ": " + what);
-  }
-
- private:
-  const json& obj_;
-  std::string path_;
-  Error* err_;
-  std::set<std::string> used_;
-};
+using Fields = JsonReader;  // json_reader.hpp: the apps' one strict reader
 
 void parse_limits(const json& j, const std::string& path, VehicleLimits* l, Error* err) {
   Fields f(j, path, err);
@@ -218,6 +154,37 @@ void parse_agent(const json& j, const std::string& path, AgentSpec* a, Error* er
 
 }  // namespace
 
+void parse_intersection(const json& j, const std::string& path, IntersectionSpec* spec, Error* err) {
+  Fields fi(j, path, err);
+  fi.number("lane_width", &spec->lane_width);
+  fi.number("path_ds", &spec->path_ds);
+  if (const json* arms = fi.get("arms"); arms != nullptr && fi.ok()) {
+    if (!arms->is_array() || arms->size() != 4) {
+      fi.fail(fi.at("arms"), "expected an array of 4 arms");
+    } else {
+      for (int k = 0; k < 4 && fi.ok(); ++k) {
+        Fields fa((*arms)[k], fi.at("arms") + "[" + std::to_string(k) + "]", err);
+        double deg = spec->arms[k].heading / kDeg;
+        fa.number("heading_deg", &deg);
+        spec->arms[k].heading = deg * kDeg;
+        fa.number("length", &spec->arms[k].length);
+        fa.number("turn_start", &spec->arms[k].turn_start);
+        fa.finish();
+      }
+    }
+  }
+  fi.finish();
+}
+
+json intersection_to_json(const IntersectionSpec& spec) {
+  json j;
+  j["lane_width"] = spec.lane_width;
+  j["path_ds"] = spec.path_ds;
+  for (const ArmSpec& a : spec.arms)
+    j["arms"].push_back({{"heading_deg", a.heading / kDeg}, {"length", a.length}, {"turn_start", a.turn_start}});
+  return j;
+}
+
 Expected<ScenarioSpec> builtin_scenario(const std::string& name, int n_ego, int n_opp) {
   if (n_ego < 1 || n_opp < 1) return make_error(Errc::kOutOfRange, "grid: strategies per agent must be >= 1");
   if (name == "paper-case1") return paper_scenario(PaperCase::kSimultaneousCrossing, n_ego, n_opp);
@@ -238,27 +205,8 @@ Expected<ScenarioSpec> scenario_from_json(const json& doc) {
       sc = b.value();
     }
     f.text("name", &sc.name);
-    if (const json* in = f.get("intersection"); in != nullptr && f.ok()) {
-      Fields fi(*in, "intersection", &err);
-      fi.number("lane_width", &sc.intersection.lane_width);
-      fi.number("path_ds", &sc.intersection.path_ds);
-      if (const json* arms = fi.get("arms"); arms != nullptr && fi.ok()) {
-        if (!arms->is_array() || arms->size() != 4) {
-          fi.fail("intersection.arms", "expected an array of 4 arms");
-        } else {
-          for (int k = 0; k < 4 && fi.ok(); ++k) {
-            Fields fa((*arms)[k], "intersection.arms[" + std::to_string(k) + "]", &err);
-            double deg = sc.intersection.arms[k].heading / kDeg;
-            fa.number("heading_deg", &deg);
-            sc.intersection.arms[k].heading = deg * kDeg;
-            fa.number("length", &sc.intersection.arms[k].length);
-            fa.number("turn_start", &sc.intersection.arms[k].turn_start);
-            fa.finish();
-          }
-        }
-      }
-      fi.finish();
-    }
+    if (const json* in = f.get("intersection"); in != nullptr && f.ok())
+      parse_intersection(*in, "intersection", &sc.intersection, &err);
     if (const json* h = f.get("horizon"); h != nullptr && f.ok()) {
       Fields fh(*h, "horizon", &err);
       fh.number("dt", &sc.horizon.dt);
@@ -299,10 +247,7 @@ Expected<ScenarioSpec> load_scenario_file(const std::string& path) {
 json scenario_to_json(const ScenarioSpec& sc) {
   json doc;
   doc["name"] = sc.name;
-  doc["intersection"]["lane_width"] = sc.intersection.lane_width;
-  doc["intersection"]["path_ds"] = sc.intersection.path_ds;
-  for (const ArmSpec& a : sc.intersection.arms)
-    doc["intersection"]["arms"].push_back({{"heading_deg", a.heading / kDeg}, {"length", a.length}, {"turn_start", a.turn_start}});
+  doc["intersection"] = intersection_to_json(sc.intersection);
   doc["horizon"] = {{"dt", sc.horizon.dt}, {"duration", sc.horizon.duration}};
   for (const AgentSpec& a : sc.agents) {
     json j;

@@ -1,5 +1,5 @@
 // Scenario files (JSON) for the apps: the documented schema of docs/scenario-schema.md, parsed
-// strictly (unknown keys are errors) with messages that name the field.
+// strictly by json_reader.hpp (unknown keys are errors) with messages that name the field.
 #pragma once
 
 #include <gnep/model/game.hpp>
@@ -20,5 +20,11 @@ Expected<ScenarioSpec> scenario_from_json(const nlohmann::json& doc);
 Expected<ScenarioSpec> load_scenario_file(const std::string& path);
 
 nlohmann::json scenario_to_json(const ScenarioSpec& spec);
+
+// The intersection object of a scenario file, also gnep-lcmd's --map file: {lane_width [m],
+// path_ds [m], arms: 4 x {heading_deg [deg, counter-clockwise], length [m], turn_start [m]}};
+// missing keys keep *spec's values. `path` names it in messages ("intersection", "map").
+void parse_intersection(const nlohmann::json& j, const std::string& path, IntersectionSpec* spec, Error* err);
+nlohmann::json intersection_to_json(const IntersectionSpec& spec);
 
 }  // namespace gnep::io

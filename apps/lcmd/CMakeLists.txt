@@ -76,7 +76,7 @@ add_library(gnep_lcmd_core STATIC
 )
 target_include_directories(gnep_lcmd_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(gnep_lcmd_core
-  PUBLIC gnep::gnep gnep::cli gnep_lcm_types Threads::Threads
+  PUBLIC gnep::gnep gnep::cli gnep::io gnep_lcm_types Threads::Threads
   PRIVATE gnep_stats gnep_internal_options)
 target_link_libraries(gnep_lcmd_core PUBLIC gnep_sim_world)  # gnep-sim-car's human driver and footprint check
 add_executable(gnep-lcmd lcmd_main.cpp)

@@ -1,6 +1,7 @@
 #include "config.hpp"
 
 #include "cli.hpp"
+#include "scenario_json.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -14,29 +15,6 @@
 
 namespace gnep::lcmd {
 
-namespace {
-
-// Reads the numbers `keys` of object `j` (at `where`); every other key is an error.
-void read_numbers(const nlohmann::json& j, const std::string& where,
-                  std::initializer_list<std::pair<const char*, double*>> keys,
-                  std::initializer_list<const char*> also_known = {}) {
-  if (!j.is_object()) throw std::runtime_error(where + ": expected an object");
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    bool known = false;
-    for (const auto& [key, field] : keys) {
-      if (it.key() != key) continue;
-      known = true;
-      if (!it.value().is_number()) throw std::runtime_error(where + "." + key + ": expected a number");
-      *field = it.value().get<double>();
-      if (!std::isfinite(*field)) throw std::runtime_error(where + "." + key + ": must be finite");
-    }
-    for (const char* key : also_known) known = known || it.key() == key;
-    if (!known) throw std::runtime_error(where + "." + it.key() + ": unknown key");
-  }
-}
-
-}  // namespace
-
 bool parse_manoeuvre(const std::string& name, Manoeuvre& out) {
   if (name == "left") out = Manoeuvre::kLeft;
   else if (name == "straight") out = Manoeuvre::kStraight;
@@ -47,16 +25,9 @@ bool parse_manoeuvre(const std::string& name, Manoeuvre& out) {
 
 IntersectionSpec intersection_from_json(const nlohmann::json& j) {
   IntersectionSpec spec;
-  read_numbers(j, "map", {{"lane_width", &spec.lane_width}, {"path_ds", &spec.path_ds}}, {"arms"});
-  if (j.contains("arms")) {
-    const nlohmann::json& arms = j.at("arms");
-    if (!arms.is_array() || arms.size() != 4) throw std::runtime_error("map.arms: must be an array of 4 arms");
-    for (std::size_t i = 0; i < 4; ++i)
-      read_numbers(arms[i], "map.arms[" + std::to_string(i) + "]",
-                   {{"heading", &spec.arms[i].heading},
-                    {"length", &spec.arms[i].length},
-                    {"turn_start", &spec.arms[i].turn_start}});
-  }
+  Error err;
+  io::parse_intersection(j, "map", &spec, &err);
+  if (err.code != Errc::kOk) throw std::runtime_error(err.message);
   return spec;
 }
 
@@ -109,8 +80,8 @@ void add_options(CLI::App& app, DaemonConfig& out) {
       ->capture_default_str();
   app.add_option("--status-channel", out.status_channel, "status channel (planner_status_t)")->capture_default_str();
   app.add_option("--map", out.map_file,
-                 "intersection JSON {lane_width, path_ds, arms[4]{heading, length, turn_start}}; "
-                 "empty: the paper's test track")
+                 "intersection JSON {lane_width, path_ds, arms[4]{heading_deg, length, turn_start}} "
+                 "(a scenario file's \"intersection\", docs/scenario-schema.md); empty: the paper's test track")
       ->capture_default_str();
   app.add_option("--ego-arm", out.ego_arm, "arm the ego arrives on: 0 NE, 1 NW, 2 SW, 3 SE")
       ->capture_default_str()
@@ -179,12 +150,12 @@ void add_options(CLI::App& app, DaemonConfig& out) {
 
 // The config file's keys as arguments of those options ({"deadline-ms": 25} -> --deadline-ms 25).
 std::vector<std::string> config_args(const nlohmann::json& j, const CLI::App& app) {
-  if (!j.is_object()) throw std::runtime_error("expected a JSON object of options");
+  if (!j.is_object()) throw std::runtime_error(std::string("expected a JSON object of options, got ") + j.type_name());
   std::vector<std::string> args{"gnep-lcmd"};
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& key = it.key();
     if (app.get_option_no_throw("--" + key) == nullptr)
-      throw std::runtime_error("\"" + key + "\": unknown key (the keys are the long option names, e.g. deadline-ms)");
+      throw std::runtime_error(key + ": unknown key (the keys are the long option names, e.g. deadline-ms)");
     const nlohmann::json& v = it.value();
     if (v.is_boolean()) {
       args.push_back("--" + key + "=" + (v.get<bool>() ? "true" : "false"));
@@ -195,7 +166,7 @@ std::vector<std::string> config_args(const nlohmann::json& j, const CLI::App& ap
       args.push_back("--" + key);
       args.push_back(v.dump());
     } else {
-      throw std::runtime_error("\"" + key + "\": expected a number, a string or true/false, got " + v.type_name());
+      throw std::runtime_error(key + ": expected a number, a string or true/false, got " + v.type_name());
     }
   }
   return args;
@@ -220,42 +191,62 @@ void apply_config_json(const nlohmann::json& j, DaemonConfig& c) {
 
 void from_json_into(const nlohmann::json& j, DaemonConfig& c) { apply_config_json(j, c); }
 
-int parse_daemon_config(int argc, const char* const* argv, DaemonConfig& out, std::string& message) {
-  // Pass 1: only --config, so that the file's values become the defaults of pass 2.
-  std::string config_file;
-  {
-    CLI::App pre;
-    pre.allow_extras();
-    pre.set_help_flag();
-    pre.add_option("--config", config_file);
-    try {
-      pre.parse(argc, argv);
-    } catch (const CLI::ParseError&) {
-    }
-  }
-  if (!config_file.empty()) {
-    nlohmann::json doc;
-    std::string error;
-    if (!cli::read_json_file(config_file, &doc, &error)) {
-      message = "gnep-lcmd: --config " + error + "\n";
-      return cli::kExitUsage;
-    }
-    try {
-      apply_config_json(doc, out);
-    } catch (const std::exception& e) {
-      message = "gnep-lcmd: --config " + config_file + ": " + e.what() + "\n";
-      return cli::kExitUsage;
-    }
-  }
+namespace {
 
-  CLI::App app{
-      "gnep-lcmd: plans the ego's trajectory as a Generalized Nash Equilibrium of the intersection game "
-      "against the most critical road user, over LCM.\n"
-      "Subscribes to the object list channel (gnep_lcm.object_list_t); answers every list with one "
-      "gnep_lcm.planner_status_t and, when it has a plan or must fall back, one gnep_lcm.trajectory_t "
-      "(and the opponent's predicted trajectory). Bad input never stops it: each kind gets its own "
-      "status code and, without a recent valid plan, a jerk-limited FALLBACK stop.",
-      "gnep-lcmd"};
+// Pass 1 of parse_daemon_config: only --config, so that the file's values become the defaults of
+// pass 2 (the command line). Returns 0, or kExitUsage with *message naming the file and key.
+int apply_config_file(int argc, const char* const* argv, DaemonConfig& out, std::string& message) {
+  std::string config_file;
+  CLI::App pre;
+  pre.allow_extras();
+  pre.set_help_flag();
+  pre.add_option("--config", config_file);
+  try {
+    pre.parse(argc, argv);
+  } catch (const CLI::ParseError&) {
+  }
+  if (config_file.empty()) return 0;
+  nlohmann::json doc;
+  std::string error;
+  if (!cli::read_json_file(config_file, &doc, &error)) {
+    message = "gnep-lcmd: --config " + error + "\n";
+    return cli::kExitUsage;
+  }
+  try {
+    apply_config_json(doc, out);
+  } catch (const std::exception& e) {
+    message = "gnep-lcmd: --config " + config_file + ": " + e.what() + "\n";
+    return cli::kExitUsage;
+  }
+  return 0;
+}
+
+constexpr const char* kDaemonDescription =
+    "gnep-lcmd: plans the ego's trajectory as a Generalized Nash Equilibrium of the intersection game "
+    "against the most critical road user, over LCM.\n"
+    "Subscribes to the object list channel (gnep_lcm.object_list_t); answers every list with one "
+    "gnep_lcm.planner_status_t and, when it has a plan or must fall back, one gnep_lcm.trajectory_t "
+    "(and the opponent's predicted trajectory). Bad input never stops it: each kind gets its own "
+    "status code and, without a recent valid plan, a jerk-limited FALLBACK stop.";
+
+// --print-config: the checked configuration as JSON (returns 1: print and exit 0), or kExitUsage.
+int print_config_of(const DaemonConfig& out, std::string& message) {
+  DaemonConfig checked = out;
+  std::string error;
+  if (!finalize_daemon_config(checked, error)) {
+    message = "gnep-lcmd: " + error + "\n";
+    return cli::kExitUsage;
+  }
+  message = to_json(out).dump(2);
+  return 1;
+}
+
+}  // namespace
+
+int parse_daemon_config(int argc, const char* const* argv, DaemonConfig& out, std::string& message) {
+  if (const int rc = apply_config_file(argc, argv, out, message); rc != 0) return rc;
+  CLI::App app{kDaemonDescription, "gnep-lcmd"};
+  std::string config_file;
   app.add_option("--config", config_file,
                  "JSON file of these options (keys = long option names, same ranges; unknown keys are errors); "
                  "flags win");
@@ -271,17 +262,7 @@ int parse_daemon_config(int argc, const char* const* argv, DaemonConfig& out, st
     message = cli::parse_error_line(app, e) + "\n";
     return cli::kExitUsage;
   }
-  if (print_config) {
-    DaemonConfig checked = out;
-    std::string error;
-    if (!finalize_daemon_config(checked, error)) {
-      message = "gnep-lcmd: " + error + "\n";
-      return cli::kExitUsage;
-    }
-    message = to_json(out).dump(2);
-    return 1;
-  }
-  return 0;
+  return print_config ? print_config_of(out, message) : 0;
 }
 
 bool finalize_daemon_config(DaemonConfig& c, std::string& error) {

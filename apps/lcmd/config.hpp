@@ -45,8 +45,10 @@ nlohmann::json to_json(const DaemonConfig& c);
 void from_json_into(const nlohmann::json& j, DaemonConfig& c);  // throws nlohmann::json::exception
 bool parse_manoeuvre(const std::string& name, Manoeuvre& out);
 
-// Reads an IntersectionSpec from JSON: {"lane_width": 3.15, "path_ds": 0.05,
-// "arms": [{"heading": rad, "length": m, "turn_start": m} x 4]}.
+// Reads the --map file: a scenario file's "intersection" object (gnep::io::parse_intersection,
+// docs/scenario-schema.md): {"lane_width": m, "path_ds": m, "arms": [{"heading_deg": deg,
+// "length": m, "turn_start": m} x 4]}; missing keys keep the paper's values. Throws
+// std::runtime_error naming the field ("map.arms[1].heading_deg: expected a number, got string").
 IntersectionSpec intersection_from_json(const nlohmann::json& j);
 
 }  // namespace gnep::lcmd

@@ -25,7 +25,7 @@ add_library(gnep_sim STATIC
 )
 target_include_directories(gnep_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gnep_sim PUBLIC gnep_sim_world gnep::gnep nlohmann_json::nlohmann_json Threads::Threads
-                      PRIVATE gnep_cli gnep_stats gnep_internal_options)
+                      PRIVATE gnep_cli gnep_io gnep_stats gnep_internal_options)
 target_compile_features(gnep_sim PUBLIC cxx_std_17)
 
 add_executable(gnep-sim main.cpp)

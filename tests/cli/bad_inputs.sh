@@ -101,7 +101,9 @@ bad 2 "--scenario" "$solve" --scenario
 for doc in \
   'opp.s|{"base": "paper-case2", "opp": {"s": 5000}}' \
   'ego.v|{"base": "paper-case2", "ego": {"v": -7}}' \
-  "unknown key 'speed'|{\"base\": \"paper-case2\", \"opp\": {\"speed\": 4}}" \
+  'opp.speed: unknown key|{"base": "paper-case2", "opp": {"speed": 4}}' \
+  'opp: expected an object, got number|{"base": "paper-case2", "opp": 4}' \
+  'bogus: unknown key|{"base": "paper-case2", "bogus": 1}' \
   'a gnep-solve scenario|{"base": "paper-case2", "agents": []}' \
   'human.reaction_time|{"base": "paper-case2", "human": {"reaction_time": -1}}' \
   'human.assertiveness|{"base": "paper-case2", "human": {"assertiveness": 3}}' \
@@ -111,8 +113,8 @@ for doc in \
   'sim.sim_dt|{"base": "paper-case2", "sim": {"sim_dt": 0}}' \
   'sim.duration|{"base": "paper-case2", "sim": {"duration": 1e9}}' \
   'ranges.ego_s|{"base": "paper-case2", "ranges": {"ego_s": -1}}' \
-  'scenario.grid|{"base": "paper-case2", "grid": "huge"}' \
-  'scenario.base|{"base": "paper-case7"}' \
+  "grid: 'paper' or 'monte-carlo'|{\"base\": \"paper-case2\", \"grid\": \"huge\"}" \
+  "base: 'paper-case1' or 'paper-case2'|{\"base\": \"paper-case7\"}" \
   'not valid JSON|{"base": "paper-case2", "opp": {"s": 1e999}}' \
   'not valid JSON|{nope' \
   'ego_weights.time|{"base": "paper-case2", "ego_weights": {"time": "slow"}}' \
@@ -168,8 +170,8 @@ fi
 # --- gnep-lcmd: flags, its config file (keys = long option names) and its map file ---
 if [[ -n "$lcmd" ]]; then
   for doc in \
-    '"deadline_ms"|{"deadline_ms": 3}' \
-    '"totally_bogus"|{"totally_bogus": 1}' \
+    'deadline_ms: unknown key|{"deadline_ms": 3}' \
+    'totally_bogus: unknown key|{"totally_bogus": 1}' \
     '--deadline-ms|{"deadline-ms": 0.5}' \
     '--deadline-ms|{"deadline-ms": "soon"}' \
     '--ego-arm|{"ego-arm": 7}' \
@@ -181,8 +183,9 @@ if [[ -n "$lcmd" ]]; then
     '--stale-ms|{"stale-ms": -1}' \
     '--stop-decel|{"stop-decel": 0}' \
     '--watchdog-ms|{"watchdog-ms": 1}' \
-    '"channels"|{"channels": ["a"]}' \
-    '"config"|{"config": "x.json"}' \
+    'channels: unknown key|{"channels": ["a"]}' \
+    'config: unknown key|{"config": "x.json"}' \
+    'deadline-ms: expected a number, a string or true/false, got array|{"deadline-ms": [20]}' \
     'expected a JSON object|[1]' \
     'not valid JSON|{"deadline-ms": 1e999}' \
     'not valid JSON|{oops'; do
@@ -194,7 +197,9 @@ if [[ -n "$lcmd" ]]; then
     'map.lanes: unknown key|{"lanes": 2}' \
     'map.lane_width: expected a number|{"lane_width": "wide"}' \
     'map.arms|{"arms": [1, 2]}' \
-    'map.arms[0].bogus: unknown key|{"arms": [{"bogus": 1}, {}, {}, {}]}'; do
+    'map.arms[0].bogus: unknown key|{"arms": [{"bogus": 1}, {}, {}, {}]}' \
+    'map.arms[0].heading: unknown key|{"arms": [{"heading": 1.57}, {}, {}, {}]}' \
+    'map.arms[1].heading_deg: expected a number, got string|{"arms": [{}, {"heading_deg": "w"}, {}, {}]}'; do
     f=$(file "map$cases.json" "${doc#*|}")
     bad 2 "${doc%%|*}" "$lcmd" --map "$f" --print-config
   done

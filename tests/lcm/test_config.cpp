@@ -85,8 +85,8 @@ TEST_CASE("bad options and files are refused with a message", "[lcm][config]") {
 
 TEST_CASE("a map file replaces the paper's intersection", "[lcm][config]") {
   const std::string file = temp_file("gnep_lcmd_map.json",
-                                     R"({"lane_width": 3.5, "arms": [{"heading": 0.0}, {"heading": 1.5707963},
-                                        {"heading": 3.14159265}, {"heading": 4.71238898}]})");
+                                     R"({"lane_width": 3.5, "arms": [{"heading_deg": 0}, {"heading_deg": 90},
+                                        {"heading_deg": 180}, {"heading_deg": 270}]})");
   DaemonConfig c;
   std::string msg;
   REQUIRE(parse({"--map", file.c_str()}, c, msg) == 0);
@@ -94,4 +94,32 @@ TEST_CASE("a map file replaces the paper's intersection", "[lcm][config]") {
   CHECK(c.planner.map.lane_width == 3.5);
   CHECK(c.planner.map.arms[1].heading == Approx(1.5707963));
   CHECK(c.planner.map.arms[1].length == 60.0);  // default kept
+  // Radians under the old key are refused, with the file and field named.
+  const std::string radians = temp_file("gnep_lcmd_map_rad.json", R"({"arms": [{"heading": 1.57}, {}, {}, {}]})");
+  DaemonConfig r;
+  REQUIRE(parse({"--map", radians.c_str()}, r, msg) == 0);
+  CHECK_FALSE(finalize_daemon_config(r, msg));
+  CHECK(msg.find(radians + ": map.arms[0].heading: unknown key") != std::string::npos);
+}
+
+TEST_CASE("config files: unknown keys, wrong types and bad values named with the file", "[lcm][config][bad-input]") {
+  DaemonConfig c;
+  std::string msg;
+  const std::string unknown = temp_file("gnep_lcmd_unknown.json", R"({"deadline-ms": 20, "dedline-ms": 20})");
+  CHECK(parse({"--config", unknown.c_str()}, c, msg) == 2);
+  CHECK(msg.find(unknown + ": dedline-ms: unknown key") != std::string::npos);
+  const std::string type = temp_file("gnep_lcmd_type.json", R"({"deadline-ms": [20]})");
+  CHECK(parse({"--config", type.c_str()}, c, msg) == 2);
+  CHECK(msg.find(type + ": deadline-ms: expected a number, a string or true/false, got array") != std::string::npos);
+  const std::string value = temp_file("gnep_lcmd_value.json", R"({"deadline-ms": 0.5})");
+  CHECK(parse({"--config", value.c_str()}, c, msg) == 2);
+  CHECK(msg.find(value) != std::string::npos);
+  CHECK(msg.find("deadline-ms") != std::string::npos);
+  // Round trip: --print-config's JSON read back as a config gives the same JSON.
+  DaemonConfig a;
+  REQUIRE(parse({"--deadline-ms", "25", "--solver", "ibr", "--verbose"}, a, msg) == 0);
+  const std::string printed = temp_file("gnep_lcmd_printed.json", to_json(a).dump());
+  DaemonConfig b;
+  REQUIRE(parse({"--config", printed.c_str()}, b, msg) == 0);
+  CHECK(to_json(b) == to_json(a));
 }

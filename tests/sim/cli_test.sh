@@ -28,7 +28,7 @@ printf '{"base": "paper-case2", "grid": "monte-carlo", "opp": {"s": 40}}\n' > "$
   || fail "scenario file"
 printf '{"base": "paper-case2", "opp": {"speed": 4}}\n' > "$OUT/bad.json"
 if "$SIM" --scenario "$OUT/bad.json" --planner gnep 2> "$OUT/err.txt"; then fail "unknown key accepted"; fi
-grep -q "unknown key 'speed'" "$OUT/err.txt" || fail "error must name the key"
+grep -q "bad.json: opp.speed: unknown key" "$OUT/err.txt" || fail "error must name the file and the key"
 if "$SIM" --planner nope 2> /dev/null; then fail "unknown planner accepted"; fi
 
 agg=$("$SIM" --scenario paper-case2 --planner constant-speed --runs 3 --seed 5 --json --out "$OUT/mc")

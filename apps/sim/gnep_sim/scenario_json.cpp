@@ -1,6 +1,7 @@
 #include "gnep_sim/scenario_json.hpp"
 
 #include "cli.hpp"
+#include "json_reader.hpp"
 
 #include <gnep/model/game.hpp>
 #include <gnep/model/scenarios.hpp>
@@ -8,7 +9,6 @@
 #include <cmath>
 
 #include <cstdio>
-#include <type_traits>
 #include <initializer_list>
 #include <stdexcept>
 #include <utility>
@@ -19,80 +19,76 @@ namespace {
 
 using nlohmann::json;
 
-template <class T>
-const char* expected_kind() {
-  if constexpr (std::is_same_v<T, bool>) return "true or false";
-  else if constexpr (std::is_same_v<T, std::string>) return "a string";
-  else if constexpr (std::is_same_v<T, json>) return "an object";
-  else return "a number";
-}
+using gnep::io::JsonReader;  // apps/common/json_reader.hpp: the apps' one strict reader
 
-// Binds JSON keys of one object to fields; refuses keys it does not know.
-class Fields {
- public:
-  Fields(const json& j, std::string where) : j_(j), where_(std::move(where)) {
-    if (!j_.is_object()) throw std::runtime_error(where_ + ": must be an object");
-  }
-  template <class T>
-  Fields& bind(const char* key, T* field) {
-    known_.push_back(key);
-    if (j_.contains(key)) {
-      const json& v = j_.at(key);
-      const bool ok = std::is_same_v<T, bool>          ? v.is_boolean()
-                      : std::is_same_v<T, std::string> ? v.is_string()
-                      : std::is_same_v<T, json>        ? v.is_object()
-                                                       : v.is_number();
-      if (!ok) throw std::runtime_error(where_ + "." + key + ": expected " + expected_kind<T>() + ", got " + v.type_name());
-      *field = v.get<T>();
-    }
-    return *this;
-  }
-  void done() const {
-    for (auto it = j_.begin(); it != j_.end(); ++it) {
-      bool ok = false;
-      for (const std::string& k : known_) ok = ok || k == it.key();
-      if (!ok) throw std::runtime_error(where_ + ": unknown key '" + it.key() + "'");
-    }
-  }
-
- private:
-  const json& j_;
-  std::string where_;
-  std::vector<std::string> known_;
-};
-
-void read_state(const json& j, const std::string& w, gnep::AgentState* s) {
-  Fields(j, w).bind("s", &s->s).bind("d", &s->d).bind("v", &s->v).bind("a", &s->a).done();
+// Each reads the object under `key` of `f` (when present) into its struct.
+void read_state(JsonReader& f, const char* key, gnep::AgentState* st, gnep::Error* err) {
+  const json* j = f.object(key);
+  if (j == nullptr) return;
+  JsonReader s(*j, f.at(key), err);
+  s.number("s", &st->s);
+  s.number("d", &st->d);
+  s.number("v", &st->v);
+  s.number("a", &st->a);
+  s.finish();
 }
-void read_weights(const json& j, const std::string& w, gnep::CostWeights* c) {
-  Fields(j, w)
-      .bind("proximity", &c->proximity).bind("overlap", &c->overlap).bind("jerk_lon", &c->jerk_lon)
-      .bind("jerk_lat", &c->jerk_lat).bind("time", &c->time).bind("jerk_limit", &c->jerk_limit)
-      .bind("offset", &c->offset).done();
+void read_weights(JsonReader& f, const char* key, gnep::CostWeights* c, gnep::Error* err) {
+  const json* j = f.object(key);
+  if (j == nullptr) return;
+  JsonReader w(*j, f.at(key), err);
+  w.number("proximity", &c->proximity);
+  w.number("overlap", &c->overlap);
+  w.number("jerk_lon", &c->jerk_lon);
+  w.number("jerk_lat", &c->jerk_lat);
+  w.number("time", &c->time);
+  w.number("jerk_limit", &c->jerk_limit);
+  w.number("offset", &c->offset);
+  w.finish();
 }
-void read_human(const json& j, HumanParams* h) {
-  Fields(j, "human")
-      .bind("desired_speed", &h->desired_speed).bind("lat_accel_comfort", &h->lat_accel_comfort)
-      .bind("accel", &h->accel).bind("decel", &h->decel).bind("max_decel", &h->max_decel)
-      .bind("speed_gain", &h->speed_gain).bind("reaction_time", &h->reaction_time)
-      .bind("accel_noise", &h->accel_noise).bind("lateral_sigma", &h->lateral_sigma)
-      .bind("lateral_tau", &h->lateral_tau).bind("critical_gap", &h->critical_gap)
-      .bind("assertiveness", &h->assertiveness)
-      .bind("attentive", &h->attentive).done();
+void read_human(JsonReader& f, HumanParams* h, gnep::Error* err) {
+  const json* j = f.object("human");
+  if (j == nullptr) return;
+  JsonReader r(*j, "human", err);
+  for (const auto& [key, field] : {std::pair{"desired_speed", &h->desired_speed}, {"lat_accel_comfort", &h->lat_accel_comfort},
+                                   {"accel", &h->accel}, {"decel", &h->decel}, {"max_decel", &h->max_decel},
+                                   {"speed_gain", &h->speed_gain}, {"reaction_time", &h->reaction_time},
+                                   {"accel_noise", &h->accel_noise}, {"lateral_sigma", &h->lateral_sigma},
+                                   {"lateral_tau", &h->lateral_tau}, {"critical_gap", &h->critical_gap},
+                                   {"assertiveness", &h->assertiveness}})
+    r.number(key, field);
+  r.boolean("attentive", &h->attentive);
+  r.finish();
 }
-void read_sim(const json& j, SimSettings* s) {
-  Fields(j, "sim")
-      .bind("plan_period", &s->plan_period).bind("sim_dt", &s->sim_dt).bind("duration", &s->duration)
-      .bind("completion_margin", &s->completion_margin).bind("stop_speed", &s->stop_speed)
-      .bind("deadline_ms", &s->deadline_ms).done();
+void read_sim(JsonReader& f, SimSettings* s, gnep::Error* err) {
+  const json* j = f.object("sim");
+  if (j == nullptr) return;
+  JsonReader r(*j, "sim", err);
+  for (const auto& [key, field] : {std::pair{"plan_period", &s->plan_period}, {"sim_dt", &s->sim_dt},
+                                   {"duration", &s->duration}, {"completion_margin", &s->completion_margin},
+                                   {"stop_speed", &s->stop_speed}, {"deadline_ms", &s->deadline_ms}})
+    r.number(key, field);
+  r.finish();
 }
-void read_ranges(const json& j, ScenarioRanges* r) {
-  Fields(j, "ranges")
-      .bind("ego_s", &r->ego_s).bind("ego_v", &r->ego_v).bind("opp_s", &r->opp_s).bind("opp_v", &r->opp_v)
-      .bind("desired_speed", &r->desired_speed).bind("lat_accel_comfort", &r->lat_accel_comfort)
-      .bind("accel", &r->accel).bind("decel", &r->decel).bind("reaction_time", &r->reaction_time)
-      .bind("lateral_sigma", &r->lateral_sigma).bind("critical_gap", &r->critical_gap)
-      .bind("assertiveness", &r->assertiveness).done();
+void read_ranges(JsonReader& f, ScenarioRanges* q, gnep::Error* err) {
+  const json* j = f.object("ranges");
+  if (j == nullptr) return;
+  JsonReader r(*j, "ranges", err);
+  for (const auto& [key, field] : {std::pair{"ego_s", &q->ego_s}, {"ego_v", &q->ego_v}, {"opp_s", &q->opp_s},
+                                   {"opp_v", &q->opp_v}, {"desired_speed", &q->desired_speed},
+                                   {"lat_accel_comfort", &q->lat_accel_comfort}, {"accel", &q->accel},
+                                   {"decel", &q->decel}, {"reaction_time", &q->reaction_time},
+                                   {"lateral_sigma", &q->lateral_sigma}, {"critical_gap", &q->critical_gap},
+                                   {"assertiveness", &q->assertiveness}})
+    r.number(key, field);
+  r.finish();
+}
+void read_horizon(JsonReader& f, gnep::HorizonSpec* h, gnep::Error* err) {
+  const json* j = f.object("horizon");
+  if (j == nullptr) return;
+  JsonReader r(*j, "horizon", err);
+  r.number("dt", &h->dt);
+  r.number("duration", &h->duration);
+  r.finish();
 }
 
 // Ranges of the simulation's own numbers (the game's are checked by IntersectionGame::create).
@@ -155,28 +151,28 @@ json state_json(const gnep::AgentState& s) { return {{"s", s.s}, {"d", s.d}, {"v
 }  // namespace
 
 SimScenario scenario_from_json(const json& j) {
+  gnep::Error err;
+  JsonReader f(j, "", &err);
   std::string base = "paper-case1", grid = "paper", name;
-  json ego = json::object(), opp = json::object(), ew = json::object(), ow = json::object(), human = json::object(),
-       sim = json::object(), ranges = json::object(), horizon = json::object();
-  Fields(j, "scenario")
-      .bind("base", &base).bind("grid", &grid).bind("name", &name).bind("ego", &ego).bind("opp", &opp)
-      .bind("ego_weights", &ew).bind("opp_weights", &ow).bind("human", &human).bind("sim", &sim)
-      .bind("ranges", &ranges).bind("horizon", &horizon).done();
-  if (grid != "paper" && grid != "monte-carlo") throw std::runtime_error("scenario.grid: 'paper' or 'monte-carlo'");
-  const GridSize gs = grid == "paper" ? GridSize::kPaper : GridSize::kMonteCarlo;
-  SimScenario sc;
-  if (base == "paper-case1") sc = paper_case(1, gs);
-  else if (base == "paper-case2") sc = paper_case(2, gs);
-  else throw std::runtime_error("scenario.base: 'paper-case1' or 'paper-case2'");
+  f.text("base", &base);
+  f.text("grid", &grid);
+  f.text("name", &name);
+  if (!f.ok()) throw std::runtime_error(err.message);
+  if (grid != "paper" && grid != "monte-carlo") throw std::runtime_error("grid: 'paper' or 'monte-carlo', got '" + grid + "'");
+  if (base != "paper-case1" && base != "paper-case2")
+    throw std::runtime_error("base: 'paper-case1' or 'paper-case2', got '" + base + "'");
+  SimScenario sc = paper_case(base == "paper-case1" ? 1 : 2, grid == "paper" ? GridSize::kPaper : GridSize::kMonteCarlo);
   if (!name.empty()) sc.name = sc.game.name = name;
-  read_state(ego, "ego", &sc.game.agents[0].initial);
-  read_state(opp, "opp", &sc.game.agents[1].initial);
-  read_weights(ew, "ego_weights", &sc.game.agents[0].weights);
-  read_weights(ow, "opp_weights", &sc.game.agents[1].weights);
-  read_human(human, &sc.human);
-  read_sim(sim, &sc.sim);
-  read_ranges(ranges, &sc.ranges);
-  Fields(horizon, "horizon").bind("dt", &sc.game.horizon.dt).bind("duration", &sc.game.horizon.duration).done();
+  read_state(f, "ego", &sc.game.agents[0].initial, &err);
+  read_state(f, "opp", &sc.game.agents[1].initial, &err);
+  read_weights(f, "ego_weights", &sc.game.agents[0].weights, &err);
+  read_weights(f, "opp_weights", &sc.game.agents[1].weights, &err);
+  read_human(f, &sc.human, &err);
+  read_sim(f, &sc.sim, &err);
+  read_ranges(f, &sc.ranges, &err);
+  read_horizon(f, &sc.game.horizon, &err);
+  f.finish();
+  if (!f.ok()) throw std::runtime_error(err.message);
   validate(sc);
   return sc;
 }
