@@ -66,7 +66,7 @@ nlohmann::json to_json(const DaemonConfig& c) {
 namespace {
 
 // Every option of the daemon except --config and --print-config, bound to `out`; the config
-// file's keys go through the same options (same names, same ranges).
+// file's keys go through the same options (same names, same ranges). ~80 lines: one flat table.
 void add_options(CLI::App& app, DaemonConfig& out) {
   app.add_option("--lcm-url", out.lcm_url,
                  "LCM provider URL; empty: $LCM_DEFAULT_URL, else LCM's default udpm://239.255.76.67:7667")

@@ -15,6 +15,31 @@
 namespace {
 volatile bool g_stop = false;
 extern "C" void on_signal(int) { g_stop = true; }
+
+// The report as JSON (--json): counts, latencies, the collision verdict, silences, status codes.
+nlohmann::json report_json(const std::string& scenario, const gnep::lcmd::SimReport& report) {
+  nlohmann::json j{{"scenario", scenario}, {"lists", report.lists},
+                   {"missing_trajectory", report.missing_trajectory}, {"missing_status", report.missing_status},
+                   {"duplicate_trajectory", report.duplicate_trajectory},
+                   {"duplicate_status", report.duplicate_status}, {"p50_ms", report.p50_ms},
+                   {"p99_ms", report.p99_ms}, {"max_ms", report.max_ms}, {"latency_ms", report.latency_ms},
+                   {"min_gap_m", report.min_gap_m}, {"collision", report.collision},
+                   {"collision_steps", report.collision_steps}, {"min_clearance_m", report.min_clearance_m},
+                   {"superseded", report.superseded}, {"deadline_missed", report.deadline_missed},
+                   {"plans_out_of_order", report.plans_out_of_order}, {"lost_in_silence", report.lost_in_silence}};
+  nlohmann::json silences = nlohmann::json::array();
+  for (const gnep::lcmd::Silence& s : report.silences)
+    silences.push_back({{"last_status_utime", s.last_status_utime}, {"detected_utime", s.detected_utime},
+                        {"resumed_utime", s.resumed_utime}, {"first_code", s.first_code},
+                        {"first_source_seq", s.first_source_seq}, {"last_seq_before", s.last_seq_before},
+                        {"v_detected", s.v_detected}, {"v_resumed", s.v_resumed}});
+  j["silences"] = silences;
+  nlohmann::json codes = nlohmann::json::object();
+  for (const auto& [c, n] : report.status_codes) codes[std::to_string(c)] = n;
+  j["status_codes"] = codes;
+  return j;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -78,25 +103,7 @@ int main(int argc, char** argv) {
   lcm_destroy(lcm);
   if (!json_out.to_stdout()) std::printf("gnep-sim-car %s: %s\n", scenario.c_str(), report.text().c_str());
   if (json_out.enabled) {
-    nlohmann::json j{{"scenario", scenario}, {"lists", report.lists},
-                     {"missing_trajectory", report.missing_trajectory}, {"missing_status", report.missing_status},
-                     {"duplicate_trajectory", report.duplicate_trajectory},
-                     {"duplicate_status", report.duplicate_status}, {"p50_ms", report.p50_ms},
-                     {"p99_ms", report.p99_ms}, {"max_ms", report.max_ms}, {"latency_ms", report.latency_ms},
-                     {"min_gap_m", report.min_gap_m}, {"collision", report.collision},
-                     {"collision_steps", report.collision_steps}, {"min_clearance_m", report.min_clearance_m},
-                     {"superseded", report.superseded}, {"deadline_missed", report.deadline_missed},
-                     {"plans_out_of_order", report.plans_out_of_order}, {"lost_in_silence", report.lost_in_silence}};
-    nlohmann::json silences = nlohmann::json::array();
-    for (const gnep::lcmd::Silence& s : report.silences)
-      silences.push_back({{"last_status_utime", s.last_status_utime}, {"detected_utime", s.detected_utime},
-                          {"resumed_utime", s.resumed_utime}, {"first_code", s.first_code},
-                          {"first_source_seq", s.first_source_seq}, {"last_seq_before", s.last_seq_before},
-                          {"v_detected", s.v_detected}, {"v_resumed", s.v_resumed}});
-    j["silences"] = silences;
-    nlohmann::json codes = nlohmann::json::object();
-    for (const auto& [c, n] : report.status_codes) codes[std::to_string(c)] = n;
-    j["status_codes"] = codes;
+    const nlohmann::json j = report_json(scenario, report);
     if (json_out.to_file()) {
       if (!write_text_file(json_out.path, j.dump(1) + "\n", &error)) return fail(app, kExitIo, error);
     } else {
