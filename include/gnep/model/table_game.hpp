@@ -3,7 +3,7 @@
 // because every interaction cost is >= 0 (Q_i(k, .) >= U_i(k)), so set_pair refuses a negative or
 // non-finite cost of a feasible pair and set_unary a non-finite cost of a feasible strategy (a
 // negative unary cost is fine: the bound holds; infeasible entries' costs are never read). It serves tests (random games with or without pure
-// equilibria, N players), the .nfg export of an IntersectionGame, and anyone with their own costs.
+// equilibria, N players), the .nfg export of an intersection game, and anyone with their own costs.
 #pragma once
 
 #include "gnep/common.hpp"
