@@ -7,6 +7,11 @@ add_library(gnep
   model/scenarios.cpp
   model/strategy.cpp
   model/table_game.cpp
+  planner/fallback.cpp
+  planner/matching.cpp
+  planner/model.cpp
+  planner/plan.cpp
+  planner/safety.cpp
   solver/pair_memo.cpp
   solver/solver.cpp
   solver/worker.cpp
@@ -19,4 +24,5 @@ set_target_properties(gnep PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CO
 target_include_directories(gnep PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(gnep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gnep PUBLIC Eigen3::Eigen fcl Threads::Threads PRIVATE $<BUILD_INTERFACE:gnep_internal_options>)

@@ -12,6 +12,8 @@
 #include "gnep/model/strategy.hpp"
 #include "gnep/model/table_game.hpp"
 #include "gnep/model/vehicle.hpp"
+#include "gnep/planner/planner.hpp"
+#include "gnep/planner/world.hpp"
 #include "gnep/solver/solver.hpp"
 #include "gnep/verify/fcl_check.hpp"
 #include "gnep/version.hpp"

@@ -12,10 +12,12 @@ using namespace gnep_sim;
 
 namespace {
 RunSummary run_case(int which) { return run_closed_loop(paper_case(which), PlannerKind::kGnep, 1, RunOptions{}).summary; }
-// Every planning cycle's solve was certified (statuses "certified" or "certified+<safety note>").
+// Every planning cycle's solve was certified (statuses "certified" or "certified+<safety note>");
+// "ego-alone" cycles (no road user left before its conflict zone) have no solve.
 void every_solve_certified(const RunSummary& s) {
   int total = 0, certified = 0;
   for (const auto& [status, count] : s.status_counts) {
+    if (status == "ego-alone") continue;
     total += count;
     if (status.rfind("certified", 0) == 0) certified += count;
   }

@@ -1,6 +1,7 @@
 #include "gnep_sim/setup_cache.hpp"
 
 #include <map>
+#include <mutex>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -91,6 +92,49 @@ gnep::IntersectionGame cached_game(const gnep::ScenarioSpec& spec) {
   if (!g) throw std::runtime_error(spec.name + ": " + g.error().message);
   if (cache.size() >= kMaxEntries) cache.clear();
   return *cache.emplace(key, std::make_unique<gnep::IntersectionGame>(std::move(g.value()))).first->second;
+}
+
+}  // namespace gnep_sim
+
+namespace gnep_sim {
+
+std::string planner_key(const gnep::PlannerSpec& p) {
+  gnep::ScenarioSpec game;
+  game.intersection = p.map;
+  game.horizon = p.horizon;
+  game.agents = {p.ego, p.human};
+  std::ostringstream o;
+  o.precision(17);
+  o << game_key(game) << '|';
+  const gnep::SolverOptions& s = p.solver;
+  put(o, static_cast<int>(s.kind)); put(o, s.threads); put(o, s.particles); put(o, s.max_iterations);
+  put(o, s.sample_size); put(o, s.elite_size); put(o, s.omega); put(o, s.c1); put(o, s.c2); put(o, s.c_dev);
+  put(o, s.tolerance); put(o, s.max_equilibria); put(o, s.collect_equilibria); put(o, static_cast<int>(s.selection));
+  put(o, s.ego); put(o, s.max_ibr_rounds);
+  const gnep::MatchOptions& m = p.match;
+  put(o, m.max_lateral); put(o, m.max_heading); put(o, m.min_speed_ttc); put(o, m.max_ttc);
+  const gnep::SafetyOptions& f = p.safety;
+  put(o, f.check_margin); put(o, f.check_horizon); put(o, f.goes_below); put(o, f.braking_below);
+  put(o, f.wait_decel); put(o, f.rest_speed); put(o, f.rest_margin); put(o, f.zone_lat_margin); put(o, f.reuse_for);
+  const gnep::FallbackOptions& b = p.fallback;
+  put(o, b.decel); put(o, b.jerk); put(o, b.jerk_max); put(o, b.zone_margin);
+  put(o, p.max_objects);
+  return o.str();
+}
+
+std::shared_ptr<const gnep::PlannerModel> cached_planner_model(const gnep::PlannerSpec& spec) {
+  static std::mutex mutex;
+  static std::map<std::string, std::shared_ptr<const gnep::PlannerModel>> cache;
+  const std::string key = planner_key(spec);
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  auto m = gnep::PlannerModel::create(spec);
+  if (!m) throw std::runtime_error("planner: " + m.error().message);
+  if (cache.size() >= kMaxEntries) cache.clear();
+  auto model = std::make_shared<const gnep::PlannerModel>(std::move(m.value()));
+  cache.emplace(key, model);
+  return model;
 }
 
 }  // namespace gnep_sim

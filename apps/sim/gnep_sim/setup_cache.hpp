@@ -4,6 +4,9 @@
 #pragma once
 
 #include <gnep/model/game.hpp>
+#include <gnep/planner/planner.hpp>
+
+#include <memory>
 
 #include <string>
 
@@ -18,5 +21,10 @@ const gnep::Intersection& cached_intersection(const gnep::IntersectionSpec& spec
 // A copy of the game of `spec` (built once per thread and key; the copy's states are the cached
 // game's, so call set_states before use). Throws std::runtime_error.
 gnep::IntersectionGame cached_game(const gnep::ScenarioSpec& spec);
+
+// The planner model of `spec` (immutable: shared by every thread and run; built once per key, a
+// key of every field). Throws std::runtime_error.
+std::string planner_key(const gnep::PlannerSpec& spec);
+std::shared_ptr<const gnep::PlannerModel> cached_planner_model(const gnep::PlannerSpec& spec);
 
 }  // namespace gnep_sim

@@ -1,0 +1,120 @@
+// The receding-horizon planner: what gnep-lcmd runs on the car and gnep-sim validates.
+//
+// PlannerModel (immutable, built once from a PlannerSpec: allocates): the map, the ego's route and
+// vehicle, every route another road user may take (every manoeuvre from every other arm whose path
+// meets the ego's, with its conflict zone), how a human is modelled, the solver and the policy's
+// thresholds. PlannerWorkspace (sized once from a model): what each cycle overwrites (the games'
+// states and samples, the solver's memory, the hypotheses, the warm start, the last plan).
+// plan(model, workspace, snapshot, deadline, result) runs one cycle: never allocates, throws or
+// prints. Its steps (docs/planner.md): map matching, game states, solve, safety layer, fallback,
+// output. Unknown intent: every route a road user's lane and heading allow is a hypothesis the
+// ego's plan must be safe against; the most relevant (road user, route) is the game's opponent.
+#pragma once
+
+#include "gnep/model/game.hpp"
+#include "gnep/planner/world.hpp"
+#include "gnep/solver/solver.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace gnep {
+
+struct MatchOptions {
+  double max_lateral = 1.6;     // |lateral offset| from a lane centre to match it [m]
+  double max_heading = 0.7854;  // |heading error| to match [rad] (45 deg)
+  double min_speed_ttc = 1.0;   // speed floor of time-to-conflict estimates [m/s]
+  double max_ttc = 12.0;        // road users further away in time are ignored [s]
+};
+
+// The safety layer's thresholds (docs/sim.md gives the measurement behind each).
+struct SafetyOptions {
+  double check_margin = 1.0;    // footprint gap to every hypothesis [m]
+  double check_horizon = 3.0;   // checked time ahead [s]; later, the human can react
+  double goes_below = 3.0;      // a slower road user may start at once [m/s] ...
+  double braking_below = -0.3;  // ... unless it brakes harder than this [m/s^2]
+  double wait_decel = 3.0;      // ... while the ego can still stop before the zone so [m/s^2]
+  double rest_speed = 0.2;      // below this speed a car is waiting [m/s]
+  double rest_margin = 0.5;     // the ego may rest with its front this far before a zone [m]
+  double zone_lat_margin = 0.3; // conflict zones: centre lines closer than the half widths + this each [m]
+  double reuse_for = 1.0;       // a failed cycle re-publishes the last plan this long [s]
+};
+
+// The minimum-risk manoeuvre's stop: jerk-limited, a comfortable profile first, the ego's full
+// braking (VehicleLimits::d_max at stop_jerk_max) if only that stops before the zone.
+struct FallbackOptions {
+  double decel = 2.5;           // comfortable stop [m/s^2] (Autoware's emergency-stop default)
+  double jerk = 1.5;            // [m/s^3]
+  double jerk_max = 5.0;        // the hard stop's jerk [m/s^3]
+  double zone_margin = 0.5;     // the stop leaves the front this far before the zone [m]
+};
+
+struct PlannerSpec {
+  IntersectionSpec map;
+  HorizonSpec horizon;
+  AgentSpec ego;                // its route, vehicle, zone, weights, grid (initial: ignored)
+  AgentSpec human;              // every other road user (route and initial: ignored)
+  SolverOptions solver;
+  MatchOptions match;
+  SafetyOptions safety;
+  FallbackOptions fallback;
+  int max_objects = 64;         // objects looked at per snapshot (more: counted, not looked at)
+};
+
+// A route another road user may take, with its conflict zone against the ego's route.
+struct PlannerRoute {
+  Route route;
+  ConflictZone zone;            // a_*: on the ego's path, b_*: on this route's path (half widths + margin)
+  double ego_stop_limit = 0.0;  // ego centre arc length at which its front reaches the zone [m]
+  double ego_zone_end = 0.0;    // ego centre arc length at which its rear has left the zone [m]
+};
+
+struct PlannerWorkspace;
+
+class PlannerModel {
+ public:
+  static Expected<PlannerModel> create(const PlannerSpec& spec);
+  PlannerModel(PlannerModel&&) noexcept;
+  PlannerModel& operator=(PlannerModel&&) noexcept;
+  ~PlannerModel();
+
+  // A workspace for this model (allocates). seed: the solver's seeds are seed * 1000003 + cycle.
+  Expected<PlannerWorkspace> create_workspace(std::uint64_t seed = 1) const;
+  // A result with room for a prediction of every object the model looks at (allocates).
+  PlanResult create_result() const;
+
+  const PlannerSpec& spec() const noexcept;
+  const Intersection& map() const noexcept;
+  const ReferencePath& ego_path() const noexcept;
+  int num_routes() const noexcept;
+  const PlannerRoute& route(int r) const noexcept;
+  const ReferencePath& route_path(int r) const noexcept;
+
+  struct Impl;
+  const Impl& impl() const noexcept { return *impl_; }
+
+ private:
+  PlannerModel() = default;
+  std::unique_ptr<Impl> impl_;
+};
+
+struct PlannerWorkspace {
+  struct Impl;
+  PlannerWorkspace();
+  PlannerWorkspace(PlannerWorkspace&&) noexcept;
+  PlannerWorkspace& operator=(PlannerWorkspace&&) noexcept;
+  ~PlannerWorkspace();
+  std::unique_ptr<Impl> impl;
+};
+
+// One planning cycle. result must come from model.create_result(). Never allocates, throws or
+// prints; every outcome is a status and a reason in result.
+void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSnapshot& snapshot,
+          Clock::time_point deadline, PlanResult* result) noexcept;
+
+// The minimum-risk stop: a jerk-limited stop from (v, a) on the ego's lane at (s0, d0), with
+// deceleration decel [m/s^2] and jerk [m/s^3]; returns the distance it drives [m]. out may be null.
+double jerk_limited_stop(const ReferencePath& path, double s0, double d0, double v, double a, double decel,
+                         double jerk, double dt, PlannedTrajectory* out) noexcept;
+
+}  // namespace gnep

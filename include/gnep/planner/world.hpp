@@ -1,0 +1,109 @@
+// What the planner reads each cycle (a world snapshot: the ego and the tracked objects, world
+// frame) and what it writes (the ego's plan and a prediction of every relevant object, world
+// frame, with a status and a reason). Plain data; a PlanResult is sized once by its model.
+#pragma once
+
+#include "gnep/solver/solver.hpp"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace gnep {
+
+// What is known of a road user's intent (a turn indicator, a V2X message); kUnknown: every route
+// its lane and heading allow is considered.
+enum class Intent : std::uint8_t { kUnknown = 0, kLeft = 1, kStraight = 2, kRight = 3 };
+
+struct WorldObject {
+  std::int64_t id = 0;
+  double x = 0.0, y = 0.0, yaw = 0.0;  // [m], [m], [rad]
+  double v = 0.0, a = 0.0;             // [m/s], [m/s^2]
+  Intent intent = Intent::kUnknown;
+};
+
+struct EgoPose {
+  bool known = false;                  // false: no ego state (the planner answers ESTOP)
+  double x = 0.0, y = 0.0, yaw = 0.0;  // [m], [m], [rad]
+  double v = 0.0, a = 0.0;             // [m/s], [m/s^2]
+};
+
+struct WorldSnapshot {
+  double time = 0.0;                   // monotonic time of the snapshot [s] (plan age, reuse)
+  EgoPose ego;
+  const WorldObject* objects = nullptr;  // the caller's array
+  int num_objects = 0;
+};
+
+inline constexpr int kMaxPlanPoints = 256;
+
+struct TrajectoryPoint {
+  double t = 0.0;                      // [s] from the snapshot
+  double x = 0.0, y = 0.0, yaw = 0.0;  // [m], [m], [rad]
+  double v = 0.0, a = 0.0;             // [m/s], [m/s^2]
+  double kappa = 0.0;                  // [1/m]
+  double s = 0.0;                      // distance driven from t = 0 [m]
+};
+
+struct PlannedTrajectory {
+  std::int64_t object_id = -1;         // -1: the ego
+  int route = -1;                      // index into PlannerModel::routes() (-1: the ego's route)
+  int strategy = -1;                   // grid strategy index (-1: a fallback trajectory)
+  int num_points = 0;
+  std::array<TrajectoryPoint, kMaxPlanPoints> points{};
+};
+
+// What was published.
+enum class PlanStatus : std::uint8_t {
+  kEquilibrium = 0,   // Ego's equilibrium strategy passed the safety layer
+  kChecked = 1,       // the safety layer replaced Ego's equilibrium strategy
+  kEgoAlone = 2,      // no relevant road user: Ego's own optimum
+  kEvade = 3,         // every profile collides in the model: the widest gap to the constant-speed hypothesis
+  kReused = 4,        // the last plan (younger than SafetyOptions::reuse_for), shifted in time
+  kFallbackStop = 5,  // minimum-risk manoeuvre: a jerk-limited stop before the conflict zone
+  kFallbackClear = 6, // minimum-risk manoeuvre: the strategy clearing the zone with the widest gap
+  kEstop = 7,         // no ego state: no plan
+};
+const char* to_string(PlanStatus s) noexcept;
+
+// Why (kNone for a normal cycle).
+enum class PlanReason : std::uint8_t {
+  kNone = 0,
+  kNoEgoState = 1,        // the snapshot has no (finite) ego state
+  kEgoOffRoute = 2,       // the ego is not on the lane of its route
+  kModelRefused = 3,      // the game refused the states (Errc in PlanResult::state_error)
+  kNoFeasibleProfile = 4, // the solver found no feasible profile (an agent has none within its limits)
+  kUnsafe = 5,            // no strategy passed the safety layer
+  kNoEgoStrategy = 6,     // no ego strategy within its own limits
+};
+const char* to_string(PlanReason r) noexcept;
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::kEstop;
+  PlanReason reason = PlanReason::kNoEgoState;
+  SolveStatus solve_status = SolveStatus::kInvalidInput;  // of this cycle's solve (if any)
+  bool solved = false;                // a solve ran this cycle
+  Errc state_error = Errc::kOk;
+  double j_exact = 0.0;
+  std::int64_t evaluations = 0;
+  double time_ms = 0.0;               // the whole plan() call [ms]
+  // Map matching.
+  bool ego_matched = false;
+  double ego_s = 0.0, ego_d = 0.0;    // on the ego's route [m]
+  int objects_matched = 0;            // on at least one conflicting route, before its zone's exit
+  int objects_ignored = 0;            // on no route or out of range (behind, past, too far in time)
+  int objects_bad = 0;                // non-finite pose or speed
+  int objects_over_capacity = 0;      // beyond PlannerSpec::max_objects (not looked at)
+  int hypotheses = 0;                 // checked by the safety layer
+  std::int64_t opponent_id = -1;      // the road user played in the game (-1: none)
+  int opponent_route = -1;
+  int ego_strategy = -1, opponent_strategy = -1;
+  bool checked = false;               // the safety layer replaced Ego's solved strategy
+  double safety_gap = 0.0;            // smallest footprint gap of the plan to every hypothesis [m]
+  bool has_ego_plan = false;
+  PlannedTrajectory ego;
+  int num_predictions = 0;            // one per matched object, most relevant first
+  std::vector<PlannedTrajectory> predictions;  // sized by PlannerModel::create_result()
+};
+
+}  // namespace gnep

@@ -1,0 +1,147 @@
+// Step 5, the fallback: a minimum-risk manoeuvre, the last resort (counted by status and reason).
+//  - the ego can still stop with its front FallbackOptions::zone_margin before the nearest conflict
+//    zone ahead (comfortably, else at its full braking VehicleLimits::d_max): a jerk-limited stop;
+//  - it is inside a zone or can no longer stop before it: the strategy that does not come to rest
+//    in any zone with the widest footprint gap to every prediction (never a stop inside the zone:
+//    that is what a committed human hits);
+//  - no strategy samples (the ego is off its lane, or the game refused its state): a stop.
+#include "planner/impl.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gnep {
+
+namespace {
+
+// Integrates the stop; writes points when out is not null. Returns the distance driven [m].
+double stop_profile(const ReferencePath* path, double s0, double d0, const EgoPose& ego, double decel, double jerk,
+                    double dt, PlannedTrajectory* out) noexcept {
+  const double dmax = std::max(0.1, std::fabs(decel));
+  const double j = std::max(0.1, std::fabs(jerk));
+  dt = std::clamp(dt, 0.01, 1.0);
+  constexpr int kSub = 20;  // integration substeps per point
+  const double h = dt / kSub;
+  double v = std::max(0.0, ego.v);
+  double a = std::isfinite(ego.a) ? std::min(ego.a, 0.0) : 0.0;  // never keep accelerating
+  double dist = 0.0;
+  int n = 0, rest_points = 0;
+  bool easing_out = false;
+  while (n < kMaxPlanPoints) {
+    if (out != nullptr) {
+      TrajectoryPoint& q = out->points[static_cast<std::size_t>(n)];
+      q.t = n * dt;
+      q.v = v;
+      q.a = a;
+      q.s = dist;
+      if (path != nullptr) {
+        const PathPoint pp = path->at(s0 + dist);
+        q.x = pp.x - d0 * std::sin(pp.yaw);
+        q.y = pp.y + d0 * std::cos(pp.yaw);
+        q.yaw = pp.yaw;
+        q.kappa = pp.kappa;
+      } else {
+        q.x = ego.x + dist * std::cos(ego.yaw);
+        q.y = ego.y + dist * std::sin(ego.yaw);
+        q.yaw = ego.yaw;
+        q.kappa = 0.0;
+      }
+    }
+    ++n;
+    if (v <= 0.0 && ++rest_points >= 2) break;  // two points at rest close the plan
+    for (int k = 0; k < kSub && v > 0.0; ++k) {
+      // Ease out once the speed left equals what ramping a to 0 at jerk j consumes: a^2 / (2 j).
+      if (!easing_out && a < 0.0 && v <= a * a / (2.0 * j)) {
+        easing_out = true;
+        a = -std::sqrt(2.0 * j * v);
+      }
+      const double a_next = easing_out ? std::min(0.0, a + j * h) : std::max(-dmax, a - j * h);
+      const double v_next = v + 0.5 * (a + a_next) * h;  // exact for a linear in time
+      if (v_next <= 1e-9 || (easing_out && a_next >= 0.0)) {
+        dist += 0.5 * v * h;
+        v = 0.0;
+        a = 0.0;
+        break;
+      }
+      dist += 0.5 * (v + v_next) * h;
+      v = v_next;
+      a = a_next;
+    }
+  }
+  if (out != nullptr) {
+    out->num_points = n;
+    out->strategy = -1;
+    out->object_id = -1;
+    out->route = -1;
+  }
+  return dist;
+}
+
+}  // namespace
+
+double jerk_limited_stop(const ReferencePath& path, double s0, double d0, double v, double a, double decel,
+                         double jerk, double dt, PlannedTrajectory* out) noexcept {
+  EgoPose e;
+  e.known = true;
+  e.v = v;
+  e.a = a;
+  return stop_profile(path.empty() ? nullptr : &path, s0, d0, e, decel, jerk, dt, out);
+}
+
+namespace planner_detail {
+
+void minimum_risk(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const IntersectionGame* g, double ego_s,
+                  double ego_d, const EgoPose& ego, bool ego_matched, PlanResult* result) noexcept {
+  const FallbackOptions& f = m.spec.fallback;
+  const double dt = m.spec.horizon.dt;
+  const ReferencePath* path = ego_matched ? &m.ego_path : nullptr;
+  result->has_ego_plan = true;
+  result->ego_strategy = -1;
+  // The nearest zone ahead that a candidate's route makes relevant (none: any stop is before it).
+  double limit = 1e300;
+  bool inside = false;
+  for (int c = 0; c < w.num_candidates; ++c) {
+    const PlannerRoute& r = m.routes[static_cast<std::size_t>(w.candidates[static_cast<std::size_t>(c)].route)];
+    if (ego_s >= r.ego_zone_end) continue;
+    if (ego_s > r.ego_stop_limit) inside = true;
+    limit = std::min(limit, r.ego_stop_limit - f.zone_margin);
+  }
+  const bool have_strategies = g != nullptr && ego_matched;
+  if (!inside || !have_strategies) {
+    const double room = limit - ego_s;
+    const double d_hard = std::max(f.decel, m.spec.ego.vehicle.limits.d_max);
+    const bool comfortable = stop_profile(path, ego_s, ego_d, ego, f.decel, f.jerk, dt, nullptr) <= room;
+    const bool hard = comfortable || stop_profile(path, ego_s, ego_d, ego, d_hard, f.jerk_max, dt, nullptr) <= room;
+    if (hard || !have_strategies) {
+      if (comfortable) stop_profile(path, ego_s, ego_d, ego, f.decel, f.jerk, dt, &result->ego);
+      else stop_profile(path, ego_s, ego_d, ego, d_hard, f.jerk_max, dt, &result->ego);
+      result->status = PlanStatus::kFallbackStop;
+      return;
+    }
+  }
+  // Clear the zone: no rest in any zone, the widest gap to every prediction (feasible first).
+  int best = -1;
+  bool best_feasible = false, best_rests = true;
+  double best_gap = -1e300;
+  for (int k = 0; k < g->num_strategies(0); ++k) {
+    const bool feasible = g->unary_feasible(0, k);
+    const bool rests = rests_in_zone(m, w, *g, k, ego_s);
+    double gap = hypotheses_gap(m, w, *g, k);
+    if (result->opponent_strategy >= 0) gap = std::min(gap, pair_gap(*g, k, result->opponent_strategy, m.check_steps));
+    const bool better = best < 0 || (best_rests && !rests) ||
+                        (best_rests == rests && ((!best_feasible && feasible) || (best_feasible == feasible && gap > best_gap)));
+    if (better) {
+      best = k;
+      best_feasible = feasible;
+      best_rests = rests;
+      best_gap = gap;
+    }
+  }
+  write_trajectory(*g, 0, best, -1, -1, &result->ego);
+  result->ego_strategy = best;
+  result->safety_gap = best_gap;
+  result->status = PlanStatus::kFallbackClear;
+}
+
+}  // namespace planner_detail
+}  // namespace gnep

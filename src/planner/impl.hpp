@@ -1,0 +1,102 @@
+// The planner's internals: the model's and the workspace's storage, and the steps of one cycle
+// (each in its own file: matching.cpp, safety.cpp, fallback.cpp; plan.cpp runs them in order).
+#pragma once
+
+#include "gnep/planner/planner.hpp"
+
+#include <vector>
+
+namespace gnep::planner_detail {
+
+// One (object, route) pair that map matching kept: the object may be driving this route.
+struct Candidate {
+  int object = -1;       // index into the snapshot's objects
+  int route = -1;        // index into the model's routes
+  double s = 0.0, d = 0.0;  // on the route's path [m]
+  double ttc = 0.0;      // time to the route's conflict zone [s]
+  bool best_of_object = false;  // the object's most relevant route (its prediction)
+};
+
+// A trajectory the road user may drive besides the equilibrium: footprints over the check horizon.
+struct Hypothesis {
+  int candidate = -1;
+  int first_box = 0;     // into Workspace::boxes, check_steps of them
+};
+
+}  // namespace gnep::planner_detail
+
+namespace gnep {
+
+struct PlannerModel::Impl {
+  PlannerSpec spec;
+  Intersection map;
+  ReferencePath ego_path;
+  std::vector<PlannerRoute> routes;
+  std::vector<ReferencePath> paths;
+  // The games: one two-agent game (ego, human on the route) per route, and the ego alone. They are
+  // the prototypes the workspaces copy (after the GameModel/GameData split: the models).
+  std::vector<IntersectionGame> duels;
+  IntersectionGame solo;
+  int check_steps = 0;   // samples within SafetyOptions::check_horizon
+};
+
+struct PlannerWorkspace::Impl {
+  std::vector<IntersectionGame> duels;  // per-cycle states and samples (GameData after the split)
+  IntersectionGame solo;
+  std::unique_ptr<Solver> solver;
+  std::vector<planner_detail::Candidate> candidates;
+  int num_candidates = 0;
+  std::vector<planner_detail::Hypothesis> hypotheses;
+  int num_hypotheses = 0;
+  std::vector<OrientedBox> boxes;
+  // Ego centre arc length from which it can no longer stop before every zone ahead: the first
+  // candidate zone's stop limit [m] (the goes hypothesis holds only before it).
+  double first_stop_limit = 1e300;
+  // Warm start: the last equilibrium, for the same road user on the same route.
+  Profile warm{};
+  bool have_warm = false;
+  std::int64_t warm_id = -1;
+  int warm_route = -1;
+  // The last published strategy plan (re-published for up to reuse_for on a failed cycle).
+  PlannedTrajectory last;
+  bool have_last = false;
+  double last_time = -1e300;
+  std::uint64_t seed = 1, cycle = 0;
+};
+
+namespace planner_detail {
+
+// Map matching: the ego on its route (false: off its lane), and every object on every route its
+// lane and heading allow (counts in result).
+bool match_ego(const PlannerModel::Impl& m, const EgoPose& ego, double* s, double* d) noexcept;
+void match_objects(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap, double ego_s,
+                   PlanResult* result) noexcept;
+
+// The safety layer (safety.cpp).
+int constant_speed_strategy(const IntersectionGame& g, double v) noexcept;
+int goes_strategy(const IntersectionGame& g, int check_steps) noexcept;
+// Adds the hypotheses of candidate c, whose route's game holds its state.
+void add_hypotheses(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const IntersectionGame& g, int c,
+                    const WorldObject& o, double ego_s, double ego_v) noexcept;
+// Smallest footprint gap [m] of Ego's strategy k (in game g) to every hypothesis.
+double hypotheses_gap(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const IntersectionGame& g,
+                      int k) noexcept;
+double pair_gap(const IntersectionGame& g, int k_ego, int k_opp, int check_steps) noexcept;
+// True when Ego's strategy comes to rest in (or at the edge of) the zone of a candidate's route.
+bool rests_in_zone(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const IntersectionGame& g, int k,
+                   double ego_s) noexcept;
+// The checked Ego strategy: k_ego if it passes; else the cheapest that passes (against k_opp when
+// k_opp >= 0); else the one with the widest gap to every prediction; -1: no feasible strategy.
+int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const IntersectionGame& g, int k_ego,
+                 int k_opp, double ego_s, double* gap) noexcept;
+
+// The fallback (fallback.cpp): the minimum-risk manoeuvre.
+void minimum_risk(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const IntersectionGame* g, double ego_s,
+                  double ego_d, const EgoPose& ego, bool ego_matched, PlanResult* result) noexcept;
+
+// Output: strategy k of agent i of game g as a world-frame trajectory.
+void write_trajectory(const IntersectionGame& g, int agent, int k, std::int64_t id, int route,
+                      PlannedTrajectory* out) noexcept;
+
+}  // namespace planner_detail
+}  // namespace gnep

@@ -1,0 +1,165 @@
+// Building the planner's model (once: allocates) and its workspaces and results.
+#include "planner/impl.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace gnep {
+
+PlannerModel::PlannerModel(PlannerModel&&) noexcept = default;
+PlannerModel& PlannerModel::operator=(PlannerModel&&) noexcept = default;
+PlannerModel::~PlannerModel() = default;
+PlannerWorkspace::PlannerWorkspace() = default;
+PlannerWorkspace::PlannerWorkspace(PlannerWorkspace&&) noexcept = default;
+PlannerWorkspace& PlannerWorkspace::operator=(PlannerWorkspace&&) noexcept = default;
+PlannerWorkspace::~PlannerWorkspace() = default;
+
+namespace {
+
+Error check_options(const PlannerSpec& s) {
+  auto bad = [](const std::string& field, const std::string& why) { return Error{Errc::kInvalidArgument, field + ": " + why}; };
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (s.max_objects < 1 || s.max_objects > 4096) return bad("max_objects", "must be in 1..4096");
+  const MatchOptions& m = s.match;
+  if (!positive(m.max_lateral)) return bad("match.max_lateral", "must be > 0");
+  if (!positive(m.max_heading)) return bad("match.max_heading", "must be > 0");
+  if (!positive(m.min_speed_ttc)) return bad("match.min_speed_ttc", "must be > 0");
+  if (!positive(m.max_ttc)) return bad("match.max_ttc", "must be > 0");
+  const SafetyOptions& f = s.safety;
+  if (!positive(f.check_horizon)) return bad("safety.check_horizon", "must be > 0");
+  if (!std::isfinite(f.check_margin) || f.check_margin < 0.0) return bad("safety.check_margin", "must be >= 0");
+  if (!positive(f.wait_decel)) return bad("safety.wait_decel", "must be > 0");
+  if (!std::isfinite(f.goes_below) || !std::isfinite(f.braking_below)) return bad("safety.goes_below", "must be finite");
+  if (!std::isfinite(f.rest_speed) || !std::isfinite(f.rest_margin)) return bad("safety.rest_speed", "must be finite");
+  if (!std::isfinite(f.zone_lat_margin) || f.zone_lat_margin < 0.0) return bad("safety.zone_lat_margin", "must be >= 0");
+  if (!std::isfinite(f.reuse_for) || f.reuse_for < 0.0) return bad("safety.reuse_for", "must be >= 0");
+  const FallbackOptions& b = s.fallback;
+  if (!positive(b.decel)) return bad("fallback.decel", "must be > 0");
+  if (!positive(b.jerk)) return bad("fallback.jerk", "must be > 0");
+  if (!positive(b.jerk_max)) return bad("fallback.jerk_max", "must be > 0");
+  if (!std::isfinite(b.zone_margin) || b.zone_margin < 0.0) return bad("fallback.zone_margin", "must be >= 0");
+  return {};
+}
+
+}  // namespace
+
+Expected<PlannerModel> PlannerModel::create(const PlannerSpec& spec) {
+  if (Error e = check_options(spec); e.code != Errc::kOk) return e;
+  PlannerModel model;
+  model.impl_ = std::make_unique<Impl>();
+  Impl& m = *model.impl_;
+  m.spec = spec;
+  Expected<Intersection> map = Intersection::create(spec.map);
+  if (!map) return Error{map.error().code, "map: " + map.error().message};
+  m.map = std::move(map.value());
+  Expected<ReferencePath> ego_path = m.map.reference_path(spec.ego.route);
+  if (!ego_path) return Error{ego_path.error().code, "ego.route: " + ego_path.error().message};
+  m.ego_path = std::move(ego_path.value());
+
+  ScenarioSpec game;
+  game.name = "planner-ego";
+  game.intersection = spec.map;
+  game.horizon = spec.horizon;
+  AgentSpec ego = spec.ego;
+  ego.initial = AgentState{10.0, 0.0, 5.0, 0.0};  // any valid start; plan() sets the real states
+  game.agents = {ego};
+  Expected<IntersectionGame> solo = IntersectionGame::create(game);
+  if (!solo) return Error{solo.error().code, "ego: " + solo.error().message};
+  m.solo = std::move(solo.value());
+
+  // Every manoeuvre from every other arm whose path meets the ego's (the ego's own arm: leaders
+  // and followers, not a crossing; not modelled).
+  const double hw_ego = 0.5 * spec.ego.vehicle.width + spec.safety.zone_lat_margin;
+  const double hw_human = 0.5 * spec.human.vehicle.width + spec.safety.zone_lat_margin;
+  for (int arm = 0; arm < 4; ++arm) {
+    if (arm == spec.ego.route.from_arm) continue;
+    for (Manoeuvre man : {Manoeuvre::kLeft, Manoeuvre::kStraight, Manoeuvre::kRight}) {
+      const Route r{arm, man};
+      Expected<ReferencePath> path = m.map.reference_path(r);
+      if (!path) continue;
+      const ConflictZone zone = m.map.conflict_zone(m.ego_path, hw_ego, path.value(), hw_human);
+      if (!zone.exists) continue;
+      PlannerRoute pr;
+      pr.route = r;
+      pr.zone = zone;
+      pr.ego_stop_limit = zone.a_enter - 0.5 * spec.ego.vehicle.length;
+      pr.ego_zone_end = zone.a_exit + 0.5 * spec.ego.vehicle.length;
+      AgentSpec human = spec.human;
+      human.route = r;
+      human.initial = AgentState{10.0, 0.0, 5.0, 0.0};
+      game.name = "planner-duel";
+      game.agents = {ego, human};
+      Expected<IntersectionGame> duel = IntersectionGame::create(game);
+      if (!duel)
+        return Error{duel.error().code, std::string("human on arm ") + std::to_string(arm) + " " + to_string(man) +
+                                            ": " + duel.error().message};
+      m.routes.push_back(pr);
+      m.paths.push_back(std::move(path.value()));
+      m.duels.push_back(std::move(duel.value()));
+    }
+  }
+  m.check_steps = std::min(m.solo.num_steps(), static_cast<int>(std::lround(spec.safety.check_horizon / spec.horizon.dt)) + 1);
+  return model;
+}
+
+Expected<PlannerWorkspace> PlannerModel::create_workspace(std::uint64_t seed) const {
+  const Impl& m = *impl_;
+  PlannerWorkspace ws;
+  ws.impl = std::make_unique<PlannerWorkspace::Impl>();
+  PlannerWorkspace::Impl& w = *ws.impl;
+  w.duels = m.duels;
+  w.solo = m.solo;
+  if (!w.duels.empty()) {
+    Expected<Solver> solver = Solver::create(w.duels.front(), m.spec.solver);
+    if (!solver) return Error{solver.error().code, "solver: " + solver.error().message};
+    w.solver = std::make_unique<Solver>(std::move(solver.value()));
+  }
+  const int routes = static_cast<int>(m.routes.size());
+  w.candidates.resize(static_cast<std::size_t>(m.spec.max_objects * std::max(routes, 1)));
+  w.hypotheses.resize(2 * w.candidates.size());
+  w.boxes.resize(w.hypotheses.size() * static_cast<std::size_t>(m.check_steps));
+  w.seed = seed;
+  return ws;
+}
+
+PlanResult PlannerModel::create_result() const {
+  PlanResult r;
+  r.predictions.resize(static_cast<std::size_t>(impl_->spec.max_objects));
+  return r;
+}
+
+const PlannerSpec& PlannerModel::spec() const noexcept { return impl_->spec; }
+const Intersection& PlannerModel::map() const noexcept { return impl_->map; }
+const ReferencePath& PlannerModel::ego_path() const noexcept { return impl_->ego_path; }
+int PlannerModel::num_routes() const noexcept { return static_cast<int>(impl_->routes.size()); }
+const PlannerRoute& PlannerModel::route(int r) const noexcept { return impl_->routes[static_cast<std::size_t>(r)]; }
+const ReferencePath& PlannerModel::route_path(int r) const noexcept { return impl_->paths[static_cast<std::size_t>(r)]; }
+
+const char* to_string(PlanStatus s) noexcept {
+  switch (s) {
+    case PlanStatus::kEquilibrium: return "equilibrium";
+    case PlanStatus::kChecked: return "checked";
+    case PlanStatus::kEgoAlone: return "ego-alone";
+    case PlanStatus::kEvade: return "evade";
+    case PlanStatus::kReused: return "reuse";
+    case PlanStatus::kFallbackStop: return "fallback-stop";
+    case PlanStatus::kFallbackClear: return "fallback-clear";
+    case PlanStatus::kEstop: return "estop";
+  }
+  return "?";
+}
+
+const char* to_string(PlanReason r) noexcept {
+  switch (r) {
+    case PlanReason::kNone: return "none";
+    case PlanReason::kNoEgoState: return "no-ego-state";
+    case PlanReason::kEgoOffRoute: return "ego-off-route";
+    case PlanReason::kModelRefused: return "model-refused";
+    case PlanReason::kNoFeasibleProfile: return "no-feasible-profile";
+    case PlanReason::kUnsafe: return "unsafe";
+    case PlanReason::kNoEgoStrategy: return "no-ego-strategy";
+  }
+  return "?";
+}
+
+}  // namespace gnep

@@ -1,0 +1,278 @@
+// One planning cycle, as named steps: (1) map matching, (2) the games' states and the hypotheses,
+// (3) the solve, warm-started from the last cycle, (4) the safety layer, (5) the fallback, (6) the
+// output. Never allocates, throws or prints.
+#include "planner/impl.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace gnep {
+
+namespace planner_detail {
+
+void write_trajectory(const IntersectionGame& g, int agent, int k, std::int64_t id, int route,
+                      PlannedTrajectory* out) noexcept {
+  const TrajectoryView tv = g.trajectory(agent, k);
+  const int n = std::min(tv.steps, kMaxPlanPoints);
+  double s = 0.0;
+  for (int q = 0; q < n; ++q) {
+    if (q > 0) s += std::hypot(tv.x[q] - tv.x[q - 1], tv.y[q] - tv.y[q - 1]);
+    out->points[static_cast<std::size_t>(q)] =
+        TrajectoryPoint{tv.t[q], tv.x[q], tv.y[q], tv.yaw[q], tv.v[q], tv.a[q], tv.kappa[q], s};
+  }
+  out->num_points = n;
+  out->object_id = id;
+  out->route = route;
+  out->strategy = k;
+}
+
+namespace {
+
+bool finite_ego(const EgoPose& e) noexcept {
+  return std::isfinite(e.x) && std::isfinite(e.y) && std::isfinite(e.yaw) && std::isfinite(e.v) && std::isfinite(e.a);
+}
+
+// Each agent has a strategy within its own limits: no feasible profile means every pair collides.
+bool interaction_infeasible(const IntersectionGame& g) noexcept {
+  for (int i = 0; i < g.num_agents(); ++i) {
+    bool any = false;
+    for (int k = 0; k < g.num_strategies(i) && !any; ++k) any = g.unary_feasible(i, k);
+    if (!any) return false;
+  }
+  return true;
+}
+
+// The game's opponent: the road user earliest at a conflict zone (its smallest time to conflict
+// over its routes); its route in the game: of its routes, the one whose zone the ego reaches first
+// (the others are hypotheses of the safety layer).
+int game_candidate(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w) noexcept {
+  int first = -1;
+  for (int c = 0; c < w.num_candidates; ++c)
+    if (first < 0 || w.candidates[static_cast<std::size_t>(c)].ttc < w.candidates[static_cast<std::size_t>(first)].ttc)
+      first = c;
+  if (first < 0) return -1;
+  const int object = w.candidates[static_cast<std::size_t>(first)].object;
+  int best = first;
+  for (int c = 0; c < w.num_candidates; ++c) {
+    const Candidate& cand = w.candidates[static_cast<std::size_t>(c)];
+    if (cand.object != object) continue;
+    const double a = m.routes[static_cast<std::size_t>(cand.route)].zone.a_enter;
+    if (a < m.routes[static_cast<std::size_t>(w.candidates[static_cast<std::size_t>(best)].route)].zone.a_enter) best = c;
+  }
+  return best;
+}
+
+void reset(PlanResult* r) noexcept {
+  r->status = PlanStatus::kEstop;
+  r->reason = PlanReason::kNone;
+  r->solve_status = SolveStatus::kInvalidInput;
+  r->solved = false;
+  r->state_error = Errc::kOk;
+  r->j_exact = 0.0;
+  r->evaluations = 0;
+  r->ego_matched = false;
+  r->ego_s = r->ego_d = 0.0;
+  r->objects_matched = r->objects_ignored = r->objects_bad = r->objects_over_capacity = r->hypotheses = 0;
+  r->opponent_id = -1;
+  r->opponent_route = -1;
+  r->ego_strategy = r->opponent_strategy = -1;
+  r->safety_gap = 0.0;
+  r->checked = false;
+  r->has_ego_plan = false;
+  r->ego.num_points = 0;
+  r->num_predictions = 0;
+}
+
+// A failed cycle: the last plan while younger than reuse_for (a model failure only), else the
+// minimum-risk manoeuvre.
+void fail(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const IntersectionGame* g, double now,
+          const EgoPose& ego, bool may_reuse, PlanReason why, PlanResult* r) noexcept {
+  r->reason = why;
+  w.have_warm = false;
+  const double age = now - w.last_time;
+  if (may_reuse && w.have_last && age >= 0.0 && age <= m.spec.safety.reuse_for + 1e-9) {
+    r->ego = w.last;
+    for (int q = 0; q < r->ego.num_points; ++q) r->ego.points[static_cast<std::size_t>(q)].t -= age;
+    r->has_ego_plan = true;
+    r->status = PlanStatus::kReused;
+    return;
+  }
+  minimum_risk(m, w, g, r->ego_s, r->ego_d, ego, r->ego_matched, r);
+}
+
+void publish(PlannerWorkspace::Impl& w, double now, PlanResult* r) noexcept {
+  r->has_ego_plan = true;
+  w.last = r->ego;
+  w.have_last = true;
+  w.last_time = now;
+}
+
+}  // namespace
+
+namespace {
+// Step 2 for every candidate but the game's: its route's game from (ego, object), its hypotheses,
+// and its prediction when the route is its most relevant one.
+void candidate_hypotheses(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap,
+                          const AgentState& ego, int skip, PlanResult* r) noexcept {
+  for (int c = 0; c < w.num_candidates; ++c) {
+    if (c == skip) continue;
+    const Candidate& cand = w.candidates[static_cast<std::size_t>(c)];
+    const WorldObject& o = snap.objects[cand.object];
+    IntersectionGame& g = w.duels[static_cast<std::size_t>(cand.route)];
+    const AgentState st[2] = {ego, AgentState{cand.s, cand.d, o.v, o.a}};
+    if (g.set_states(st, 2) != Errc::kOk) continue;  // off the model's road: no hypothesis
+    add_hypotheses(m, w, g, c, o, ego.s, ego.v);
+    if (cand.best_of_object && r->num_predictions < static_cast<int>(r->predictions.size()))
+      write_trajectory(g, 1, constant_speed_strategy(g, o.v), o.id, cand.route,
+                       &r->predictions[static_cast<std::size_t>(r->num_predictions++)]);
+  }
+}
+}  // namespace
+
+}  // namespace planner_detail
+
+void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSnapshot& snap, Clock::time_point deadline,
+          PlanResult* r) noexcept {
+  using namespace planner_detail;
+  const auto t0 = Clock::now();
+  const PlannerModel::Impl& m = model.impl();
+  PlannerWorkspace::Impl& w = *workspace.impl;
+  reset(r);
+  w.num_candidates = 0;
+  w.num_hypotheses = 0;
+  const std::uint64_t seed = w.seed * 1000003ULL + w.cycle++;
+  auto done = [&] { r->time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); };
+
+  // (1) Map matching.
+  if (!snap.ego.known || !finite_ego(snap.ego)) {
+    r->status = PlanStatus::kEstop;
+    r->reason = PlanReason::kNoEgoState;
+    w.have_warm = false;
+    return done();
+  }
+  r->ego_matched = match_ego(m, snap.ego, &r->ego_s, &r->ego_d);
+  if (!r->ego_matched) {
+    fail(m, w, nullptr, snap.time, snap.ego, false, PlanReason::kEgoOffRoute, r);
+    return done();
+  }
+  match_objects(m, w, snap, r->ego_s, r);
+  const int gc = game_candidate(m, w);
+  w.first_stop_limit = 1e300;
+  for (int c = 0; c < w.num_candidates; ++c) {
+    const PlannerRoute& route = m.routes[static_cast<std::size_t>(w.candidates[static_cast<std::size_t>(c)].route)];
+    w.first_stop_limit = std::min(w.first_stop_limit, route.ego_stop_limit);
+  }
+  const AgentState ego{r->ego_s, r->ego_d, snap.ego.v, snap.ego.a};
+
+  // (2) Game states and hypotheses (the game's candidate last: its game keeps its states).
+  if (gc >= 0) r->num_predictions = r->predictions.empty() ? 0 : 1;  // slot 0: the game's opponent
+  candidate_hypotheses(m, w, snap, ego, gc, r);
+
+  if (gc < 0) {  // Ego alone: its own optimum.
+    IntersectionGame& g = w.solo;
+    r->state_error = g.set_states(&ego, 1);
+    if (r->state_error != Errc::kOk) {
+      fail(m, w, nullptr, snap.time, snap.ego, true, PlanReason::kModelRefused, r);
+      return done();
+    }
+    int k = -1;
+    for (int q = 0; q < g.num_strategies(0); ++q)
+      if (g.unary_feasible(0, q) && (k < 0 || g.unary_cost(0, q) < g.unary_cost(0, k))) k = q;
+    if (k < 0) {
+      fail(m, w, &g, snap.time, snap.ego, true, PlanReason::kNoEgoStrategy, r);
+      return done();
+    }
+    w.have_warm = false;
+    write_trajectory(g, 0, k, -1, -1, &r->ego);
+    r->ego_strategy = k;
+    r->status = PlanStatus::kEgoAlone;
+    r->safety_gap = 1e300;
+    publish(w, snap.time, r);
+    return done();
+  }
+
+  const Candidate& cand = w.candidates[static_cast<std::size_t>(gc)];
+  const WorldObject& opp = snap.objects[cand.object];
+  IntersectionGame& g = w.duels[static_cast<std::size_t>(cand.route)];
+  r->opponent_id = opp.id;
+  r->opponent_route = cand.route;
+  const AgentState st[2] = {ego, AgentState{cand.s, cand.d, opp.v, opp.a}};
+  r->state_error = g.set_states(st, 2);
+  if (r->state_error != Errc::kOk) {
+    if (r->num_predictions > 0 && gc >= 0) {  // slot 0 stays empty: shift the others down
+      for (int q = 1; q < r->num_predictions; ++q) r->predictions[static_cast<std::size_t>(q - 1)] = r->predictions[static_cast<std::size_t>(q)];
+      --r->num_predictions;
+    }
+    fail(m, w, nullptr, snap.time, snap.ego, true, PlanReason::kModelRefused, r);
+    return done();
+  }
+  add_hypotheses(m, w, g, gc, opp, ego.s, ego.v);
+  r->hypotheses = w.num_hypotheses;
+
+  // (3) The solve, warm-started from the last equilibrium against the same road user and route.
+  SolveRequest req;
+  req.seed = seed;
+  req.deadline = deadline;
+  const bool warm = w.have_warm && w.warm_id == opp.id && w.warm_route == cand.route &&
+                    m.spec.solver.kind != SolverKind::kExhaustive;
+  req.warm_start = warm ? &w.warm : nullptr;
+  const SolveResult s = w.solver->solve(g, req);
+  r->solved = true;
+  r->solve_status = s.status;
+  r->j_exact = s.j_exact;
+  r->evaluations = s.evaluations;
+  bool ok = s.status == SolveStatus::kCertified || s.status == SolveStatus::kApproximate ||
+            (s.status == SolveStatus::kDeadline && std::isfinite(s.j_exact));
+  int k_ego = ok ? s.profile[0] : -1, k_opp = ok ? s.profile[1] : -1;
+  PlanStatus status = PlanStatus::kEquilibrium;
+  if (!ok && interaction_infeasible(g)) {
+    // Every pair collides in the model: the widest gap to the constant-speed hypothesis rather
+    // than a brake (braking inside the zone is what the human hits).
+    const int k_cv = constant_speed_strategy(g, opp.v);
+    double widest = -1e300;
+    for (int k = 0; k < g.num_strategies(0); ++k) {
+      if (!g.unary_feasible(0, k)) continue;
+      const double gap = pair_gap(g, k, k_cv, m.check_steps);
+      if (gap > widest) {
+        widest = gap;
+        k_ego = k;
+      }
+    }
+    if (k_ego >= 0) {
+      k_opp = k_cv;
+      ok = true;
+      status = PlanStatus::kEvade;
+    }
+  }
+  if (!ok) {
+    fail(m, w, &g, snap.time, snap.ego, !interaction_infeasible(g), PlanReason::kNoFeasibleProfile, r);
+    return done();
+  }
+
+  // (4) The safety layer.
+  const int k_checked = safety_check(m, w, g, k_ego, k_opp, ego.s, &r->safety_gap);
+  if (k_checked < 0) {
+    fail(m, w, &g, snap.time, snap.ego, true, PlanReason::kUnsafe, r);
+    return done();
+  }
+  if (k_checked != k_ego && status == PlanStatus::kEquilibrium) status = PlanStatus::kChecked;
+
+  // (6) The output.
+  w.warm = Profile{};
+  w.warm[0] = k_checked;
+  w.warm[1] = k_opp;
+  w.have_warm = true;
+  w.warm_id = opp.id;
+  w.warm_route = cand.route;
+  r->status = status;
+  r->ego_strategy = k_checked;
+  r->opponent_strategy = k_opp;
+  r->checked = k_checked != k_ego;
+  write_trajectory(g, 0, k_checked, -1, -1, &r->ego);
+  if (!r->predictions.empty()) write_trajectory(g, 1, k_opp, opp.id, cand.route, &r->predictions[0]);
+  publish(w, snap.time, r);
+  done();
+}
+
+}  // namespace gnep

@@ -1,0 +1,157 @@
+// Step 4, the safety layer (docs/sim.md, "safety check", gives the measurement behind each rule).
+// The equilibrium predicts what the human does at the equilibrium; a human may not. Ego's strategy
+// must also keep the footprints SafetyOptions::check_margin apart, over check_horizon, from each
+// hypothesis on every road user on every route it may drive:
+//  (a) it keeps its speed and lane (the feasible grid strategy nearest to that, at any speed);
+//  (b) when slower than goes_below and not braking (it may be waiting at its line), while Ego can
+//      still stop (at wait_decel) with its front outside the first zone ahead: it starts at once;
+// and (c) Ego's strategy must not come to rest (below rest_speed, decelerating) in a zone or with
+// its front less than rest_margin before it. Measured on 1000 runs of case 1 (seeds 1, 100001):
+// without a check Ego collided; with (a) alone 0 and 2 collisions (Ego stopped in the zone); (a),
+// (c) and (b) for every slow human: 0 and 0 collisions but 249 and 267 runs with a stop; (a), (b),
+// (c) as here: 0 and 0 collisions, 7 and 22 runs with a stop.
+#include "planner/impl.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gnep::planner_detail {
+
+namespace {
+
+double max_offset(const Strategy& st) noexcept {
+  double amp = 0.0;
+  for (double o : st.path.offsets) amp = std::max(amp, std::fabs(o));
+  return amp;
+}
+
+}  // namespace
+
+int constant_speed_strategy(const IntersectionGame& g, double v) noexcept {
+  const StrategyGrid& grid = g.grid(1);
+  int best = 0;
+  double best_err = 1e300;
+  for (int k = 0; k < grid.size(); ++k) {
+    if (!g.unary_feasible(1, k)) continue;  // within the model's limits (e.g. slowed for the turn)
+    const Strategy& st = grid.strategies[static_cast<std::size_t>(k)];
+    // Speed error first, then the straightest path, then the longest reach time (the gentlest).
+    const double err = std::fabs(st.speed.v_target - v) + 0.1 * max_offset(st) - 0.001 * st.speed.t_reach;
+    if (err < best_err) {
+      best_err = err;
+      best = k;
+    }
+  }
+  return best;
+}
+
+int goes_strategy(const IntersectionGame& g, int check_steps) noexcept {
+  const int last = check_steps - 1;
+  int best = -1;
+  double best_progress = -1.0, best_amp = 1e300;
+  for (int k = 0; k < g.num_strategies(1); ++k) {
+    if (!g.unary_feasible(1, k)) continue;
+    const double amp = max_offset(g.grid(1).strategies[static_cast<std::size_t>(k)]);
+    const double progress = g.trajectory(1, k).progress[last];
+    // The straightest path first, then the farthest progress.
+    if (amp < best_amp - 1e-9 || (amp < best_amp + 1e-9 && progress > best_progress)) {
+      best_amp = amp;
+      best_progress = progress;
+      best = k;
+    }
+  }
+  return best;
+}
+
+void add_hypotheses(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const IntersectionGame& g, int c,
+                    const WorldObject& o, double ego_s, double ego_v) noexcept {
+  const SafetyOptions& opt = m.spec.safety;
+  int k[2] = {constant_speed_strategy(g, o.v), -1};
+  const double ego_stop_s = ego_s + ego_v * ego_v / (2.0 * opt.wait_decel);
+  // Before the first zone ahead only: once Ego is committed to it, stopping before a later zone
+  // (e.g. a right-turner's merge) would stop it inside the first.
+  if (o.v < opt.goes_below && o.a >= opt.braking_below && ego_stop_s < w.first_stop_limit) {
+    const int k_go = goes_strategy(g, m.check_steps);
+    if (k_go >= 0 && k_go != k[0]) k[1] = k_go;
+  }
+  for (int kk : k) {
+    if (kk < 0 || w.num_hypotheses >= static_cast<int>(w.hypotheses.size())) continue;
+    Hypothesis& h = w.hypotheses[static_cast<std::size_t>(w.num_hypotheses)];
+    h.candidate = c;
+    h.first_box = w.num_hypotheses * m.check_steps;
+    for (int t = 0; t < m.check_steps; ++t) w.boxes[static_cast<std::size_t>(h.first_box + t)] = g.footprint(1, kk, t);
+    ++w.num_hypotheses;
+  }
+}
+
+double pair_gap(const IntersectionGame& g, int k_ego, int k_opp, int check_steps) noexcept {
+  double gap = 1e9;
+  for (int t = 0; t < check_steps; ++t) gap = std::min(gap, box_separation(g.footprint(0, k_ego, t), g.footprint(1, k_opp, t)));
+  return gap;
+}
+
+double hypotheses_gap(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const IntersectionGame& g,
+                      int k) noexcept {
+  double gap = 1e300;
+  for (int t = 0; t < m.check_steps; ++t) {
+    const OrientedBox e = g.footprint(0, k, t);
+    for (int h = 0; h < w.num_hypotheses; ++h)
+      gap = std::min(gap, box_separation(e, w.boxes[static_cast<std::size_t>(w.hypotheses[static_cast<std::size_t>(h)].first_box + t)]));
+  }
+  return gap;
+}
+
+bool rests_in_zone(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const IntersectionGame& g, int k,
+                   double ego_s) noexcept {
+  const SafetyOptions& opt = m.spec.safety;
+  const TrajectoryView e = g.trajectory(0, k);
+  for (int c = 0; c < w.num_candidates; ++c) {
+    const PlannerRoute& route = m.routes[static_cast<std::size_t>(w.candidates[static_cast<std::size_t>(c)].route)];
+    // Resting is allowed with the front rest_margin or more before the zone (tracking overshoots).
+    const double lo = route.ego_stop_limit - opt.rest_margin, hi = route.ego_zone_end;
+    for (int t = 1; t < e.steps; ++t) {
+      const double s = ego_s + e.progress[t];
+      if (s >= hi) break;  // through the zone
+      if (s > lo && e.v[t] < opt.rest_speed && e.a[t] <= 0.0) return true;  // stopping (not starting) there
+    }
+  }
+  return false;
+}
+
+int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const IntersectionGame& g, int k_ego,
+                 int k_opp, double ego_s, double* gap) noexcept {
+  const double margin = m.spec.safety.check_margin;
+  if (k_ego >= 0) {
+    const double hyp = hypotheses_gap(m, w, g, k_ego);
+    if (hyp >= margin && !rests_in_zone(m, w, g, k_ego, ego_s)) {
+      *gap = hyp;
+      return k_ego;
+    }
+  }
+  int best = -1, widest = -1;
+  double best_cost = 1e300, widest_gap = -1e300, best_gap = 0.0;
+  for (int k = 0; k < g.num_strategies(0); ++k) {
+    if (!g.unary_feasible(0, k)) continue;
+    const double hyp = hypotheses_gap(m, w, g, k);
+    double c0 = 0.0, c1 = 0.0;
+    const bool with_eq = k_opp < 0 || g.pair_costs(0, 1, k, k_opp, &c0, &c1);
+    const bool rests = rests_in_zone(m, w, g, k, ego_s);
+    if (with_eq && hyp >= margin && !rests) {
+      const double q = g.unary_cost(0, k) + c0;
+      if (q < best_cost) {
+        best_cost = q;
+        best = k;
+        best_gap = hyp;
+      }
+    }
+    // The strategy keeping the widest gap to every prediction (when none passes).
+    const double wide = k_opp < 0 ? hyp : std::min(hyp, pair_gap(g, k, k_opp, m.check_steps));
+    if (wide > widest_gap) {
+      widest_gap = wide;
+      widest = k;
+    }
+  }
+  *gap = best >= 0 ? best_gap : widest_gap;
+  return best >= 0 ? best : widest;
+}
+
+}  // namespace gnep::planner_detail
