@@ -19,6 +19,8 @@ gnep_test(test_solver test_solver.cpp test_solver_random.cpp test_solver_deadlin
 gnep_test(test_alloc test_alloc.cpp)
 target_link_libraries(test_alloc PRIVATE gnep_counting_allocator)
 gnep_test(test_io test_io.cpp)
+gnep_test(test_planner planner/test_planner.cpp)
+target_link_libraries(test_planner PRIVATE gnep_counting_allocator)
 
 # The README's example, compiled, run, and compared with the README's text.
 add_executable(example_quickstart ${PROJECT_SOURCE_DIR}/docs/examples/quickstart.cpp)

@@ -158,6 +158,7 @@ const char* to_string(PlanReason r) noexcept {
     case PlanReason::kNoFeasibleProfile: return "no-feasible-profile";
     case PlanReason::kUnsafe: return "unsafe";
     case PlanReason::kNoEgoStrategy: return "no-ego-strategy";
+    case PlanReason::kDeadline: return "deadline";
   }
   return "?";
 }

@@ -123,7 +123,8 @@ void candidate_hypotheses(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w
     const AgentState st[2] = {ego, AgentState{cand.s, cand.d, o.v, o.a}};
     if (g.set_states(st, 2) != Errc::kOk) continue;  // off the model's road: no hypothesis
     add_hypotheses(m, w, g, c, o, ego.s, ego.v);
-    if (cand.best_of_object && r->num_predictions < static_cast<int>(r->predictions.size()))
+    const bool game_object = skip >= 0 && w.candidates[static_cast<std::size_t>(skip)].object == cand.object;
+    if (cand.best_of_object && !game_object && r->num_predictions < static_cast<int>(r->predictions.size()))
       write_trajectory(g, 1, constant_speed_strategy(g, o.v), o.id, cand.route,
                        &r->predictions[static_cast<std::size_t>(r->num_predictions++)]);
   }
@@ -226,7 +227,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
             (s.status == SolveStatus::kDeadline && std::isfinite(s.j_exact));
   int k_ego = ok ? s.profile[0] : -1, k_opp = ok ? s.profile[1] : -1;
   PlanStatus status = PlanStatus::kEquilibrium;
-  if (!ok && interaction_infeasible(g)) {
+  if (!ok && s.status == SolveStatus::kInfeasible && interaction_infeasible(g)) {
     // Every pair collides in the model: the widest gap to the constant-speed hypothesis rather
     // than a brake (braking inside the zone is what the human hits).
     const int k_cv = constant_speed_strategy(g, opp.v);
@@ -246,7 +247,10 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
     }
   }
   if (!ok) {
-    fail(m, w, &g, snap.time, snap.ego, !interaction_infeasible(g), PlanReason::kNoFeasibleProfile, r);
+    const PlanReason why = s.status == SolveStatus::kDeadline ? PlanReason::kDeadline : PlanReason::kNoFeasibleProfile;
+    // A model failure (an agent has no strategy within its limits) or a deadline miss: the last
+    // plan was checked a cycle ago. Every pair colliding (no evade found): no reuse.
+    fail(m, w, &g, snap.time, snap.ego, why == PlanReason::kDeadline || !interaction_infeasible(g), why, r);
     return done();
   }
 

@@ -75,6 +75,7 @@ enum class PlanReason : std::uint8_t {
   kNoFeasibleProfile = 4, // the solver found no feasible profile (an agent has none within its limits)
   kUnsafe = 5,            // no strategy passed the safety layer
   kNoEgoStrategy = 6,     // no ego strategy within its own limits
+  kDeadline = 7,          // the deadline came before the solver had a profile
 };
 const char* to_string(PlanReason r) noexcept;
 

@@ -1,0 +1,366 @@
+// The library planner: map matching and bad inputs, the fallback (a stop before the zone when it is
+// still possible, never a stop inside it), seeded random snapshots by the hundred, and plan()
+// allocating nothing (the counting allocator).
+#include <gnep/model/scenarios.hpp>
+#include <gnep/planner/planner.hpp>
+
+#include "counting_allocator.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+using namespace gnep;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+PlannerSpec small_spec() {
+  const ScenarioSpec paper = paper_scenario(PaperCase::kSimultaneousCrossing, 30, 30);
+  PlannerSpec spec;
+  spec.map = paper.intersection;
+  spec.horizon = paper.horizon;
+  spec.ego = paper.agents[0];
+  spec.human = paper.agents[1];
+  spec.human.vehicle.limits.a_lat_max = 6.0;
+  spec.solver.threads = 1;
+  spec.max_objects = 8;
+  return spec;
+}
+
+const PlannerModel& model() {
+  static const PlannerModel m = PlannerModel::create(small_spec()).value();
+  return m;
+}
+
+int route_index(const PlannerModel& m, int arm, Manoeuvre man) {
+  for (int r = 0; r < m.num_routes(); ++r)
+    if (m.route(r).route.from_arm == arm && m.route(r).route.manoeuvre == man) return r;
+  return -1;
+}
+
+EgoPose ego_at(double s, double v, double a = 0.0) {
+  const PathPoint p = model().ego_path().at(s);
+  return EgoPose{true, p.x, p.y, p.yaw, v, a};
+}
+
+WorldObject object_on(int route, double s, double v, std::int64_t id = 7, double d = 0.0) {
+  const PathPoint p = model().route_path(route).at(s);
+  return WorldObject{id, p.x - d * std::sin(p.yaw), p.y + d * std::cos(p.yaw), p.yaw, v, 0.0, Intent::kUnknown};
+}
+
+WorldSnapshot snapshot(const EgoPose& ego, const std::vector<WorldObject>& objects, double t = 0.0) {
+  WorldSnapshot s;
+  s.time = t;
+  s.ego = ego;
+  s.objects = objects.data();
+  s.num_objects = static_cast<int>(objects.size());
+  return s;
+}
+
+bool finite_trajectory(const PlannedTrajectory& p) {
+  for (int q = 0; q < p.num_points; ++q) {
+    const TrajectoryPoint& x = p.points[static_cast<std::size_t>(q)];
+    if (!std::isfinite(x.t) || !std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.yaw) ||
+        !std::isfinite(x.v) || !std::isfinite(x.a) || !std::isfinite(x.kappa) || !std::isfinite(x.s))
+      return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("planner model: the conflicting routes of every other arm; bad options name their field") {
+  const PlannerModel& m = model();
+  REQUIRE(m.num_routes() >= 3);
+  for (int r = 0; r < m.num_routes(); ++r) {
+    CHECK(m.route(r).route.from_arm != m.spec().ego.route.from_arm);
+    CHECK(m.route(r).zone.exists);
+    CHECK(m.route(r).ego_stop_limit < m.route(r).ego_zone_end);
+  }
+  CHECK(route_index(m, kArmSouthWest, Manoeuvre::kLeft) >= 0);  // the paper's Opp
+  PlannerSpec bad = small_spec();
+  bad.max_objects = 0;
+  auto e1 = PlannerModel::create(bad);
+  REQUIRE_FALSE(e1.ok());
+  CHECK(e1.error().message.find("max_objects") != std::string::npos);
+  bad = small_spec();
+  bad.safety.check_margin = kNaN;
+  auto e2 = PlannerModel::create(bad);
+  REQUIRE_FALSE(e2.ok());
+  CHECK(e2.error().message.find("safety.check_margin") != std::string::npos);
+  bad = small_spec();
+  bad.fallback.jerk = -1.0;
+  auto e3 = PlannerModel::create(bad);
+  REQUIRE_FALSE(e3.ok());
+  CHECK(e3.error().message.find("fallback.jerk") != std::string::npos);
+}
+
+TEST_CASE("map matching: every route of the lane when intent is unknown, the indicated one otherwise") {
+  const PlannerModel& m = model();
+  auto ws = m.create_workspace(1).value();
+  PlanResult r = m.create_result();
+  const int left = route_index(m, kArmSouthWest, Manoeuvre::kLeft);
+  const EgoPose ego = ego_at(30.0, 6.0);
+  std::vector<WorldObject> objs = {object_on(left, 30.0, 6.0)};
+  plan(m, ws, snapshot(ego, objs), Clock::time_point::max(), &r);
+  CHECK(r.ego_matched);
+  CHECK(std::fabs(r.ego_s - 30.0) < 0.05);
+  CHECK(std::fabs(r.ego_d) < 0.05);
+  CHECK(r.objects_matched == 1);
+  CHECK(r.objects_ignored == 0);
+  CHECK(r.opponent_id == 7);
+  // Unknown intent on the shared approach: the game plays the route whose zone Ego reaches first,
+  // and every other route of the arm is a hypothesis (2 per route at most).
+  REQUIRE(r.opponent_route >= 0);
+  CHECK(m.route(r.opponent_route).route.from_arm == kArmSouthWest);
+  int arm_routes = 0;
+  for (int q = 0; q < m.num_routes(); ++q) arm_routes += m.route(q).route.from_arm == kArmSouthWest;
+  CHECK(r.hypotheses >= arm_routes);
+  for (int q = 0; q < m.num_routes(); ++q)
+    if (m.route(q).route.from_arm == kArmSouthWest) CHECK(m.route(r.opponent_route).zone.a_enter <= m.route(q).zone.a_enter);
+  CHECK(r.has_ego_plan);
+  CHECK(r.num_predictions == 1);
+  CHECK(r.predictions[0].object_id == 7);
+  // The prediction starts at the object, the plan at the ego (world frame).
+  CHECK(std::hypot(r.predictions[0].points[0].x - objs[0].x, r.predictions[0].points[0].y - objs[0].y) < 0.1);
+  CHECK(std::hypot(r.ego.points[0].x - ego.x, r.ego.points[0].y - ego.y) < 0.1);
+
+  // The indicated manoeuvre only: one route, so fewer hypotheses.
+  const int hyp_unknown = r.hypotheses;
+  objs[0].intent = Intent::kStraight;
+  plan(m, ws, snapshot(ego, objs), Clock::time_point::max(), &r);
+  REQUIRE(r.opponent_route >= 0);
+  CHECK(m.route(r.opponent_route).route.manoeuvre == Manoeuvre::kStraight);
+  CHECK(r.hypotheses < hyp_unknown);
+}
+
+TEST_CASE("map matching: off-road, wrong-way, past and far objects are ignored and counted; bad ones too") {
+  const PlannerModel& m = model();
+  auto ws = m.create_workspace(1).value();
+  PlanResult r = m.create_result();
+  const int left = route_index(m, kArmSouthWest, Manoeuvre::kLeft);
+  std::vector<WorldObject> objs;
+  objs.push_back(WorldObject{1, 500.0, 500.0, 0.0, 5.0, 0.0, Intent::kUnknown});  // far off the map
+  WorldObject wrong_way = object_on(left, 30.0, 5.0, 2);
+  wrong_way.yaw += 3.14159;
+  objs.push_back(wrong_way);
+  objs.push_back(object_on(left, m.route_path(left).length() - 1.0, 5.0, 3));  // past its zone
+  objs.push_back(object_on(left, 1.0, 0.2, 4));                             // 12 s+ away at 1 m/s
+  objs.push_back(WorldObject{5, kNaN, 0.0, 0.0, 5.0, 0.0, Intent::kUnknown});
+  WorldObject inf_speed = object_on(left, 30.0, 5.0, 6);
+  inf_speed.v = std::numeric_limits<double>::infinity();
+  objs.push_back(inf_speed);
+  plan(m, ws, snapshot(ego_at(30.0, 6.0), objs), Clock::time_point::max(), &r);
+  CHECK(r.objects_bad == 2);
+  CHECK(r.objects_ignored == 4);
+  CHECK(r.objects_matched == 0);
+  CHECK(r.status == PlanStatus::kEgoAlone);
+  CHECK(r.has_ego_plan);
+
+  // More objects than the model looks at: counted, not looked at.
+  std::vector<WorldObject> many(static_cast<std::size_t>(m.spec().max_objects + 5), object_on(left, 30.0, 5.0));
+  for (std::size_t i = 0; i < many.size(); ++i) many[i].id = static_cast<std::int64_t>(i);
+  plan(m, ws, snapshot(ego_at(30.0, 6.0), many), Clock::time_point::max(), &r);
+  CHECK(r.objects_over_capacity == 5);
+  CHECK(r.objects_matched == m.spec().max_objects);
+  CHECK(r.num_predictions == m.spec().max_objects);
+  // A null object array with a count: nothing looked at.
+  WorldSnapshot s = snapshot(ego_at(30.0, 6.0), {});
+  s.num_objects = 3;
+  plan(m, ws, s, Clock::time_point::max(), &r);
+  CHECK(r.objects_matched + r.objects_ignored + r.objects_bad == 0);
+}
+
+TEST_CASE("no ego state: ESTOP without a plan; an ego off its lane: a stop on a straight line") {
+  const PlannerModel& m = model();
+  auto ws = m.create_workspace(1).value();
+  PlanResult r = m.create_result();
+  EgoPose none;
+  plan(m, ws, snapshot(none, {}), Clock::time_point::max(), &r);
+  CHECK(r.status == PlanStatus::kEstop);
+  CHECK(r.reason == PlanReason::kNoEgoState);
+  CHECK_FALSE(r.has_ego_plan);
+  EgoPose nan = ego_at(30.0, 5.0);
+  nan.v = kNaN;
+  plan(m, ws, snapshot(nan, {}), Clock::time_point::max(), &r);
+  CHECK(r.status == PlanStatus::kEstop);
+  EgoPose off{true, 400.0, -300.0, 0.3, 6.0, 0.0};
+  plan(m, ws, snapshot(off, {}), Clock::time_point::max(), &r);
+  CHECK(r.status == PlanStatus::kFallbackStop);
+  CHECK(r.reason == PlanReason::kEgoOffRoute);
+  REQUIRE(r.has_ego_plan);
+  REQUIRE(r.ego.num_points > 2);
+  CHECK(r.ego.points[static_cast<std::size_t>(r.ego.num_points - 1)].v == 0.0);
+  CHECK(finite_trajectory(r.ego));
+}
+
+TEST_CASE("fallback: a jerk-limited stop before the conflict zone while Ego can still make it") {
+  const PlannerModel& m = model();
+  const int left = route_index(m, kArmSouthWest, Manoeuvre::kLeft);
+  for (double ego_v : {2.0, 5.0, 8.0}) {
+    auto ws = m.create_workspace(1).value();
+    PlanResult r = m.create_result();
+    const double ego_s = 40.0;
+    std::vector<WorldObject> objs = {object_on(left, 40.0, 6.0)};
+    // A deadline already past: the solver has no profile, the workspace no earlier plan.
+    plan(m, ws, snapshot(ego_at(ego_s, ego_v), objs), Clock::now() - std::chrono::seconds(1), &r);
+    INFO("ego v " << ego_v);
+    CHECK(r.reason == PlanReason::kDeadline);
+    REQUIRE(r.status == PlanStatus::kFallbackStop);
+    REQUIRE(r.ego.num_points >= 2);
+    double limit = 1e300;
+    for (int q = 0; q < m.num_routes(); ++q)
+      if (m.route(q).route.from_arm == kArmSouthWest) limit = std::min(limit, m.route(q).ego_stop_limit);
+    const TrajectoryPoint& last = r.ego.points[static_cast<std::size_t>(r.ego.num_points - 1)];
+    CHECK(last.v == 0.0);
+    CHECK(ego_s + last.s <= limit - m.spec().fallback.zone_margin + 1e-9);
+    // Comfortable when that stops in time, else at the ego's full braking and the hard jerk.
+    const FallbackOptions& f = m.spec().fallback;
+    const bool comfortable = ego_s + jerk_limited_stop(m.ego_path(), ego_s, 0.0, ego_v, 0.0, f.decel, f.jerk, 0.1, nullptr) <=
+                             limit - f.zone_margin;
+    const double decel = comfortable ? f.decel : m.spec().ego.vehicle.limits.d_max;
+    const double jerk = comfortable ? f.jerk : f.jerk_max;
+    CHECK(comfortable == (ego_v < 6.0));
+    for (int q = 1; q < r.ego.num_points; ++q) {
+      const TrajectoryPoint& a = r.ego.points[static_cast<std::size_t>(q - 1)];
+      const TrajectoryPoint& b = r.ego.points[static_cast<std::size_t>(q)];
+      CHECK(b.v <= a.v + 1e-12);  // never speeds up
+      CHECK(b.a >= -decel - 1e-9);
+      CHECK(std::fabs(b.a - a.a) / (b.t - a.t) <= jerk * 1.001);  // the ease-out's first step rounds
+    }
+  }
+}
+
+TEST_CASE("fallback: inside the zone, or too close to stop before it, Ego clears it and never stops in it") {
+  const PlannerModel& m = model();
+  const int left = route_index(m, kArmSouthWest, Manoeuvre::kLeft);
+  const PlannerRoute& z = m.route(left);
+  for (double ego_s : {z.ego_stop_limit - 1.0, z.ego_stop_limit + 1.0, z.ego_stop_limit + 3.0}) {
+    auto ws = m.create_workspace(1).value();
+    PlanResult r = m.create_result();
+    std::vector<WorldObject> objs = {object_on(left, z.zone.b_enter - 25.0, 6.0)};
+    plan(m, ws, snapshot(ego_at(ego_s, 5.0), objs), Clock::now() - std::chrono::seconds(1), &r);
+    INFO("ego s " << ego_s);
+    REQUIRE(r.status == PlanStatus::kFallbackClear);
+    REQUIRE(r.ego.num_points >= 2);
+    CHECK(r.ego_strategy >= 0);
+    // No point at rest from the zone's edge to its end.
+    for (int q = 0; q < r.ego.num_points; ++q) {
+      const TrajectoryPoint& p = r.ego.points[static_cast<std::size_t>(q)];
+      const double s = r.ego_s + p.s;
+      if (s >= z.ego_zone_end) break;
+      if (s > z.ego_stop_limit - m.spec().safety.rest_margin) CHECK(p.v >= m.spec().safety.rest_speed);
+    }
+  }
+}
+
+TEST_CASE("a failed cycle re-publishes the last plan for up to reuse_for, shifted in time") {
+  const PlannerModel& m = model();
+  const int left = route_index(m, kArmSouthWest, Manoeuvre::kLeft);
+  auto ws = m.create_workspace(1).value();
+  PlanResult r = m.create_result();
+  std::vector<WorldObject> objs = {object_on(left, 40.0, 6.0)};
+  plan(m, ws, snapshot(ego_at(40.0, 6.0), objs, 10.0), Clock::time_point::max(), &r);
+  REQUIRE(r.has_ego_plan);
+  REQUIRE(r.solved);
+  const PlannedTrajectory first = r.ego;
+  plan(m, ws, snapshot(ego_at(40.6, 6.0), objs, 10.5), Clock::now() - std::chrono::seconds(1), &r);
+  CHECK(r.status == PlanStatus::kReused);
+  CHECK(r.ego.points[1].t == Approx(first.points[1].t - 0.5));
+  CHECK(r.ego.points[1].x == first.points[1].x);
+  plan(m, ws, snapshot(ego_at(41.2, 6.0), objs, 12.0), Clock::now() - std::chrono::seconds(1), &r);
+  CHECK(r.status == PlanStatus::kFallbackStop);  // 2 s old: the minimum-risk manoeuvre
+}
+
+TEST_CASE("seeded random snapshots by the hundred: never a crash, always a status and a finite plan") {
+  const PlannerModel& m = model();
+  auto ws = m.create_workspace(3).value();
+  PlanResult r = m.create_result();
+  std::mt19937_64 rng(12345);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<WorldObject> objs(static_cast<std::size_t>(m.spec().max_objects + 4));
+  int statuses[8] = {};
+  for (int cycle = 0; cycle < 300; ++cycle) {
+    EgoPose ego = u(rng) < 0.8 ? ego_at(5.0 + 80.0 * u(rng), 10.0 * u(rng), -3.0 + 5.0 * u(rng))
+                               : EgoPose{u(rng) < 0.9, -80.0 + 160.0 * u(rng), -80.0 + 160.0 * u(rng), 6.3 * u(rng), 8.0 * u(rng), 0.0};
+    if (u(rng) < 0.05) ego.x = kNaN;
+    const int n = static_cast<int>(u(rng) * static_cast<double>(objs.size() + 1));
+    for (int i = 0; i < n; ++i) {
+      WorldObject& o = objs[static_cast<std::size_t>(i)];
+      if (u(rng) < 0.6) {
+        const int route = static_cast<int>(u(rng) * m.num_routes()) % m.num_routes();
+        o = object_on(route, m.route_path(route).length() * u(rng), 12.0 * u(rng), i, -1.0 + 2.0 * u(rng));
+        o.a = -5.0 + 7.0 * u(rng);
+        o.intent = static_cast<Intent>(static_cast<int>(u(rng) * 4.0) % 4);
+      } else {
+        o = WorldObject{i, -90.0 + 180.0 * u(rng), -90.0 + 180.0 * u(rng), 6.3 * u(rng), 15.0 * u(rng), 0.0, Intent::kUnknown};
+      }
+      if (u(rng) < 0.03) o.yaw = kNaN;
+    }
+    const bool past = u(rng) < 0.1;
+    WorldSnapshot snap = snapshot(ego, objs, 0.1 * cycle);
+    snap.num_objects = n;
+    plan(m, ws, snap, past ? Clock::now() - std::chrono::seconds(1) : Clock::time_point::max(), &r);
+    const int st = static_cast<int>(r.status);
+    REQUIRE(st >= 0);
+    REQUIRE(st < 8);
+    ++statuses[st];
+    const int looked = std::min(n, m.spec().max_objects);
+    if (r.status != PlanStatus::kEstop && r.ego_matched)
+      CHECK(r.objects_matched + r.objects_ignored + r.objects_bad == looked);
+    CHECK(r.has_ego_plan == (r.status != PlanStatus::kEstop));
+    if (r.has_ego_plan) {
+      CHECK(r.ego.num_points > 0);
+      CHECK(finite_trajectory(r.ego));
+    }
+    CHECK(r.num_predictions <= r.objects_matched);
+    for (int p = 0; p < r.num_predictions; ++p) CHECK(finite_trajectory(r.predictions[static_cast<std::size_t>(p)]));
+  }
+  // The draws reach the planner's main outcomes, not just one.
+  CHECK(statuses[static_cast<int>(PlanStatus::kEstop)] > 0);
+  CHECK(statuses[static_cast<int>(PlanStatus::kEgoAlone)] > 0);
+  CHECK(statuses[static_cast<int>(PlanStatus::kEquilibrium)] + statuses[static_cast<int>(PlanStatus::kChecked)] > 0);
+}
+
+TEST_CASE("plan() allocates nothing on a warm workspace: solves, hypotheses, bad inputs, fallbacks", "[alloc]") {
+#ifdef GNEP_SANITIZED
+  WARN("skipped under sanitizers: they replace the allocator");
+  return;
+#endif
+  const PlannerModel& m = model();
+  auto ws = m.create_workspace(1).value();
+  PlanResult r = m.create_result();
+  const int left = route_index(m, kArmSouthWest, Manoeuvre::kLeft);
+  const int east = route_index(m, kArmSouthEast, Manoeuvre::kStraight) >= 0 ? route_index(m, kArmSouthEast, Manoeuvre::kStraight)
+                                                                            : left;
+  std::vector<WorldObject> objs = {object_on(left, 40.0, 6.0, 1), object_on(east, 35.0, 4.0, 2),
+                                   WorldObject{3, 300.0, 0.0, 0.0, 1.0, 0.0, Intent::kUnknown},
+                                   WorldObject{4, kNaN, 0.0, 0.0, 1.0, 0.0, Intent::kUnknown}};
+  plan(m, ws, snapshot(ego_at(40.0, 6.0), objs), Clock::time_point::max(), &r);  // warm-up
+  long allocations = 0;
+  int solved = 0, fallbacks = 0;
+  {
+    gnep_testing::AllocationScope a;
+    for (int c = 0; c < 20; ++c) {
+      for (WorldObject& o : objs) o.x += 0.05;
+      const bool past = c % 5 == 4;
+      plan(m, ws, snapshot(ego_at(40.0 + 0.6 * c, 6.0), objs, 0.1 * c + (past ? 5.0 : 0.0)),
+           past ? Clock::now() - std::chrono::seconds(1) : Clock::time_point::max(), &r);
+      solved += r.solved;
+      fallbacks += r.status == PlanStatus::kFallbackStop || r.status == PlanStatus::kFallbackClear;
+    }
+    EgoPose none;
+    plan(m, ws, snapshot(none, objs), Clock::time_point::max(), &r);
+    EgoPose off{true, 400.0, -300.0, 0.3, 6.0, 0.0};
+    plan(m, ws, snapshot(off, objs), Clock::time_point::max(), &r);
+    allocations = a.count();
+  }
+  CHECK(solved >= 10);
+  CHECK(fallbacks >= 1);
+  CHECK(allocations == 0);
+}
