@@ -66,9 +66,7 @@ add_library(gnep_lcmd_core STATIC
   inbound.cpp
   input_gate.cpp
   fallback.cpp
-  map_matching.cpp
   planner.cpp
-  plan_solver.cpp
   outbound.cpp
   config.cpp
   daemon.cpp

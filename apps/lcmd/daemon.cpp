@@ -53,7 +53,10 @@ std::unique_ptr<Daemon> Daemon::create(const DaemonConfig& config, std::string* 
   std::unique_ptr<Daemon> d(new Daemon());
   d->config_ = config;
   std::string why;
-  d->planner_ = Planner::create(config.planner, &why);
+  PlannerOptions planner = config.planner;
+  planner.fallback.decel = config.stop.decel;  // one stop profile: the planner's and the daemon's own
+  planner.fallback.jerk = config.stop.jerk;
+  d->planner_ = Planner::create(planner, &why);
   if (!d->planner_) return fail(why);
   if (lcm != nullptr) {
     d->lcm_ = lcm;
@@ -221,7 +224,7 @@ void Daemon::handle(const InputSnapshot& in) noexcept {
   } else {
     st.message = out.message.data();
   }
-  st.trajectory_type = Traj::TYPE_NORMAL;
+  st.trajectory_type = out.ego_plan.type;  // NORMAL, or FALLBACK: the planner's minimum-risk manoeuvre
   st.solve_ms = out.solve_ms;
   st.cycle_ms = ms_between(in.received, now);  // the instant judged against the deadline above
   st.j_exact = out.j_exact;
@@ -231,9 +234,14 @@ void Daemon::handle(const InputSnapshot& in) noexcept {
   st.num_conflicting = out.num_conflicting;
   publisher_->publish_status(st);
   count(st.code);
-  planned_++;
-  have_plan_ = true;
-  plan_time_ = now;
+  if (out.ego_plan.type == Traj::TYPE_NORMAL) {
+    planned_++;
+    have_plan_ = true;
+    plan_time_ = now;
+  } else {
+    fallbacks_++;
+    have_plan_ = false;  // the fallback replaces the last plan
+  }
 }
 
 // The planner thread's own liveness (a gap between its wake-ups: SIGSTOP, a starved or paused

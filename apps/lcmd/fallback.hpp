@@ -1,6 +1,6 @@
-// The fallback plan: a jerk-limited stop from the last known ego state (Autoware's emergency stop
-// defaults: -2.5 m/s^2 reached at -1.5 m/s^3), easing the deceleration out so that the car stops
-// with a = 0. Follows the ego's lane when its reference path is known, else a straight line.
+// The daemon's own stop, for inputs it cannot plan on (refused lists, the watchdog): the library's
+// jerk-limited minimum-risk stop (gnep::jerk_limited_stop; Autoware's emergency-stop defaults:
+// -2.5 m/s^2 reached at -1.5 m/s^3) from the last known ego state, along the ego's lane when known.
 #pragma once
 
 #include "plan_types.hpp"

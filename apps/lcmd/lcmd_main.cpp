@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   }
   std::fprintf(stderr, "gnep-lcmd: listening on %s (solver %s, %d conflicting routes, deadline %.0f ms)\n",
                config.object_list_channel.c_str(), daemon->planner().solver_name(),
-               static_cast<int>(daemon->planner().routes().size()), config.deadline_ms);
+               daemon->planner().num_routes(), config.deadline_ms);
   daemon->run(g_stop);
   std::fprintf(stderr, "gnep-lcmd: stopped: %s\n", daemon->summary().c_str());
   return 0;

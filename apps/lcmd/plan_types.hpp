@@ -1,21 +1,16 @@
 // A planned trajectory in plain storage sized once (the planner and the fallback fill it; the
-// publisher copies it into the LCM message).
+// publisher copies it into the LCM message). Its points are the library planner's.
 #pragma once
+
+#include <gnep/planner/world.hpp>
 
 #include <array>
 #include <cstdint>
 
 namespace gnep::lcmd {
 
-inline constexpr int kMaxPlanPoints = 256;
-
-struct PlanPoint {
-  double t = 0.0;                  // [s] from the plan's start
-  double x = 0.0, y = 0.0, yaw = 0.0;  // [m], [m], [rad]
-  double v = 0.0, a = 0.0;         // [m/s], [m/s^2]
-  double kappa = 0.0;              // [1/m]
-  double s = 0.0;                  // distance driven from the start [m]
-};
+inline constexpr int kMaxPlanPoints = gnep::kMaxPlanPoints;
+using PlanPoint = gnep::TrajectoryPoint;  // t [s], x, y [m], yaw [rad], v [m/s], a [m/s^2], kappa [1/m], s [m driven]
 
 struct PlanTrajectory {
   std::int8_t type = 0;            // trajectory_t::TYPE_*

@@ -1,20 +1,20 @@
-// One planning cycle: map-match the ego and the others, pick the most critical conflicting road
-// user, re-sample the (preallocated) game from the current states, warm-start the solve from the
-// last cycle, and write the ego's plan and the opponent's predicted trajectory.
-// create() allocates every game and the solver; plan() allocates nothing.
+// One planning cycle of the daemon: the library's planner (gnep/planner, docs/planner.md), the
+// same one gnep-sim validates. This file only adapts: a checked object list becomes a
+// WorldSnapshot (every object of unknown intent), the library's PlanResult becomes the published
+// trajectory (NORMAL, or FALLBACK for the planner's minimum-risk manoeuvre), the prediction of the
+// game's opponent, and a planner_status_t code with its message.
+// create() allocates the model, its workspace and result; plan() allocates nothing.
 #pragma once
 
-#include "map_matching.hpp"
-#include "plan_solver.hpp"
 #include "plan_types.hpp"
 #include "snapshot.hpp"
 
-#include <gnep/model/game.hpp>
+#include <gnep/planner/planner.hpp>
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
-#include <vector>
 
 namespace gnep::lcmd {
 
@@ -27,18 +27,23 @@ struct PlannerOptions {
   int solver_threads = 1;
   std::string solver = "pso";                    // pso | pso-paper | ibr | exhaustive
   MatchOptions match;
+  FallbackOptions fallback;                      // the minimum-risk stop (the daemon sets it from --stop-*)
 };
+
+// The library planner's spec for these options: the paper's Zoe as the ego (with gnep-sim's time
+// weight), the library's human model for every other road user. false with a reason on bad options.
+bool planner_spec(const PlannerOptions& options, PlannerSpec* spec, std::string* error);
 
 struct PlanOutcome {
   std::int16_t code = 0;             // planner_status_t code
   std::array<char, 192> message{};   // NUL-terminated detail
   bool has_ego_plan = false, has_prediction = false;
-  PlanTrajectory ego_plan, prediction;
-  double solve_ms = 0.0;
+  PlanTrajectory ego_plan, prediction;  // ego_plan.type: TYPE_NORMAL or TYPE_FALLBACK
+  double solve_ms = 0.0;             // the planning cycle [ms]
   double j_exact = 0.0;
   std::int64_t evaluations = 0;
   std::int64_t opponent_id = -1;
-  int num_conflicting = 0;
+  int num_conflicting = 0;           // objects on a route conflicting with the ego's, before its zone
   bool ego_matched = false;          // ego found on its lane (s, d below valid)
   double ego_s = 0.0, ego_d = 0.0;   // [m]
 };
@@ -46,34 +51,26 @@ struct PlanOutcome {
 class Planner {
  public:
   static std::unique_ptr<Planner> create(const PlannerOptions& options, std::string* error);
+  // With a spec of the caller's (e.g. a gnep-sim scenario's: the proof that car = simulator).
+  static std::unique_ptr<Planner> create(const PlannerSpec& spec, const std::string& solver_name, std::string* error);
 
   // in: a snapshot that passed decode_and_check and the input gate. deadline: when the solve must
   // have returned. Never allocates.
   void plan(const InputSnapshot& in, MonoClock::time_point deadline, PlanOutcome& out) noexcept;
 
-  const PlannerOptions& options() const noexcept { return options_; }
-  const Intersection& map() const noexcept { return map_; }
-  const ReferencePath& ego_path() const noexcept { return ego_path_; }
-  const std::vector<OpponentRoute>& routes() const noexcept { return routes_; }
-  const char* solver_name() const noexcept { return solver_ ? solver_->name() : "none"; }
+  const PlannerModel& model() const noexcept { return *model_; }
+  const ReferencePath& ego_path() const noexcept { return model_->ego_path(); }
+  int num_routes() const noexcept { return model_->num_routes(); }
+  const char* solver_name() const noexcept { return solver_name_.c_str(); }
+  const gnep::PlanResult& last_result() const noexcept { return result_; }
 
  private:
   Planner() = default;
-  void fill(const IntersectionGame& game, int agent, int k, const InputSnapshot& in, std::int64_t id,
-            PlanTrajectory& out) const noexcept;
-
-  PlannerOptions options_;
-  Intersection map_;
-  ReferencePath ego_path_;
-  std::vector<OpponentRoute> routes_;
-  std::vector<IntersectionGame> duels_;  // one two-agent game per opponent route
-  IntersectionGame solo_;                // the ego alone
-  std::unique_ptr<DuelSolver> solver_;
-  // Warm start: the last cycle's equilibrium, valid for the same opponent on the same route.
-  bool have_last_ = false;
-  Profile last_profile_{};
-  std::int64_t last_opponent_ = -1;
-  int last_route_ = -1;
+  std::unique_ptr<PlannerModel> model_;
+  PlannerWorkspace workspace_;
+  gnep::PlanResult result_;
+  std::array<WorldObject, kMaxObjectsHard> objects_{};
+  std::string solver_name_;
 };
 
 }  // namespace gnep::lcmd

@@ -15,8 +15,8 @@ namespace gnep {
 namespace {
 
 // Integrates the stop; writes points when out is not null. Returns the distance driven [m].
-double stop_profile(const ReferencePath* path, double s0, double d0, const EgoPose& ego, double decel, double jerk,
-                    double dt, PlannedTrajectory* out) noexcept {
+double stop_points(const ReferencePath* path, double s0, double d0, const EgoPose& ego, double decel, double jerk,
+                   double dt, TrajectoryPoint* points, int capacity, int* num_points) noexcept {
   const double dmax = std::max(0.1, std::fabs(decel));
   const double j = std::max(0.1, std::fabs(jerk));
   dt = std::clamp(dt, 0.01, 1.0);
@@ -27,9 +27,10 @@ double stop_profile(const ReferencePath* path, double s0, double d0, const EgoPo
   double dist = 0.0;
   int n = 0, rest_points = 0;
   bool easing_out = false;
-  while (n < kMaxPlanPoints) {
-    if (out != nullptr) {
-      TrajectoryPoint& q = out->points[static_cast<std::size_t>(n)];
+  const int cap = points != nullptr ? capacity : kMaxPlanPoints;
+  while (n < cap) {
+    if (points != nullptr) {
+      TrajectoryPoint& q = points[n];
       q.t = n * dt;
       q.v = v;
       q.a = a;
@@ -68,24 +69,32 @@ double stop_profile(const ReferencePath* path, double s0, double d0, const EgoPo
       a = a_next;
     }
   }
-  if (out != nullptr) {
-    out->num_points = n;
-    out->strategy = -1;
-    out->object_id = -1;
-    out->route = -1;
-  }
+  if (num_points != nullptr) *num_points = n;
   return dist;
+}
+
+double stop_profile(const ReferencePath* path, double s0, double d0, const EgoPose& ego, double decel, double jerk,
+                    double dt, PlannedTrajectory* out) noexcept {
+  if (out == nullptr) return stop_points(path, s0, d0, ego, decel, jerk, dt, nullptr, 0, nullptr);
+  out->strategy = -1;
+  out->object_id = -1;
+  out->route = -1;
+  return stop_points(path, s0, d0, ego, decel, jerk, dt, out->points.data(), kMaxPlanPoints, &out->num_points);
 }
 
 }  // namespace
 
-double jerk_limited_stop(const ReferencePath& path, double s0, double d0, double v, double a, double decel,
-                         double jerk, double dt, PlannedTrajectory* out) noexcept {
-  EgoPose e;
-  e.known = true;
-  e.v = v;
-  e.a = a;
-  return stop_profile(path.empty() ? nullptr : &path, s0, d0, e, decel, jerk, dt, out);
+double jerk_limited_stop(const ReferencePath* path, const EgoPose& ego, double s0, double d0, double decel,
+                         double jerk, double dt, TrajectoryPoint* points, int capacity, int* num_points) noexcept {
+  return stop_points(path != nullptr && !path->empty() ? path : nullptr, s0, d0, ego, decel, jerk, dt, points,
+                     std::max(0, capacity), num_points);
+}
+
+AgentSpec human_model(const AgentSpec& base) {
+  AgentSpec h = base;
+  h.vehicle.limits.a_lat_max = kHumanLatAccel;
+  h.vehicle.limits.d_max = kHumanDecel;
+  return h;
 }
 
 namespace planner_detail {

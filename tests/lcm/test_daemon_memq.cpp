@@ -227,7 +227,11 @@ TEST_CASE("memq: with a 1 ms deadline every list is still answered, by a plan or
     CHECK(s.source_seq == static_cast<std::int64_t>(i + 1));
     CHECK((s.code == S::OK || s.code == S::OK_APPROXIMATE || s.code == S::DEADLINE_MISSED || s.code == S::ERR_PLANNER));
     CHECK(d.answers.trajectories[i].source_seq == s.source_seq);
-    CHECK(d.answers.trajectories[i].type == (s.code == S::ERR_PLANNER ? T::TYPE_FALLBACK : T::TYPE_NORMAL));
+    // A plan (OK, OK_APPROXIMATE) is NORMAL; a deadline without a profile is the planner's
+    // minimum-risk manoeuvre (FALLBACK), and the status says which was published.
+    CHECK(d.answers.trajectories[i].type == s.trajectory_type);
+    if (s.code == S::OK || s.code == S::OK_APPROXIMATE) CHECK(s.trajectory_type == T::TYPE_NORMAL);
+    if (s.code == S::ERR_PLANNER) CHECK(s.trajectory_type == T::TYPE_FALLBACK);
   }
 }
 

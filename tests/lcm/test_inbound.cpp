@@ -4,6 +4,8 @@
 #include "lcm_test_support.hpp"
 #include "planner.hpp"
 
+#include <gnep_lcm/trajectory_t.hpp>
+
 #include <catch2/catch.hpp>
 
 #include <set>
@@ -61,7 +63,8 @@ TEST_CASE("every bad input gets its own code", "[lcm][inbound]") {
         auto out = std::make_unique<PlanOutcome>();
         planner->plan(s, MonoClock::now() + std::chrono::milliseconds(100), *out);
         CHECK(out->code == S::ERR_EGO_OFF_MAP);
-        CHECK_FALSE(out->has_ego_plan);
+        CHECK_FALSE(out->ego_matched);
+        CHECK(out->ego_plan.type == gnep_lcm::trajectory_t::TYPE_FALLBACK);  // the minimum-risk stop
       } else {
         CHECK(s.code == bad.code);
         CHECK(s.detail != nullptr);

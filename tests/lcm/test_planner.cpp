@@ -1,8 +1,10 @@
-// The planning cycle: map matching, the choice of the most critical opponent, the two-player
-// plan with the opponent's prediction, the ego alone, and refusals.
+// The daemon's planning cycle (the library planner behind the LCM adaptation): the most critical
+// opponent, the two-player plan with the opponent's prediction, the ego alone, and refusals.
+// Map matching itself is the library's (tests/planner/test_planner.cpp).
 #include "lcm_test_support.hpp"
-#include "map_matching.hpp"
 #include "planner.hpp"
+
+#include <gnep_lcm/trajectory_t.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -43,30 +45,13 @@ const Intersection& paper_map() {
 
 }  // namespace
 
-TEST_CASE("map matching finds the lane, rejects wrong heading and far objects", "[lcm][planner]") {
-  const ReferencePath path = paper_map().reference_path(Route{0, Manoeuvre::kLeft}).value();
-  const PathPoint p = path.at(20.0);
-  MatchOptions mo;
-  TrackedObject o;
-  o.x = p.x; o.y = p.y; o.yaw = p.yaw;
-  LaneMatch m = match_lane(path, o, mo);
-  REQUIRE(m.matched);
-  CHECK(m.s == Approx(20.0).margin(0.05));
-  CHECK(std::fabs(m.d) < 0.05);
-  o.yaw += 3.14159;  // driving against the lane
-  CHECK_FALSE(match_lane(path, o, mo).matched);
-  o.yaw = p.yaw;
-  o.x += 3.0 * -std::sin(p.yaw);  // 3 m to the left: the oncoming lane
-  o.y += 3.0 * std::cos(p.yaw);
-  CHECK_FALSE(match_lane(path, o, mo).matched);
-}
-
 TEST_CASE("the ego's left turn conflicts with routes from other arms", "[lcm][planner]") {
   auto planner = small_planner();
-  const auto& routes = planner->routes();
-  REQUIRE_FALSE(routes.empty());
+  const PlannerModel& model = planner->model();
+  REQUIRE(model.num_routes() > 0);
   bool has_paper_opponent = false;
-  for (const OpponentRoute& r : routes) {
+  for (int i = 0; i < model.num_routes(); ++i) {
+    const PlannerRoute& r = model.route(i);
     CHECK(r.route.from_arm != 0);
     CHECK(r.zone.exists);
     has_paper_opponent |= r.route.from_arm == kArmSouthWest && r.route.manoeuvre == Manoeuvre::kLeft;
@@ -142,24 +127,25 @@ TEST_CASE("the most critical opponent is the one nearest in time to its conflict
   m.objects.push_back(car_on_route(paper_map(), Route{kArmNorthWest, Manoeuvre::kStraight}, 7, 40.0, 8.0));
   m.num_objects = 3;
   const InputSnapshot in = snapshot_of(m);
-  const OpponentChoice c = choose_opponent(in, planner->routes(), 28.0, MatchOptions{});
-  REQUIRE(c.object >= 0);
-  CHECK(in.objects[static_cast<std::size_t>(c.object)].id == 7);
-  CHECK(c.num_conflicting == 2);  // id 9 at 1 m/s is beyond --max-ttc
   auto out = std::make_unique<PlanOutcome>();
   planner->plan(in, MonoClock::now() + std::chrono::seconds(2), *out);
+  INFO(out->message.data());
   CHECK(out->opponent_id == 7);
+  CHECK(out->num_conflicting == 2);  // id 9 at 1 m/s is beyond --max-ttc
+  CHECK(planner->last_result().objects_ignored == 1);
 }
 
-TEST_CASE("an ego off its lane is refused with its own code", "[lcm][planner]") {
+TEST_CASE("an ego off its lane gets its own code and the minimum-risk stop", "[lcm][planner]") {
   auto planner = small_planner();
   auto m = paper_list(1, kNow);
   m.ego = car_on_route(paper_map(), Route{kArmSouthWest, Manoeuvre::kLeft}, 1, 20.0, 5.0);  // another arm
   auto out = std::make_unique<PlanOutcome>();
   planner->plan(snapshot_of(m), MonoClock::now() + std::chrono::seconds(1), *out);
   CHECK(out->code == S::ERR_EGO_OFF_MAP);
-  CHECK_FALSE(out->has_ego_plan);
   CHECK_FALSE(out->ego_matched);
+  REQUIRE(out->has_ego_plan);
+  CHECK(out->ego_plan.type == gnep_lcm::trajectory_t::TYPE_FALLBACK);
+  CHECK(out->ego_plan.points[static_cast<std::size_t>(out->ego_plan.num_points - 1)].v == 0.0);
 }
 
 TEST_CASE("a deadline already past still returns at once", "[lcm][planner]") {
@@ -168,10 +154,10 @@ TEST_CASE("a deadline already past still returns at once", "[lcm][planner]") {
   auto out = std::make_unique<PlanOutcome>();
   planner->plan(in, MonoClock::now() - std::chrono::milliseconds(1), *out);
   INFO(out->message.data());
-  // Either the best plan found so far (DEADLINE_MISSED) or a refusal with a fallback to follow.
-  CHECK((out->code == S::DEADLINE_MISSED || out->code == S::ERR_PLANNER || out->code == S::OK ||
-         out->code == S::OK_APPROXIMATE));
-  if (out->code == S::DEADLINE_MISSED) CHECK(out->has_ego_plan);
+  // No profile in time and no earlier plan: the minimum-risk stop, coded DEADLINE_MISSED.
+  CHECK(out->code == S::DEADLINE_MISSED);
+  REQUIRE(out->has_ego_plan);
+  CHECK(out->ego_plan.type == gnep_lcm::trajectory_t::TYPE_FALLBACK);
 }
 
 TEST_CASE("every solver the daemon offers plans paper case 1", "[lcm][planner]") {

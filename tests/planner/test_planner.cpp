@@ -25,8 +25,7 @@ PlannerSpec small_spec() {
   spec.map = paper.intersection;
   spec.horizon = paper.horizon;
   spec.ego = paper.agents[0];
-  spec.human = paper.agents[1];
-  spec.human.vehicle.limits.a_lat_max = 6.0;
+  spec.human = human_model(paper.agents[1]);
   spec.solver.threads = 1;
   spec.max_objects = 8;
   return spec;
@@ -221,7 +220,7 @@ TEST_CASE("fallback: a jerk-limited stop before the conflict zone while Ego can 
     CHECK(ego_s + last.s <= limit - m.spec().fallback.zone_margin + 1e-9);
     // Comfortable when that stops in time, else at the ego's full braking and the hard jerk.
     const FallbackOptions& f = m.spec().fallback;
-    const bool comfortable = ego_s + jerk_limited_stop(m.ego_path(), ego_s, 0.0, ego_v, 0.0, f.decel, f.jerk, 0.1, nullptr) <=
+    const bool comfortable = ego_s + jerk_limited_stop(&m.ego_path(), ego_at(ego_s, ego_v), ego_s, 0.0, f.decel, f.jerk, 0.1, nullptr, 0, nullptr) <=
                              limit - f.zone_margin;
     const double decel = comfortable ? f.decel : m.spec().ego.vehicle.limits.d_max;
     const double jerk = comfortable ? f.jerk : f.jerk_max;

@@ -1,6 +1,7 @@
 #include "gnep_sim/scenario.hpp"
 
 #include <gnep/model/scenarios.hpp>
+#include <gnep/planner/planner.hpp>
 
 #include <algorithm>
 #include <random>
@@ -45,11 +46,8 @@ SimScenario paper_case(int which, GridSize grid) {
   for (gnep::ArmSpec& arm : sc.game.intersection.arms) arm.length = kArmLength;
   gnep::AgentSpec& ego = sc.game.agents[0];
   gnep::AgentSpec& opp = sc.game.agents[1];
-  // The planner's model of the human: it corners up to 6 m/s^2 (a model stricter than the human
-  // leaves the game without any feasible profile whenever the human enters the turn fast), and it
-  // is not expected to brake harder than 4 m/s^2 for Ego.
-  opp.vehicle.limits.d_max = 4.0;
-  opp.vehicle.limits.a_lat_max = 6.0;
+  // The planner's model of the human (the library's, as gnep-lcmd's).
+  opp = gnep::human_model(opp);
   // Ego values progress 2.5x the library's default (time weight 1): with the default, the
   // equilibrium turn speed of an unhindered Ego is about 3 m/s and it crossed 1-2 s later than
   // the paper's car in both cases.

@@ -112,9 +112,18 @@ struct PlannerWorkspace {
 void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSnapshot& snapshot,
           Clock::time_point deadline, PlanResult* result) noexcept;
 
-// The minimum-risk stop: a jerk-limited stop from (v, a) on the ego's lane at (s0, d0), with
-// deceleration decel [m/s^2] and jerk [m/s^3]; returns the distance it drives [m]. out may be null.
-double jerk_limited_stop(const ReferencePath& path, double s0, double d0, double v, double a, double decel,
-                         double jerk, double dt, PlannedTrajectory* out) noexcept;
+// The minimum-risk stop: a jerk-limited stop from the ego's (v, a) at deceleration decel [m/s^2]
+// and jerk [m/s^3] (easing out to a = 0 at rest), points every dt [s]; along path at offset d0 from
+// arc length s0 when path is not null, else straight ahead from the ego's pose. Returns the
+// distance it drives [m]. points (room for capacity, kMaxPlanPoints suffice) may be null.
+double jerk_limited_stop(const ReferencePath* path, const EgoPose& ego, double s0, double d0, double decel,
+                         double jerk, double dt, TrajectoryPoint* points, int capacity, int* num_points) noexcept;
+
+// How the planner models a human driver (docs/sim.md): it corners up to 6 m/s^2 (a model stricter
+// than the human leaves the game without any feasible profile whenever the human enters the turn
+// fast) and is not expected to brake harder than 4 m/s^2 for the ego. gnep-sim and gnep-lcmd both.
+inline constexpr double kHumanLatAccel = 6.0;  // [m/s^2]
+inline constexpr double kHumanDecel = 4.0;     // [m/s^2]
+AgentSpec human_model(const AgentSpec& base);
 
 }  // namespace gnep
