@@ -84,7 +84,8 @@ std::unique_ptr<Planner> Planner::create(const PlannerOptions& options, std::str
   return create(spec, options.solver, error);
 }
 
-std::unique_ptr<Planner> Planner::create(const PlannerSpec& spec, const std::string& solver_name, std::string* error) {
+std::unique_ptr<Planner> Planner::create(const PlannerSpec& spec, const std::string& solver_name, std::string* error,
+                                         std::uint64_t seed) {
   auto fail = [&](const std::string& why) -> std::unique_ptr<Planner> {
     if (error != nullptr) *error = why;
     return nullptr;
@@ -94,7 +95,7 @@ std::unique_ptr<Planner> Planner::create(const PlannerSpec& spec, const std::str
   Expected<PlannerModel> model = PlannerModel::create(spec);
   if (!model) return fail("planner: " + model.error().message);
   p->model_ = std::make_unique<PlannerModel>(std::move(model.value()));
-  Expected<PlannerWorkspace> ws = p->model_->create_workspace(1);
+  Expected<PlannerWorkspace> ws = p->model_->create_workspace(seed);
   if (!ws) return fail("planner: " + ws.error().message);
   p->workspace_ = std::move(ws.value());
   p->result_ = p->model_->create_result();

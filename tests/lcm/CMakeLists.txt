@@ -17,6 +17,15 @@ add_executable(gnep_lcm_tests
 target_link_libraries(gnep_lcm_tests PRIVATE gnep_lcm_catch_main gnep_lcmd_core Catch2::Catch2 gnep_internal_options)
 catch_discover_tests(gnep_lcm_tests TEST_PREFIX "lcm: " PROPERTIES LABELS lcm TIMEOUT 120)
 
+# Car = simulator: gnep-sim's closed-loop object lists through the daemon's planning path.
+add_executable(gnep_lcm_car_sim test_car_equals_sim.cpp)
+target_link_libraries(gnep_lcm_car_sim PRIVATE gnep_lcm_catch_main gnep_lcmd_core gnep_sim Catch2::Catch2
+                      gnep_internal_options)
+target_include_directories(gnep_lcm_car_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME "lcm: car = simulator, plans bit for bit (both paper cases, one Monte Carlo draw)" COMMAND gnep_lcm_car_sim)
+set_tests_properties("lcm: car = simulator, plans bit for bit (both paper cases, one Monte Carlo draw)" PROPERTIES
+                     LABELS lcm TIMEOUT 300)
+
 add_executable(gnep_lcm_fuzz test_fuzz.cpp)
 target_link_libraries(gnep_lcm_fuzz PRIVATE gnep_lcm_catch_main gnep_lcmd_core Catch2::Catch2 gnep_internal_options)
 add_test(NAME "lcm: fuzz decode-and-check, 1e6 seeded inputs" COMMAND gnep_lcm_fuzz)

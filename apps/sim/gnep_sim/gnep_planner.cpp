@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 namespace gnep_sim {
@@ -38,7 +39,7 @@ GnepPlanner::GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64
 gnep::WorldSnapshot GnepPlanner::snapshot(const PlannerInput& in, gnep::WorldObject* opp) noexcept {
   *opp = gnep::WorldObject{1, in.opp.x, in.opp.y, in.opp.yaw, in.opp.v, in.opp.a, gnep::Intent::kUnknown};
   gnep::WorldSnapshot snap;
-  snap.time = in.time;
+  snap.time = static_cast<double>(std::llround(in.time * 1e6)) * 1e-6;  // the car's clock resolution: utime [us]
   snap.ego = gnep::EgoPose{true, in.ego.x, in.ego.y, in.ego.yaw, in.ego.v, in.ego.a};
   snap.objects = opp;
   snap.num_objects = 1;
