@@ -45,11 +45,11 @@ set(gnep_lcm_work "${CMAKE_CURRENT_BINARY_DIR}/work")
 add_test(NAME "lcm: udpm closed loop, 1000 lists, paper-case1"
          COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_closed_loop.sh ${gnep_lcm_bin} ${gnep_lcm_work}
                  paper-case1 1000)
-# Case 2's collision is a known defect of the daemon's policy (it stops where gnep-sim's planner
-# evades; docs/lcm.md): the test expects it and fails once it is gone.
-add_test(NAME "lcm: udpm closed loop, one paper-case2 scenario (known collision)"
+# Case 2 collided while the daemon had its own policy (a stop where gnep-sim's planner evades);
+# with the library planner it has none (docs/lcm.md), and the test requires none.
+add_test(NAME "lcm: udpm closed loop, one paper-case2 scenario"
          COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_closed_loop.sh ${gnep_lcm_bin} ${gnep_lcm_work}
-                 paper-case2 0 known-collision)
+                 paper-case2 0)
 
 add_executable(gnep_lcm_bad_input_client bad_input_client.cpp)
 target_link_libraries(gnep_lcm_bad_input_client PRIVATE gnep_lcmd_core gnep_internal_options)
@@ -98,7 +98,7 @@ if(Python3_Interpreter_FOUND)
 endif()
 
 set_tests_properties(
-  "lcm: udpm closed loop, 1000 lists, paper-case1" "lcm: udpm closed loop, one paper-case2 scenario (known collision)"
+  "lcm: udpm closed loop, 1000 lists, paper-case1" "lcm: udpm closed loop, one paper-case2 scenario"
   "lcm: udpm every bad input to a running daemon"
   PROPERTIES LABELS "lcm;udpm" SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL ON)
 if(Python3_Interpreter_FOUND)
@@ -120,5 +120,5 @@ if(GNEP_LCM_TYPES_JAR AND Java_JAVA_EXECUTABLE AND Java_JAVAC_EXECUTABLE)
   set_tests_properties("lcm: udpm lcm-logplayer replay answered list by list" PROPERTIES
                        LABELS "lcm;udpm" FIXTURES_REQUIRED "gnep_lcm_log;gnep_lcm_java" SKIP_RETURN_CODE 77
                        TIMEOUT 300 RUN_SERIAL ON)
-  set_tests_properties("lcm: udpm closed loop, one paper-case2 scenario (known collision)" PROPERTIES FIXTURES_SETUP gnep_lcm_log)
+  set_tests_properties("lcm: udpm closed loop, one paper-case2 scenario" PROPERTIES FIXTURES_SETUP gnep_lcm_log)
 endif()
