@@ -99,7 +99,7 @@ AgentSpec human_model(const AgentSpec& base) {
 
 namespace planner_detail {
 
-void minimum_risk(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const IntersectionGame* g, double ego_s,
+void minimum_risk(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const GameRef* g, double ego_s,
                   double ego_d, const EgoPose& ego, bool ego_matched, PlanResult* result) noexcept {
   const FallbackOptions& f = m.spec.fallback;
   const double dt = m.spec.horizon.dt;

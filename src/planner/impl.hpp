@@ -23,6 +23,24 @@ struct Hypothesis {
   int first_box = 0;     // into Workspace::boxes, check_steps of them
 };
 
+// One route's game: its model (the PlannerModel's) and its per-cycle data (the workspace's).
+struct GameRef {
+  const GameModel* model = nullptr;
+  GameData* data = nullptr;
+  int num_agents() const noexcept { return model->num_agents(); }
+  int num_strategies(int i) const noexcept { return model->num_strategies(i); }
+  int num_steps() const noexcept { return model->num_steps(); }
+  const StrategyGrid& grid(int i) const noexcept { return model->grid(i); }
+  bool unary_feasible(int i, int k) const noexcept { return data->unary_feasible(i, k); }
+  double unary_cost(int i, int k) const noexcept { return data->unary_cost(i, k); }
+  TrajectoryView trajectory(int i, int k) const noexcept { return data->trajectory(i, k); }
+  OrientedBox footprint(int i, int k, int step) const noexcept { return gnep::footprint(*model, *data, i, k, step); }
+  bool pair_costs(int i, int j, int ki, int kj, double* ci, double* cj) const noexcept {
+    return gnep::pair_costs(*model, *data, i, j, ki, kj, ci, cj);
+  }
+  Errc set_states(const AgentState* states, int count) const noexcept { return gnep::set_states(*model, *data, states, count); }
+};
+
 }  // namespace gnep::planner_detail
 
 namespace gnep {
@@ -33,16 +51,15 @@ struct PlannerModel::Impl {
   ReferencePath ego_path;
   std::vector<PlannerRoute> routes;
   std::vector<ReferencePath> paths;
-  // The games: one two-agent game (ego, human on the route) per route, and the ego alone. They are
-  // the prototypes the workspaces copy (after the GameModel/GameData split: the models).
-  std::vector<IntersectionGame> duels;
-  IntersectionGame solo;
+  // The games' models: one two-agent game (ego, human on the route) per route, and the ego alone.
+  std::vector<GameModel> duels;
+  GameModel solo;
   int check_steps = 0;   // samples within SafetyOptions::check_horizon
 };
 
 struct PlannerWorkspace::Impl {
-  std::vector<IntersectionGame> duels;  // per-cycle states and samples (GameData after the split)
-  IntersectionGame solo;
+  std::vector<GameData> duels;  // per-cycle states and samples of each route's game
+  GameData solo;
   std::unique_ptr<Solver> solver;
   std::vector<planner_detail::Candidate> candidates;
   int num_candidates = 0;
@@ -73,29 +90,29 @@ void match_objects(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const
                    PlanResult* result) noexcept;
 
 // The safety layer (safety.cpp).
-int constant_speed_strategy(const IntersectionGame& g, double v) noexcept;
-int goes_strategy(const IntersectionGame& g, int check_steps) noexcept;
+int constant_speed_strategy(const GameRef& g, double v) noexcept;
+int goes_strategy(const GameRef& g, int check_steps) noexcept;
 // Adds the hypotheses of candidate c, whose route's game holds its state.
-void add_hypotheses(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const IntersectionGame& g, int c,
+void add_hypotheses(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const GameRef& g, int c,
                     const WorldObject& o, double ego_s, double ego_v) noexcept;
 // Smallest footprint gap [m] of Ego's strategy k (in game g) to every hypothesis.
-double hypotheses_gap(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const IntersectionGame& g,
+double hypotheses_gap(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const GameRef& g,
                       int k) noexcept;
-double pair_gap(const IntersectionGame& g, int k_ego, int k_opp, int check_steps) noexcept;
+double pair_gap(const GameRef& g, int k_ego, int k_opp, int check_steps) noexcept;
 // True when Ego's strategy comes to rest in (or at the edge of) the zone of a candidate's route.
-bool rests_in_zone(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const IntersectionGame& g, int k,
+bool rests_in_zone(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const GameRef& g, int k,
                    double ego_s) noexcept;
 // The checked Ego strategy: k_ego if it passes; else the cheapest that passes (against k_opp when
 // k_opp >= 0); else the one with the widest gap to every prediction; -1: no feasible strategy.
-int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const IntersectionGame& g, int k_ego,
+int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const GameRef& g, int k_ego,
                  int k_opp, double ego_s, double* gap) noexcept;
 
 // The fallback (fallback.cpp): the minimum-risk manoeuvre.
-void minimum_risk(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const IntersectionGame* g, double ego_s,
+void minimum_risk(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const GameRef* g, double ego_s,
                   double ego_d, const EgoPose& ego, bool ego_matched, PlanResult* result) noexcept;
 
 // Output: strategy k of agent i of game g as a world-frame trajectory.
-void write_trajectory(const IntersectionGame& g, int agent, int k, std::int64_t id, int route,
+void write_trajectory(const GameRef& g, int agent, int k, std::int64_t id, int route,
                       PlannedTrajectory* out) noexcept;
 
 }  // namespace planner_detail

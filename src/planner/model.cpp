@@ -63,7 +63,7 @@ Expected<PlannerModel> PlannerModel::create(const PlannerSpec& spec) {
   AgentSpec ego = spec.ego;
   ego.initial = AgentState{10.0, 0.0, 5.0, 0.0};  // any valid start; plan() sets the real states
   game.agents = {ego};
-  Expected<IntersectionGame> solo = IntersectionGame::create(game);
+  Expected<GameModel> solo = GameModel::create(game);
   if (!solo) return Error{solo.error().code, "ego: " + solo.error().message};
   m.solo = std::move(solo.value());
 
@@ -89,7 +89,7 @@ Expected<PlannerModel> PlannerModel::create(const PlannerSpec& spec) {
       human.initial = AgentState{10.0, 0.0, 5.0, 0.0};
       game.name = "planner-duel";
       game.agents = {ego, human};
-      Expected<IntersectionGame> duel = IntersectionGame::create(game);
+      Expected<GameModel> duel = GameModel::create(game);
       if (!duel)
         return Error{duel.error().code, std::string("human on arm ") + std::to_string(arm) + " " + to_string(man) +
                                             ": " + duel.error().message};
@@ -107,10 +107,10 @@ Expected<PlannerWorkspace> PlannerModel::create_workspace(std::uint64_t seed) co
   PlannerWorkspace ws;
   ws.impl = std::make_unique<PlannerWorkspace::Impl>();
   PlannerWorkspace::Impl& w = *ws.impl;
-  w.duels = m.duels;
-  w.solo = m.solo;
+  for (const GameModel& g : m.duels) w.duels.push_back(g.create_data());
+  w.solo = m.solo.create_data();
   if (!w.duels.empty()) {
-    Expected<Solver> solver = Solver::create(w.duels.front(), m.spec.solver);
+    Expected<Solver> solver = Solver::create(m.duels.front(), m.spec.solver);
     if (!solver) return Error{solver.error().code, "solver: " + solver.error().message};
     w.solver = std::make_unique<Solver>(std::move(solver.value()));
   }

@@ -11,7 +11,7 @@ namespace gnep {
 
 namespace planner_detail {
 
-void write_trajectory(const IntersectionGame& g, int agent, int k, std::int64_t id, int route,
+void write_trajectory(const GameRef& g, int agent, int k, std::int64_t id, int route,
                       PlannedTrajectory* out) noexcept {
   const TrajectoryView tv = g.trajectory(agent, k);
   const int n = std::min(tv.steps, kMaxPlanPoints);
@@ -34,7 +34,7 @@ bool finite_ego(const EgoPose& e) noexcept {
 }
 
 // Each agent has a strategy within its own limits: no feasible profile means every pair collides.
-bool interaction_infeasible(const IntersectionGame& g) noexcept {
+bool interaction_infeasible(const GameRef& g) noexcept {
   for (int i = 0; i < g.num_agents(); ++i) {
     bool any = false;
     for (int k = 0; k < g.num_strategies(i) && !any; ++k) any = g.unary_feasible(i, k);
@@ -86,7 +86,7 @@ void reset(PlanResult* r) noexcept {
 
 // A failed cycle: the last plan while younger than reuse_for (a model failure only), else the
 // minimum-risk manoeuvre.
-void fail(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const IntersectionGame* g, double now,
+void fail(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const GameRef* g, double now,
           const EgoPose& ego, bool may_reuse, PlanReason why, PlanResult* r) noexcept {
   r->reason = why;
   w.have_warm = false;
@@ -119,7 +119,7 @@ void candidate_hypotheses(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w
     if (c == skip) continue;
     const Candidate& cand = w.candidates[static_cast<std::size_t>(c)];
     const WorldObject& o = snap.objects[cand.object];
-    IntersectionGame& g = w.duels[static_cast<std::size_t>(cand.route)];
+    const GameRef g{&m.duels[static_cast<std::size_t>(cand.route)], &w.duels[static_cast<std::size_t>(cand.route)]};
     const AgentState st[2] = {ego, AgentState{cand.s, cand.d, o.v, o.a}};
     if (g.set_states(st, 2) != Errc::kOk) continue;  // off the model's road: no hypothesis
     add_hypotheses(m, w, g, c, o, ego.s, ego.v);
@@ -171,7 +171,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   candidate_hypotheses(m, w, snap, ego, gc, r);
 
   if (gc < 0) {  // Ego alone: its own optimum.
-    IntersectionGame& g = w.solo;
+    const GameRef g{&m.solo, &w.solo};
     r->state_error = g.set_states(&ego, 1);
     if (r->state_error != Errc::kOk) {
       fail(m, w, nullptr, snap.time, snap.ego, true, PlanReason::kModelRefused, r);
@@ -195,7 +195,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
 
   const Candidate& cand = w.candidates[static_cast<std::size_t>(gc)];
   const WorldObject& opp = snap.objects[cand.object];
-  IntersectionGame& g = w.duels[static_cast<std::size_t>(cand.route)];
+  const GameRef g{&m.duels[static_cast<std::size_t>(cand.route)], &w.duels[static_cast<std::size_t>(cand.route)]};
   r->opponent_id = opp.id;
   r->opponent_route = cand.route;
   const AgentState st[2] = {ego, AgentState{cand.s, cand.d, opp.v, opp.a}};
@@ -218,7 +218,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   const bool warm = w.have_warm && w.warm_id == opp.id && w.warm_route == cand.route &&
                     m.spec.solver.kind != SolverKind::kExhaustive;
   req.warm_start = warm ? &w.warm : nullptr;
-  const SolveResult s = w.solver->solve(g, req);
+  const SolveResult s = w.solver->solve(*g.model, *g.data, req);
   r->solved = true;
   r->solve_status = s.status;
   r->j_exact = s.j_exact;

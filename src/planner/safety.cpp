@@ -27,7 +27,7 @@ double max_offset(const Strategy& st) noexcept {
 
 }  // namespace
 
-int constant_speed_strategy(const IntersectionGame& g, double v) noexcept {
+int constant_speed_strategy(const GameRef& g, double v) noexcept {
   const StrategyGrid& grid = g.grid(1);
   int best = 0;
   double best_err = 1e300;
@@ -44,7 +44,7 @@ int constant_speed_strategy(const IntersectionGame& g, double v) noexcept {
   return best;
 }
 
-int goes_strategy(const IntersectionGame& g, int check_steps) noexcept {
+int goes_strategy(const GameRef& g, int check_steps) noexcept {
   const int last = check_steps - 1;
   int best = -1;
   double best_progress = -1.0, best_amp = 1e300;
@@ -62,7 +62,7 @@ int goes_strategy(const IntersectionGame& g, int check_steps) noexcept {
   return best;
 }
 
-void add_hypotheses(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const IntersectionGame& g, int c,
+void add_hypotheses(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const GameRef& g, int c,
                     const WorldObject& o, double ego_s, double ego_v) noexcept {
   const SafetyOptions& opt = m.spec.safety;
   int k[2] = {constant_speed_strategy(g, o.v), -1};
@@ -83,13 +83,13 @@ void add_hypotheses(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, cons
   }
 }
 
-double pair_gap(const IntersectionGame& g, int k_ego, int k_opp, int check_steps) noexcept {
+double pair_gap(const GameRef& g, int k_ego, int k_opp, int check_steps) noexcept {
   double gap = 1e9;
   for (int t = 0; t < check_steps; ++t) gap = std::min(gap, box_separation(g.footprint(0, k_ego, t), g.footprint(1, k_opp, t)));
   return gap;
 }
 
-double hypotheses_gap(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const IntersectionGame& g,
+double hypotheses_gap(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const GameRef& g,
                       int k) noexcept {
   double gap = 1e300;
   for (int t = 0; t < m.check_steps; ++t) {
@@ -100,7 +100,7 @@ double hypotheses_gap(const PlannerModel::Impl& m, const PlannerWorkspace::Impl&
   return gap;
 }
 
-bool rests_in_zone(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const IntersectionGame& g, int k,
+bool rests_in_zone(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const GameRef& g, int k,
                    double ego_s) noexcept {
   const SafetyOptions& opt = m.spec.safety;
   const TrajectoryView e = g.trajectory(0, k);
@@ -117,7 +117,7 @@ bool rests_in_zone(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w,
   return false;
 }
 
-int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const IntersectionGame& g, int k_ego,
+int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const GameRef& g, int k_ego,
                  int k_opp, double ego_s, double* gap) noexcept {
   const double margin = m.spec.safety.check_margin;
   if (k_ego >= 0) {
