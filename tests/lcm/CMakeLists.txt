@@ -51,6 +51,17 @@ add_test(NAME "lcm: udpm closed loop, one paper-case2 scenario"
          COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_closed_loop.sh ${gnep_lcm_bin} ${gnep_lcm_work}
                  paper-case2 0)
 
+# gnep-sim's Monte Carlo through the daemon over udpm (a short draw set here; 200+ draws:
+# docs/planner.md gives the command).
+add_executable(gnep_lcm_mc_client mc_client.cpp)
+target_link_libraries(gnep_lcm_mc_client PRIVATE gnep_lcmd_core gnep_sim gnep_internal_options)
+target_include_directories(gnep_lcm_mc_client PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME "lcm: udpm gnep-sim Monte Carlo through the daemon, 3 draws per case"
+         COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_mc_closed_loop.sh ${gnep_lcm_bin}
+                 $<TARGET_FILE:gnep_lcm_mc_client> ${gnep_lcm_work}/mc 3 1)
+set_tests_properties("lcm: udpm gnep-sim Monte Carlo through the daemon, 3 draws per case" PROPERTIES
+                     LABELS "lcm;udpm" TIMEOUT 300 SKIP_RETURN_CODE 77)
+
 add_executable(gnep_lcm_bad_input_client bad_input_client.cpp)
 target_link_libraries(gnep_lcm_bad_input_client PRIVATE gnep_lcmd_core gnep_internal_options)
 add_test(NAME "lcm: udpm every bad input to a running daemon"

@@ -104,7 +104,8 @@ RunRecord run_closed_loop(const SimScenario& sc, PlannerKind kind, std::uint64_t
   ego.reset(path_e, ae.initial.s, ae.initial.d, ae.initial.v);
   opp.reset(path_o, ao.initial.s, ao.initial.d, ao.initial.v);
   HumanDriver human(sc.human, path_o, ao.vehicle, ae.vehicle, zone_o, seed);
-  std::unique_ptr<Planner> planner = make_planner(kind, sc, path_e, zone_e, seed, opt);
+  std::unique_ptr<Planner> own = opt.planner != nullptr ? nullptr : make_planner(kind, sc, path_e, zone_e, seed, opt);
+  Planner* planner = opt.planner != nullptr ? opt.planner : own.get();
   PlanFollower follower(path_e);
   FootprintChecker checker(ae.vehicle, ao.vehicle);
 

@@ -36,6 +36,8 @@ struct TraceRow {
 struct RunOptions {
   bool keep_trace = false;  // rows and plans (for traces and figures)
   GameSolverKind solver = default_game_solver();
+  // A planner of the caller's for Ego (e.g. gnep-lcmd behind LCM); the PlannerKind then only names it.
+  Planner* planner = nullptr;
 };
 
 // The static picture of a run, for drawing: road boundary, both reference paths and the

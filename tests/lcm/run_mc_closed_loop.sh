@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# gnep-sim's Monte Carlo through a running gnep-lcmd over udpm (inside scripts/lcm-netns.sh): the
+# daemon on gnep-sim's map (100 m arms), the client drives every draw (tests/lcm/mc_client.cpp).
+#   run_mc_closed_loop.sh BIN_DIR CLIENT WORK_DIR DRAWS [SEED]
+set -euo pipefail
+BIN=$1 CLIENT=$2 WORK=$3 DRAWS=$4 SEED=${5:-1}
+mkdir -p "$WORK"
+MAP="$WORK/map-100m.json"
+python3 -c "import json,math; print(json.dumps({'lane_width': 3.15, 'path_ds': 0.05, 'arms': [{'heading': math.pi/4 + k*math.pi/2, 'length': 100.0, 'turn_start': 0.0} for k in range(4)]}))" > "$MAP"
+"$BIN/gnep-lcmd" --map "$MAP" > "$WORK/lcmd-mc.out" 2>&1 &
+DAEMON=$!
+for _ in $(seq 600); do grep -q "listening on" "$WORK/lcmd-mc.out" 2> /dev/null && break; sleep 0.2; done
+grep -q "listening on" "$WORK/lcmd-mc.out" || { echo "FAILED: gnep-lcmd did not start"; cat "$WORK/lcmd-mc.out"; kill "$DAEMON"; exit 1; }
+RC=0
+for CASE in 1 2; do "$CLIENT" "$CASE" "$DRAWS" "$SEED" || RC=1; done
+kill -TERM "$DAEMON"; wait "$DAEMON" || true
+cat "$WORK/lcmd-mc.out"
+exit $RC
