@@ -61,7 +61,9 @@ bool planner_spec(const PlannerOptions& o, PlannerSpec* spec, std::string* error
   s.ego = paper.agents[0];
   s.ego.route = o.ego_route;
   s.ego.weights.time = 2.5;  // as gnep-sim's validated Ego (docs/sim.md)
+  s.ego.grid = planner_grid(o.ego_strategies);
   s.human = human_model(paper.agents[1]);
+  s.human.grid = planner_grid(o.opp_strategies);
   s.match = o.match;
   s.fallback = o.fallback;
   if (!parse_solver_kind(o.solver.c_str(), &s.solver.kind)) {

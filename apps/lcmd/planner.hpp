@@ -21,8 +21,10 @@ namespace gnep::lcmd {
 struct PlannerOptions {
   IntersectionSpec map;                          // the paper's track by default
   Route ego_route{0, Manoeuvre::kLeft};          // arm 0 (north-east), turning left
-  int ego_strategies = 50;                       // grid size per agent
-  int opp_strategies = 50;
+  // Grid size per agent: 72 (default) and 240 are gnep-sim's validated grids (gnep::planner_grid),
+  // any other n the paper's grid of n strategies (no stop; not validated in closed loop).
+  int ego_strategies = kValidatedGrid;
+  int opp_strategies = kValidatedGrid;
   HorizonSpec horizon;                           // 8 s at 0.1 s
   int solver_threads = 1;
   std::string solver = "pso";                    // pso | pso-paper | ibr | exhaustive

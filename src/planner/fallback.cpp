@@ -7,6 +7,8 @@
 //  - no strategy samples (the ego is off its lane, or the game refused its state): a stop.
 #include "planner/impl.hpp"
 
+#include "gnep/model/scenarios.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -88,6 +90,23 @@ double jerk_limited_stop(const ReferencePath* path, const EgoPose& ego, double s
                          double jerk, double dt, TrajectoryPoint* points, int capacity, int* num_points) noexcept {
   return stop_points(path != nullptr && !path->empty() ? path : nullptr, s0, d0, ego, decel, jerk, dt, points,
                      std::max(0, capacity), num_points);
+}
+
+GridSpec planner_grid(int n) {
+  GridSpec g;
+  if (n == kValidatedGrid) {
+    g.path_amplitudes = {-0.5, 0.0, 0.5};
+    g.target_speeds = {0.0, 1.0, 2.0, 3.0, 3.5, 4.0, 5.5, 7.0};
+    g.reach_times = {1.5, 3.0, 6.0};
+  } else if (n == kPaperExperimentGrid) {
+    // The 6 s reach time lets a plan re-made every cycle brake late and gently for the turn.
+    g.path_amplitudes = {-0.6, -0.3, 0.0, 0.3, 0.6};
+    g.target_speeds = {0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0, 8.0};
+    g.reach_times = {1.0, 2.5, 4.0, 6.0};
+  } else {
+    g = paper_grid(n);
+  }
+  return g;
 }
 
 AgentSpec human_model(const AgentSpec& base) {

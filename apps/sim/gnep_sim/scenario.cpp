@@ -12,26 +12,6 @@ namespace {
 
 constexpr double kArmLength = 100.0;  // [m]
 
-// Grid of the reproduced experiments: 5 paths x 12 speeds x 4 reach times = 240 strategies. The
-// 6 s reach time lets a plan re-made every cycle brake late and gently for the turn.
-gnep::GridSpec experiment_grid() {
-  gnep::GridSpec g;
-  g.path_amplitudes = {-0.6, -0.3, 0.0, 0.3, 0.6};
-  g.target_speeds = {0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0, 8.0};
-  g.reach_times = {1.0, 2.5, 4.0, 6.0};
-  return g;
-}
-
-// The Monte Carlo grid: 3 paths x 8 speeds x 3 reach times = 72 strategies (the paper grid's
-// speed and time ranges, coarser).
-gnep::GridSpec monte_carlo_grid() {
-  gnep::GridSpec g;
-  g.path_amplitudes = {-0.5, 0.0, 0.5};
-  g.target_speeds = {0.0, 1.0, 2.0, 3.0, 3.5, 4.0, 5.5, 7.0};
-  g.reach_times = {1.5, 3.0, 6.0};
-  return g;
-}
-
 }  // namespace
 
 SimScenario paper_case(int which, GridSize grid) {
@@ -40,7 +20,7 @@ SimScenario paper_case(int which, GridSize grid) {
   sc.game = gnep::paper_scenario(case1 ? gnep::PaperCase::kSimultaneousCrossing : gnep::PaperCase::kEarlyCrossing);
   sc.name = case1 ? "paper-case1" : "paper-case2";
   sc.game.name = sc.name;
-  for (gnep::AgentSpec& a : sc.game.agents) a.grid = grid == GridSize::kPaper ? experiment_grid() : monte_carlo_grid();
+  for (gnep::AgentSpec& a : sc.game.agents) a.grid = gnep::planner_grid(grid == GridSize::kPaper ? gnep::kPaperExperimentGrid : gnep::kValidatedGrid);  // the library's validated grids
   // Longer arms than the core's 60 m so that no 8 s strategy runs off the mapped road near the
   // end of the turn; arc lengths below are from the arm's end (centre at s = 100 m).
   for (gnep::ArmSpec& arm : sc.game.intersection.arms) arm.length = kArmLength;

@@ -119,6 +119,13 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
 double jerk_limited_stop(const ReferencePath* path, const EgoPose& ego, double s0, double d0, double decel,
                          double jerk, double dt, TrajectoryPoint* points, int capacity, int* num_points) noexcept;
 
+// The strategy grids gnep-sim validates (docs/sim.md), both with a stop (target speed 0: the ego
+// can wait at its line instead of creeping into the zone): n = 72, the Monte Carlo's (3 paths x 8
+// speeds x 3 reach times), and n = 240, the paper experiments' (5 x 12 x 4). Any other n:
+// paper_grid(n), which has no stop and is not what gnep-sim validates.
+inline constexpr int kValidatedGrid = 72, kPaperExperimentGrid = 240;
+GridSpec planner_grid(int n);
+
 // How the planner models a human driver (docs/sim.md): it corners up to 6 m/s^2 (a model stricter
 // than the human leaves the game without any feasible profile whenever the human enters the turn
 // fast) and is not expected to brake harder than 4 m/s^2 for the ego. gnep-sim and gnep-lcmd both.
