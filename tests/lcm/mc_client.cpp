@@ -62,6 +62,7 @@ class LcmPlanner final : public Planner {
  public:
   // seq from the wall clock: increasing across client processes talking to one daemon.
   LcmPlanner(lcm_t* lcm, const gnep::ReferencePath& path) : lcm_(lcm), path_(&path), seq_(gnep::lcmd::wall_utime()) {
+
     lcm_subscribe(lcm_, "GNEP_TRAJECTORY", &on_traj, &answers_);
     lcm_subscribe(lcm_, "GNEP_STATUS", &on_status, &answers_);
   }
@@ -74,7 +75,10 @@ class LcmPlanner final : public Planner {
     m.ego = car(0, in.ego);
     m.objects.push_back(car(1, in.opp));
     m.num_objects = 1;
-    m.utime = gnep::lcmd::wall_utime();
+    // The sim's clock at the car's resolution, each draw 1000 s after the last: the daemon's last
+    // plan ages in sim time (its reuse window), as in gnep-sim (the daemon runs with its time gate
+    // open: run_mc_closed_loop.sh).
+    m.utime = time_base_us + std::llround(in.time * 1e6);
     answers_ = Answers{};
     answers_.want = m.seq;
     const auto bytes = gnep::lcmd::test::encode(m);
@@ -123,6 +127,7 @@ class LcmPlanner final : public Planner {
     return r;
   }
 
+  std::int64_t time_base_us = 0;  // utime of the draw's t = 0 [us]
   long lists = 0, missing = 0, fallbacks = 0;
   std::map<int, long> codes;
   std::vector<double> latency_ms;
@@ -161,6 +166,7 @@ int main(int argc, char** argv) {
   for (int d = 0; d < draws; ++d) {
     const std::uint64_t seed = seed0 + static_cast<std::uint64_t>(d);
     const SimScenario sc = draws == 1 && seed == 1 ? base : perturbed(base, seed);
+    planner.time_base_us = (static_cast<std::int64_t>(which) * 1000000 + d + 1) * 1000000000LL;
     const RunSummary s = run_closed_loop(sc, PlannerKind::kGnep, seed, opt).summary;
     collisions += s.collision;
     stops += s.ego_stopped;
