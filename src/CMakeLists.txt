@@ -1,4 +1,4 @@
-# The planning path (common, geometry, model, solver): every profile.
+# The planning path (common, geometry, model, solver, planner): every profile.
 set(gnep_sources
   common.cpp
   geometry/ellipse.cpp
@@ -11,6 +11,11 @@ set(gnep_sources
   model/strategy.cpp
   model/table_game.cpp
   model/trajectory.cpp
+  planner/fallback.cpp
+  planner/matching.cpp
+  planner/model.cpp
+  planner/plan.cpp
+  planner/safety.cpp
   solver/pair_memo.cpp
   solver/solver.cpp
   solver/worker.cpp
@@ -35,6 +40,7 @@ target_include_directories(gnep PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(gnep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gnep PUBLIC Eigen3::Eigen Threads::Threads PRIVATE $<BUILD_INTERFACE:gnep_internal_options>)
 if(NOT GNEP_EMBEDDED)
   target_link_libraries(gnep PUBLIC fcl)

@@ -24,6 +24,8 @@ gnep_test(test_embedded embedded/test_embedded.cpp)
 target_link_libraries(test_embedded PRIVATE gnep_counting_allocator)
 gnep_test(test_statistics test_statistics.cpp)
 target_link_libraries(test_statistics PRIVATE gnep_stats)
+gnep_test(test_planner planner/test_planner.cpp)
+target_link_libraries(test_planner PRIVATE gnep_counting_allocator)
 
 # The README's example, compiled, run, and compared with the README's text.
 add_executable(example_quickstart ${PROJECT_SOURCE_DIR}/docs/examples/quickstart.cpp)

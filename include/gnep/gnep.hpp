@@ -15,6 +15,8 @@
 #include "gnep/model/table_game.hpp"
 #include "gnep/model/trajectory.hpp"
 #include "gnep/model/vehicle.hpp"
+#include "gnep/planner/planner.hpp"
+#include "gnep/planner/world.hpp"
 #include "gnep/solver/solver.hpp"
 #if !GNEP_EMBEDDED  // FCL, the reference: not in the embedded profile
 #include "gnep/verify/fcl_check.hpp"

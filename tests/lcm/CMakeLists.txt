@@ -17,6 +17,15 @@ add_executable(gnep_lcm_tests
 target_link_libraries(gnep_lcm_tests PRIVATE gnep_lcm_catch_main gnep_lcmd_core Catch2::Catch2 gnep_internal_options)
 catch_discover_tests(gnep_lcm_tests TEST_PREFIX "lcm: " PROPERTIES LABELS lcm TIMEOUT 120)
 
+# Car = simulator: gnep-sim's closed-loop object lists through the daemon's planning path.
+add_executable(gnep_lcm_car_sim test_car_equals_sim.cpp)
+target_link_libraries(gnep_lcm_car_sim PRIVATE gnep_lcm_catch_main gnep_lcmd_core gnep_sim Catch2::Catch2
+                      gnep_internal_options)
+target_include_directories(gnep_lcm_car_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME "lcm: car = simulator, plans bit for bit (both paper cases, one Monte Carlo draw)" COMMAND gnep_lcm_car_sim)
+set_tests_properties("lcm: car = simulator, plans bit for bit (both paper cases, one Monte Carlo draw)" PROPERTIES
+                     LABELS lcm TIMEOUT 300)
+
 add_executable(gnep_lcm_fuzz test_fuzz.cpp)
 target_link_libraries(gnep_lcm_fuzz PRIVATE gnep_lcm_catch_main gnep_lcmd_core Catch2::Catch2 gnep_internal_options)
 add_test(NAME "lcm: fuzz decode-and-check, 1e6 seeded inputs" COMMAND gnep_lcm_fuzz)
@@ -36,12 +45,26 @@ set(gnep_lcm_work "${CMAKE_CURRENT_BINARY_DIR}/work")
 add_test(NAME "lcm: udpm closed loop, 1000 lists, paper-case1"
          COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_closed_loop.sh ${gnep_lcm_bin} ${gnep_lcm_work}
                  paper-case1 1000)
-# Case 2 with a human who ignores the ego: the collision is a known defect of the daemon's policy
-# (it stops where gnep-sim's planner evades; docs/lcm.md): the test expects it and fails once it
-# is gone. (With the default, attentive human the human yields and the run has no collision.)
-add_test(NAME "lcm: udpm closed loop, one paper-case2 scenario, inattentive human (known collision)"
+# Case 2 collided while the daemon had its own policy (a stop where gnep-sim's planner evades);
+# with the library planner it has none (docs/lcm.md), and the test requires none.
+add_test(NAME "lcm: udpm closed loop, one paper-case2 scenario"
          COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_closed_loop.sh ${gnep_lcm_bin} ${gnep_lcm_work}
-                 paper-case2 0 known-collision --inattentive-human)
+                 paper-case2 0)
+
+# gnep-sim's Monte Carlo through the daemon over udpm (a short draw set here; 200+ draws:
+# docs/planner.md gives the command).
+add_executable(gnep_lcm_mc_client mc_client.cpp)
+target_link_libraries(gnep_lcm_mc_client PRIVATE gnep_lcmd_core gnep_sim gnep_internal_options)
+target_include_directories(gnep_lcm_mc_client PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME "lcm: udpm gnep-sim Monte Carlo through the daemon, 3 draws per case"
+         COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_mc_closed_loop.sh ${gnep_lcm_bin}
+                 $<TARGET_FILE:gnep_lcm_mc_client> ${gnep_lcm_work}/mc 3 1)
+set_tests_properties("lcm: udpm gnep-sim Monte Carlo through the daemon, 3 draws per case" PROPERTIES
+                     LABELS "lcm;udpm" TIMEOUT 300 SKIP_RETURN_CODE 77)
+# Case 2 with a human who ignores the ego (gnep-sim-car --inattentive-human).
+add_test(NAME "lcm: udpm closed loop, one paper-case2 scenario, inattentive human"
+         COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_closed_loop.sh ${gnep_lcm_bin} ${gnep_lcm_work}
+                 paper-case2 0 no-collision --inattentive-human)
 
 add_executable(gnep_lcm_bad_input_client bad_input_client.cpp)
 target_link_libraries(gnep_lcm_bad_input_client PRIVATE gnep_lcmd_core gnep_internal_options)
@@ -90,7 +113,8 @@ if(Python3_Interpreter_FOUND)
 endif()
 
 set_tests_properties(
-  "lcm: udpm closed loop, 1000 lists, paper-case1" "lcm: udpm closed loop, one paper-case2 scenario, inattentive human (known collision)"
+  "lcm: udpm closed loop, 1000 lists, paper-case1" "lcm: udpm closed loop, one paper-case2 scenario"
+  "lcm: udpm closed loop, one paper-case2 scenario, inattentive human"
   "lcm: udpm every bad input to a running daemon"
   PROPERTIES LABELS "lcm;udpm" SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL ON)
 if(Python3_Interpreter_FOUND)
@@ -112,5 +136,5 @@ if(GNEP_LCM_TYPES_JAR AND Java_JAVA_EXECUTABLE AND Java_JAVAC_EXECUTABLE)
   set_tests_properties("lcm: udpm lcm-logplayer replay answered list by list" PROPERTIES
                        LABELS "lcm;udpm" FIXTURES_REQUIRED "gnep_lcm_log;gnep_lcm_java" SKIP_RETURN_CODE 77
                        TIMEOUT 300 RUN_SERIAL ON)
-  set_tests_properties("lcm: udpm closed loop, one paper-case2 scenario, inattentive human (known collision)" PROPERTIES FIXTURES_SETUP gnep_lcm_log)
+  set_tests_properties("lcm: udpm closed loop, one paper-case2 scenario" PROPERTIES FIXTURES_SETUP gnep_lcm_log)
 endif()

@@ -25,7 +25,7 @@ std::unique_ptr<Planner> make_planner(PlannerKind kind, const SimScenario& sc, c
   rp.dt = sc.game.horizon.dt;
   rp.steps = static_cast<int>(std::lround(sc.game.horizon.duration / rp.dt)) + 1;
   switch (kind) {
-    case PlannerKind::kGnep: return std::make_unique<GnepPlanner>(sc, zone, opt.solver, seed);
+    case PlannerKind::kGnep: return std::make_unique<GnepPlanner>(sc, opt.solver, seed);
     case PlannerKind::kConstantSpeed:
       return std::make_unique<RulePlanner>(RuleKind::kConstantSpeed, rp, ego_path, ve, vo, zone);
     case PlannerKind::kAlwaysYield:
@@ -213,7 +213,8 @@ RunRecord run_closed_loop(const SimScenario& sc, PlannerKind kind, std::uint64_t
   ego.reset(w.path_e, ae.initial.s, ae.initial.d, ae.initial.v);
   opp.reset(w.path_o, ao.initial.s, ao.initial.d, ao.initial.v);
   HumanDriver human(sc.human, w.path_o, ao.vehicle, ae.vehicle, w.zone_o, seed);
-  std::unique_ptr<Planner> planner = make_planner(kind, sc, w.path_e, w.zone_e, seed, opt);
+  std::unique_ptr<Planner> own = opt.planner != nullptr ? nullptr : make_planner(kind, sc, w.path_e, w.zone_e, seed, opt);
+  Planner* planner = opt.planner != nullptr ? opt.planner : own.get();
   PlanFollower follower(w.path_e);
   const FootprintChecker checker(ae.vehicle, ao.vehicle);
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <gnep/model/game.hpp>
+#include <gnep/planner/planner.hpp>
 
 #include <memory>
 #include <string>
@@ -18,5 +19,10 @@ std::string model_key(const gnep::ScenarioSpec& spec);
 // The model of `spec`, built once per thread and key (shared, immutable). Throws
 // std::runtime_error naming the scenario when the spec is refused.
 std::shared_ptr<const gnep::GameModel> cached_model(const gnep::ScenarioSpec& spec);
+
+// The planner model of `spec` (immutable: shared by every thread and run; built once per key, a
+// key of every field). Throws std::runtime_error.
+std::string planner_key(const gnep::PlannerSpec& spec);
+std::shared_ptr<const gnep::PlannerModel> cached_planner_model(const gnep::PlannerSpec& spec);
 
 }  // namespace gnep_sim
