@@ -6,7 +6,7 @@ set -euo pipefail
 BIN=$1 CLIENT=$2 WORK=$3 DRAWS=$4 SEED=${5:-1}
 mkdir -p "$WORK"
 MAP="$WORK/map-100m.json"
-python3 -c "import json,math; print(json.dumps({'lane_width': 3.15, 'path_ds': 0.05, 'arms': [{'heading': math.pi/4 + k*math.pi/2, 'length': 100.0, 'turn_start': 0.0} for k in range(4)]}))" > "$MAP"
+python3 -c "import json; print(json.dumps({'lane_width': 3.15, 'path_ds': 0.05, 'arms': [{'heading_deg': 45.0 + 90.0 * k, 'length': 100.0, 'turn_start': 0.0} for k in range(4)]}))" > "$MAP"
 # Lists carry the sim's clock (lock-step, faster than real time): the time gate open, as for a log replay.
 "$BIN/gnep-lcmd" --map "$MAP" --stale-ms 1e12 --seq-reset-ms 1e12 --watchdog-ms 1e6 > "$WORK/lcmd-mc.out" 2>&1 &
 DAEMON=$!
