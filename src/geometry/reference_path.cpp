@@ -64,8 +64,7 @@ PathPoint ReferencePath::at(double s) const noexcept {
 }
 
 Vec2 ReferencePath::point(double s, double d) const noexcept {
-  const PathPoint p = at(s);
-  return Vec2(p.x - d * std::sin(p.yaw), p.y + d * std::cos(p.yaw));
+  return at(s).offset(d);
 }
 
 ReferencePath::Projection ReferencePath::project(const Vec2& p) const noexcept {

@@ -123,9 +123,7 @@ Errc GameModel::check_state(int i, const AgentState& st) const noexcept {
   if (!all_finite(st.s, st.d, st.v, st.a)) return Errc::kNonFinite;
   if (st.v < 0.0 || st.v > 70.0 || std::fabs(st.a) > 20.0 || std::fabs(st.d) > 5.0) return Errc::kOutOfRange;
   if (st.s < -50.0 || st.s > paths_[i].length() + 50.0) return Errc::kOutOfRange;
-  const PathPoint p = paths_[i].at(st.s);
-  const Vec2 c(p.x - st.d * std::sin(p.yaw), p.y + st.d * std::cos(p.yaw));
-  if (!intersection_.on_road(c)) return Errc::kOffRoad;
+  if (!intersection_.on_road(paths_[i].point(st.s, st.d))) return Errc::kOffRoad;
   return Errc::kOk;
 }
 

@@ -115,8 +115,9 @@ void build_path_table(const GameModel& model, int i, int p, const AgentState& st
     if (n > 0) sigma += 0.5 * (g + g_prev) * step;
     g_prev = g;
     tb.sigma[n] = sigma;
-    tb.x[n] = r.x - d * std::sin(r.yaw);
-    tb.y[n] = r.y + d * std::cos(r.yaw);
+    const Vec2 at_d = r.offset(d);
+    tb.x[n] = at_d.x();
+    tb.y[n] = at_d.y();
     tb.yaw[n] = yaw;
     tb.kappa[n] = (A * (r.kappa * A + d2) - d1 * (-r.dkappa * d - 2.0 * r.kappa * d1)) / (g * g * g);
     tb.d[n] = d;

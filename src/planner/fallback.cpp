@@ -39,8 +39,9 @@ double stop_points(const ReferencePath* path, double s0, double d0, const EgoPos
       q.s = dist;
       if (path != nullptr) {
         const PathPoint pp = path->at(s0 + dist);
-        q.x = pp.x - d0 * std::sin(pp.yaw);
-        q.y = pp.y + d0 * std::cos(pp.yaw);
+        const Vec2 at_d = pp.offset(d0);
+        q.x = at_d.x();
+        q.y = at_d.y();
         q.yaw = pp.yaw;
         q.kappa = pp.kappa;
       } else {

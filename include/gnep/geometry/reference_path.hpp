@@ -12,6 +12,8 @@ struct PathPoint {
   double yaw = 0.0;         // heading [rad], continuous (unwrapped) along the path
   double kappa = 0.0;       // curvature [1/m], > 0 turning left
   double dkappa = 0.0;      // d kappa / ds [1/m^2]
+  // The world position at lateral offset d [m] (> 0 left) from this point: the one Frenet -> world.
+  Vec2 offset(double d) const noexcept { return Vec2(x - d * std::sin(yaw), y + d * std::cos(yaw)); }
 };
 
 // Arc-length table with constant spacing ds; queries are O(1) and never allocate. Beyond either
