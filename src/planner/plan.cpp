@@ -133,6 +133,130 @@ void candidate_hypotheses(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w
 
 }  // namespace planner_detail
 
+namespace planner_detail {
+namespace {
+
+// Ego alone (no road user to play): its own optimum in the one-agent game.
+void plan_alone(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap,
+                const AgentState& ego, PlanResult* r) noexcept {
+  const GameRef g{&m.solo, &w.solo};
+  r->state_error = g.set_states(&ego, 1);
+  if (r->state_error != Errc::kOk) {
+    fail(m, w, nullptr, snap.time, snap.ego, true, PlanReason::kModelRefused, r);
+    return;
+  }
+  int k = -1;
+  for (int q = 0; q < g.num_strategies(0); ++q)
+    if (g.unary_feasible(0, q) && (k < 0 || g.unary_cost(0, q) < g.unary_cost(0, k))) k = q;
+  if (k < 0) {
+    fail(m, w, &g, snap.time, snap.ego, true, PlanReason::kNoEgoStrategy, r);
+    return;
+  }
+  w.have_warm = false;
+  write_trajectory(g, 0, k, -1, -1, &r->ego);
+  r->ego_strategy = k;
+  r->status = PlanStatus::kEgoAlone;
+  r->safety_gap = 1e300;
+  publish(w, snap.time, r);
+}
+
+// Every pair collides in the model: the widest gap to the constant-speed hypothesis rather than a
+// brake (braking inside the zone is what the human hits). False if Ego has no strategy at all.
+bool evade(const PlannerModel::Impl& m, const GameRef& g, double opp_v, int* k_ego, int* k_opp) noexcept {
+  const int k_cv = constant_speed_strategy(g, opp_v);
+  double widest = -1e300;
+  int best = -1;
+  for (int k = 0; k < g.num_strategies(0); ++k) {
+    if (!g.unary_feasible(0, k)) continue;
+    const double gap = pair_gap(g, k, k_cv, m.check_steps);
+    if (gap > widest) {
+      widest = gap;
+      best = k;
+    }
+  }
+  if (best < 0) return false;
+  *k_ego = best;
+  *k_opp = k_cv;
+  return true;
+}
+
+// (3) The solve, warm-started from the last equilibrium against the same road user and route;
+// an evasion where every pair collides. False (and the fallback done) when there is no profile.
+bool solve_game(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const GameRef& g,
+                const Candidate& cand, const WorldObject& opp, std::uint64_t seed, Clock::time_point deadline,
+                int* k_ego, int* k_opp, PlanStatus* status, PlanResult* r) noexcept {
+  SolveRequest req;
+  req.seed = seed;
+  req.deadline = deadline;
+  const bool warm = w.have_warm && w.warm_id == opp.id && w.warm_route == cand.route &&
+                    m.spec.solver.kind != SolverKind::kExhaustive;
+  req.warm_start = warm ? &w.warm : nullptr;
+  const SolveResult s = w.solver->solve(*g.model, *g.data, req);
+  r->solved = true;
+  r->solve_status = s.status;
+  r->j_exact = s.j_exact;
+  r->evaluations = s.evaluations;
+  bool ok = s.status == SolveStatus::kCertified || s.status == SolveStatus::kApproximate ||
+            (s.status == SolveStatus::kDeadline && std::isfinite(s.j_exact));
+  *k_ego = ok ? s.profile[0] : -1;
+  *k_opp = ok ? s.profile[1] : -1;
+  *status = PlanStatus::kEquilibrium;
+  if (!ok && s.status == SolveStatus::kInfeasible && interaction_infeasible(g) && evade(m, g, opp.v, k_ego, k_opp)) {
+    ok = true;
+    *status = PlanStatus::kEvade;
+  }
+  if (!ok) {
+    const PlanReason why = s.status == SolveStatus::kDeadline ? PlanReason::kDeadline : PlanReason::kNoFeasibleProfile;
+    // A model failure (an agent has no strategy within its limits) or a deadline miss: the last
+    // plan was checked a cycle ago. Every pair colliding (no evade found): no reuse.
+    fail(m, w, &g, snap.time, snap.ego, why == PlanReason::kDeadline || !interaction_infeasible(g), why, r);
+  }
+  return ok;
+}
+
+// (6) The output: Ego's checked strategy and the opponent's prediction, kept as the warm start.
+void output(PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const GameRef& g, const Candidate& cand,
+            const WorldObject& opp, int k_ego, int k_checked, int k_opp, PlanStatus status, PlanResult* r) noexcept {
+  if (k_checked != k_ego && status == PlanStatus::kEquilibrium) status = PlanStatus::kChecked;
+  w.warm = Profile{};
+  w.warm[0] = k_checked;
+  w.warm[1] = k_opp;
+  w.have_warm = true;
+  w.warm_id = opp.id;
+  w.warm_route = cand.route;
+  r->status = status;
+  r->ego_strategy = k_checked;
+  r->opponent_strategy = k_opp;
+  r->checked = k_checked != k_ego;
+  write_trajectory(g, 0, k_checked, -1, -1, &r->ego);
+  if (!r->predictions.empty()) write_trajectory(g, 1, k_opp, opp.id, cand.route, &r->predictions[0]);
+  publish(w, snap.time, r);
+}
+
+// (2) The game's states: Ego and the played road user on its route; false (fallback done) if the
+// model refuses them.
+bool game_states(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const GameRef& g,
+                 const Candidate& cand, const WorldObject& opp, const AgentState& ego, int gc, PlanResult* r) noexcept {
+  r->opponent_id = opp.id;
+  r->opponent_route = cand.route;
+  const AgentState st[2] = {ego, AgentState{cand.s, cand.d, opp.v, opp.a}};
+  r->state_error = g.set_states(st, 2);
+  if (r->state_error != Errc::kOk) {
+    if (r->num_predictions > 0) {  // slot 0 stays empty: shift the others down
+      for (int q = 1; q < r->num_predictions; ++q) r->predictions[static_cast<std::size_t>(q - 1)] = r->predictions[static_cast<std::size_t>(q)];
+      --r->num_predictions;
+    }
+    fail(m, w, nullptr, snap.time, snap.ego, true, PlanReason::kModelRefused, r);
+    return false;
+  }
+  add_hypotheses(m, w, g, gc, opp, ego.s, ego.v);
+  r->hypotheses = w.num_hypotheses;
+  return true;
+}
+
+}  // namespace
+}  // namespace planner_detail
+
 void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSnapshot& snap, Clock::time_point deadline,
           PlanResult* r) noexcept {
   using namespace planner_detail;
@@ -169,113 +293,25 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   // (2) Game states and hypotheses (the game's candidate last: its game keeps its states).
   if (gc >= 0) r->num_predictions = r->predictions.empty() ? 0 : 1;  // slot 0: the game's opponent
   candidate_hypotheses(m, w, snap, ego, gc, r);
-
-  if (gc < 0) {  // Ego alone: its own optimum.
-    const GameRef g{&m.solo, &w.solo};
-    r->state_error = g.set_states(&ego, 1);
-    if (r->state_error != Errc::kOk) {
-      fail(m, w, nullptr, snap.time, snap.ego, true, PlanReason::kModelRefused, r);
-      return done();
-    }
-    int k = -1;
-    for (int q = 0; q < g.num_strategies(0); ++q)
-      if (g.unary_feasible(0, q) && (k < 0 || g.unary_cost(0, q) < g.unary_cost(0, k))) k = q;
-    if (k < 0) {
-      fail(m, w, &g, snap.time, snap.ego, true, PlanReason::kNoEgoStrategy, r);
-      return done();
-    }
-    w.have_warm = false;
-    write_trajectory(g, 0, k, -1, -1, &r->ego);
-    r->ego_strategy = k;
-    r->status = PlanStatus::kEgoAlone;
-    r->safety_gap = 1e300;
-    publish(w, snap.time, r);
+  if (gc < 0) {
+    plan_alone(m, w, snap, ego, r);
     return done();
   }
-
   const Candidate& cand = w.candidates[static_cast<std::size_t>(gc)];
   const WorldObject& opp = snap.objects[cand.object];
   const GameRef g{&m.duels[static_cast<std::size_t>(cand.route)], &w.duels[static_cast<std::size_t>(cand.route)]};
-  r->opponent_id = opp.id;
-  r->opponent_route = cand.route;
-  const AgentState st[2] = {ego, AgentState{cand.s, cand.d, opp.v, opp.a}};
-  r->state_error = g.set_states(st, 2);
-  if (r->state_error != Errc::kOk) {
-    if (r->num_predictions > 0 && gc >= 0) {  // slot 0 stays empty: shift the others down
-      for (int q = 1; q < r->num_predictions; ++q) r->predictions[static_cast<std::size_t>(q - 1)] = r->predictions[static_cast<std::size_t>(q)];
-      --r->num_predictions;
-    }
-    fail(m, w, nullptr, snap.time, snap.ego, true, PlanReason::kModelRefused, r);
-    return done();
-  }
-  add_hypotheses(m, w, g, gc, opp, ego.s, ego.v);
-  r->hypotheses = w.num_hypotheses;
+  if (!game_states(m, w, snap, g, cand, opp, ego, gc, r)) return done();
 
-  // (3) The solve, warm-started from the last equilibrium against the same road user and route.
-  SolveRequest req;
-  req.seed = seed;
-  req.deadline = deadline;
-  const bool warm = w.have_warm && w.warm_id == opp.id && w.warm_route == cand.route &&
-                    m.spec.solver.kind != SolverKind::kExhaustive;
-  req.warm_start = warm ? &w.warm : nullptr;
-  const SolveResult s = w.solver->solve(*g.model, *g.data, req);
-  r->solved = true;
-  r->solve_status = s.status;
-  r->j_exact = s.j_exact;
-  r->evaluations = s.evaluations;
-  bool ok = s.status == SolveStatus::kCertified || s.status == SolveStatus::kApproximate ||
-            (s.status == SolveStatus::kDeadline && std::isfinite(s.j_exact));
-  int k_ego = ok ? s.profile[0] : -1, k_opp = ok ? s.profile[1] : -1;
+  // (3) The solve, (4) the safety layer, (5) the fallback where either finds nothing, (6) the output.
+  int k_ego = -1, k_opp = -1;
   PlanStatus status = PlanStatus::kEquilibrium;
-  if (!ok && s.status == SolveStatus::kInfeasible && interaction_infeasible(g)) {
-    // Every pair collides in the model: the widest gap to the constant-speed hypothesis rather
-    // than a brake (braking inside the zone is what the human hits).
-    const int k_cv = constant_speed_strategy(g, opp.v);
-    double widest = -1e300;
-    for (int k = 0; k < g.num_strategies(0); ++k) {
-      if (!g.unary_feasible(0, k)) continue;
-      const double gap = pair_gap(g, k, k_cv, m.check_steps);
-      if (gap > widest) {
-        widest = gap;
-        k_ego = k;
-      }
-    }
-    if (k_ego >= 0) {
-      k_opp = k_cv;
-      ok = true;
-      status = PlanStatus::kEvade;
-    }
-  }
-  if (!ok) {
-    const PlanReason why = s.status == SolveStatus::kDeadline ? PlanReason::kDeadline : PlanReason::kNoFeasibleProfile;
-    // A model failure (an agent has no strategy within its limits) or a deadline miss: the last
-    // plan was checked a cycle ago. Every pair colliding (no evade found): no reuse.
-    fail(m, w, &g, snap.time, snap.ego, why == PlanReason::kDeadline || !interaction_infeasible(g), why, r);
-    return done();
-  }
-
-  // (4) The safety layer.
+  if (!solve_game(m, w, snap, g, cand, opp, seed, deadline, &k_ego, &k_opp, &status, r)) return done();
   const int k_checked = safety_check(m, w, g, k_ego, k_opp, ego.s, &r->safety_gap);
   if (k_checked < 0) {
     fail(m, w, &g, snap.time, snap.ego, true, PlanReason::kUnsafe, r);
     return done();
   }
-  if (k_checked != k_ego && status == PlanStatus::kEquilibrium) status = PlanStatus::kChecked;
-
-  // (6) The output.
-  w.warm = Profile{};
-  w.warm[0] = k_checked;
-  w.warm[1] = k_opp;
-  w.have_warm = true;
-  w.warm_id = opp.id;
-  w.warm_route = cand.route;
-  r->status = status;
-  r->ego_strategy = k_checked;
-  r->opponent_strategy = k_opp;
-  r->checked = k_checked != k_ego;
-  write_trajectory(g, 0, k_checked, -1, -1, &r->ego);
-  if (!r->predictions.empty()) write_trajectory(g, 1, k_opp, opp.id, cand.route, &r->predictions[0]);
-  publish(w, snap.time, r);
+  output(w, snap, g, cand, opp, k_ego, k_checked, k_opp, status, r);
   done();
 }
 
