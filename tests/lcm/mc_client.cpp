@@ -109,21 +109,7 @@ class LcmPlanner final : public Planner {
       if (fallback_notes.size() < 20) fallback_notes.push_back(answers_.status.message);
     }
     plan->clear();
-    double s = in.ego_f.s;
-    for (int q = 0; q < t.num_points; ++q) {
-      const gnep_lcm::trajectory_point_t& p = t.points[static_cast<std::size_t>(q)];
-      if (q > 0) s += p.s - t.points[static_cast<std::size_t>(q - 1)].s;
-      const Frenet f = project_local(*path_, p.x, p.y, p.yaw, s);
-      s = std::max(f.s, q > 0 ? plan->s.back() : f.s);
-      plan->t.push_back(p.t);
-      plan->x.push_back(p.x);
-      plan->y.push_back(p.y);
-      plan->yaw.push_back(p.yaw);
-      plan->v.push_back(p.v);
-      plan->a.push_back(p.a);
-      plan->s.push_back(s);
-      plan->d.push_back(f.d);
-    }
+    set_ego_samples(t.points.data(), t.num_points, *path_, in.ego_f.s, plan);
     return r;
   }
 

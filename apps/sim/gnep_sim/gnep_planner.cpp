@@ -60,25 +60,6 @@ std::string status_string(const gnep::PlanResult& r) {
   }
 }
 
-// Ego's trajectory with its arc length and offset on Ego's path (a local projection per point).
-void to_plan(const gnep::PlannedTrajectory& e, const gnep::ReferencePath& path, double s0, Plan* plan) {
-  double s = s0;
-  for (int q = 0; q < e.num_points; ++q) {
-    const gnep::TrajectoryPoint& p = e.points[static_cast<std::size_t>(q)];
-    if (q > 0) s += p.s - e.points[static_cast<std::size_t>(q - 1)].s;  // a guess, refined by the projection
-    const Frenet f = project_local(path, p.x, p.y, p.yaw, s);
-    s = std::max(f.s, q > 0 ? plan->s.back() : f.s);
-    plan->t.push_back(p.t);
-    plan->x.push_back(p.x);
-    plan->y.push_back(p.y);
-    plan->yaw.push_back(p.yaw);
-    plan->v.push_back(p.v);
-    plan->a.push_back(p.a);
-    plan->s.push_back(s);
-    plan->d.push_back(f.d);
-  }
-}
-
 }  // namespace
 
 PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
@@ -96,7 +77,8 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
   r.ego_strategy = result_.ego_strategy;
   r.opp_strategy = result_.opponent_strategy;
   plan->clear();
-  if (result_.has_ego_plan) to_plan(result_.ego, model_->ego_path(), result_.ego_s, plan);
+  if (result_.has_ego_plan)
+    set_ego_samples(result_.ego.points.data(), result_.ego.num_points, model_->ego_path(), result_.ego_s, plan);
   if (result_.num_predictions > 0) {
     const gnep::PlannedTrajectory& o = result_.predictions[0];
     for (int q = 0; q < o.num_points; ++q) {

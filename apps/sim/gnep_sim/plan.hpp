@@ -8,6 +8,7 @@
 #include "gnep_sim/human_driver.hpp"
 #include "gnep_sim/kinematic_car.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -24,6 +25,29 @@ struct Plan {
   int size() const noexcept { return static_cast<int>(t.size()); }
   void clear() noexcept;
 };
+
+// Sets Ego's samples of `plan` from a world-frame trajectory: points with t, x, y, yaw, v, a and
+// driven distance s (gnep::TrajectoryPoint, or the LCM message's point), each point's arc length
+// and offset on `path` from a local projection near the previous one, starting near s0 [m]; arc
+// length never decreases.
+template <class Point>
+void set_ego_samples(const Point* points, int n, const gnep::ReferencePath& path, double s0, Plan* plan) {
+  double s = s0;
+  for (int q = 0; q < n; ++q) {
+    const Point& p = points[q];
+    if (q > 0) s += p.s - points[q - 1].s;  // a guess, refined by the projection
+    const Frenet f = project_local(path, p.x, p.y, p.yaw, s);
+    s = std::max(f.s, q > 0 ? plan->s.back() : f.s);
+    plan->t.push_back(p.t);
+    plan->x.push_back(p.x);
+    plan->y.push_back(p.y);
+    plan->yaw.push_back(p.yaw);
+    plan->v.push_back(p.v);
+    plan->a.push_back(p.a);
+    plan->s.push_back(s);
+    plan->d.push_back(f.d);
+  }
+}
 
 // Everything a planner may look at in one cycle (Opp as the sensors see it, now).
 struct PlannerInput {
