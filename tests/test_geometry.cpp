@@ -157,6 +157,81 @@ TEST_CASE("reference paths are continuous in position, heading and curvature", "
   }
 }
 
+TEST_CASE("turns: continuous curvature, bounded curvature rate, ending on the exit lane's centre line",
+          "[geometry][paths]") {
+  for (int layout = 0; layout < 2; ++layout) {
+    IntersectionSpec spec;
+    if (layout == 1) {  // skewed, wider lanes, a tighter curvature-rate bound
+      spec.arms = {{{0.2}, {1.9}, {3.3}, {4.9}}};
+      spec.lane_width = 3.5;
+      spec.turn_curvature_rate = 0.03;
+    }
+    auto x = Intersection::create(spec);
+    REQUIRE(x.ok());
+    for (int arm = 0; arm < 4; ++arm)
+      for (Manoeuvre m : {Manoeuvre::kLeft, Manoeuvre::kStraight, Manoeuvre::kRight}) {
+        auto p = x->reference_path({arm, m});
+        REQUIRE(p.ok());
+        const ReferencePath& path = p.value();
+        CAPTURE(layout, arm, to_string(m));
+        const double ds = spec.path_ds;
+        double max_rate = 0.0, max_jump = 0.0, max_kappa = 0.0;
+        for (double s = ds; s <= path.length(); s += ds) {
+          const double k0 = path.at(s - ds).kappa, k1 = path.at(s).kappa;
+          max_jump = std::max(max_jump, std::fabs(k1 - k0));
+          max_rate = std::max(max_rate, std::fabs(path.at(s).dkappa));
+          max_kappa = std::max(max_kappa, std::fabs(k1));
+        }
+        if (m == Manoeuvre::kStraight) {
+          CHECK(max_kappa < 0.02);  // the track's straight on is a line or a gentle S
+          continue;
+        }
+        // Continuous: the curvature moves by no more than the rate bound over one sample.
+        CHECK(max_jump <= max_rate * ds + 1e-6);
+        if (layout == 0) {
+          // The default map: every turn keeps the bound; the radii come from the lane geometry:
+          // a right turn concentric with the curb fillet (radius 1.5 lane widths), a left turn
+          // through the intersection's centre, within the Zoe's steering (radius >= 3.87 m).
+          CHECK(max_rate <= spec.turn_curvature_rate + 1e-6);
+          if (m == Manoeuvre::kRight) CHECK(1.0 / max_kappa == Approx(1.5 * spec.lane_width).margin(0.05));
+          double centre = 1e9;
+          for (double s = 0.0; s <= path.length(); s += ds) centre = std::min(centre, Vec2(path.at(s).x, path.at(s).y).norm());
+          if (m == Manoeuvre::kLeft) CHECK(centre < 0.05);
+          CHECK(max_kappa < std::tan(0.59) / 2.59);
+        } else {
+          CHECK(max_rate <= 0.12);
+          CHECK(max_kappa < 0.35);
+        }
+        // The turn sweeps the heading change between the arms and ends on the exit lane's centre
+        // line, parallel to it.
+        const ArmSpec& out = spec.arms[x->exit_arm({arm, m})];
+        const Vec2 ub(std::cos(out.heading), std::sin(out.heading)), nb(-ub.y(), ub.x());
+        for (double s : {path.turn_end_s, path.turn_end_s + 5.0, path.length()}) {
+          const PathPoint q = path.at(s);
+          CHECK(Vec2(q.x, q.y).dot(nb) == Approx(-0.5 * spec.lane_width).margin(2e-3));
+          CHECK(std::fabs(wrap_angle(q.yaw - out.heading)) < 1e-3);
+          CHECK(std::fabs(q.kappa) <= max_rate * ds + 1e-9);  // the table's last sample of the ramp
+        }
+        const ArmSpec& in = spec.arms[arm];
+        const Vec2 ua(std::cos(in.heading), std::sin(in.heading)), na(-ua.y(), ua.x());
+        const PathPoint q0 = path.at(path.turn_begin_s);
+        CHECK(Vec2(q0.x, q0.y).dot(na) == Approx(0.5 * spec.lane_width).margin(1e-6));
+        // The lateral-offset strategies keep the curvature continuous: the curvature of the
+        // curve at constant offset d, kappa / (1 - kappa d), moves at most at the rate scaled by
+        // 1 / (1 - |kappa| |d|)^2 over the samples.
+        for (double d : {-0.6, 0.6}) {
+          double jump = 0.0;
+          for (double s = path.turn_begin_s; s <= path.turn_end_s + ds; s += ds) {
+            const double k0 = path.at(s - ds).kappa, k1 = path.at(s).kappa;
+            jump = std::max(jump, std::fabs(k1 / (1.0 - k1 * d) - k0 / (1.0 - k0 * d)));
+          }
+          const double amp = 1.0 / ((1.0 - max_kappa * 0.6) * (1.0 - max_kappa * 0.6));
+          CHECK(jump <= amp * max_rate * ds + 1e-6);
+        }
+      }
+  }
+}
+
 TEST_CASE("point(s, d): Frenet -> world, inverse of project, perpendicular, left positive", "[geometry][paths]") {
   auto x = Intersection::create(IntersectionSpec{});
   REQUIRE(x.ok());

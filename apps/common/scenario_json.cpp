@@ -26,6 +26,8 @@ void parse_limits(const json& j, const std::string& path, VehicleLimits* l, Erro
   f.number("a_lat_max", &l->a_lat_max);
   f.number("j_lon_max", &l->j_lon_max);
   f.number("j_lat_max", &l->j_lat_max);
+  f.number("steer_max", &l->steer_max);
+  f.number("steer_rate_max", &l->steer_rate_max);
   f.finish();
 }
 
@@ -158,6 +160,7 @@ void parse_intersection(const json& j, const std::string& path, IntersectionSpec
   Fields fi(j, path, err);
   fi.number("lane_width", &spec->lane_width);
   fi.number("path_ds", &spec->path_ds);
+  fi.number("turn_curvature_rate", &spec->turn_curvature_rate);
   if (const json* arms = fi.get("arms"); arms != nullptr && fi.ok()) {
     if (!arms->is_array() || arms->size() != 4) {
       fi.fail(fi.at("arms"), "expected an array of 4 arms");
@@ -180,6 +183,7 @@ json intersection_to_json(const IntersectionSpec& spec) {
   json j;
   j["lane_width"] = spec.lane_width;
   j["path_ds"] = spec.path_ds;
+  j["turn_curvature_rate"] = spec.turn_curvature_rate;
   for (const ArmSpec& a : spec.arms)
     j["arms"].push_back({{"heading_deg", a.heading / kDeg}, {"length", a.length}, {"turn_start", a.turn_start}});
   return j;
@@ -256,7 +260,8 @@ json scenario_to_json(const ScenarioSpec& sc) {
     const VehicleLimits& l = a.vehicle.limits;
     j["vehicle"] = {{"length", a.vehicle.length}, {"width", a.vehicle.width}, {"wheelbase", a.vehicle.wheelbase},
                     {"limits", {{"v_max", l.v_max}, {"a_max", l.a_max}, {"d_max", l.d_max}, {"a_lat_max", l.a_lat_max},
-                                {"j_lon_max", l.j_lon_max}, {"j_lat_max", l.j_lat_max}}}};
+                                {"j_lon_max", l.j_lon_max}, {"j_lat_max", l.j_lat_max},
+                                {"steer_max", l.steer_max}, {"steer_rate_max", l.steer_rate_max}}}};
     j["zone"] = {{"long_margin", a.zone.long_margin}, {"lat_margin", a.zone.lat_margin},
                  {"long_headway", a.zone.long_headway}, {"lat_headway", a.zone.lat_headway}, {"mu_cut", a.zone.mu_cut}};
     const CostWeights& w = a.weights;

@@ -64,7 +64,7 @@ void describe(const gnep::GameModel& g, const gnep::GameData& data) {
 }
 
 struct Args {
-  std::string scenario = "paper-case1", grid_text = "50", solver_name = "pso", nfg_path, history_path;
+  std::string scenario = "paper-case1", grid_text = "50", solver_name = "pso", nfg_path, history_path, paths_path;
   std::uint64_t seed = 1;
   int threads = 2;
   double deadline_ms = 0.0;
@@ -95,6 +95,9 @@ void add_options(CLI::App& app, Args* a) {
                  "write the convergence profile (iteration, best J_hat, mean J_hat); pso and pso-paper only");
   add_json(app, &a->json_out, "the result as one JSON object");
   app.add_flag("--describe", a->show, "print every strategy with its cost terms");
+  app.add_option("--export-paths", a->paths_path,
+                 "write every manoeuvre's reference path of the scenario's map as CSV (arm, manoeuvre, s [m], x, y "
+                 "[m], yaw [rad], kappa [1/m], dkappa [1/m^2], every 0.1 m) to this file and exit");
   app.add_flag("--dump-scenario", a->dump, "print the scenario as JSON (the format of --scenario FILE) and exit");
 }
 
@@ -240,6 +243,33 @@ int exit_code_of(gnep::SolveStatus status) {
   return kExitOk;
 }
 
+// Every manoeuvre's reference path of the map, sampled every 0.1 m, as CSV.
+bool export_paths(const gnep::IntersectionSpec& map, const std::string& path, std::string* error) {
+  auto x = gnep::Intersection::create(map);
+  if (!x) {
+    *error = x.error().message;
+    return false;
+  }
+  std::ostringstream o;
+  o << "arm,manoeuvre,s,x,y,yaw,kappa,dkappa\n";
+  char line[256];
+  for (int arm = 0; arm < 4; ++arm)
+    for (gnep::Manoeuvre m : {gnep::Manoeuvre::kLeft, gnep::Manoeuvre::kStraight, gnep::Manoeuvre::kRight}) {
+      auto p = x->reference_path({arm, m});
+      if (!p) {
+        *error = p.error().message;
+        return false;
+      }
+      for (int i = 0; i * 0.1 <= p->length(); ++i) {
+        const gnep::PathPoint q = p->at(i * 0.1);
+        std::snprintf(line, sizeof line, "%d,%s,%.2f,%.4f,%.4f,%.6f,%.6f,%.6f\n", arm, gnep::to_string(m), i * 0.1, q.x,
+                      q.y, q.yaw, q.kappa, q.dkappa);
+        o << line;
+      }
+    }
+  return write_text_file(path, o.str(), error);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -254,6 +284,10 @@ int main(int argc, char** argv) {
   const std::string where = is_builtin(a.scenario) ? "" : a.scenario + ": ";
   if (a.dump) {
     std::cout << gnep::io::scenario_to_json(spec.value()).dump(2) << "\n";
+    return kExitOk;
+  }
+  if (!a.paths_path.empty()) {
+    if (!export_paths(spec->intersection, a.paths_path, &error)) return fail(app, kExitIo, error);
     return kExitOk;
   }
   gnep::SolverKind kind = gnep::SolverKind::kPso;

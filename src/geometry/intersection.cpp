@@ -50,6 +50,85 @@ double max_abs_kappa(const TurnCurve& q) {
   return m;
 }
 
+// A clothoid-arc-clothoid turn in its own frame (start at the origin, heading 0): the signed
+// curvature ramps linearly from 0 to kappa over lc [m], stays at kappa over la [m] and ramps back
+// to 0 over lc. Curvature is continuous and |dkappa/ds| = |kappa| / lc everywhere on the ramps.
+struct ClothoidTurn {
+  double kappa = 0.0, lc = 0.0, la = 0.0;
+  double length() const { return 2.0 * lc + la; }
+  double curvature(double s) const {
+    if (s <= 0.0 || s >= length()) return 0.0;
+    if (s < lc) return kappa * s / lc;
+    if (s <= lc + la) return kappa;
+    return kappa * (length() - s) / lc;
+  }
+  double dcurvature(double s) const {
+    if (s <= 0.0 || s >= length()) return 0.0;
+    if (s < lc) return kappa / lc;
+    if (s <= lc + la) return 0.0;
+    return -kappa / lc;
+  }
+  double heading(double s) const {  // integral of the curvature [rad]
+    s = std::clamp(s, 0.0, length());
+    if (s < lc) return 0.5 * kappa * s * s / lc;
+    if (s <= lc + la) return kappa * (0.5 * lc + (s - lc));
+    const double r = length() - s;
+    return kappa * (lc + la) - 0.5 * kappa * r * r / lc;
+  }
+};
+
+// The turn from the incoming lane centre line (direction yaw_in) to the outgoing one (direction
+// yaw_out), symmetric about the two lines' intersection I (`corner`), with arc radius r_arc [m]:
+// its clothoids are at least half the sweep and long enough that |dkappa/ds| <= rate_max where
+// the sweep allows. `apex`: the distance from I to the turn's midpoint [m].
+struct TurnPlacement {
+  ClothoidTurn turn;
+  Vec2 start{0.0, 0.0};  // world position of the clothoid's start [m]
+  double apex = 0.0;
+};
+
+TurnPlacement place_turn(const Vec2& corner, double yaw_in, double yaw_out, double r_arc, double rate_max) {
+  const double theta = wrap_angle(yaw_out - yaw_in);
+  ClothoidTurn t;
+  const double kappa = 1.0 / r_arc, sweep = std::fabs(theta) * r_arc;  // arc length of a pure arc [m]
+  t.lc = std::min(sweep, kappa / rate_max);
+  t.la = sweep - t.lc;
+  t.kappa = theta > 0.0 ? kappa : -kappa;
+  // Midpoint and end of the turn in its own frame (Simpson), then the tangent length back to I.
+  constexpr int kSteps = 2000;
+  const double h = t.length() / kSteps;
+  Vec2 e(0.0, 0.0), mid(0.0, 0.0);
+  for (int i = 0; i < kSteps; ++i) {
+    const double a = i * h, m = a + 0.5 * h, b = a + h;
+    e += (h / 6.0) * (unit(t.heading(a)) + 4.0 * unit(t.heading(m)) + unit(t.heading(b)));
+    if (i + 1 == kSteps / 2) mid = e;
+  }
+  // I on the start's tangent line (the local x axis): e - (e.y / sin theta) (cos theta, sin theta).
+  const double tangent_in = e.x() - e.y() * std::cos(theta) / std::sin(theta);
+  TurnPlacement p;
+  p.turn = t;
+  p.start = corner - tangent_in * unit(yaw_in);
+  p.apex = (mid - Vec2(tangent_in, 0.0)).norm();
+  return p;
+}
+
+// The left turn whose midpoint is as far from the corner I as the intersection's centre (on a
+// right-angled crossing: through the centre, where the opposite left turn crosses it): bisection
+// on the arc radius (the midpoint moves away from I as the radius grows).
+TurnPlacement place_turn_at_apex(const Vec2& corner, double yaw_in, double yaw_out, double apex, double rate_max) {
+  double lo = 0.5, hi = 200.0;
+  for (int it = 0; it < 50; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (place_turn(corner, yaw_in, yaw_out, mid, rate_max).apex < apex ? lo : hi) = mid;
+  }
+  return place_turn(corner, yaw_in, yaw_out, 0.5 * (lo + hi), rate_max);
+}
+
+// Intersection of the lines a + t u and b + s w (not parallel).
+Vec2 line_intersection(const Vec2& a, const Vec2& u, const Vec2& b, const Vec2& w) {
+  return a + (cross(b - a, w) / cross(u, w)) * u;
+}
+
 double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 ab = b - a;
   const double l2 = ab.squaredNorm();
@@ -75,6 +154,8 @@ Expected<Intersection> Intersection::create(const IntersectionSpec& spec) {
   if (w > 10.0) return make_error(Errc::kOutOfRange, "intersection.lane_width: must be <= 10 m");
   if (!all_finite(spec.path_ds) || spec.path_ds <= 0.0 || spec.path_ds > 1.0)
     return make_error(Errc::kOutOfRange, "intersection.path_ds: must be in (0, 1] m");
+  if (!all_finite(spec.turn_curvature_rate) || spec.turn_curvature_rate <= 0.0 || spec.turn_curvature_rate > 10.0)
+    return make_error(Errc::kOutOfRange, "intersection.turn_curvature_rate: must be in (0, 10] 1/m^2");
   Intersection x;
   x.spec_ = spec;
   for (int k = 0; k < 4; ++k) {
@@ -172,16 +253,6 @@ Expected<ReferencePath> Intersection::reference_path(const Route& route) const {
   const Vec2 p0 = ra * ua + 0.5 * w * na;
   const Vec2 p1 = rb * ub - 0.5 * w * nb;             // outgoing lane: right of ub is -nb
   const Vec2 end = b.length * ub - 0.5 * w * nb;
-  // Tangent scale chosen to minimise the peak curvature of the turn.
-  const double chord = (p1 - p0).norm();
-  TurnCurve best_q{p0, -ua * chord, p1, ub * chord};
-  double best_k = 1e300;
-  for (int i = 0; i <= 30; ++i) {
-    const double scale = 0.5 + 0.04 * i;
-    const TurnCurve q{p0, -ua * (scale * chord), p1, ub * (scale * chord)};
-    const double k = max_abs_kappa(q);
-    if (k < best_k) { best_k = k; best_q = q; }
-  }
   std::vector<double> s;
   std::vector<PathPoint> pts;
   const double yaw_in = a.heading + kPi;
@@ -193,25 +264,73 @@ Expected<ReferencePath> Intersection::reference_path(const Route& route) const {
     }
     pts.push_back({p.x(), p.y(), yaw, kappa, 0.0});
   };
-  const double l_in = (p0 - start).norm();
-  const int n_in = std::max(2, static_cast<int>(l_in / 0.05));
-  for (int i = 0; i < n_in; ++i) push(start + (p0 - start) * (static_cast<double>(i) / n_in), yaw_in, 0.0);
-  ReferencePath path;
-  const double turn_begin = l_in;
-  constexpr int kTurn = 4000;
-  double yaw_prev = yaw_in;
-  for (int i = 0; i <= kTurn; ++i) {
-    const double u = static_cast<double>(i) / kTurn;
-    const Vec2 d = best_q.d1(u);
-    double yaw = std::atan2(d.y(), d.x());
-    yaw = yaw_prev + wrap_angle(yaw - yaw_prev);
-    yaw_prev = yaw;
-    push(best_q.pos(u), yaw, best_q.kappa(u));
+  auto push_line = [&](const Vec2& from, const Vec2& until, double yaw, bool first) {
+    const int n = std::max(2, static_cast<int>((until - from).norm() / 0.05));
+    for (int i = first ? 0 : 1; i <= n; ++i) push(from + (until - from) * (static_cast<double>(i) / n), yaw, 0.0);
+  };
+  const double theta = wrap_angle(b.heading - yaw_in);
+  double turn_begin = 0.0, turn_end = 0.0;
+  if (route.manoeuvre != Manoeuvre::kStraight && std::fabs(theta) > 10.0 * kPi / 180.0) {
+    // Clothoid-arc-clothoid about the lane centre lines' intersection I (see place_turn). A right
+    // turn: the arc radius of the circular arc tangent to both centre lines from where both arms'
+    // turns may start (turn_start); concentric with the curb fillet on the default map. A left
+    // turn: through the intersection's centre (at its distance from I), as the paper's track.
+    const Vec2 corner = line_intersection(p0, -ua, p1, ub);
+    const double room = std::min((corner - p0).dot(-ua), (p1 - corner).dot(ub));
+    const double r_arc = room / std::tan(0.5 * std::fabs(theta));
+    if (!(r_arc > 0.5)) return make_error(Errc::kOutOfRange, "intersection.arms: turn_start too small for a turn");
+    const TurnPlacement placed =
+        route.manoeuvre == Manoeuvre::kRight
+            ? place_turn(corner, yaw_in, b.heading, r_arc, spec_.turn_curvature_rate)
+            : place_turn_at_apex(corner, yaw_in, b.heading, corner.norm(), spec_.turn_curvature_rate);
+    const ClothoidTurn& t = placed.turn;
+    const Vec2 c0 = placed.start;
+    if ((c0 - start).dot(-ua) < 1.0) return make_error(Errc::kOutOfRange, "intersection.arms: arm too short for its turn");
+    push_line(start, c0, yaw_in, true);
+    turn_begin = s.back();
+    constexpr double kStep = 0.005;  // [m]
+    const int n = std::max(8, static_cast<int>(std::ceil(t.length() / kStep)));
+    const double h = t.length() / n;
+    Vec2 q = c0;
+    for (int i = 1; i <= n; ++i) {  // Simpson along the turn's heading
+      const double s0 = (i - 1) * h, sm = s0 + 0.5 * h, s1 = s0 + h;
+      q += (h / 6.0) * (unit(yaw_in + t.heading(s0)) + 4.0 * unit(yaw_in + t.heading(sm)) + unit(yaw_in + t.heading(s1)));
+      push(q, yaw_in + t.heading(s1), t.curvature(s1));
+    }
+    turn_end = s.back();
+    const double yaw_out = yaw_in + t.heading(t.length());
+    // The turn ends on the outgoing centre line (by symmetry about the corner).
+    if ((end - q).dot(ub) < 1.0) return make_error(Errc::kOutOfRange, "intersection.arms: arm too short for its turn");
+    push_line(q, end, yaw_out, false);
+  } else {
+    // Straight on (or nearly): a septic Hermite curve, tangent scale minimising the peak curvature.
+    const double chord = (p1 - p0).norm();
+    TurnCurve best_q{p0, -ua * chord, p1, ub * chord};
+    double best_k = 1e300;
+    for (int i = 0; i <= 30; ++i) {
+      const double scale = 0.5 + 0.04 * i;
+      const TurnCurve q{p0, -ua * (scale * chord), p1, ub * (scale * chord)};
+      const double k = max_abs_kappa(q);
+      if (k < best_k) { best_k = k; best_q = q; }
+    }
+    const double l_in = (p0 - start).norm();
+    const int n_in = std::max(2, static_cast<int>(l_in / 0.05));
+    for (int i = 0; i < n_in; ++i) push(start + (p0 - start) * (static_cast<double>(i) / n_in), yaw_in, 0.0);
+    turn_begin = l_in;
+    constexpr int kTurn = 4000;
+    double yaw_prev = yaw_in;
+    for (int i = 0; i <= kTurn; ++i) {
+      const double u = static_cast<double>(i) / kTurn;
+      const Vec2 d = best_q.d1(u);
+      double yaw = std::atan2(d.y(), d.x());
+      yaw = yaw_prev + wrap_angle(yaw - yaw_prev);
+      yaw_prev = yaw;
+      push(best_q.pos(u), yaw, best_q.kappa(u));
+    }
+    turn_end = s.back();
+    push_line(p1, end, yaw_prev, false);
   }
-  const double turn_end = s.back();
-  const double l_out = (end - p1).norm();
-  const int n_out = std::max(2, static_cast<int>(l_out / 0.05));
-  for (int i = 1; i <= n_out; ++i) push(p1 + (end - p1) * (static_cast<double>(i) / n_out), yaw_prev, 0.0);
+  ReferencePath path;
   path = ReferencePath::from_samples(s, pts, spec_.path_ds);
   path.turn_begin_s = turn_begin;
   path.turn_end_s = turn_end;

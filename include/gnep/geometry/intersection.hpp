@@ -21,6 +21,9 @@ struct IntersectionSpec {
   // Arms in counter-clockwise order. Default: the paper's track, arms to NE, NW, SW, SE.
   std::array<ArmSpec, 4> arms{{{0.7853981633974483}, {2.356194490192345}, {3.9269908169872414}, {5.497787143782138}}};
   double path_ds = 0.05;  // spacing of the reference paths' arc-length tables [m]
+  // Left and right turns: the bound on |dkappa/ds| their clothoids keep where the turn is long
+  // enough [1/m^2] (0.04: the Zoe's steering rate stays below 0.2 rad/s at 3.5 m/s).
+  double turn_curvature_rate = 0.04;
 };
 
 enum class Manoeuvre : std::uint8_t { kLeft = 0, kStraight = 1, kRight = 2 };
@@ -49,8 +52,15 @@ class Intersection {
   double lane_width() const noexcept { return spec_.lane_width; }
 
   // Arm a route leaves on, and its reference path (approach, turn, exit), with the path's
-  // landmarks (turn begin/end, centre) set. The turn is a septic Hermite curve: curvature and its
-  // slope are continuous, and zero at both joins.
+  // landmarks (turn begin/end, centre) set. A left or right turn is clothoid-arc-clothoid,
+  // symmetric about the lane centre lines' intersection I, each clothoid long enough for
+  // |dkappa/ds| <= turn_curvature_rate where the sweep allows: curvature continuous, its rate
+  // bounded and piecewise constant. Its radius from the lane geometry: a right turn's arc is the
+  // circular arc tangent to both centre lines from where both arms' turns may start (turn_start;
+  // concentric with the curb fillet, 4.7 m on the default map); a left turn passes as far from I
+  // as the intersection's centre (through the centre on a right-angled crossing, where the
+  // opposite left turn crosses it: 4.2 m on the default map). Straight on: a septic Hermite curve
+  // (curvature and its slope continuous, zero at both joins).
   int exit_arm(const Route& route) const noexcept;
   Expected<ReferencePath> reference_path(const Route& route) const;
 
