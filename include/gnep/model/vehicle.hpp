@@ -14,6 +14,12 @@ struct VehicleLimits {
   double a_lat_max = 3.0;   // lateral acceleration [m/s^2]
   double j_lon_max = 2.5;   // longitudinal jerk [m/s^3] (soft: penalised above it)
   double j_lat_max = 2.5;   // lateral jerk [m/s^3] (soft)
+  // Steering of a kinematic single-track model, kappa = tan(delta) / wheelbase (what a published
+  // plan must respect, gnep/planner/drivability.hpp). steer_max: the Zoe's kerb-to-kerb turning
+  // circle 10.6 m at the outer front wheel (track 1.51 m) puts the rear axle's centre on a 3.87 m
+  // radius: delta = atan(2.59 / 3.87) = 0.59 rad.
+  double steer_max = 0.59;      // road-wheel angle [rad]
+  double steer_rate_max = 0.4;  // road-wheel angle rate [rad/s]
 };
 
 struct Vehicle {
