@@ -11,6 +11,7 @@ set(gnep_sources
   model/strategy.cpp
   model/table_game.cpp
   model/trajectory.cpp
+  planner/drivability.cpp
   planner/fallback.cpp
   planner/matching.cpp
   planner/model.cpp

@@ -191,12 +191,13 @@ TEST_CASE("turns: continuous curvature, bounded curvature rate, ending on the ex
         if (layout == 0) {
           // The default map: every turn keeps the bound; the radii come from the lane geometry:
           // a right turn concentric with the curb fillet (radius 1.5 lane widths), a left turn
-          // through the intersection's centre, within the Zoe's steering (radius >= 3.87 m).
+          // left_turn_past_centre beyond the intersection's centre, within the Zoe's steering
+          // (radius >= 3.87 m).
           CHECK(max_rate <= spec.turn_curvature_rate + 1e-6);
           if (m == Manoeuvre::kRight) CHECK(1.0 / max_kappa == Approx(1.5 * spec.lane_width).margin(0.05));
           double centre = 1e9;
           for (double s = 0.0; s <= path.length(); s += ds) centre = std::min(centre, Vec2(path.at(s).x, path.at(s).y).norm());
-          if (m == Manoeuvre::kLeft) CHECK(centre < 0.05);
+          if (m == Manoeuvre::kLeft) CHECK(centre == Approx(spec.left_turn_past_centre).margin(0.02));
           CHECK(max_kappa < std::tan(0.59) / 2.59);
         } else {
           CHECK(max_rate <= 0.12);

@@ -161,6 +161,7 @@ void parse_intersection(const json& j, const std::string& path, IntersectionSpec
   fi.number("lane_width", &spec->lane_width);
   fi.number("path_ds", &spec->path_ds);
   fi.number("turn_curvature_rate", &spec->turn_curvature_rate);
+  fi.number("left_turn_past_centre", &spec->left_turn_past_centre);
   if (const json* arms = fi.get("arms"); arms != nullptr && fi.ok()) {
     if (!arms->is_array() || arms->size() != 4) {
       fi.fail(fi.at("arms"), "expected an array of 4 arms");
@@ -184,6 +185,7 @@ json intersection_to_json(const IntersectionSpec& spec) {
   j["lane_width"] = spec.lane_width;
   j["path_ds"] = spec.path_ds;
   j["turn_curvature_rate"] = spec.turn_curvature_rate;
+  j["left_turn_past_centre"] = spec.left_turn_past_centre;
   for (const ArmSpec& a : spec.arms)
     j["arms"].push_back({{"heading_deg", a.heading / kDeg}, {"length", a.length}, {"turn_start", a.turn_start}});
   return j;

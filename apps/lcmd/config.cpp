@@ -60,6 +60,14 @@ nlohmann::json to_json(const DaemonConfig& c) {
       {"stop-jerk", c.stop.jerk},
       {"match-lateral", c.planner.match.max_lateral},
       {"max-ttc", c.planner.match.max_ttc},
+      {"wheelbase", c.planner.ego_vehicle.wheelbase},
+      {"a-max", c.planner.ego_vehicle.limits.a_max},
+      {"d-max", c.planner.ego_vehicle.limits.d_max},
+      {"a-lat-max", c.planner.ego_vehicle.limits.a_lat_max},
+      {"j-lon-max", c.planner.ego_vehicle.limits.j_lon_max},
+      {"j-lat-max", c.planner.ego_vehicle.limits.j_lat_max},
+      {"steer-max", c.planner.ego_vehicle.limits.steer_max},
+      {"steer-rate-max", c.planner.ego_vehicle.limits.steer_rate_max},
   };
 }
 
@@ -135,6 +143,22 @@ void add_options(CLI::App& app, DaemonConfig& out) {
   app.add_option("--stop-decel", out.stop.decel, "fallback stop deceleration [m/s^2]")
       ->capture_default_str()
       ->check(cli::real_in(0.1, 20.0));
+  // The ego's limits: every published plan respects them (gnep/planner/drivability.hpp).
+  VehicleLimits& lim = out.planner.ego_vehicle.limits;
+  app.add_option("--wheelbase", out.planner.ego_vehicle.wheelbase, "ego wheelbase (single-track model) [m]")
+      ->capture_default_str()->check(cli::real_in(0.5, 10.0));
+  app.add_option("--a-max", lim.a_max, "ego max acceleration [m/s^2]")->capture_default_str()->check(cli::real_in(0.1, 20.0));
+  app.add_option("--d-max", lim.d_max, "ego max deceleration [m/s^2]")->capture_default_str()->check(cli::real_in(0.1, 20.0));
+  app.add_option("--a-lat-max", lim.a_lat_max, "ego max lateral acceleration [m/s^2]")
+      ->capture_default_str()->check(cli::real_in(0.1, 20.0));
+  app.add_option("--j-lon-max", lim.j_lon_max, "ego max longitudinal jerk [m/s^3]")
+      ->capture_default_str()->check(cli::real_in(0.1, 100.0));
+  app.add_option("--j-lat-max", lim.j_lat_max, "ego max lateral jerk [m/s^3]")
+      ->capture_default_str()->check(cli::real_in(0.1, 100.0));
+  app.add_option("--steer-max", lim.steer_max, "ego max road-wheel steering angle [rad]")
+      ->capture_default_str()->check(cli::real_in(0.05, 1.4));
+  app.add_option("--steer-rate-max", lim.steer_rate_max, "ego max road-wheel steering rate [rad/s]")
+      ->capture_default_str()->check(cli::real_in(0.01, 10.0));
   app.add_option("--stop-jerk", out.stop.jerk, "fallback stop jerk [m/s^3]")->capture_default_str()->check(cli::real_in(0.1, 100.0));
   app.add_option("--match-lateral", out.planner.match.max_lateral, "map matching: max lateral offset [m]")
       ->capture_default_str()

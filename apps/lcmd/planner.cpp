@@ -1,6 +1,7 @@
 #include "planner.hpp"
 
 #include <gnep/model/scenarios.hpp>
+#include <gnep/planner/drivability.hpp>
 #include <gnep_lcm/planner_status_t.hpp>
 #include <gnep_lcm/trajectory_t.hpp>
 
@@ -60,6 +61,7 @@ bool planner_spec(const PlannerOptions& o, PlannerSpec* spec, std::string* error
   s.horizon = o.horizon;
   s.ego = paper.agents[0];
   s.ego.route = o.ego_route;
+  s.ego.vehicle = o.ego_vehicle;
   s.ego.weights.time = 2.5;  // as gnep-sim's validated Ego (docs/sim.md)
   s.ego.grid = planner_grid(o.ego_strategies);
   s.human = human_model(paper.agents[1]);
@@ -131,6 +133,16 @@ void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, Plan
   out.ego_s = r.ego_s;
   out.ego_d = r.ego_d;
   const bool fallback = r.status == PlanStatus::kFallbackStop || r.status == PlanStatus::kFallbackClear;
+  // The library never hands out a plan that breaks the ego's limits; the daemon checks again
+  // before it publishes (a plan that fails is refused: ERR_PLANNER, no trajectory).
+  const Drivability drive = r.has_ego_plan ? check_drivable(r.ego, model_->spec().ego.vehicle, model_->spec().drivable_slack)
+                                           : Drivability{};
+  if (!drive.drivable()) {
+    out.code = Status::ERR_PLANNER;
+    say(out, "refused: the plan breaks the ego's %s limit at point %d (%.3g, limit %.3g)", to_string(drive.limit),
+        drive.sample, drive.value, drive.bound);
+    return;
+  }
   if (r.has_ego_plan) {
     copy(r.ego, fallback ? Traj::TYPE_FALLBACK : Traj::TYPE_NORMAL, in.ego.id, in, out.ego_plan);
     out.has_ego_plan = true;

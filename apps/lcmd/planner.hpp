@@ -30,6 +30,7 @@ struct PlannerOptions {
   std::string solver = "pso";                    // pso | pso-paper | ibr | exhaustive
   MatchOptions match;
   FallbackOptions fallback;                      // the minimum-risk stop (the daemon sets it from --stop-*)
+  Vehicle ego_vehicle;                           // the ego's size and limits (the Zoe; --wheelbase, --*-max)
 };
 
 // The library planner's spec for these options: the paper's Zoe as the ego (with gnep-sim's time

@@ -15,6 +15,7 @@
 #include "gnep/model/table_game.hpp"
 #include "gnep/model/trajectory.hpp"
 #include "gnep/model/vehicle.hpp"
+#include "gnep/planner/drivability.hpp"
 #include "gnep/planner/planner.hpp"
 #include "gnep/planner/world.hpp"
 #include "gnep/solver/solver.hpp"

@@ -112,9 +112,8 @@ TurnPlacement place_turn(const Vec2& corner, double yaw_in, double yaw_out, doub
   return p;
 }
 
-// The left turn whose midpoint is as far from the corner I as the intersection's centre (on a
-// right-angled crossing: through the centre, where the opposite left turn crosses it): bisection
-// on the arc radius (the midpoint moves away from I as the radius grows).
+// The turn whose midpoint is `apex` [m] from the corner I: bisection on the arc radius (the
+// midpoint moves away from I as the radius grows).
 TurnPlacement place_turn_at_apex(const Vec2& corner, double yaw_in, double yaw_out, double apex, double rate_max) {
   double lo = 0.5, hi = 200.0;
   for (int it = 0; it < 50; ++it) {
@@ -156,6 +155,8 @@ Expected<Intersection> Intersection::create(const IntersectionSpec& spec) {
     return make_error(Errc::kOutOfRange, "intersection.path_ds: must be in (0, 1] m");
   if (!all_finite(spec.turn_curvature_rate) || spec.turn_curvature_rate <= 0.0 || spec.turn_curvature_rate > 10.0)
     return make_error(Errc::kOutOfRange, "intersection.turn_curvature_rate: must be in (0, 10] 1/m^2");
+  if (!all_finite(spec.left_turn_past_centre) || std::fabs(spec.left_turn_past_centre) > 0.5 * w)
+    return make_error(Errc::kOutOfRange, "intersection.left_turn_past_centre: must be within half a lane width");
   Intersection x;
   x.spec_ = spec;
   for (int k = 0; k < 4; ++k) {
@@ -274,7 +275,7 @@ Expected<ReferencePath> Intersection::reference_path(const Route& route) const {
     // Clothoid-arc-clothoid about the lane centre lines' intersection I (see place_turn). A right
     // turn: the arc radius of the circular arc tangent to both centre lines from where both arms'
     // turns may start (turn_start); concentric with the curb fillet on the default map. A left
-    // turn: through the intersection's centre (at its distance from I), as the paper's track.
+    // turn: its midpoint left_turn_past_centre further from I than the intersection's centre.
     const Vec2 corner = line_intersection(p0, -ua, p1, ub);
     const double room = std::min((corner - p0).dot(-ua), (p1 - corner).dot(ub));
     const double r_arc = room / std::tan(0.5 * std::fabs(theta));
@@ -282,7 +283,8 @@ Expected<ReferencePath> Intersection::reference_path(const Route& route) const {
     const TurnPlacement placed =
         route.manoeuvre == Manoeuvre::kRight
             ? place_turn(corner, yaw_in, b.heading, r_arc, spec_.turn_curvature_rate)
-            : place_turn_at_apex(corner, yaw_in, b.heading, corner.norm(), spec_.turn_curvature_rate);
+            : place_turn_at_apex(corner, yaw_in, b.heading, corner.norm() + spec_.left_turn_past_centre,
+                                 spec_.turn_curvature_rate);
     const ClothoidTurn& t = placed.turn;
     const Vec2 c0 = placed.start;
     if ((c0 - start).dot(-ua) < 1.0) return make_error(Errc::kOutOfRange, "intersection.arms: arm too short for its turn");

@@ -139,11 +139,12 @@ void minimum_risk(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const 
   if (!inside || !have_strategies) {
     const double room = limit - ego_s;
     const double d_hard = std::max(f.decel, m.spec.ego.vehicle.limits.d_max);
+    const double j_hard = std::min(f.jerk_max, m.spec.ego.vehicle.limits.j_lon_max);  // drivable
     const bool comfortable = stop_profile(path, ego_s, ego_d, ego, f.decel, f.jerk, dt, nullptr) <= room;
-    const bool hard = comfortable || stop_profile(path, ego_s, ego_d, ego, d_hard, f.jerk_max, dt, nullptr) <= room;
+    const bool hard = comfortable || stop_profile(path, ego_s, ego_d, ego, d_hard, j_hard, dt, nullptr) <= room;
     if (hard || !have_strategies) {
       if (comfortable) stop_profile(path, ego_s, ego_d, ego, f.decel, f.jerk, dt, &result->ego);
-      else stop_profile(path, ego_s, ego_d, ego, d_hard, f.jerk_max, dt, &result->ego);
+      else stop_profile(path, ego_s, ego_d, ego, d_hard, j_hard, dt, &result->ego);
       result->status = PlanStatus::kFallbackStop;
       return;
     }
@@ -153,7 +154,7 @@ void minimum_risk(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const 
   bool best_feasible = false, best_rests = true;
   double best_gap = -1e300;
   for (int k = 0; k < g->num_strategies(0); ++k) {
-    const bool feasible = g->unary_feasible(0, k);
+    const bool feasible = g->unary_feasible(0, k) && ego_drivable(m, *g, k);  // within limits, drivable
     const bool rests = rests_in_zone(m, w, *g, k, ego_s);
     double gap = hypotheses_gap(m, w, *g, k);
     if (result->opponent_strategy >= 0) gap = std::min(gap, pair_gap(*g, k, result->opponent_strategy, m.check_steps));

@@ -20,6 +20,11 @@ Error check_options(const PlannerSpec& s) {
   auto bad = [](const std::string& field, const std::string& why) { return Error{Errc::kInvalidArgument, field + ": " + why}; };
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (s.max_objects < 1 || s.max_objects > 4096) return bad("max_objects", "must be in 1..4096");
+  const ContinuityOptions& c = s.continuity;
+  if (!positive(c.speed_tol) || !positive(c.accel_tol) || !std::isfinite(c.max_age) || c.max_age < 0.0)
+    return bad("continuity", "speed_tol and accel_tol must be > 0, max_age >= 0");
+  if (!std::isfinite(s.drivable_slack) || s.drivable_slack < 0.0 || s.drivable_slack > 1.0)
+    return bad("drivable_slack", "must be in [0, 1]");
   const MatchOptions& m = s.match;
   if (!positive(m.max_lateral)) return bad("match.max_lateral", "must be > 0");
   if (!positive(m.max_heading)) return bad("match.max_heading", "must be > 0");
@@ -159,6 +164,7 @@ const char* to_string(PlanReason r) noexcept {
     case PlanReason::kUnsafe: return "unsafe";
     case PlanReason::kNoEgoStrategy: return "no-ego-strategy";
     case PlanReason::kDeadline: return "deadline";
+    case PlanReason::kUndrivable: return "undrivable";
   }
   return "?";
 }

@@ -3,6 +3,8 @@
 // output. Never allocates, throws or prints.
 #include "planner/impl.hpp"
 
+#include "gnep/planner/drivability.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -80,6 +82,8 @@ void reset(PlanResult* r) noexcept {
   r->safety_gap = 0.0;
   r->checked = false;
   r->has_ego_plan = false;
+  r->continued = false;
+  r->drivability = Drivability{};
   r->ego.num_points = 0;
   r->num_predictions = 0;
 }
@@ -101,11 +105,38 @@ void fail(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const GameRef*
   minimum_risk(m, w, g, r->ego_s, r->ego_d, ego, r->ego_matched, r);
 }
 
-void publish(PlannerWorkspace::Impl& w, double now, PlanResult* r) noexcept {
-  r->has_ego_plan = true;
-  w.last = r->ego;
-  w.have_last = true;
-  w.last_time = now;
+// A strategy plan for the ego (kept as the last plan by drivable_gate once it passes).
+void publish(PlannerWorkspace::Impl&, double, PlanResult* r) noexcept { r->has_ego_plan = true; }
+
+// The last step: a plan that breaks a vehicle limit (check_drivable) is never published: the last
+// published strategy plan while younger than reuse_for (it passed), else no plan (ESTOP), reason
+// kUndrivable. A strategy plan that passes becomes the last plan.
+void drivable_gate(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, double now, PlanResult* r) noexcept {
+  if (!r->has_ego_plan) return;
+  r->drivability = check_drivable(r->ego, m.spec.ego.vehicle, m.spec.drivable_slack);
+  const PlanStatus st = r->status;
+  const bool strategy_plan = st == PlanStatus::kEquilibrium || st == PlanStatus::kChecked ||
+                             st == PlanStatus::kEgoAlone || st == PlanStatus::kEvade;
+  if (r->drivability.drivable()) {
+    if (strategy_plan) {
+      w.last = r->ego;
+      w.have_last = true;
+      w.last_time = now;
+    }
+    return;
+  }
+  r->reason = PlanReason::kUndrivable;
+  w.have_warm = false;
+  const double age = now - w.last_time;
+  if (st != PlanStatus::kReused && w.have_last && age >= 0.0 && age <= m.spec.safety.reuse_for + 1e-9) {
+    r->ego = w.last;
+    for (int q = 0; q < r->ego.num_points; ++q) r->ego.points[static_cast<std::size_t>(q)].t -= age;
+    r->status = PlanStatus::kReused;
+    return;
+  }
+  r->has_ego_plan = false;
+  r->ego.num_points = 0;
+  r->status = PlanStatus::kEstop;
 }
 
 }  // namespace
@@ -145,9 +176,16 @@ void plan_alone(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Wo
     fail(m, w, nullptr, snap.time, snap.ego, true, PlanReason::kModelRefused, r);
     return;
   }
-  int k = -1;
-  for (int q = 0; q < g.num_strategies(0); ++q)
-    if (g.unary_feasible(0, q) && (k < 0 || g.unary_cost(0, q) < g.unary_cost(0, k))) k = q;
+  int k = -1;  // the cheapest drivable strategy within its limits (else the cheapest within them)
+  bool k_drivable = false;
+  for (int q = 0; q < g.num_strategies(0); ++q) {
+    if (!g.unary_feasible(0, q)) continue;
+    const bool drivable = ego_drivable(m, g, q);
+    if (k < 0 || (drivable && !k_drivable) || (drivable == k_drivable && g.unary_cost(0, q) < g.unary_cost(0, k))) {
+      k = q;
+      k_drivable = drivable;
+    }
+  }
   if (k < 0) {
     fail(m, w, &g, snap.time, snap.ego, true, PlanReason::kNoEgoStrategy, r);
     return;
@@ -166,12 +204,15 @@ bool evade(const PlannerModel::Impl& m, const GameRef& g, double opp_v, int* k_e
   const int k_cv = constant_speed_strategy(g, opp_v);
   double widest = -1e300;
   int best = -1;
+  bool best_drivable = false;
   for (int k = 0; k < g.num_strategies(0); ++k) {
     if (!g.unary_feasible(0, k)) continue;
     const double gap = pair_gap(g, k, k_cv, m.check_steps);
-    if (gap > widest) {
+    const bool drivable = ego_drivable(m, g, k);
+    if ((drivable && !best_drivable) || (drivable == best_drivable && gap > widest)) {
       widest = gap;
       best = k;
+      best_drivable = drivable;
     }
   }
   if (best < 0) return false;
@@ -257,20 +298,55 @@ bool game_states(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const W
 }  // namespace
 }  // namespace planner_detail
 
-void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSnapshot& snap, Clock::time_point deadline,
-          PlanResult* r) noexcept {
+namespace planner_detail {
+namespace {
+
+// The ego state a plan starts from: the last published plan's command at this snapshot's time
+// when it agrees with the measurement (ContinuityOptions), else the measurement. Speed and
+// acceleration only; the pose stays measured.
+EgoPose handover(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const WorldSnapshot& snap,
+                 bool* continued) noexcept {
+  *continued = false;
+  EgoPose e = snap.ego;
+  const ContinuityOptions& c = m.spec.continuity;
+  const double age = snap.time - w.last_time;
+  if (!c.enabled || !w.have_last || !(age >= 0.0) || age > c.max_age || w.last.num_points < 2) return e;
+  const PlannedTrajectory& p = w.last;
+  int q = 0;
+  while (q + 2 < p.num_points && p.points[static_cast<std::size_t>(q + 1)].t <= age) ++q;
+  const TrajectoryPoint& a = p.points[static_cast<std::size_t>(q)];
+  const TrajectoryPoint& b = p.points[static_cast<std::size_t>(q + 1)];
+  const double f = b.t > a.t ? std::clamp((age - a.t) / (b.t - a.t), 0.0, 1.0) : 0.0;
+  const double v = a.v + f * (b.v - a.v), acc = a.a + f * (b.a - a.a);
+  if (std::fabs(v - e.v) > c.speed_tol || std::fabs(acc - e.a) > c.accel_tol) return e;  // re-anchor
+  e.v = std::max(v, 0.0);
+  e.a = acc;
+  *continued = true;
+  return e;
+}
+
+}  // namespace
+}  // namespace planner_detail
+
+void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSnapshot& measured,
+          Clock::time_point deadline, PlanResult* r) noexcept {
   using namespace planner_detail;
   const auto t0 = Clock::now();
   const PlannerModel::Impl& m = model.impl();
   PlannerWorkspace::Impl& w = *workspace.impl;
   reset(r);
+  WorldSnapshot snap = measured;
+  if (snap.ego.known && finite_ego(snap.ego)) snap.ego = handover(m, w, measured, &r->continued);
   w.num_candidates = 0;
   w.num_hypotheses = 0;
   const std::uint64_t seed = w.seed * 1000003ULL + w.cycle++;
-  auto done = [&] { r->time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); };
+  auto done = [&] {
+    drivable_gate(m, w, snap.time, r);
+    r->time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  };
 
-  // (1) Map matching.
-  if (!snap.ego.known || !finite_ego(snap.ego)) {
+  // (1) Map matching, from the state the last plan hands over (continuity).
+  if (!measured.ego.known || !finite_ego(measured.ego)) {
     r->status = PlanStatus::kEstop;
     r->reason = PlanReason::kNoEgoState;
     w.have_warm = false;

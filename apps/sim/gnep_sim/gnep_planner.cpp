@@ -1,5 +1,7 @@
 #include "gnep_sim/gnep_planner.hpp"
 
+#include <gnep/planner/drivability.hpp>
+
 #include "gnep_sim/setup_cache.hpp"
 
 #include <algorithm>
@@ -56,6 +58,11 @@ std::string status_string(const gnep::PlanResult& r) {
     case gnep::PlanStatus::kChecked: return solve + checked;
     case gnep::PlanStatus::kEgoAlone: return "ego-alone";
     case gnep::PlanStatus::kEvade: return "evade(" + solve + ")" + checked;
+    default: break;
+  }
+  if (r.reason == gnep::PlanReason::kUndrivable)  // which limit the refused plan broke
+    return std::string(gnep::to_string(r.status)) + "(undrivable:" + gnep::to_string(r.drivability.limit) + ")";
+  switch (r.status) {
     default: return std::string(gnep::to_string(r.status)) + "(" + gnep::to_string(r.reason) + ")";
   }
 }

@@ -24,6 +24,10 @@ struct IntersectionSpec {
   // Left and right turns: the bound on |dkappa/ds| their clothoids keep where the turn is long
   // enough [1/m^2] (0.04: the Zoe's steering rate stays below 0.2 rad/s at 3.5 m/s).
   double turn_curvature_rate = 0.04;
+  // How far beyond the intersection's centre a left turn's midpoint passes [m] (> 0: away from
+  // the corner of its lane centre lines). 0.5: the opposite left turns cross each other as on the
+  // paper's track, at an arc radius of 6.2 m (0 would give 4.2 m, closer to the Zoe's steering).
+  double left_turn_past_centre = 0.5;
 };
 
 enum class Manoeuvre : std::uint8_t { kLeft = 0, kStraight = 1, kRight = 2 };
@@ -57,10 +61,10 @@ class Intersection {
   // |dkappa/ds| <= turn_curvature_rate where the sweep allows: curvature continuous, its rate
   // bounded and piecewise constant. Its radius from the lane geometry: a right turn's arc is the
   // circular arc tangent to both centre lines from where both arms' turns may start (turn_start;
-  // concentric with the curb fillet, 4.7 m on the default map); a left turn passes as far from I
-  // as the intersection's centre (through the centre on a right-angled crossing, where the
-  // opposite left turn crosses it: 4.2 m on the default map). Straight on: a septic Hermite curve
-  // (curvature and its slope continuous, zero at both joins).
+  // concentric with the curb fillet, 4.7 m on the default map); a left turn's midpoint lies
+  // left_turn_past_centre beyond the intersection's centre, as seen from I (6.2 m on the default
+  // map). Straight on: a septic Hermite curve (curvature and its slope continuous, zero at both
+  // joins).
   int exit_arm(const Route& route) const noexcept;
   Expected<ReferencePath> reference_path(const Route& route) const;
 

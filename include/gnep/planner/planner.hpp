@@ -49,6 +49,18 @@ struct FallbackOptions {
   double zone_margin = 0.5;     // the stop leaves the front this far before the zone [m]
 };
 
+// Continuity from plan to plan (docs/planner.md): each plan starts from the speed and
+// acceleration the last published plan commands at this snapshot's time, not from the measured
+// ones, while they agree within these tolerances (else from the measurement: re-anchoring). The
+// position stays the measured one (map matching): a tracking error moves the plan's start but
+// does not kink its speed or acceleration.
+struct ContinuityOptions {
+  bool enabled = true;
+  double speed_tol = 0.5;   // |v measured - v commanded| above which the plan re-anchors [m/s]
+  double accel_tol = 0.8;   // |a measured - a commanded| above which the plan re-anchors [m/s^2]
+  double max_age = 0.5;     // a last plan older than this is not continued [s]
+};
+
 struct PlannerSpec {
   IntersectionSpec map;
   HorizonSpec horizon;
@@ -58,7 +70,9 @@ struct PlannerSpec {
   MatchOptions match;
   SafetyOptions safety;
   FallbackOptions fallback;
+  ContinuityOptions continuity;
   int max_objects = 64;         // objects looked at per snapshot (more: counted, not looked at)
+  double drivable_slack = 1e-6; // relative slack of the drivability check of every plan (drivability.hpp)
 };
 
 // A route another road user may take, with its conflict zone against the ego's route.

@@ -53,6 +53,29 @@ struct PlannedTrajectory {
   std::array<TrajectoryPoint, kMaxPlanPoints> points{};
 };
 
+// The first limit a plan breaks (kNone: drivable).
+enum class DriveLimit : std::uint8_t {
+  kNone = 0,
+  kAccel = 1,      // a_lon > a_max
+  kDecel = 2,      // a_lon < -d_max
+  kLatAccel = 3,   // |v^2 kappa| > a_lat_max
+  kJerkLon = 4,    // |da/dt| > j_lon_max
+  kJerkLat = 5,    // |d(v^2 kappa)/dt| > j_lat_max
+  kSteer = 6,      // |atan(wheelbase kappa)| > steer_max
+  kSteerRate = 7,  // |d delta / dt| > steer_rate_max
+  kBadSamples = 8, // non-finite values or times not increasing
+};
+const char* to_string(DriveLimit l) noexcept;  // gnep/planner/drivability.hpp
+
+struct Drivability {
+  DriveLimit limit = DriveLimit::kNone;  // the first limit broken, in sample order
+  int sample = -1;                       // at which sample (of a difference: its later sample)
+  double value = 0.0, bound = 0.0;       // what was measured there and its limit
+  // The plan's peaks over all samples.
+  double a_max = 0.0, a_min = 0.0, a_lat = 0.0, j_lon = 0.0, j_lat = 0.0, steer = 0.0, steer_rate = 0.0;
+  bool drivable() const noexcept { return limit == DriveLimit::kNone; }
+};
+
 // What was published.
 enum class PlanStatus : std::uint8_t {
   kEquilibrium = 0,   // Ego's equilibrium strategy passed the safety layer
@@ -76,6 +99,7 @@ enum class PlanReason : std::uint8_t {
   kUnsafe = 5,            // no strategy passed the safety layer
   kNoEgoStrategy = 6,     // no ego strategy within its own limits
   kDeadline = 7,          // the deadline came before the solver had a profile
+  kUndrivable = 8,        // the plan broke a vehicle limit (PlanResult::drivability): not published
 };
 const char* to_string(PlanReason r) noexcept;
 
@@ -91,6 +115,7 @@ struct PlanResult {
   // Map matching.
   bool ego_matched = false;
   double ego_s = 0.0, ego_d = 0.0;    // on the ego's route [m]
+  bool continued = false;             // the plan starts from the last plan's command (ContinuityOptions)
   int objects_matched = 0;            // on at least one conflicting route, before its zone's exit
   int objects_ignored = 0;            // on no route or out of range (behind, past, too far in time)
   int objects_bad = 0;                // non-finite pose or speed
@@ -102,6 +127,7 @@ struct PlanResult {
   bool checked = false;               // the safety layer replaced Ego's solved strategy
   double safety_gap = 0.0;            // smallest footprint gap of the plan to every hypothesis [m]
   bool has_ego_plan = false;
+  Drivability drivability;            // of the plan this cycle made (check_drivable)
   PlannedTrajectory ego;
   int num_predictions = 0;            // one per matched object, most relevant first
   std::vector<PlannedTrajectory> predictions;  // sized by PlannerModel::create_result()
