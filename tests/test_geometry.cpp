@@ -193,7 +193,9 @@ TEST_CASE("turns: continuous curvature, bounded curvature rate, ending on the ex
           // a right turn concentric with the curb fillet (radius 1.5 lane widths), a left turn
           // left_turn_past_centre beyond the intersection's centre, within the Zoe's steering
           // (radius >= 3.87 m).
-          CHECK(max_rate <= spec.turn_curvature_rate + 1e-6);
+          // (where the sweep is too short for the bound: two clothoids, rate kappa^2 / sweep; the
+          // table samples the peak within 1 %)
+          CHECK(max_rate <= std::max(spec.turn_curvature_rate, 1.01 * max_kappa * max_kappa / (0.5 * kPi)) + 1e-6);
           if (m == Manoeuvre::kRight) CHECK(1.0 / max_kappa == Approx(1.5 * spec.lane_width).margin(0.05));
           double centre = 1e9;
           for (double s = 0.0; s <= path.length(); s += ds) centre = std::min(centre, Vec2(path.at(s).x, path.at(s).y).norm());

@@ -109,9 +109,11 @@ void fail(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const GameRef*
 void publish(PlannerWorkspace::Impl&, double, PlanResult* r) noexcept { r->has_ego_plan = true; }
 
 // The last step: a plan that breaks a vehicle limit (check_drivable) is never published: the last
-// published strategy plan while younger than reuse_for (it passed), else no plan (ESTOP), reason
-// kUndrivable. A strategy plan that passes becomes the last plan.
-void drivable_gate(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, double now, PlanResult* r) noexcept {
+// published strategy plan while younger than reuse_for (it passed), else the minimum-risk stop if
+// it passes, else no plan (ESTOP); reason kUndrivable. A strategy plan that passes becomes the
+// last plan.
+void drivable_gate(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, double now, const EgoPose& ego,
+                   PlanResult* r) noexcept {
   if (!r->has_ego_plan) return;
   r->drivability = check_drivable(r->ego, m.spec.ego.vehicle, m.spec.drivable_slack);
   const PlanStatus st = r->status;
@@ -133,6 +135,14 @@ void drivable_gate(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, doubl
     for (int q = 0; q < r->ego.num_points; ++q) r->ego.points[static_cast<std::size_t>(q)].t -= age;
     r->status = PlanStatus::kReused;
     return;
+  }
+  // Else the minimum-risk stop (jerk-limited, along the lane) when it is drivable; else no plan.
+  if (st != PlanStatus::kFallbackStop && r->ego_matched) {
+    const Drivability refused = r->drivability;
+    minimum_risk(m, w, nullptr, r->ego_s, r->ego_d, ego, true, r);
+    const Drivability stop = check_drivable(r->ego, m.spec.ego.vehicle, m.spec.drivable_slack);
+    r->drivability = refused;
+    if (stop.drivable()) return;
   }
   r->has_ego_plan = false;
   r->ego.num_points = 0;
@@ -341,7 +351,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   w.num_hypotheses = 0;
   const std::uint64_t seed = w.seed * 1000003ULL + w.cycle++;
   auto done = [&] {
-    drivable_gate(m, w, snap.time, r);
+    drivable_gate(m, w, snap.time, snap.ego, r);
     r->time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   };
 

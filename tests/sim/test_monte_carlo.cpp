@@ -63,3 +63,49 @@ TEST_CASE("scenario JSON round trip keeps every setting") {
   CHECK(b.ranges.opp_s == a.ranges.opp_s);
   CHECK_THROWS(scenario_from_json(nlohmann::json{{"bogus", 1}}));
 }
+
+// Every plan the library hands to Ego's controller keeps the ego's limits (issue 13): counted by
+// the closed loop (check_drivable on each handed-over plan), and for both paper cases re-derived
+// here from the samples Ego's controller received (t, pose, speed, acceleration): acceleration and
+// its rate, and the road-wheel angle of the curvature d(yaw)/ds.
+TEST_CASE("every plan handed to Ego is drivable: both paper cases and a Monte Carlo batch") {
+  for (int which : {1, 2}) {
+    CAPTURE(which);
+    const SimScenario sc = paper_case(which);
+    RunOptions ro;
+    ro.keep_trace = true;
+    const RunRecord rec = run_closed_loop(sc, PlannerKind::kGnep, 1, ro);
+    CHECK(rec.summary.plans_checked > 50);
+    CHECK(rec.summary.plans_undrivable == 0);
+    const gnep::Vehicle& car = sc.game.agents[0].vehicle;
+    const gnep::VehicleLimits& lim = car.limits;
+    int samples = 0;
+    for (const Plan& p : rec.plans) {
+      for (int q = 0; q < p.size(); ++q) {
+        REQUIRE(p.a[q] <= lim.a_max + 1e-6);
+        REQUIRE(p.a[q] >= -lim.d_max - 1e-6);
+        if (q == 0) continue;
+        const double dt = p.t[q] - p.t[q - 1];
+        REQUIRE(dt > 0.0);
+        REQUIRE(std::fabs(p.a[q] - p.a[q - 1]) / dt <= lim.j_lon_max * (1.0 + 1e-6));
+        const double ds = std::hypot(p.x[q] - p.x[q - 1], p.y[q] - p.y[q - 1]);
+        if (ds > 0.05) {  // curvature of the step; atan(L kappa) within the steering range (+ 1 %)
+          const double kappa = gnep::wrap_angle(p.yaw[q] - p.yaw[q - 1]) / ds;
+          REQUIRE(std::fabs(std::atan(car.wheelbase * kappa)) <= lim.steer_max * 1.01);
+        }
+        ++samples;
+      }
+    }
+    CHECK(samples > 1000);
+  }
+  for (int which : {1, 2}) {
+    McOptions opt;
+    opt.runs = 6;
+    opt.seed = 300;
+    const McTable t = tabulate(run_monte_carlo(paper_case(which, GridSize::kMonteCarlo), PlannerKind::kGnep, opt));
+    CAPTURE(which);
+    CHECK(t.plans_checked > 200);
+    CHECK(t.plans_undrivable == 0);
+    CHECK(t.collisions == 0);
+  }
+}

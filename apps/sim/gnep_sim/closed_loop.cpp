@@ -106,7 +106,8 @@ class Meter {
       : ve_(sc.game.agents[0].vehicle), vo_(sc.game.agents[1].vehicle), zone_e_(w.zone_e), zone_o_(w.zone_o),
         ego_begin_(occupancy_begin(w.zone_e.self_enter, ve_)), ego_end_(occupancy_end(w.zone_e.self_exit, ve_)),
         opp_begin_(occupancy_begin(w.zone_o.self_enter, vo_)), opp_end_(occupancy_end(w.zone_o.self_exit, vo_)),
-        ego_goal_(w.path_e.turn_end_s + sc.sim.completion_margin), a_lat_prev_(ego.lateral_accel()) {}
+        ego_goal_(w.path_e.turn_end_s + sc.sim.completion_margin), a_lat_prev_(ego.lateral_accel()),
+        steer_prev_(ego.state().steer) {}
 
   void step(double t, double dt, const KinematicCar& ego, const KinematicCar& opp, const Frenet& fe, const Frenet& fo,
             const FootprintChecker& checker, RunSummary* sum) {
@@ -125,7 +126,10 @@ class Meter {
       sum->ego_max_jerk_long = std::max(sum->ego_max_jerk_long, std::fabs(ego.state().jerk));
       sum->ego_max_jerk_lat = std::max(sum->ego_max_jerk_lat, std::fabs(a_lat - a_lat_prev_) / dt);
       sum->ego_min_speed = std::min(sum->ego_min_speed, ego.state().v);
+      sum->ego_max_steer = std::max(sum->ego_max_steer, std::fabs(ego.state().steer));
+      sum->ego_max_steer_rate = std::max(sum->ego_max_steer_rate, std::fabs(ego.state().steer - steer_prev_) / dt);
     }
+    steer_prev_ = ego.state().steer;
     if (std::isnan(sum->opp_exit_conflict_s)) sum->opp_min_speed = std::min(sum->opp_min_speed, opp.state().v);
     if (fe.s >= ego_begin_ && fe.s < ego_end_) {
       zone_speed_sum_ += ego.state().v;
@@ -142,7 +146,7 @@ class Meter {
   gnep::Vehicle ve_, vo_;
   ConflictIntervals zone_e_, zone_o_;
   double ego_begin_, ego_end_, opp_begin_, opp_end_, ego_goal_;
-  double a_lat_prev_, zone_speed_sum_ = 0.0;
+  double a_lat_prev_, steer_prev_, zone_speed_sum_ = 0.0;
   int zone_samples_ = 0;
 };
 
@@ -234,6 +238,10 @@ RunRecord run_closed_loop(const SimScenario& sc, PlannerKind kind, std::uint64_t
     const PlanResult res = planner->plan(in, &plan);
     solver_ms.push_back(res.solver_ms);
     ++sum.status_counts[res.status];
+    if (res.drivable >= 0) {
+      ++sum.plans_checked;
+      sum.plans_undrivable += res.drivable == 0 ? 1 : 0;
+    }
     ++sum.cycles;
     if (opt.keep_trace) {
       bool collide_now = false;

@@ -51,7 +51,7 @@ McTable tabulate(const McRuns& runs) {
   if (s.empty()) return t;
   t.scenario = s.front().scenario;
   t.planner = s.front().planner;
-  std::vector<double> clear, done, jl, jt;
+  std::vector<double> clear, done, jl, jt, st, sr;
   for (const RunSummary& r : s) {
     t.collisions += r.collision ? 1 : 0;
     t.stops += r.ego_stopped ? 1 : 0;
@@ -60,6 +60,10 @@ McTable tabulate(const McRuns& runs) {
     else done.push_back(r.ego_completion_s);
     jl.push_back(r.ego_max_jerk_long);
     jt.push_back(r.ego_max_jerk_lat);
+    st.push_back(r.ego_max_steer);
+    sr.push_back(r.ego_max_steer_rate);
+    t.plans_checked += r.plans_checked;
+    t.plans_undrivable += r.plans_undrivable;
     for (const auto& [k, v] : r.status_counts) t.status_counts[k] += v;
   }
   t.collision_rate = static_cast<double>(t.collisions) / t.runs;
@@ -70,6 +74,8 @@ McTable tabulate(const McRuns& runs) {
   t.jerk_long_p95 = percentile(jl, 95.0);
   t.jerk_long_max = *std::max_element(jl.begin(), jl.end());
   t.jerk_lat_p95 = percentile(jt, 95.0);
+  t.steer_p95 = percentile(st, 95.0);
+  t.steer_rate_p95 = percentile(sr, 95.0);
   t.solver_p99 = percentile(runs.cycle_ms, 99.0);
   t.solver_max = runs.cycle_ms.empty() ? 0.0 : *std::max_element(runs.cycle_ms.begin(), runs.cycle_ms.end());
   return t;
@@ -91,6 +97,9 @@ nlohmann::json to_json(const McTable& t) {
           {"stops", t.stops},
           {"ego_max_jerk_long", {{"p95", num(t.jerk_long_p95)}, {"max", num(t.jerk_long_max)}}},
           {"ego_max_jerk_lat", {{"p95", num(t.jerk_lat_p95)}}},
+          {"ego_max_steer", {{"p95", num(t.steer_p95)}}},
+          {"ego_max_steer_rate", {{"p95", num(t.steer_rate_p95)}}},
+          {"plans", {{"checked", t.plans_checked}, {"undrivable", t.plans_undrivable}}},
           {"solver_ms", {{"p99", num(t.solver_p99)}, {"max", num(t.solver_max)}}},
           {"status_counts", t.status_counts}};
 }
@@ -98,14 +107,16 @@ nlohmann::json to_json(const McTable& t) {
 std::string markdown_table(const std::vector<McTable>& rows) {
   std::string out =
       "| scenario | planner | runs | collision rate | min clearance p5 / median [m] | completion median / p95 [s] "
-      "| incomplete | stops | max jerk long p95 / max [m/s^3] | max jerk lat p95 [m/s^3] | solver p99 [ms] |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "| incomplete | stops | max jerk long p95 / max [m/s^3] | max jerk lat p95 [m/s^3] | max steer p95 [rad] "
+      "| max steer rate p95 [rad/s] | undrivable plans | solver p99 [ms] |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char buf[512];
   for (const McTable& t : rows) {
-    std::snprintf(buf, sizeof buf, "| %s | %s | %d | %.4f (%d) | %.2f / %.2f | %.2f / %.2f | %d | %d | %.2f / %.2f | %.2f | %.2f |\n",
+    std::snprintf(buf, sizeof buf, "| %s | %s | %d | %.4f (%d) | %.2f / %.2f | %.2f / %.2f | %d | %d | %.2f / %.2f | %.2f | %.3f | %.3f | %d / %d | %.2f |\n",
                   t.scenario.c_str(), t.planner.c_str(), t.runs, t.collision_rate, t.collisions, t.clearance_p5,
                   t.clearance_median, t.completion_median, t.completion_p95, t.incomplete, t.stops, t.jerk_long_p95,
-                  t.jerk_long_max, t.jerk_lat_p95, t.solver_p99);
+                  t.jerk_long_max, t.jerk_lat_p95, t.steer_p95, t.steer_rate_p95, t.plans_undrivable,
+                  t.plans_checked, t.solver_p99);
     out += buf;
   }
   return out;

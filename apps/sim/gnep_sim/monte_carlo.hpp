@@ -36,6 +36,8 @@ struct McTable {
   double completion_median = 0.0, completion_p95 = 0.0; // [s], over completed runs
   double jerk_long_p95 = 0.0, jerk_long_max = 0.0;      // of the per-run maxima [m/s^3]
   double jerk_lat_p95 = 0.0;                            // [m/s^3]
+  double steer_p95 = 0.0, steer_rate_p95 = 0.0;         // of the per-run max |steer| [rad], |rate| [rad/s]
+  int plans_checked = 0, plans_undrivable = 0;          // library plans checked / breaking a vehicle limit
   double solver_p99 = 0.0, solver_max = 0.0;            // over all cycles [ms]
   std::map<std::string, int> status_counts;
 };

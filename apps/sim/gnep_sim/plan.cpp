@@ -33,7 +33,9 @@ DriverCommand PlanFollower::command(const Plan& plan, double tau, const Frenet& 
   // plan's own acceleration at its start is the measured one it was made from).
   const double v_ahead = interpolate(plan.t, plan.v, tau + preview_);
   cmd.accel = (v_ahead - v) / preview_;
-  if (v_ahead < 0.05) cmd.accel = std::min(cmd.accel, -1.0);  // hold at rest
+  // Hold at rest once (nearly) there: the speed feedback alone eases the stop out (a -> 0 as
+  // v -> 0), so the standstill comes without a brake jerk (|a| <= 0.02 m/s^2 when v reaches 0).
+  if (v_ahead < 0.05 && v < 0.02) cmd.accel = std::min(cmd.accel, -0.02);
   // Target offset at the current arc length, from the plan's (s, d) samples (s non-decreasing).
   double d_t = plan.d.back(), slope = 0.0;
   const int n = plan.size();

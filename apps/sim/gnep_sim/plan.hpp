@@ -62,6 +62,7 @@ struct PlanResult {
   double j_exact = 0.0;         // exact equilibrium residual (gnep), 0 otherwise
   std::int64_t evaluations = 0;
   int ego_strategy = -1, opp_strategy = -1;
+  int drivable = -1;            // the library plan handed over passed (1) / failed (0) check_drivable; -1: none
 };
 
 class Planner {

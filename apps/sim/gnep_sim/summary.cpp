@@ -33,6 +33,10 @@ nlohmann::json to_json(const RunSummary& s) {
   j["ego_completion_s"] = num(s.ego_completion_s);
   j["ego_max_jerk_long"] = num(s.ego_max_jerk_long);
   j["ego_max_jerk_lat"] = num(s.ego_max_jerk_lat);
+  j["ego_max_steer"] = num(s.ego_max_steer);
+  j["ego_max_steer_rate"] = num(s.ego_max_steer_rate);
+  j["plans_checked"] = s.plans_checked;
+  j["plans_undrivable"] = s.plans_undrivable;
   j["ego_min_speed"] = num(s.ego_min_speed);
   j["ego_stopped"] = s.ego_stopped;
   j["ego_turn_speed"] = num(s.ego_turn_speed);

@@ -30,6 +30,10 @@ struct RunSummary {
   double ego_completion_s = 0.0;   // Ego passes the turn's end (+ completion margin) [s]; NaN: never
   double ego_max_jerk_long = 0.0;  // max |da/dt| until completion [m/s^3]
   double ego_max_jerk_lat = 0.0;   // max |d(a_lat)/dt| until completion [m/s^3]
+  double ego_max_steer = 0.0;      // max |road-wheel angle| until completion [rad]
+  double ego_max_steer_rate = 0.0; // max |d steer / dt| until completion [rad/s]
+  int plans_checked = 0;           // library plans handed to Ego's controller and checked (gnep only)
+  int plans_undrivable = 0;        // of which broke a vehicle limit (check_drivable): must stay 0
   double ego_min_speed = 0.0;      // from the start until completion [m/s]
   bool ego_stopped = false;        // ego_min_speed below the scenario's stop speed
   double ego_turn_speed = 0.0;     // mean Ego speed while it occupies the conflict zone [m/s]

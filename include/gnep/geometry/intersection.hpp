@@ -22,11 +22,12 @@ struct IntersectionSpec {
   std::array<ArmSpec, 4> arms{{{0.7853981633974483}, {2.356194490192345}, {3.9269908169872414}, {5.497787143782138}}};
   double path_ds = 0.05;  // spacing of the reference paths' arc-length tables [m]
   // Left and right turns: the bound on |dkappa/ds| their clothoids keep where the turn is long
-  // enough [1/m^2] (0.04: the Zoe's steering rate stays below 0.2 rad/s at 3.5 m/s).
-  double turn_curvature_rate = 0.04;
+  // enough [1/m^2]. 0.025: the geometric lateral jerk v^3 dkappa/ds stays within the Zoe's 2.5 m/s^3
+  // up to 4.6 m/s, its steering rate below 0.25 rad/s at 4 m/s.
+  double turn_curvature_rate = 0.025;
   // How far beyond the intersection's centre a left turn's midpoint passes [m] (> 0: away from
   // the corner of its lane centre lines). 0.5: the opposite left turns cross each other as on the
-  // paper's track, at an arc radius of 6.2 m (0 would give 4.2 m, closer to the Zoe's steering).
+  // paper's track, at an arc radius of 4.9 m on the default map.
   double left_turn_past_centre = 0.5;
 };
 
@@ -62,7 +63,7 @@ class Intersection {
   // bounded and piecewise constant. Its radius from the lane geometry: a right turn's arc is the
   // circular arc tangent to both centre lines from where both arms' turns may start (turn_start;
   // concentric with the curb fillet, 4.7 m on the default map); a left turn's midpoint lies
-  // left_turn_past_centre beyond the intersection's centre, as seen from I (6.2 m on the default
+  // left_turn_past_centre beyond the intersection's centre, as seen from I (4.9 m on the default
   // map). Straight on: a septic Hermite curve (curvature and its slope continuous, zero at both
   // joins).
   int exit_arm(const Route& route) const noexcept;
