@@ -208,7 +208,8 @@ TEST_CASE("fallback: a jerk-limited stop before the conflict zone while Ego can 
     std::vector<WorldObject> objs = {object_on(left, 40.0, 6.0)};
     // A deadline already past: the solver has no profile, the workspace no earlier plan.
     plan(m, ws, snapshot(ego_at(ego_s, ego_v), objs), Clock::now() - std::chrono::seconds(1), &r);
-    INFO("ego v " << ego_v);
+    INFO("ego v " << ego_v << " drivability " << to_string(r.drivability.limit) << " at " << r.drivability.sample
+                  << ": " << r.drivability.value << " / " << r.drivability.bound);
     CHECK(r.reason == PlanReason::kDeadline);
     REQUIRE(r.status == PlanStatus::kFallbackStop);
     REQUIRE(r.ego.num_points >= 2);

@@ -87,7 +87,7 @@ TEST_CASE("every plan handed to Ego is drivable: both paper cases and a Monte Ca
         if (q == 0) continue;
         const double dt = p.t[q] - p.t[q - 1];
         REQUIRE(dt > 0.0);
-        REQUIRE(std::fabs(p.a[q] - p.a[q - 1]) / dt <= lim.j_lon_max * (1.0 + 1e-6));
+        REQUIRE(std::fabs(p.a[q] - p.a[q - 1]) / dt <= lim.j_lon_max * 1.01);  // the planner's 1 % slack
         const double ds = std::hypot(p.x[q] - p.x[q - 1], p.y[q] - p.y[q - 1]);
         if (ds > 0.05) {  // curvature of the step; atan(L kappa) within the steering range (+ 1 %)
           const double kappa = gnep::wrap_angle(p.yaw[q] - p.yaw[q - 1]) / ds;

@@ -26,9 +26,10 @@ struct IntersectionSpec {
   // up to 4.6 m/s, its steering rate below 0.25 rad/s at 4 m/s.
   double turn_curvature_rate = 0.025;
   // How far beyond the intersection's centre a left turn's midpoint passes [m] (> 0: away from
-  // the corner of its lane centre lines). 0.5: the opposite left turns cross each other as on the
-  // paper's track, at an arc radius of 4.9 m on the default map.
-  double left_turn_past_centre = 0.5;
+  // the corner of its lane centre lines): the opposite left turns cross each other as on the
+  // paper's track. 0.15: radius 4.3 m on the default map, the widest with which gnep-sim still
+  // reproduces both paper cases' timings (0.5: 4.9 m, Ego turns faster than the paper's car).
+  double left_turn_past_centre = 0.15;
 };
 
 enum class Manoeuvre : std::uint8_t { kLeft = 0, kStraight = 1, kRight = 2 };
@@ -63,7 +64,7 @@ class Intersection {
   // bounded and piecewise constant. Its radius from the lane geometry: a right turn's arc is the
   // circular arc tangent to both centre lines from where both arms' turns may start (turn_start;
   // concentric with the curb fillet, 4.7 m on the default map); a left turn's midpoint lies
-  // left_turn_past_centre beyond the intersection's centre, as seen from I (4.9 m on the default
+  // left_turn_past_centre beyond the intersection's centre, as seen from I (4.3 m on the default
   // map). Straight on: a septic Hermite curve (curvature and its slope continuous, zero at both
   // joins).
   int exit_arm(const Route& route) const noexcept;

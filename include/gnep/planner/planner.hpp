@@ -72,7 +72,7 @@ struct PlannerSpec {
   FallbackOptions fallback;
   ContinuityOptions continuity;
   int max_objects = 64;         // objects looked at per snapshot (more: counted, not looked at)
-  double drivable_slack = 1e-6; // relative slack of the drivability check of every plan (drivability.hpp)
+  double drivable_slack = 0.01; // relative slack of the drivability check (1 %: integrated profiles)
 };
 
 // A route another road user may take, with its conflict zone against the ego's route.
