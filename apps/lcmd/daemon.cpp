@@ -76,6 +76,7 @@ std::unique_ptr<Daemon> Daemon::create(const DaemonConfig& config, std::string* 
   d->current_ = std::make_unique<InputSnapshot>();
   d->outcome_ = std::make_unique<PlanOutcome>();
   d->fallback_ = std::make_unique<PlanTrajectory>();
+  d->prediction_ = std::make_unique<PlanTrajectory>();
   d->subscription_ = lcm_subscribe(d->lcm_, config.object_list_channel.c_str(), &on_object_list, d.get());
   if (d->subscription_ == nullptr) return fail("lcm_subscribe failed");
   lcm_subscription_set_queue_capacity(d->subscription_, 1024);  // LCM's own queue: bursts
@@ -211,7 +212,11 @@ void Daemon::handle(const InputSnapshot& in) noexcept {
     return refuse(note_of(in, false), Status::ERR_STALE, note_text_.data(), false);
   }
   publisher_->publish_trajectory(out.ego_plan);
-  if (out.has_prediction) publisher_->publish_prediction(out.prediction);
+  // Every matched road user's prediction, the game opponent's first (one message each).
+  for (int q = 0; q < out.num_predictions; ++q) {
+    planner_->prediction(q, in, *prediction_);
+    publisher_->publish_prediction(*prediction_);
+  }
   StatusFields st;
   st.source_seq = in.seq;
   st.source_utime = in.utime;

@@ -80,6 +80,7 @@ class Daemon {
   std::unique_ptr<InputSnapshot> current_;
   std::unique_ptr<PlanOutcome> outcome_;
   std::unique_ptr<PlanTrajectory> fallback_;
+  std::unique_ptr<PlanTrajectory> prediction_;  // scratch: one published prediction
   bool have_ego_ = false, ego_matched_ = false;
   EgoKinematics ego_;
   double ego_s_ = 0.0, ego_d_ = 0.0;

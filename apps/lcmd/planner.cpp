@@ -107,6 +107,7 @@ std::unique_ptr<Planner> Planner::create(const PlannerSpec& spec, const std::str
 
 void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, PlanOutcome& out) noexcept {
   out.has_ego_plan = out.has_prediction = false;
+  out.num_predictions = 0;
   out.message[0] = '\0';
   const int n = std::clamp(in.num_objects, 0, kMaxObjectsHard);
   for (int i = 0; i < n; ++i) {
@@ -135,8 +136,9 @@ void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, Plan
     copy(r.ego, fallback ? Traj::TYPE_FALLBACK : Traj::TYPE_NORMAL, in.ego.id, in, out.ego_plan);
     out.has_ego_plan = true;
   }
-  if (r.num_predictions > 0) {
-    copy(r.predictions[0], Traj::TYPE_NORMAL, r.predictions[0].object_id, in, out.prediction);
+  out.num_predictions = std::clamp(r.num_predictions, 0, static_cast<int>(r.predictions.size()));
+  if (out.num_predictions > 0) {
+    prediction(0, in, out.prediction);
     out.has_prediction = true;
   }
   const char* route = "-";
@@ -145,6 +147,16 @@ void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, Plan
       to_string(r.status), to_string(r.reason), r.solved ? to_string(r.solve_status) : "none", solver_name_.c_str(),
       static_cast<long long>(r.opponent_id), r.opponent_route >= 0 ? model_->route(r.opponent_route).route.from_arm : -1,
       route, r.objects_matched, r.objects_ignored, r.objects_bad, r.hypotheses, r.ego_strategy, r.opponent_strategy);
+}
+
+void Planner::prediction(int q, const InputSnapshot& in, PlanTrajectory& out) const noexcept {
+  const int n = std::clamp(result_.num_predictions, 0, static_cast<int>(result_.predictions.size()));
+  if (q < 0 || q >= n) {
+    out.num_points = 0;
+    return;
+  }
+  const PlannedTrajectory& p = result_.predictions[static_cast<std::size_t>(q)];
+  copy(p, Traj::TYPE_NORMAL, p.object_id, in, out);
 }
 
 }  // namespace gnep::lcmd

@@ -1,8 +1,8 @@
 // One planning cycle of the daemon: the library's planner (gnep/planner, docs/planner.md), the
 // same one gnep-sim validates. This file only adapts: a checked object list becomes a
 // WorldSnapshot (every object of unknown intent), the library's PlanResult becomes the published
-// trajectory (NORMAL, or FALLBACK for the planner's minimum-risk manoeuvre), the prediction of the
-// game's opponent, and a planner_status_t code with its message.
+// trajectory (NORMAL, or FALLBACK for the planner's minimum-risk manoeuvre), a prediction of every
+// matched road user (the game's opponent first), and a planner_status_t code with its message.
 // create() allocates the model, its workspace and result; plan() allocates nothing.
 #pragma once
 
@@ -40,7 +40,8 @@ struct PlanOutcome {
   std::int16_t code = 0;             // planner_status_t code
   std::array<char, 192> message{};   // NUL-terminated detail
   bool has_ego_plan = false, has_prediction = false;
-  PlanTrajectory ego_plan, prediction;  // ego_plan.type: TYPE_NORMAL or TYPE_FALLBACK
+  PlanTrajectory ego_plan, prediction;  // ego_plan.type: TYPE_NORMAL or TYPE_FALLBACK; prediction: the first
+  int num_predictions = 0;           // one per matched road user, most relevant first (Planner::prediction)
   double solve_ms = 0.0;             // the planning cycle [ms]
   double j_exact = 0.0;
   std::int64_t evaluations = 0;
@@ -61,6 +62,10 @@ class Planner {
   // in: a snapshot that passed decode_and_check and the input gate. deadline: when the solve must
   // have returned. Never allocates.
   void plan(const InputSnapshot& in, MonoClock::time_point deadline, PlanOutcome& out) noexcept;
+  // Prediction q < out.num_predictions of the last plan() on in, as published (TYPE_NORMAL): the
+  // game opponent's equilibrium trajectory first, then every other matched road user's
+  // constant-speed trajectory along its most relevant route. Never allocates.
+  void prediction(int q, const InputSnapshot& in, PlanTrajectory& out) const noexcept;
 
   const PlannerModel& model() const noexcept { return *model_; }
   const ReferencePath& ego_path() const noexcept { return model_->ego_path(); }

@@ -63,6 +63,7 @@ TEST_CASE("a warm planning cycle allocates nothing", "[lcm][alloc]") {
   DecodeWorkspace ws{InboundCaps{}};
   auto in = std::make_unique<InputSnapshot>();
   auto out = std::make_unique<PlanOutcome>();
+  auto prediction = std::make_unique<PlanTrajectory>();
   NullSink sink;
   Publisher pub(sink, "T", "P", "S");
   const auto lists = drive(60, 1);
@@ -71,7 +72,10 @@ TEST_CASE("a warm planning cycle allocates nothing", "[lcm][alloc]") {
     in->received = MonoClock::now();
     planner->plan(*in, MonoClock::now() + std::chrono::milliseconds(200), *out);
     if (out->has_ego_plan) pub.publish_trajectory(out->ego_plan);
-    if (out->has_prediction) pub.publish_prediction(out->prediction);
+    for (int q = 0; q < out->num_predictions; ++q) {
+      planner->prediction(q, *in, *prediction);
+      pub.publish_prediction(*prediction);
+    }
     StatusFields st;
     st.code = out->code;
     st.message = out->message.data();

@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <cmath>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -118,6 +119,38 @@ TEST_CASE("memq: a valid list gets one trajectory, one prediction and one status
     CHECK(d.answers.predictions[0].object_id == 2);
     CHECK(st.opponent_id == 2);
   }
+}
+
+TEST_CASE("memq: every matched road user gets a prediction, the game's opponent first", "[lcm][daemon]") {
+  DaemonConfig config;
+  config.deadline_ms = 2000.0;
+  RunningDaemon d{config};
+  static const Intersection map = Intersection::create(IntersectionSpec{}).value();
+  auto list = paper_list(1, kNow, 28.0, 7.0, 10.0, 7.5, true);  // id 2: the paper's opponent, upstream
+  list.objects.push_back(car_on_route(map, Route{kArmNorthWest, Manoeuvre::kStraight}, 7, 40.0, 8.0));
+  list.objects.push_back(make_car(5, 300.0, -300.0, 0.0, 5.0));  // off every road: no prediction
+  list.num_objects = 3;
+  d.send(encode(list));
+  REQUIRE(d.wait([](Answers& a) { return !a.statuses.empty() && a.predictions.size() >= 2; }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::lock_guard<std::mutex> lock(d.answers.mutex);
+  REQUIRE(d.answers.statuses.size() == 1);
+  const S& st = d.answers.statuses[0];
+  INFO(st.message);
+  CHECK(st.num_conflicting == 2);
+  REQUIRE(d.answers.predictions.size() == 2);
+  CHECK(d.answers.predictions[0].object_id == st.opponent_id);
+  CHECK(d.answers.predictions[0].object_id != d.answers.predictions[1].object_id);
+  for (const T& p : d.answers.predictions) {
+    CHECK(p.source_seq == 1);
+    CHECK(p.type == T::TYPE_NORMAL);
+    REQUIRE(p.num_points > 10);
+    const auto& o = p.object_id == 2 ? list.objects[0] : list.objects[1];
+    CHECK((p.object_id == 2 || p.object_id == 7));
+    CHECK(std::hypot(p.points[0].x - o.x, p.points[0].y - o.y) < 0.05);  // starts where the object is
+    for (int q = 1; q < p.num_points; ++q) CHECK(p.points[static_cast<std::size_t>(q)].t > p.points[static_cast<std::size_t>(q - 1)].t);
+  }
+  CHECK(d.answers.predictions[1].seq == d.answers.predictions[0].seq + 1);
 }
 
 TEST_CASE("memq: bad input before any valid list gets its code and an ESTOP", "[lcm][daemon]") {
