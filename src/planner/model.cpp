@@ -156,6 +156,7 @@ const char* to_string(PlanReason r) noexcept {
     case PlanReason::kEgoOffRoute: return "ego-off-route";
     case PlanReason::kModelRefused: return "model-refused";
     case PlanReason::kNoFeasibleProfile: return "no-feasible-profile";
+    case PlanReason::kNoOpponentStrategy: return "no-opponent-strategy";
     case PlanReason::kUnsafe: return "unsafe";
     case PlanReason::kNoEgoStrategy: return "no-ego-strategy";
     case PlanReason::kDeadline: return "deadline";

@@ -206,10 +206,15 @@ bool solve_game(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Wo
     *status = PlanStatus::kEvade;
   }
   if (!ok) {
-    const PlanReason why = s.status == SolveStatus::kDeadline ? PlanReason::kDeadline : PlanReason::kNoFeasibleProfile;
-    // A model failure (an agent has no strategy within its limits) or a deadline miss: the last
-    // plan was checked a cycle ago. Every pair colliding (no evade found): no reuse.
-    fail(m, w, &g, snap.time, snap.ego, why == PlanReason::kDeadline || !interaction_infeasible(g), why, r);
+    // The ego's own strategies were checked before the solve: without a pair, either the
+    // opponent's model has no strategy within its limits or every pair collides.
+    const bool opponent_model = !interaction_infeasible(g);
+    const PlanReason why = s.status == SolveStatus::kDeadline ? PlanReason::kDeadline
+                           : opponent_model                  ? PlanReason::kNoOpponentStrategy
+                                                             : PlanReason::kNoFeasibleProfile;
+    // A model failure or a deadline miss: the last plan was checked a cycle ago. Every pair
+    // colliding (no evade found): no reuse.
+    fail(m, w, &g, snap.time, snap.ego, why != PlanReason::kNoFeasibleProfile, why, r);
   }
   return ok;
 }

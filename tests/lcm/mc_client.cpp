@@ -100,6 +100,11 @@ class LcmPlanner final : public Planner {
     }
     ++codes[answers_.status.code];
     r.status = "code " + std::to_string(answers_.status.code);
+    if (answers_.status.code == gnep_lcm::planner_status_t::ERR_PLANNER) {
+      // "<what was published> (<reason>; solve <status>): ...": tallied by that head.
+      const std::string& msg = answers_.status.message;
+      ++err_planner_kinds[msg.substr(0, msg.find("):") == std::string::npos ? msg.size() : msg.find("):") + 1)];
+    }
     if (!answers_.have_traj) return r;
     latency_ms.push_back(latency);
     r.solver_ms = latency;
@@ -116,6 +121,7 @@ class LcmPlanner final : public Planner {
   std::int64_t time_base_us = 0;  // utime of the draw's t = 0 [us]
   long lists = 0, missing = 0, fallbacks = 0;
   std::map<int, long> codes;
+  std::map<std::string, long> err_planner_kinds;  // ERR_PLANNER answers by published status and reason
   std::vector<double> latency_ms;
   std::vector<std::string> fallback_notes;
 
@@ -169,6 +175,7 @@ int main(int argc, char** argv) {
   const double mx = planner.latency_ms.empty() ? 0.0 : *std::max_element(planner.latency_ms.begin(), planner.latency_ms.end());
   std::printf("\nlatency (list published -> trajectory received) ms: p50 %.2f, p99 %.2f, max %.2f over %zu lists\n",
               percentile(planner.latency_ms, 50.0), percentile(planner.latency_ms, 99.0), mx, planner.latency_ms.size());
+  for (const auto& [kind, n] : planner.err_planner_kinds) std::printf("ERR_PLANNER %ld: %s\n", n, kind.c_str());
   for (const std::string& n : planner.fallback_notes) std::printf("FALLBACK: %s\n", n.c_str());
   lcm_destroy(lcm);
   return collisions == 0 && planner.missing == 0 ? 0 : 1;

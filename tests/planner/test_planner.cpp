@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 using namespace gnep;
@@ -274,6 +275,28 @@ TEST_CASE("a failed cycle re-publishes the last plan for up to reuse_for, shifte
   CHECK(r.ego.points[1].x == first.points[1].x);
   plan(m, ws, snapshot(ego_at(41.2, 6.0), objs, 12.0), Clock::now() - std::chrono::seconds(1), &r);
   CHECK(r.status == PlanStatus::kFallbackStop);  // 2 s old: the minimum-risk manoeuvre
+}
+
+TEST_CASE("a human arriving at its turn faster than its model can slow down: reuse, its own reason") {
+  const PlannerModel& m = model();
+  const int left = route_index(m, kArmSouthWest, Manoeuvre::kLeft);
+  const ArmSpec& arm = m.map().spec().arms[kArmSouthWest];
+  const double turn = arm.length - (arm.turn_start > 0.0 ? arm.turn_start : 2.0 * m.map().spec().lane_width);  // its turn begins [m]
+  auto ws = m.create_workspace(1).value();
+  PlanResult r = m.create_result();
+  std::vector<WorldObject> objs = {object_on(left, 30.0, 6.0)};
+  plan(m, ws, snapshot(ego_at(30.0, 6.0), objs, 10.0), Clock::time_point::max(), &r);
+  REQUIRE(r.solved);
+  REQUIRE(r.has_ego_plan);
+  // 14 m/s at the start of a left turn: no jerk-limited braking keeps its lateral acceleration
+  // within the model's 6 m/s^2.
+  objs = {object_on(left, turn, 14.0)};
+  plan(m, ws, snapshot(ego_at(30.6, 6.0), objs, 10.1), Clock::time_point::max(), &r);
+  INFO(to_string(r.status) << " / " << to_string(r.reason));
+  CHECK(r.solve_status == SolveStatus::kInfeasible);
+  CHECK(r.reason == PlanReason::kNoOpponentStrategy);
+  CHECK(r.status == PlanStatus::kReused);
+  CHECK(std::string(to_string(r.reason)) == "no-opponent-strategy");
 }
 
 TEST_CASE("seeded random snapshots by the hundred: never a crash, always a status and a finite plan") {
