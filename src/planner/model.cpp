@@ -122,6 +122,18 @@ Expected<PlannerWorkspace> PlannerModel::create_workspace(std::uint64_t seed) co
   return ws;
 }
 
+std::size_t PlannerWorkspace::memory_bytes() const noexcept {
+  if (!impl) return 0;
+  const Impl& w = *impl;
+  std::size_t bytes = sizeof(Impl) + w.solo.memory_bytes();
+  for (const GameData& d : w.duels) bytes += sizeof(GameData) + d.memory_bytes();
+  if (w.solver) bytes += sizeof(Solver) + w.solver->workspace_bytes();
+  bytes += w.candidates.capacity() * sizeof(planner_detail::Candidate);
+  bytes += w.hypotheses.capacity() * sizeof(planner_detail::Hypothesis);
+  bytes += w.boxes.capacity() * sizeof(OrientedBox);
+  return bytes;
+}
+
 PlanResult PlannerModel::create_result() const {
   PlanResult r;
   r.predictions.resize(static_cast<std::size_t>(impl_->spec.max_objects));

@@ -4,7 +4,8 @@
 # machinery, no printf family, no iostream and no FCL, builds the consumer against it with
 # -fno-exceptions -fno-rtti and runs it (a certified solve); then computes the worst-case stack of
 # set_states and solve from GCC's call graph (tools/stack_bound.py) and runs them on a thread with
-# a painted stack (tests/embedded/probe): the stack they touch must stay within that bound.
+# a painted stack (tests/embedded/probe): the stack they touch must stay within that bound; plan()
+# likewise; and prints the footprint (library size, memory of each configuration after setup).
 # Usage: run.sh SOURCE_DIR WORK_DIR
 set -euo pipefail
 src=${1:?} work=${2:?}
@@ -32,10 +33,16 @@ cmake --build "$work/consumer" >/dev/null
 echo "embedded profile: built, checked and consumed with -fno-exceptions -fno-rtti"
 python3 "$src/tools/stack_bound.py" "$work/lib" \
   "BasicSolver<Model>::solve(const Model&, const Data&, const gnep::SolveRequest&) [with Model = gnep::GameModel]" \
-  "gnep::set_states(const GameModel&" "gnep::detail::Worker::loop()" --json "$work/stack.json" | cut -c1-160
-bound=$(python3 -c "import json,sys; r=json.load(open(sys.argv[1]))['results']; print(max(x['bytes'] for x in r[:2]))" \
-        "$work/stack.json")
+  "gnep::set_states(const GameModel&" "gnep::detail::Worker::loop()" "gnep::plan(const PlannerModel&" \
+  --json "$work/stack.json" | cut -c1-160
+# The probe's bounds: a set_states-and-solve cycle (the larger of the two), and one plan() call.
+bounds=$(python3 -c "import json,sys; r=json.load(open(sys.argv[1]))['results']; print(max(x['bytes'] for x in r[:2]), r[3]['bytes'])" \
+         "$work/stack.json")
 cmake -S "$src/tests/embedded/probe" -B "$work/probe" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" \
       -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="-fno-exceptions -fno-rtti" >/dev/null
 cmake --build "$work/probe" >/dev/null
-"$work/probe/stack_probe" "$bound"
+# shellcheck disable=SC2086  # two numbers
+"$work/probe/stack_probe" $bounds
+# The footprint (docs/embedded.md): the library's size and each configuration's memory after setup.
+echo "{\"kind\": \"library\", \"profile\": \"embedded\", \"arch\": \"$(uname -m)\", \"libgnep_a_bytes\": $(stat -c %s "$lib")}"
+"$work/probe/footprint"

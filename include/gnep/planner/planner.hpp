@@ -104,6 +104,9 @@ struct PlannerWorkspace {
   PlannerWorkspace(PlannerWorkspace&&) noexcept;
   PlannerWorkspace& operator=(PlannerWorkspace&&) noexcept;
   ~PlannerWorkspace();
+  // Heap bytes it holds: every route game's data, the solver's workspace, the candidates,
+  // hypotheses and boxes (docs/embedded.md, "Footprint").
+  std::size_t memory_bytes() const noexcept;
   std::unique_ptr<Impl> impl;
 };
 

@@ -1,9 +1,12 @@
 // Runs one planning cycle's library calls (set_states, then solve with 1 and with 2 threads, both
-// paper cases at 160 x 160) on a thread whose stack is a painted buffer, and reports the deepest
-// byte it touched. Exit 0 if every solve certified and the stack used stayed within BOUND bytes
-// (the worst case tools/stack_bound.py computed from the call graph).
-// Usage: stack_probe BOUND
+// paper cases at 160 x 160), and then planner cycles (gnep::plan on paper case 1's approach, the
+// validated 72 grid, 1 and 2 solver threads), each on a thread whose stack is a painted buffer,
+// and reports the deepest byte each touched. Exit 0 if every solve certified, every plan() gave a
+// plan, and the stack used stayed within SOLVE_BOUND and PLAN_BOUND bytes (the worst cases
+// tools/stack_bound.py computed from the call graph).
+// Usage: stack_probe SOLVE_BOUND PLAN_BOUND
 #include <gnep/gnep.hpp>
+#include <gnep/planner/planner.hpp>
 
 #include <pthread.h>
 
@@ -40,14 +43,44 @@ void* cycle(void* arg) {
   return nullptr;
 }
 
+struct Planning {
+  const gnep::PlannerModel* model;
+  gnep::PlannerWorkspace* workspace;
+  gnep::PlanResult* result;
+  int planned = 0, cycles = 0;
+};
+
+// 20 cycles of paper case 1's approach: the ego and the opponent 0.6 m further each 0.1 s.
+void* planning(void* arg) {
+  Planning& p = *static_cast<Planning*>(arg);
+  const gnep::PlannerModel& m = *p.model;
+  int opp = -1;
+  for (int r = 0; r < m.num_routes(); ++r)
+    if (m.route(r).route.from_arm == gnep::kArmSouthWest && m.route(r).route.manoeuvre == gnep::Manoeuvre::kLeft) opp = r;
+  if (opp < 0) return nullptr;
+  for (int c = 0; c < 20; ++c, ++p.cycles) {
+    const double s = 30.0 + 0.6 * c;
+    const gnep::PathPoint e = m.ego_path().at(s), o = m.route_path(opp).at(s);
+    const gnep::WorldObject obj{7, o.x, o.y, o.yaw, 6.0, 0.0, gnep::Intent::kUnknown};
+    gnep::WorldSnapshot snap;
+    snap.time = 0.1 * c;
+    snap.ego = gnep::EgoPose{true, e.x, e.y, e.yaw, 6.0, 0.0};
+    snap.objects = &obj;
+    snap.num_objects = 1;
+    gnep::plan(m, *p.workspace, snap, gnep::Clock::time_point::max(), p.result);
+    p.planned += p.result->has_ego_plan && p.result->solved;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: stack_probe BOUND\n");
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: stack_probe SOLVE_BOUND PLAN_BOUND\n");
     return 2;
   }
-  const long bound = std::atol(argv[1]);
+  const long bound = std::atol(argv[1]), plan_bound = std::atol(argv[2]);
   Work w{};
   std::vector<gnep::GameModel> models;
   std::vector<gnep::GameData> datas;
@@ -92,6 +125,29 @@ int main(int argc, char** argv) {
   const long used = stack_use(cycle, &w) - baseline;
   std::printf("stack probe: %d of 4 solves certified; deepest stack use %ld bytes beyond an empty thread's %ld, "
               "computed bound %ld bytes\n", w.certified, used, baseline, bound);
-  const long allowed = bound;
-  return w.certified == 4 && used <= allowed ? 0 : 1;
+  // The planner: the paper's case 1 as gnep-sim validates it (72 strategies each, with a stop).
+  const gnep::ScenarioSpec paper = gnep::paper_scenario(gnep::PaperCase::kSimultaneousCrossing);
+  long plan_used = 0;
+  int planned = 0, cycles = 0;
+  for (int threads : {1, 2}) {
+    gnep::PlannerSpec spec;
+    spec.map = paper.intersection;
+    spec.horizon = paper.horizon;
+    spec.ego = paper.agents[0];
+    spec.ego.grid = gnep::planner_grid(gnep::kValidatedGrid);
+    spec.human = gnep::human_model(paper.agents[1]);
+    spec.human.grid = gnep::planner_grid(gnep::kValidatedGrid);
+    spec.solver.threads = threads;
+    gnep::PlannerModel model = gnep::PlannerModel::create(spec).value();
+    gnep::PlannerWorkspace ws = model.create_workspace(1).value();
+    gnep::PlanResult result = model.create_result();
+    Planning p{&model, &ws, &result};
+    const long u = stack_use(planning, &p) - baseline;
+    plan_used = u > plan_used ? u : plan_used;
+    planned += p.planned;
+    cycles += p.cycles;
+  }
+  std::printf("stack probe: %d of %d plan() cycles planned after a solve; deepest stack use %ld bytes, "
+              "computed bound %ld bytes\n", planned, cycles, plan_used, plan_bound);
+  return w.certified == 4 && used <= bound && cycles == 40 && planned == cycles && plan_used <= plan_bound ? 0 : 1;
 }
