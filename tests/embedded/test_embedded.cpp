@@ -5,6 +5,7 @@
 // The [fingerprint] case prints every promised-bit-identical number to 17 digits, so that two
 // platforms' outputs can be compared line by line.
 #include <gnep/gnep.hpp>
+#include <gnep/planner/planner.hpp>
 
 #include "counting_allocator.hpp"
 #include "solver_fixtures.hpp"
@@ -43,7 +44,71 @@ SolveResult solve(const Game& g, SolverKind kind, int threads, std::uint64_t see
   return s->solve(g.model, g.data, r);
 }
 
+// The planner as gnep-sim validates it (paper case 1's map and cars, 72 strategies each).
+PlannerModel paper_planner(int threads) {
+  const ScenarioSpec paper = paper_scenario(PaperCase::kSimultaneousCrossing);
+  PlannerSpec spec;
+  spec.map = paper.intersection;
+  spec.horizon = paper.horizon;
+  spec.ego = paper.agents[0];
+  spec.ego.grid = planner_grid(kValidatedGrid);
+  spec.human = human_model(paper.agents[1]);
+  spec.human.grid = planner_grid(kValidatedGrid);
+  spec.solver.threads = threads;
+  spec.max_objects = 8;
+  return PlannerModel::create(spec).value();
+}
+
+// Cycle c of paper case 1's approach: the ego and the opponent 0.6 m further each 0.1 s.
+WorldSnapshot approach(const PlannerModel& m, int c, WorldObject* object) {
+  int opp = 0;
+  for (int r = 0; r < m.num_routes(); ++r)
+    if (m.route(r).route.from_arm == kArmSouthWest && m.route(r).route.manoeuvre == Manoeuvre::kLeft) opp = r;
+  const double s = 30.0 + 0.6 * c;
+  const PathPoint e = m.ego_path().at(s), o = m.route_path(opp).at(s);
+  *object = WorldObject{7, o.x, o.y, o.yaw, 6.0, 0.0, Intent::kUnknown};
+  WorldSnapshot snap;
+  snap.time = 0.1 * c;
+  snap.ego = EgoPose{true, e.x, e.y, e.yaw, 6.0, 0.0};
+  snap.objects = object;
+  snap.num_objects = 1;
+  return snap;
+}
+
 }  // namespace
+
+TEST_CASE("the planner: 20 cycles of paper case 1, the same plans with 1 and 2 solver threads, no allocation",
+          "[embedded]") {
+  PlannedTrajectory plans[2][20];
+  long allocations[2] = {0, 0};
+  for (int threads : {1, 2}) {
+    const PlannerModel m = paper_planner(threads);
+    PlannerWorkspace ws = m.create_workspace(1).value();
+    PlanResult r = m.create_result();
+    WorldObject object;
+    plan(m, ws, approach(m, 0, &object), Clock::time_point::max(), &r);  // warm-up
+    int good = 0;  // cycles planned on a certified solve against the car (Catch's checks allocate: after the scope)
+    {
+      gnep_testing::AllocationScope scope;
+      for (int c = 0; c < 20; ++c) {
+        plan(m, ws, approach(m, c, &object), Clock::time_point::max(), &r);
+        good += r.has_ego_plan && r.solved && r.solve_status == SolveStatus::kCertified && r.opponent_id == 7;
+        plans[threads - 1][c] = r.ego;
+      }
+      allocations[threads - 1] = scope.count();
+    }
+    CAPTURE(threads, to_string(r.status), to_string(r.reason));
+    CHECK(good == 20);
+  }
+  if (gnep_testing::counting_available()) CHECK(allocations[0] + allocations[1] == 0);
+  for (int c = 0; c < 20; ++c) {
+    REQUIRE(plans[0][c].num_points == plans[1][c].num_points);
+    for (int q = 0; q < plans[0][c].num_points; ++q) {
+      const TrajectoryPoint &a = plans[0][c].points[static_cast<std::size_t>(q)], &b = plans[1][c].points[static_cast<std::size_t>(q)];
+      CHECK((a.x == b.x && a.y == b.y && a.v == b.v && a.a == b.a && a.kappa == b.kappa));
+    }
+  }
+}
 
 TEST_CASE("paper cases at 160 x 160: certified, the same profile and J with 1 and 2 threads", "[embedded]") {
   for (PaperCase c : {PaperCase::kSimultaneousCrossing, PaperCase::kEarlyCrossing}) {
@@ -139,5 +204,22 @@ TEST_CASE("fingerprint: the numbers two platforms must agree on, to 17 digits", 
                      tr.x[40], tr.y[40], tr.kappa[40]);
       }
     }
+  // The planner's published plans (20 cycles of paper case 1): every tenth point of each.
+  const PlannerModel m = paper_planner(1);
+  PlannerWorkspace ws = m.create_workspace(1).value();
+  PlanResult r = m.create_result();
+  WorldObject object;
+  for (int c = 0; c < 20; ++c) {
+    plan(m, ws, approach(m, c, &object), Clock::time_point::max(), &r);
+    REQUIRE(r.has_ego_plan);
+    if (out == nullptr) continue;
+    std::fprintf(out, "plan %d: %s profile %d %d j_exact %.17g\n", c, to_string(r.status), r.ego_strategy,
+                 r.opponent_strategy, r.j_exact);
+    for (int q = 0; q < r.ego.num_points; q += 10) {
+      const TrajectoryPoint& p = r.ego.points[static_cast<std::size_t>(q)];
+      std::fprintf(out, "  %d: x %.17g y %.17g yaw %.17g v %.17g a %.17g kappa %.17g\n", q, p.x, p.y, p.yaw, p.v, p.a,
+                   p.kappa);
+    }
+  }
   if (out != nullptr) std::fclose(out);
 }

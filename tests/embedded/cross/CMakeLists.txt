@@ -17,3 +17,10 @@ target_link_options(test_embedded PRIVATE -static)
 enable_testing()
 add_test(NAME test_embedded COMMAND test_embedded)
 set_tests_properties(test_embedded PROPERTIES TIMEOUT 1200)
+# The stack probe and the footprint report on the target (scripts/cross-aarch64.sh runs them with
+# the bounds tools/stack_bound.py computes from this build's call graph).
+foreach(probe stack_probe footprint)
+  add_executable(${probe} ${tests}/embedded/probe/${probe}.cpp)
+  target_link_libraries(${probe} PRIVATE gnep::gnep)
+  target_link_options(${probe} PRIVATE -static)
+endforeach()
