@@ -1,7 +1,9 @@
-# Benchmarks: gnep-bench (Table I) and gnep-microbench (the parts that set the speed).
+# Benchmarks: gnep-bench (Table I), gnep-microbench (the parts that set the speed) and
+# gnep-deadline-bench (how late a call returns after its deadline).
 add_executable(gnep-bench gnep_bench.cpp)
 add_executable(gnep-microbench microbench.cpp)
-foreach(t gnep-bench gnep-microbench)
+add_executable(gnep-deadline-bench deadline_bench.cpp)
+foreach(t gnep-bench gnep-microbench gnep-deadline-bench)
   target_link_libraries(${t} PRIVATE gnep::gnep gnep_counting_allocator gnep::cli gnep::stats gnep_internal_options)
   target_compile_definitions(${t} PRIVATE GNEP_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 endforeach()
