@@ -5,7 +5,8 @@
 // cut, the overrun = return time - deadline (steady_clock). The same for the planner's plan()
 // (paper case 1's approach, 20 states in turn, the validated grid): its steps before the solve
 // (matching, set_states per candidate route) have no deadline check, so its overrun includes them
-// when the deadline falls before they end.
+// when the deadline falls before they end. Last, plan()'s time against the number of road users it
+// matches (1 .. 64, spread over every conflicting route): that fixed part grows with them.
 #include "bench_support.hpp"
 #include "cli.hpp"
 
@@ -125,6 +126,47 @@ Overruns planner_overruns(int threads, int n, std::mt19937_64& rng) {
   return out;
 }
 
+// plan() time [us] (p50, p99, max over `reps` cycles) with `objects` road users spread over the
+// conflicting routes (each 2 m behind the previous one on its route, 10 to 40 m along it, 6 m/s).
+json planner_scaling(int objects, int reps, int* matched) {
+  const gnep::ScenarioSpec paper = gnep::paper_scenario(gnep::PaperCase::kSimultaneousCrossing);
+  gnep::PlannerSpec spec;
+  spec.map = paper.intersection;
+  spec.horizon = paper.horizon;
+  spec.ego = paper.agents[0];
+  spec.ego.grid = gnep::planner_grid(gnep::kValidatedGrid);
+  spec.human = gnep::human_model(paper.agents[1]);
+  spec.human.grid = gnep::planner_grid(gnep::kValidatedGrid);
+  spec.solver.threads = 1;
+  auto model = gnep::PlannerModel::create(spec);
+  if (!model) return {};
+  auto ws = model->create_workspace(1);
+  gnep::PlanResult result = model->create_result();
+  std::vector<gnep::WorldObject> objs;
+  for (int i = 0; i < objects; ++i) {
+    const int r = i % model->num_routes();
+    const double s = 10.0 + 2.0 * (i / model->num_routes()) + 3.0 * r;
+    const gnep::PathPoint p = model->route_path(r).at(s);
+    objs.push_back(gnep::WorldObject{100 + i, p.x, p.y, p.yaw, 6.0, 0.0, gnep::Intent::kUnknown});
+  }
+  std::vector<double> t;
+  for (int c = 0; c < reps + 3; ++c) {
+    const gnep::PathPoint e = model->ego_path().at(30.0 + 0.1 * (c % 5));
+    gnep::WorldSnapshot snap;
+    snap.time = 0.1 * c;
+    snap.ego = gnep::EgoPose{true, e.x, e.y, e.yaw, 6.0, 0.0};
+    snap.objects = objs.data();
+    snap.num_objects = objects;
+    const auto t0 = Clock::now();
+    gnep::plan(*model, *ws, snap, Clock::time_point::max(), &result);
+    if (c >= 3) t.push_back(us_between(t0, Clock::now()));
+  }
+  *matched = result.objects_matched;
+  const bench::Summary s = bench::summarize(t);
+  return {{"kind", "plan_objects"}, {"objects", objects}, {"matched", result.objects_matched},
+          {"hypotheses", result.hypotheses}, {"time_us", {{"p50", s.p50}, {"p99", s.p99}, {"max", s.max}}}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -179,6 +221,15 @@ int main(int argc, char** argv) {
     row["case"] = 1;
     row["threads"] = threads;
     row["grid"] = {gnep::kValidatedGrid, gnep::kValidatedGrid};
+    out["rows"].push_back(row);
+  }
+  std::fprintf(text, "\nplan() time against the road users it matches (validated grid, 1 solver thread, 50 cycles each)\n");
+  for (int objects : {1, 2, 4, 8, 16, 32, 64}) {
+    int matched = 0;
+    json row = planner_scaling(objects, 50, &matched);
+    std::fprintf(text, "  %2d objects, %2d matched, %3d hypotheses: p50 %8.1f  p99 %8.1f  max %8.1f us\n", objects, matched,
+                 row.value("hypotheses", 0), row["time_us"].value("p50", 0.0), row["time_us"].value("p99", 0.0),
+                 row["time_us"].value("max", 0.0));
     out["rows"].push_back(row);
   }
   if (json_out.to_file() && !write_text_file(json_out.path, out.dump(2) + "\n", &error)) return fail(app, kExitIo, error);
