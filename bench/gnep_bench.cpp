@@ -4,6 +4,7 @@
 // the whole grid. Exit status 5 (docs/cli.md) if gnep's PSO misses a certificate that exhaustive
 // enumeration proves exists, or (unless --no-timing-gate) if its p99 reaches 50 ms.
 #include "bench_support.hpp"
+#include "cycle.hpp"
 #include "cli.hpp"
 #include "counting_allocator.hpp"
 
@@ -12,7 +13,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -21,6 +24,9 @@
 #include <string>
 #include <vector>
 
+#ifndef GNEP_BENCH_DATA
+#define GNEP_BENCH_DATA "bench/data"
+#endif
 #ifndef GNEP_BUILD_TYPE
 #define GNEP_BUILD_TYPE "unknown"
 #endif
@@ -102,6 +108,8 @@ struct Args {
   std::string convergence_path;
   gnep::cli::JsonTarget json_out;
   std::vector<std::string> scenarios{"paper-case1", "paper-case2"};
+  bool cycle = false;
+  bench::CycleOptions cyc;
 };
 
 void add_options(CLI::App& app, Args* a) {
@@ -120,6 +128,55 @@ void add_options(CLI::App& app, Args* a) {
   app.add_option("--convergence", a->convergence_path, "write the convergence profile of use case 2 (160x160) as CSV");
   app.add_flag("--no-timing-gate", a->no_gate, "do not fail on p99 >= 50 ms (shared CI machines); certification still gates");
   app.add_flag("--convergence-only", a->convergence_only, "only write the --convergence CSV");
+  // The planning cycle (bench/README.md, "cycle"): recorded closed-loop states through gnep::plan.
+  app.add_flag("--cycle", a->cycle, "the whole planning cycle on recorded closed-loop states (instead of Table I)");
+  app.add_option("--recordings", a->cyc.files, "--cycle: snapshot recordings (gnep-sim --record-snapshots); default: "
+                 "every bench/data/*.jsonl")->delimiter(',')->check(CLI::ExistingFile);
+  app.add_option("--grids", a->cyc.grids, "--cycle: strategies per agent (comma list)")
+      ->capture_default_str()->delimiter(',')->check(integer_in(1, 4096));
+  app.add_option("--cycles", a->cyc.cycles, "--cycle: timed cycles per recording and grid, cycling through the "
+                 "recording (0: one pass)")->capture_default_str()->check(CLI::Range(0L, 100000000L));
+  app.add_option("--warmup", a->cyc.warmup, "--cycle: untimed cycles first")->capture_default_str()
+      ->check(CLI::Range(0L, 100000000L));
+  app.add_option("--pin", a->cyc.pin_cpu, "--cycle: pin the planning thread to this CPU (sched_setaffinity)")
+      ->check(integer_in(0, 1023));
+  app.add_flag("--check-recorded", a->cyc.check_recorded,
+               "--cycle: at the recording's own grid, the first pass must give Ego's recorded strategies (exit 5 if not)");
+}
+
+// Every *.jsonl of bench/data, sorted.
+std::vector<std::string> default_recordings() {
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(GNEP_BENCH_DATA, ec))
+    if (e.path().extension() == ".jsonl") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+int cycle_main(CLI::App& app, Args& a) {
+  using namespace gnep::cli;
+  std::FILE* text = a.json_out.to_stdout() ? stderr : stdout;
+  a.cyc.threads = a.threads;
+  if (a.cyc.files.empty()) a.cyc.files = default_recordings();
+  if (a.cyc.files.empty()) return fail(app, kExitUsage, std::string("--cycle: no recording in ") + GNEP_BENCH_DATA);
+  json rows = json::array();
+  bool failed = false;
+  const std::string e = bench::run_cycle_bench(a.cyc, text, &rows, &failed);
+  if (!e.empty()) return fail(app, kExitUsage, e);
+  if (a.json_out.enabled) {
+    json out = {{"machine", {{"cores", bench::cores()}, {"cpu", bench::cpu_model()}, {"compiler", std::string("gcc ") + __VERSION__},
+                             {"build_type", GNEP_BUILD_TYPE}}},
+                {"rows", rows}};
+    std::string error;
+    if (a.json_out.to_file()) {
+      if (!write_text_file(a.json_out.path, out.dump(2) + "\n", &error)) return fail(app, kExitIo, error);
+    } else {
+      std::cout << out.dump() << "\n";
+    }
+  }
+  if (failed) std::fprintf(text, "FAIL: allocations in the timed loop, an ESTOP, or a plan unlike the recording's\n");
+  return failed ? kExitCheckFailed : kExitOk;
 }
 
 std::vector<Config> configurations(const std::vector<std::string>& scenarios) {
@@ -277,6 +334,7 @@ int main(int argc, char** argv) {
   for (const std::string* out : {&a.convergence_path, &a.json_out.path})
     if (!out->empty() && !check_output_file(*out, &error)) return fail(app, kExitIo, error);
   if (a.convergence_only) return write_convergence_of_case2(a, &error) ? kExitOk : fail(app, kExitIo, error);
+  if (a.cycle) return cycle_main(app, a);
 
   const std::vector<Config> configs = configurations(a.scenarios);
   Outcome outcome;

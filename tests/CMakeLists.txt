@@ -88,3 +88,13 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
   add_subdirectory(sim)
 endif()
+
+# The planning cycle on recorded closed-loop states (gnep-bench --cycle, bench/data): the replay at
+# each recording's own grid gives the recorded plans (Ego's strategy every cycle), every cycle has
+# a status, the timed loop allocates nothing (release); at 160x160, several passes. No timing.
+if(TARGET gnep-bench)
+  add_test(NAME bench_cycle_replay COMMAND gnep-bench --cycle --warmup 0 --grids 72,240 --check-recorded)
+  add_test(NAME bench_cycle_repeat COMMAND gnep-bench --cycle --warmup 20 --grids 160 --cycles 1500
+           --recordings ${PROJECT_SOURCE_DIR}/bench/data/mc-case1.jsonl)
+  set_tests_properties(bench_cycle_replay bench_cycle_repeat PROPERTIES TIMEOUT 600)
+endif()

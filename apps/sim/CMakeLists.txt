@@ -22,6 +22,7 @@ add_library(gnep_sim STATIC
   gnep_sim/summary.cpp
   gnep_sim/monte_carlo.cpp
   gnep_sim/trace.cpp
+  gnep_sim/snapshot_log.cpp
 )
 target_include_directories(gnep_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gnep_sim PUBLIC gnep_sim_world gnep::gnep nlohmann_json::nlohmann_json Threads::Threads

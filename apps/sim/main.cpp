@@ -53,7 +53,7 @@ void write_json_file(const std::string& path, const nlohmann::json& j) {
 }
 
 struct Args {
-  std::string scenarios = "paper-case1", planners = "gnep", out_dir, solver_name = "pso", grid_name;
+  std::string scenarios = "paper-case1", planners = "gnep", out_dir, solver_name = "pso", grid_name, record_path;
   int runs = 1, workers = 2, max_traces = 0;
   std::uint64_t seed = 1;
   gnep::cli::JsonTarget json_out;
@@ -87,6 +87,9 @@ void add_options(CLI::App& app, Args* a) {
   app.add_option("--max-traces", a->max_traces, "Monte Carlo (--runs > 1, with --out): also write traces of the first K runs")
       ->capture_default_str()
       ->check(integer_in(0, 1000));
+  app.add_option("--record-snapshots", a->record_path,
+                 "write every planning cycle's world snapshot (time, Ego's pose, objects) as JSON lines "
+                 "(bench/data/README.md): the nominal run, or with --runs N each of the N draws");
 }
 
 // --planner's list; false with *error naming the unknown one.
@@ -116,12 +119,31 @@ struct JsonSink {
   }
 };
 
+// A run's snapshots, as recorded lines (header first).
+std::string recorded(const RunRecord& rec, const SimScenario& sc, PlannerKind kind, const Args& a, const std::string& run,
+                     std::uint64_t seed) {
+  SnapshotRun r;
+  r.run = run;
+  r.seed = seed;
+  r.planner = to_string(kind);
+  r.solver = a.solver_name;
+  // Loadable by scenario_from_json: the built-in base (the map and routes) and every override.
+  r.scenario = scenario_to_json(sc);
+  r.scenario.erase("grid_sizes");
+  r.scenario["base"] = sc.base;
+  r.scenario["grid"] = sc.game.agents[0].grid.size() == gnep::kPaperExperimentGrid ? "paper" : "monte-carlo";
+  r.cycles = rec.snapshots;
+  return snapshot_lines(r);
+}
+
 // One nominal run: its summary (text or JSON) and, with --out, its trace and summary files.
 void single_run(const SimScenario& sc, PlannerKind kind, const Args& a, const RunOptions& ro, const std::string& stem,
-                JsonSink* sink) {
+                JsonSink* sink, std::string* record) {
   RunOptions one = ro;
   one.keep_trace = !a.out_dir.empty();
+  one.keep_snapshots = !a.record_path.empty();
   const RunRecord rec = run_closed_loop(sc, kind, a.seed, one);
+  if (one.keep_snapshots) *record += recorded(rec, sc, kind, a, "nominal", a.seed);
   const nlohmann::json j = to_json(rec.summary);
   if (!a.out_dir.empty()) {
     if (!write_trace(rec, stem)) throw std::runtime_error(stem + "_trace.csv: cannot write");
@@ -133,7 +155,7 @@ void single_run(const SimScenario& sc, PlannerKind kind, const Args& a, const Ru
 
 // A Monte Carlo of --runs draws: its table, the JSON of every run, the first --max-traces traces.
 McTable monte_carlo(const SimScenario& sc, PlannerKind kind, const Args& a, const RunOptions& ro, const std::string& stem,
-                    JsonSink* sink, nlohmann::json* mc_all) {
+                    JsonSink* sink, nlohmann::json* mc_all, std::string* record) {
   McOptions mo;
   mo.runs = a.runs;
   mo.seed = a.seed;
@@ -151,6 +173,13 @@ McTable monte_carlo(const SimScenario& sc, PlannerKind kind, const Args& a, cons
     if (!write_trace(run_closed_loop(perturbed(sc, si), kind, si, tr), stem + "_run" + std::to_string(i)))
       throw std::runtime_error(stem + "_run" + std::to_string(i) + "_trace.csv: cannot write");
   }
+  for (int i = 0; i < a.runs && !a.record_path.empty(); ++i) {  // run i again, as the Monte Carlo ran it
+    RunOptions rs = ro;
+    rs.keep_snapshots = true;
+    const std::uint64_t si = a.seed + static_cast<std::uint64_t>(i);
+    const SimScenario draw = perturbed(sc, si);
+    *record += recorded(run_closed_loop(draw, kind, si, rs), draw, kind, a, "draw " + std::to_string(i), si);
+  }
   if (a.json_out.enabled) sink->emit(agg);
   if (!a.out_dir.empty()) write_json_file(stem + "_mc.json", agg);
   mc_all->push_back(agg["table"]);
@@ -163,12 +192,13 @@ void run_all(const std::vector<SimScenario>& resolved, const std::vector<Planner
   JsonSink sink{a.json_out, {}};
   std::vector<McTable> tables;
   nlohmann::json mc_all = nlohmann::json::array();
+  std::string record;
   for (const SimScenario& sc : resolved) {
     if (!a.out_dir.empty()) write_json_file(a.out_dir + "/" + sc.name + "_scenario.json", scenario_to_json(sc));
     for (PlannerKind kind : kinds) {
       const std::string stem = a.out_dir + "/" + sc.name + "_" + to_string(kind);
-      if (a.runs == 1) single_run(sc, kind, a, ro, stem, &sink);
-      else tables.push_back(monte_carlo(sc, kind, a, ro, stem, &sink, &mc_all));
+      if (a.runs == 1) single_run(sc, kind, a, ro, stem, &sink, &record);
+      else tables.push_back(monte_carlo(sc, kind, a, ro, stem, &sink, &mc_all, &record));
     }
   }
   std::string error;
@@ -182,6 +212,8 @@ void run_all(const std::vector<SimScenario>& resolved, const std::vector<Planner
   }
   if (a.json_out.to_file() && !gnep::cli::write_text_file(a.json_out.path, sink.lines.str(), &error))
     throw std::runtime_error(error);
+  if (!a.record_path.empty() && !gnep::cli::write_text_file(a.record_path, record, &error))
+    throw std::runtime_error("--record-snapshots " + error);
 }
 
 }  // namespace
@@ -196,6 +228,8 @@ int main(int argc, char** argv) {
     return fail(app, kExitUsage, "--max-traces needs --runs > 1 and --out DIR");
   std::string error;
   if (a.json_out.to_file() && !check_output_file(a.json_out.path, &error)) return fail(app, kExitIo, "--json " + error);
+  if (!a.record_path.empty() && !check_output_file(a.record_path, &error))
+    return fail(app, kExitIo, "--record-snapshots " + error);
   if (!a.grid_name.empty())
     for (const std::string& name : split(a.scenarios))
       if (name != "paper-case1" && name != "paper-case2")

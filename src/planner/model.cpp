@@ -134,6 +134,8 @@ const ReferencePath& PlannerModel::ego_path() const noexcept { return impl_->ego
 int PlannerModel::num_routes() const noexcept { return static_cast<int>(impl_->routes.size()); }
 const PlannerRoute& PlannerModel::route(int r) const noexcept { return impl_->routes[static_cast<std::size_t>(r)]; }
 const ReferencePath& PlannerModel::route_path(int r) const noexcept { return impl_->paths[static_cast<std::size_t>(r)]; }
+const GameModel& PlannerModel::route_game(int r) const noexcept { return impl_->duels[static_cast<std::size_t>(r)]; }
+const GameData& PlannerWorkspace::route_data(int r) const noexcept { return impl->duels[static_cast<std::size_t>(r)]; }
 
 const char* to_string(PlanStatus s) noexcept {
   switch (s) {

@@ -143,6 +143,8 @@ bad 2 "--solver" "$sim" --solver ibr
 bad 1 "/etc/passwd" "$sim" --out /etc/passwd --planner constant-speed
 bad 1 "$work/nonexistent/x/y" "$sim" --out "$work/nonexistent/x/y" --planner constant-speed
 bad 1 "/proc/gnep-out" "$sim" --out /proc/gnep-out --planner constant-speed
+bad 1 "/proc/gnep-rec.jsonl" "$sim" --record-snapshots /proc/gnep-rec.jsonl --planner constant-speed
+bad 1 "is a directory" "$sim" --record-snapshots "$work" --planner constant-speed
 bad 1 "/proc/gnep.json" "$sim" --json /proc/gnep.json --planner constant-speed
 [[ ! -e "$work/nonexistent" ]] || { echo "FAIL: gnep-sim created $work/nonexistent"; failures=$((failures + 1)); }
 
@@ -159,6 +161,20 @@ bad 2 "--convergence-only" "$bench" --convergence-only
 bad 1 "/proc/gnep.json" "$bench" --quick --json /proc/gnep.json
 bad 1 "/proc/gnep.csv" "$bench" --quick --convergence /proc/gnep.csv
 bad 1 "is a directory" "$bench" --convergence-only --convergence "$work"
+# --cycle's recordings (gnep-sim --record-snapshots): the file and line named.
+rec=$(file rec-bad.jsonl '{"kind": "gnep-snapshots", "version": 1, "scenario": {"base": "paper-case1"}}
+{"time": 0.1, "ego": {"x": 1, "y": 2, "yaw": 0, "v": "fast", "a": 0}, "objects": []}')
+bad 2 "rec-bad.jsonl:2: \"v\"" "$bench" --cycle --grids 4 --recordings "$rec"
+rec=$(file rec-nohead.jsonl '{"time": 0.1, "ego": null, "objects": []}')
+bad 2 "rec-nohead.jsonl:1: a cycle before the first header" "$bench" --cycle --grids 4 --recordings "$rec"
+rec=$(file rec-json.jsonl '{"kind": "gnep-snapshots", ')
+bad 2 "rec-json.jsonl:1:" "$bench" --cycle --grids 4 --recordings "$rec"
+rec=$(file rec-scenario.jsonl '{"kind": "gnep-snapshots", "version": 1, "scenario": {"base": "paper-case9"}}
+{"time": 0.1, "ego": null, "objects": []}')
+bad 2 "base" "$bench" --cycle --grids 4 --recordings "$rec"
+bad 2 "--recordings" "$bench" --cycle --recordings "$work/none.jsonl"
+bad 2 "--grids" "$bench" --cycle --grids 0
+bad 2 "--pin" "$bench" --cycle --pin -1
 bad 2 "--grid" "$micro" --grid 1
 bad 2 "--grid" "$micro" --grid 5000
 bad 2 "--reps" "$micro" --reps 0

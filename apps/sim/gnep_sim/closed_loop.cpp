@@ -235,6 +235,17 @@ RunRecord run_closed_loop(const SimScenario& sc, PlannerKind kind, std::uint64_t
     solver_ms.push_back(res.solver_ms);
     ++sum.status_counts[res.status];
     ++sum.cycles;
+    if (opt.keep_snapshots) {  // what the library planner is given (the same conversion)
+      RecordedCycle rc;
+      gnep::WorldObject o;
+      const gnep::WorldSnapshot snap = GnepPlanner::snapshot(in, &o);
+      rc.time = snap.time;
+      rc.ego = snap.ego;
+      rc.objects.assign(snap.objects, snap.objects + snap.num_objects);
+      rc.status = res.status;
+      rc.ego_strategy = res.ego_strategy;
+      rec.snapshots.push_back(std::move(rc));
+    }
     if (opt.keep_trace) {
       bool collide_now = false;
       const double clear_now = checker.distance(ego.state(), opp.state(), &collide_now);

@@ -6,6 +6,7 @@
 #include "gnep_sim/gnep_planner.hpp"
 #include "gnep_sim/plan.hpp"
 #include "gnep_sim/scenario.hpp"
+#include "gnep_sim/snapshot_log.hpp"
 #include "gnep_sim/summary.hpp"
 
 #include <cstdint>
@@ -35,6 +36,7 @@ struct TraceRow {
 
 struct RunOptions {
   bool keep_trace = false;  // rows and plans (for traces and figures)
+  bool keep_snapshots = false;  // every cycle's WorldSnapshot (gnep-sim --record-snapshots)
   GameSolverKind solver = default_game_solver();
   // A planner of the caller's for Ego (e.g. gnep-lcmd behind LCM); the PlannerKind then only names it.
   Planner* planner = nullptr;
@@ -54,6 +56,7 @@ struct RunRecord {
   std::vector<Plan> plans;  // the plan of every cycle (keep_trace only)
   std::vector<double> cycle_ms;  // planning time of every cycle [ms]
   RunMap map;                    // keep_trace only
+  std::vector<RecordedCycle> snapshots;  // keep_snapshots only
 };
 
 // Throws std::runtime_error on a scenario that cannot be set up.

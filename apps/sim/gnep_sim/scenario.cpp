@@ -19,6 +19,7 @@ SimScenario paper_case(int which, GridSize grid) {
   const bool case1 = which == 1;
   sc.game = gnep::paper_scenario(case1 ? gnep::PaperCase::kSimultaneousCrossing : gnep::PaperCase::kEarlyCrossing);
   sc.name = case1 ? "paper-case1" : "paper-case2";
+  sc.base = sc.name;
   sc.game.name = sc.name;
   for (gnep::AgentSpec& a : sc.game.agents) a.grid = gnep::planner_grid(grid == GridSize::kPaper ? gnep::kPaperExperimentGrid : gnep::kValidatedGrid);  // the library's validated grids
   // Longer arms than the core's 60 m so that no 8 s strategy runs off the mapped road near the

@@ -36,6 +36,7 @@ struct ScenarioRanges {
 
 struct SimScenario {
   std::string name = "scenario";
+  std::string base = "paper-case1";  // the built-in case it derives from (its map and routes)
   gnep::ScenarioSpec game;  // agents[0] = Ego (planned), agents[1] = Opp (the planner's model)
   HumanParams human;
   SimSettings sim;

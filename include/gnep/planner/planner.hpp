@@ -89,6 +89,8 @@ class PlannerModel {
   int num_routes() const noexcept;
   const PlannerRoute& route(int r) const noexcept;
   const ReferencePath& route_path(int r) const noexcept;
+  // The game of route r (Ego and a human on route r), for diagnostics and benchmarks.
+  const GameModel& route_game(int r) const noexcept;
 
   struct Impl;
   const Impl& impl() const noexcept { return *impl_; }
@@ -104,6 +106,8 @@ struct PlannerWorkspace {
   PlannerWorkspace(PlannerWorkspace&&) noexcept;
   PlannerWorkspace& operator=(PlannerWorkspace&&) noexcept;
   ~PlannerWorkspace();
+  // Route r's game data as the last plan() left it (its states, samples), for diagnostics and benchmarks.
+  const GameData& route_data(int r) const noexcept;
   std::unique_ptr<Impl> impl;
 };
 

@@ -1,0 +1,219 @@
+#include "cycle.hpp"
+
+#include "bench_support.hpp"
+#include "counting_allocator.hpp"
+#include "gnep_sim/gnep_planner.hpp"
+#include "gnep_sim/scenario_json.hpp"
+#include "gnep_sim/snapshot_log.hpp"
+
+#include <gnep/gnep.hpp>
+#include <gnep/planner/planner.hpp>
+
+#include <sched.h>
+
+#include <array>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+
+namespace bench {
+
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+// One recorded run, planned again: its planner (built from the recording's scenario at the
+// bench's grid) and, for the parts alone, its own game data per route and a solver.
+struct Replay {
+  const gnep_sim::SnapshotRun* run = nullptr;
+  std::unique_ptr<gnep::PlannerModel> model;
+  gnep::PlannerWorkspace workspace;
+  gnep::PlanResult result;
+  std::vector<gnep::GameData> alone;  // per route
+  std::unique_ptr<gnep::Solver> solver;
+  std::vector<gnep::WorldSnapshot> snapshots;
+};
+
+std::string make_replay(const gnep_sim::SnapshotRun& run, int grid, int threads, Replay* out) {
+  gnep_sim::SimScenario sc = gnep_sim::scenario_from_json(run.scenario);
+  for (gnep::AgentSpec& a : sc.game.agents) a.grid = gnep::planner_grid(grid);
+  const auto kind = run.solver == "exhaustive" ? gnep_sim::GameSolverKind::kExhaustive : gnep_sim::GameSolverKind::kPso;
+  gnep::PlannerSpec spec = gnep_sim::planner_spec(sc, kind);
+  spec.solver.threads = threads;
+  auto model = gnep::PlannerModel::create(spec);
+  if (!model) return "planner: " + model.error().message;
+  out->run = &run;
+  out->model = std::make_unique<gnep::PlannerModel>(std::move(model.value()));
+  auto ws = out->model->create_workspace(run.seed);
+  if (!ws) return "planner workspace: " + ws.error().message;
+  out->workspace = std::move(ws.value());
+  out->result = out->model->create_result();
+  for (int r = 0; r < out->model->num_routes(); ++r) out->alone.push_back(out->model->route_game(r).create_data());
+  if (out->model->num_routes() > 0) {
+    auto s = gnep::Solver::create(out->model->route_game(0), spec.solver);
+    if (!s) return "solver: " + s.error().message;
+    out->solver = std::make_unique<gnep::Solver>(std::move(s.value()));
+  }
+  for (const gnep_sim::RecordedCycle& c : run.cycles) out->snapshots.push_back(c.snapshot());
+  return {};
+}
+
+int recording_grid(const gnep_sim::SnapshotRun& run) {
+  return run.scenario.value("grid", std::string("paper")) == "paper" ? gnep::kPaperExperimentGrid : gnep::kValidatedGrid;
+}
+
+json summary_json(const std::vector<double>& v) {
+  if (v.empty()) return nullptr;
+  json j;
+  for (const auto& [name, q] : {std::pair{"p50", 50.0}, {"p99", 99.0}, {"p99.9", 99.9}, {"p99.99", 99.99}, {"p99.999", 99.999}})
+    j[name] = gnep_stats::percentile(v, q);
+  j["max"] = gnep_stats::max_of(v);
+  j["n"] = v.size();
+  return j;
+}
+
+struct Times {
+  std::vector<double> cycle, set_states, solve;
+  std::array<long, 8> statuses{};
+  long mismatches = 0, checked = 0, no_plan = 0;
+};
+
+// The timed loop: the recording's cycles in order (runs one after the other), again from the start
+// until `timed` cycles after `warmup` untimed ones. The first pass checks Ego's strategies against
+// the recording when `check`.
+void replay(std::vector<Replay>& replays, long warmup, long timed, bool check, Times* t, long* allocations) {
+  long pass_len = 0;
+  for (const Replay& r : replays) pass_len += static_cast<long>(r.snapshots.size());
+  t->cycle.reserve(static_cast<std::size_t>(timed));
+  t->set_states.reserve(static_cast<std::size_t>(timed));
+  t->solve.reserve(static_cast<std::size_t>(timed));
+  std::size_t ri = 0, ci = 0;
+  for (long n = 0; n < warmup + timed; ++n) {
+    if (n == warmup) gnep_testing::arm_allocation_counter();
+    Replay& r = replays[ri];
+    const gnep::WorldSnapshot& snap = r.snapshots[ci];
+    const auto t0 = Clock::now();
+    gnep::plan(*r.model, r.workspace, snap, gnep::Clock::time_point::max(), &r.result);
+    const auto t1 = Clock::now();
+    const gnep::PlanResult& res = r.result;
+    if (res.solved && res.opponent_route >= 0) {  // the played game's parts alone, from its states
+      const int route = res.opponent_route;
+      const gnep::GameData& played = r.workspace.route_data(route);
+      const gnep::AgentState st[2] = {played.state(0), played.state(1)};
+      const gnep::GameModel& game = r.model->route_game(route);
+      gnep::GameData& mine = r.alone[static_cast<std::size_t>(route)];
+      const auto t2 = Clock::now();
+      gnep::set_states(game, mine, st, 2);
+      const auto t3 = Clock::now();
+      gnep::SolveRequest req;
+      req.seed = static_cast<std::uint64_t>(n) + 1;
+      r.solver->solve(game, mine, req);
+      const auto t4 = Clock::now();
+      if (n >= warmup) {
+        t->set_states.push_back(ms(t2, t3));
+        t->solve.push_back(ms(t3, t4));
+      }
+    }
+    if (n >= warmup) {
+      t->cycle.push_back(ms(t0, t1));
+      ++t->statuses[static_cast<std::size_t>(res.status) & 7u];
+      t->no_plan += !res.has_ego_plan;
+    }
+    if (check && n < pass_len) {
+      ++t->checked;
+      t->mismatches += res.ego_strategy != r.run->cycles[ci].ego_strategy;
+    }
+    if (++ci == r.snapshots.size()) {
+      ci = 0;
+      ri = (ri + 1) % replays.size();
+    }
+  }
+  *allocations = gnep_testing::disarm_allocation_counter();
+}
+
+int case_of(const gnep_sim::SnapshotRun& run) { return run.scenario.value("base", std::string()) == "paper-case2" ? 2 : 1; }
+
+void print_row(std::FILE* text, const std::string& file, int grid, const Times& t, long allocations, int case_no) {
+  auto p = [](const std::vector<double>& v, double q) { return v.empty() ? 0.0 : gnep_stats::percentile(v, q); };
+  std::fprintf(text, "%-26s %4d %3dx%-3d %8zu | %7.3f %7.3f %8.3f %7.3f | %7.3f %7.3f | %7.3f %7.3f | %6ld\n",
+               file.c_str(), case_no, grid, grid, t.cycle.size(), p(t.cycle, 50), p(t.cycle, 99), p(t.cycle, 99.999),
+               gnep_stats::max_of(t.cycle), p(t.set_states, 50), p(t.set_states, 99), p(t.solve, 50), p(t.solve, 99),
+               allocations);
+}
+
+}  // namespace
+
+std::string run_cycle_bench(const CycleOptions& o, std::FILE* text, json* rows, bool* failed) {
+  *failed = false;
+  std::fprintf(text, "gnep-bench --cycle: recorded closed-loop states through gnep::plan (steady_clock; %ld warm-up cycles; "
+               "solver threads %d; planning thread %s)\n", o.warmup, o.threads,
+               o.pin_cpu >= 0 ? ("pinned to CPU " + std::to_string(o.pin_cpu)).c_str() : "not pinned");
+  std::fprintf(text, "%-26s %4s %-7s %8s | %-33s | %-15s | %-15s | %s\n", "recording", "case", "grid", "cycles",
+               "plan() ms p50 p99 p99.999 max", "set_states p50 p99", "solve p50 p99", "allocs");
+  for (const std::string& file : o.files) {
+    std::vector<gnep_sim::SnapshotRun> runs;
+    try {
+      runs = gnep_sim::read_snapshot_file(file);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    for (int grid : o.grids) {
+      std::vector<Replay> replays(runs.size());
+      bool check = o.check_recorded;
+      long pass_len = 0;
+      for (std::size_t q = 0; q < runs.size(); ++q) {
+        std::string e;
+        try {
+          e = make_replay(runs[q], grid, o.threads, &replays[q]);
+        } catch (const std::exception& ex) {
+          e = ex.what();
+        }
+        if (!e.empty()) return file + ": run \"" + runs[q].run + "\": " + e;
+        check = check && recording_grid(runs[q]) == grid;
+        pass_len += static_cast<long>(runs[q].cycles.size());
+      }
+      if (o.pin_cpu >= 0) {  // the planning thread only: the solver's worker keeps its own mask
+        cpu_set_t set;
+        CPU_ZERO(&set);
+        CPU_SET(o.pin_cpu, &set);
+        if (sched_setaffinity(0, sizeof set, &set) != 0)
+          return "--pin " + std::to_string(o.pin_cpu) + ": sched_setaffinity: " + std::strerror(errno);
+      }
+      const long timed = o.cycles > 0 ? o.cycles : pass_len;
+      Times t;
+      long allocations = 0;
+      replay(replays, o.warmup, timed, check, &t, &allocations);
+      const std::string name = std::filesystem::path(file).filename().string();
+      print_row(text, name, grid, t, allocations, case_of(runs[0]));
+      json statuses;
+      for (int s = 0; s < 8; ++s)
+        if (t.statuses[static_cast<std::size_t>(s)] > 0)
+          statuses[gnep::to_string(static_cast<gnep::PlanStatus>(s))] = t.statuses[static_cast<std::size_t>(s)];
+      json row = {{"kind", "cycle"}, {"case", case_of(runs[0])}, {"recording", name}, {"runs", runs.size()},
+                  {"grid", {grid, grid}}, {"agents", 2}, {"threads", o.threads}, {"cycles", t.cycle.size()},
+                  {"warmup", o.warmup}, {"clock", "steady_clock"}, {"pinned_cpu", o.pin_cpu},
+                  {"time_ms", summary_json(t.cycle)}, {"set_states_ms", summary_json(t.set_states)},
+                  {"solve_ms", summary_json(t.solve)}, {"allocations", allocations},
+                  {"counting_allocator", gnep_testing::counting_available()}, {"statuses", statuses},
+                  {"cycles_without_plan", t.no_plan}};
+      if (check) {
+        row["recorded_checked"] = t.checked;
+        row["recorded_mismatches"] = t.mismatches;
+        std::fprintf(text, "    first pass vs the recording: %ld of %ld cycles with Ego's strategy as recorded\n",
+                     t.checked - t.mismatches, t.checked);
+        if (t.mismatches > 0) *failed = true;
+      }
+      if (allocations > 0) *failed = true;
+      // Every recorded cycle knows Ego: each must get a plan's status, never ESTOP.
+      if (t.statuses[static_cast<std::size_t>(gnep::PlanStatus::kEstop)] > 0) *failed = true;
+      rows->push_back(row);
+    }
+  }
+  return {};
+}
+
+}  // namespace bench

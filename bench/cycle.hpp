@@ -1,0 +1,29 @@
+// gnep-bench --cycle: the whole planning cycle on recorded closed-loop states (bench/data/*.jsonl,
+// gnep-sim --record-snapshots): each snapshot through the library planner (gnep::plan, built from
+// the recording's scenario), beside the set_states and the solve of the played game alone for the
+// same cycles; allocations counted over the timed loop; steady_clock.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace bench {
+
+struct CycleOptions {
+  std::vector<std::string> files;   // recordings (each: one case, one or more runs)
+  std::vector<int> grids{72, 160};  // strategies per agent (gnep::planner_grid)
+  long cycles = 0;                  // timed cycles per (file, grid); 0: one pass over the recording
+  long warmup = 50;                 // untimed cycles first (caches, the solver's thread awake)
+  int threads = 1;                  // solver threads
+  int pin_cpu = -1;                 // pin the planning thread to this CPU (sched_setaffinity); -1: no
+  bool check_recorded = false;      // first pass at the recording's own grid: Ego's strategies must match
+};
+
+// Runs every (file, grid); prints a table on text and appends one JSON row per (file, grid) to rows.
+// Returns an error message (empty on success); *mismatch when check_recorded found a difference.
+std::string run_cycle_bench(const CycleOptions& o, std::FILE* text, nlohmann::json* rows, bool* failed);
+
+}  // namespace bench
