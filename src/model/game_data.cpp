@@ -72,6 +72,10 @@ void sample_windows(const GameModel& m, int i, int k, detail::TrajectoryBank* ba
 }  // namespace
 
 Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count) noexcept {
+  return set_states(model, data, states, count, nullptr);
+}
+
+Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count, const bool* sample) noexcept {
   if (states == nullptr || count != model.num_agents() || !data.fits(model)) return Errc::kInvalidArgument;
   for (int i = 0; i < count; ++i) {
     const Errc e = model.check_state(i, states[i]);
@@ -79,16 +83,22 @@ Errc set_states(const GameModel& model, GameData& data, const AgentState* states
   }
   const int T = model.num_steps();
   for (int i = 0; i < count; ++i) {
+    if (sample != nullptr && !sample[i]) continue;
     const AgentState& st = states[i];
     data.states_[i] = st;
     auto& paths = data.path_tables_[i];
     auto& speeds = data.speed_tables_[i];
-    for (int p = 0; p < static_cast<int>(paths.size()); ++p) detail::build_path_table(model, i, p, st, &paths[p]);
-    for (int q = 0; q < static_cast<int>(speeds.size()); ++q) detail::build_speed_table(model, i, q, st, &speeds[q]);
-    const StrategyGrid& grid = model.grid(i);
-    detail::TrajectoryBank& b = data.banks_[i];
     const AgentSpec& a = model.agent(i);
     const double goal_s = model.path(i).turn_end_s + a.completion_margin;
+    double need_sigma = 0.0;  // the farthest any speed profile drives [m]
+    for (int q = 0; q < static_cast<int>(speeds.size()); ++q) {
+      detail::build_speed_table(model, i, q, st, &speeds[q]);
+      need_sigma = std::max(need_sigma, speeds[q].progress[T - 1]);
+    }
+    for (int p = 0; p < static_cast<int>(paths.size()); ++p)
+      detail::build_path_table(model, i, p, st, need_sigma, goal_s - st.s, &paths[p]);
+    const StrategyGrid& grid = model.grid(i);
+    detail::TrajectoryBank& b = data.banks_[i];
     for (int k = 0; k < b.strategies; ++k) {
       const detail::PathTable& tb = paths[grid.path_index[k]];
       detail::sample_trajectory(model, tb, speeds[grid.speed_index[k]], k, &b, data.road_.data());

@@ -88,7 +88,8 @@ double footprint_road_margin(const Intersection& map, double x, double y, double
 
 }  // namespace
 
-void build_path_table(const GameModel& model, int i, int p, const AgentState& st, PathTable* table) noexcept {
+void build_path_table(const GameModel& model, int i, int p, const AgentState& st, double need_sigma, double need_ds,
+                      PathTable* table) noexcept {
   const AgentSpec& a = model.agent(i);
   const OffsetCurve oc = offset_curve(a, model.grid(i).paths[p], st);
   PathTable& tb = *table;
@@ -126,6 +127,12 @@ void build_path_table(const GameModel& model, int i, int p, const AgentState& st
     tb.s[n] = sn;
     // Past the end of its route the map says nothing: no road constraint there.
     tb.road[n] = s > ref.length() ? 1e9 : footprint_road_margin(model.intersection(), tb.x[n], tb.y[n], c, sn, hl, hw);
+    // Far enough: sampling walks to the first point past need_sigma and reads it and its
+    // neighbour; the goal's driven distance reads the points around need_ds.
+    if (n >= 2 && tb.sigma[n - 2] > need_sigma && (n - 2) * step > need_ds + step) {
+      tb.used = n + 1;
+      break;
+    }
   }
   for (int n = 0; n < tb.used; ++n) {
     const int lo = std::max(n - 1, 0), hi = std::min(n + 1, tb.used - 1);

@@ -121,7 +121,7 @@ void candidate_hypotheses(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w
     const WorldObject& o = snap.objects[cand.object];
     const GameRef g{&m.duels[static_cast<std::size_t>(cand.route)], &w.duels[static_cast<std::size_t>(cand.route)]};
     const AgentState st[2] = {ego, AgentState{cand.s, cand.d, o.v, o.a}};
-    if (g.set_states(st, 2) != Errc::kOk) continue;  // off the model's road: no hypothesis
+    if (g.set_road_user_states(st, 2) != Errc::kOk) continue;  // off the model's road: no hypothesis
     add_hypotheses(m, w, g, c, o, ego.s, ego.v);
     const bool game_object = skip >= 0 && w.candidates[static_cast<std::size_t>(skip)].object == cand.object;
     if (cand.best_of_object && !game_object && r->num_predictions < static_cast<int>(r->predictions.size()))

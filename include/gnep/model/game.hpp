@@ -17,6 +17,10 @@ namespace gnep {
 // Returns kInvalidArgument if data was not made for model's sizes or count is wrong, kNonFinite,
 // kOffRoad or kOutOfRange for a bad state (see GameModel::check_state); data is then unchanged.
 Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count) noexcept;
+// The same, re-sampling only the agents i with sample[i] (sample: count flags; null: every agent):
+// the others keep their previous state and samples. For a caller that reads only some agents'
+// strategies (the planner's hypothesis games read only the road user's). Every state is checked.
+Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count, const bool* sample) noexcept;
 
 // Hot path: weighted interaction costs P_i(ki, kj) and P_j(kj, ki) (i < j); false if the
 // footprints collide (the pair is infeasible; costs then undefined). No allocation, thread-safe.

@@ -39,7 +39,8 @@ class GameData {
 
  private:
   friend class GameModel;
-  friend Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count) noexcept;
+  friend Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count,
+                         const bool* sample) noexcept;
 
   std::vector<double> t_;  // sample times [s]
   int steps_ = 0;
