@@ -35,10 +35,11 @@ struct Replay {
   gnep::PlanResult result;
   std::vector<gnep::GameData> alone;  // per route
   std::unique_ptr<gnep::Solver> solver;
+  std::unique_ptr<gnep::Solver> by_threads[2];  // --compare-threads: 1 and 2 threads
   std::vector<gnep::WorldSnapshot> snapshots;
 };
 
-std::string make_replay(const gnep_sim::SnapshotRun& run, int grid, int threads, Replay* out) {
+std::string make_replay(const gnep_sim::SnapshotRun& run, int grid, int threads, bool compare, Replay* out) {
   gnep_sim::SimScenario sc = gnep_sim::scenario_from_json(run.scenario);
   for (gnep::AgentSpec& a : sc.game.agents) a.grid = gnep::planner_grid(grid);
   const auto kind = run.solver == "exhaustive" ? gnep_sim::GameSolverKind::kExhaustive : gnep_sim::GameSolverKind::kPso;
@@ -57,6 +58,13 @@ std::string make_replay(const gnep_sim::SnapshotRun& run, int grid, int threads,
     auto s = gnep::Solver::create(out->model->route_game(0), spec.solver);
     if (!s) return "solver: " + s.error().message;
     out->solver = std::make_unique<gnep::Solver>(std::move(s.value()));
+    for (int t = 0; t < 2 && compare; ++t) {
+      gnep::SolverOptions so = spec.solver;
+      so.threads = t + 1;
+      auto st = gnep::Solver::create(out->model->route_game(0), so);
+      if (!st) return "solver: " + st.error().message;
+      out->by_threads[t] = std::make_unique<gnep::Solver>(std::move(st.value()));
+    }
   }
   for (const gnep_sim::RecordedCycle& c : run.cycles) out->snapshots.push_back(c.snapshot());
   return {};
@@ -77,7 +85,8 @@ json summary_json(const std::vector<double>& v) {
 }
 
 struct Times {
-  std::vector<double> cycle, set_states, solve;
+  std::vector<double> cycle, set_states, solve, solve_by_threads[2];
+  long thread_mismatches = 0;
   std::array<long, 8> statuses{};
   long mismatches = 0, checked = 0, no_plan = 0;
 };
@@ -91,6 +100,7 @@ void replay(std::vector<Replay>& replays, long warmup, long timed, bool check, T
   t->cycle.reserve(static_cast<std::size_t>(timed));
   t->set_states.reserve(static_cast<std::size_t>(timed));
   t->solve.reserve(static_cast<std::size_t>(timed));
+  for (auto& v : t->solve_by_threads) v.reserve(static_cast<std::size_t>(timed));
   std::size_t ri = 0, ci = 0;
   for (long n = 0; n < warmup + timed; ++n) {
     if (n == warmup) gnep_testing::arm_allocation_counter();
@@ -116,6 +126,18 @@ void replay(std::vector<Replay>& replays, long warmup, long timed, bool check, T
       if (n >= warmup) {
         t->set_states.push_back(ms(t2, t3));
         t->solve.push_back(ms(t3, t4));
+      }
+      if (r.by_threads[0]) {  // 1 and 2 threads on the same game and seed, in alternating order
+        gnep::SolveResult out[2];
+        for (int q = 0; q < 2; ++q) {
+          const int th = (q + static_cast<int>(n & 1)) % 2;
+          const auto a = Clock::now();
+          out[th] = r.by_threads[th]->solve(game, mine, req);
+          const auto b = Clock::now();
+          if (n >= warmup) t->solve_by_threads[th].push_back(ms(a, b));
+        }
+        t->thread_mismatches += out[0].status != out[1].status || out[0].profile != out[1].profile ||
+                                std::memcmp(&out[0].j_exact, &out[1].j_exact, sizeof(double)) != 0;
       }
     }
     if (n >= warmup) {
@@ -168,7 +190,7 @@ std::string run_cycle_bench(const CycleOptions& o, std::FILE* text, json* rows, 
       for (std::size_t q = 0; q < runs.size(); ++q) {
         std::string e;
         try {
-          e = make_replay(runs[q], grid, o.threads, &replays[q]);
+          e = make_replay(runs[q], grid, o.threads, o.compare_threads, &replays[q]);
         } catch (const std::exception& ex) {
           e = ex.what();
         }
@@ -206,6 +228,17 @@ std::string run_cycle_bench(const CycleOptions& o, std::FILE* text, json* rows, 
         std::fprintf(text, "    first pass vs the recording: %ld of %ld cycles with Ego's strategy as recorded\n",
                      t.checked - t.mismatches, t.checked);
         if (t.mismatches > 0) *failed = true;
+      }
+      if (o.compare_threads) {
+        row["solve_1_thread_ms"] = summary_json(t.solve_by_threads[0]);
+        row["solve_2_threads_ms"] = summary_json(t.solve_by_threads[1]);
+        row["thread_mismatches"] = t.thread_mismatches;
+        auto p = [](const std::vector<double>& v, double q) { return v.empty() ? 0.0 : gnep_stats::percentile(v, q); };
+        std::fprintf(text, "    solve alone, 1 thread: p50 %.3f p99 %.3f max %.3f ms; 2 threads: p50 %.3f p99 %.3f max %.3f ms; "
+                     "%ld cycles with different answers\n", p(t.solve_by_threads[0], 50), p(t.solve_by_threads[0], 99),
+                     gnep_stats::max_of(t.solve_by_threads[0]), p(t.solve_by_threads[1], 50), p(t.solve_by_threads[1], 99),
+                     gnep_stats::max_of(t.solve_by_threads[1]), t.thread_mismatches);
+        if (t.thread_mismatches > 0) *failed = true;
       }
       if (allocations > 0) *failed = true;
       // Every recorded cycle knows Ego: each must get a plan's status, never ESTOP.

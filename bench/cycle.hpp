@@ -20,6 +20,8 @@ struct CycleOptions {
   int threads = 1;                  // solver threads
   int pin_cpu = -1;                 // pin the planning thread to this CPU (sched_setaffinity); -1: no
   bool check_recorded = false;      // first pass at the recording's own grid: Ego's strategies must match
+  bool compare_threads = false;     // solve each played game with 1 and 2 threads too (same seed):
+                                    // both times, and the two answers must be identical
 };
 
 // Runs every (file, grid); prints a table on text and appends one JSON row per (file, grid) to rows.

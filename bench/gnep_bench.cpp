@@ -142,6 +142,9 @@ void add_options(CLI::App& app, Args* a) {
       ->check(integer_in(0, 1023));
   app.add_flag("--check-recorded", a->cyc.check_recorded,
                "--cycle: at the recording's own grid, the first pass must give Ego's recorded strategies (exit 5 if not)");
+  app.add_flag("--compare-threads", a->cyc.compare_threads,
+               "--cycle: also solve each played game with 1 and with 2 threads (same seed): both figures; exit 5 "
+               "if the answers differ (under load: run a spinner on the other core, bench/README.md)");
 }
 
 // Every *.jsonl of bench/data, sorted.
@@ -157,7 +160,7 @@ std::vector<std::string> default_recordings() {
 int cycle_main(CLI::App& app, Args& a) {
   using namespace gnep::cli;
   std::FILE* text = a.json_out.to_stdout() ? stderr : stdout;
-  a.cyc.threads = a.threads;
+  a.cyc.threads = app.count("--threads") > 0 ? a.threads : 1;  // the daemon's default: one solver thread
   if (a.cyc.files.empty()) a.cyc.files = default_recordings();
   if (a.cyc.files.empty()) return fail(app, kExitUsage, std::string("--cycle: no recording in ") + GNEP_BENCH_DATA);
   json rows = json::array();

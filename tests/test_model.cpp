@@ -426,6 +426,59 @@ TEST_CASE("one model serves many workspaces: each data is what a fresh game at i
   CHECK(c.trajectory(0, 0).x[0] != a.trajectory(0, 0).x[0]);
 }
 
+TEST_CASE("set_states with agent flags re-samples only those agents, each as a full set_states would", "[model][data]") {
+  const GameModel model = GameModel::create(paper_scenario(PaperCase::kEarlyCrossing, 40, 36)).value();
+  GameData full = model.create_data(), part = model.create_data();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (int round = 0; round < 12; ++round) {
+    AgentState st[2] = {model.agent(0).initial, model.agent(1).initial};
+    for (AgentState& x : st) {
+      x.s += 20.0 * U(rng);
+      x.v = 0.5 + 9.0 * U(rng);
+      x.a = -2.0 + 3.0 * U(rng);
+    }
+    const int agent = round % 2;  // re-sampled in `part`; the other keeps its last cycle
+    Sampling sample[2] = {Sampling::kNone, Sampling::kNone};
+    sample[agent] = round % 4 < 2 ? Sampling::kFull : Sampling::kTrajectories;
+    const AgentState kept = part.state(1 - agent);
+    const double kept_x = part.trajectory(1 - agent, 3).x[40];
+    REQUIRE(set_states(model, full, st, 2) == Errc::kOk);
+    REQUIRE(set_states(model, part, st, 2, sample) == Errc::kOk);
+    for (int k = 0; k < model.num_strategies(agent); ++k) {
+      const TrajectoryView x = part.trajectory(agent, k), y = full.trajectory(agent, k);
+      for (int t = 0; t < x.steps; ++t)
+        REQUIRE((x.x[t] == y.x[t] && x.y[t] == y.y[t] && x.yaw[t] == y.yaw[t] && x.v[t] == y.v[t] && x.a[t] == y.a[t] &&
+                 x.kappa[t] == y.kappa[t] && x.j_lat[t] == y.j_lat[t] && x.progress[t] == y.progress[t] &&
+                 x.offset[t] == y.offset[t]));
+      REQUIRE(part.unary_cost(agent, k) == full.unary_cost(agent, k));
+      REQUIRE(part.unary_feasible(agent, k) == full.unary_feasible(agent, k));
+      REQUIRE(part.unary_constraints(agent, k).road == full.unary_constraints(agent, k).road);
+    }
+    CHECK(part.state(agent).s == st[agent].s);
+    CHECK(part.state(1 - agent).s == kept.s);
+    CHECK(part.trajectory(1 - agent, 3).x[40] == kept_x);
+    // Every state is still checked, sampled or not.
+    AgentState bad[2] = {st[0], st[1]};
+    bad[1 - agent].v = std::nan("");
+    CHECK(set_states(model, part, bad, 2, sample) == Errc::kNonFinite);
+    if (sample[agent] == Sampling::kFull) {  // and the interaction data: every pair's costs
+      AgentState both[2] = {st[0], st[1]};
+      GameData fresh = model.create_data();
+      REQUIRE(set_states(model, fresh, both, 2) == Errc::kOk);
+      const Sampling all[2] = {Sampling::kFull, Sampling::kFull};
+      REQUIRE(set_states(model, part, both, 2, all) == Errc::kOk);
+      for (int k0 = 0; k0 < model.num_strategies(0); k0 += 3)
+        for (int k1 = 0; k1 < model.num_strategies(1); k1 += 5) {
+          double a0, a1, b0, b1;
+          const bool ok = pair_costs(model, part, 0, 1, k0, k1, &a0, &a1);
+          REQUIRE(ok == pair_costs(model, fresh, 0, 1, k0, k1, &b0, &b1));
+          if (ok) REQUIRE((a0 == b0 && a1 == b1));
+        }
+    }
+  }
+}
+
 TEST_CASE("a workspace made for another model is refused, not read out of bounds", "[model][data][bad-input]") {
   const GameModel small = GameModel::create(paper_scenario(PaperCase::kEarlyCrossing, 20, 20)).value();
   const GameModel big = GameModel::create(paper_scenario(PaperCase::kEarlyCrossing, 30, 20)).value();

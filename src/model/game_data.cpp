@@ -75,7 +75,8 @@ Errc set_states(const GameModel& model, GameData& data, const AgentState* states
   return set_states(model, data, states, count, nullptr);
 }
 
-Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count, const bool* sample) noexcept {
+Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count,
+                const Sampling* levels) noexcept {
   if (states == nullptr || count != model.num_agents() || !data.fits(model)) return Errc::kInvalidArgument;
   for (int i = 0; i < count; ++i) {
     const Errc e = model.check_state(i, states[i]);
@@ -83,7 +84,9 @@ Errc set_states(const GameModel& model, GameData& data, const AgentState* states
   }
   const int T = model.num_steps();
   for (int i = 0; i < count; ++i) {
-    if (sample != nullptr && !sample[i]) continue;
+    const Sampling level = levels != nullptr ? levels[i] : Sampling::kFull;
+    if (level == Sampling::kNone) continue;
+    const bool interactions = level == Sampling::kFull;
     const AgentState& st = states[i];
     data.states_[i] = st;
     auto& paths = data.path_tables_[i];
@@ -102,14 +105,14 @@ Errc set_states(const GameModel& model, GameData& data, const AgentState* states
     for (int k = 0; k < b.strategies; ++k) {
       const detail::PathTable& tb = paths[grid.path_index[k]];
       detail::sample_trajectory(model, tb, speeds[grid.speed_index[k]], k, &b, data.road_.data());
-      sample_zones(model, i, k, &b);
+      if (interactions) sample_zones(model, i, k, &b);
       sample_unary(model, i, k, data.road_.data(), &b);
       const std::size_t base = static_cast<std::size_t>(k) * T;
       const double goal = detail::driven_distance(tb, goal_s - st.s, model.table_step());
       b.terms[k].time = completion_time(&b.progress[base], T, model.dt(), b.v[base + T - 1], goal);
       b.unary_cost[k] = weighted(a.weights, b.terms[k]);
       b.feasible[k] = satisfied(b.constraints[k]) ? 1 : 0;
-      sample_windows(model, i, k, &b);
+      if (interactions) sample_windows(model, i, k, &b);
     }
   }
   return Errc::kOk;

@@ -39,10 +39,10 @@ struct GameRef {
     return gnep::pair_costs(*model, *data, i, j, ki, kj, ci, cj);
   }
   Errc set_states(const AgentState* states, int count) const noexcept { return gnep::set_states(*model, *data, states, count); }
-  // Only the road user's strategies (agent 1): what a hypothesis game reads.
+  // Only the road user's trajectories and feasibility (agent 1): what a hypothesis game reads.
   Errc set_road_user_states(const AgentState* states, int count) const noexcept {
-    const bool sample[2] = {false, true};
-    return count == 2 ? gnep::set_states(*model, *data, states, count, sample) : Errc::kInvalidArgument;
+    const Sampling levels[2] = {Sampling::kNone, Sampling::kTrajectories};
+    return count == 2 ? gnep::set_states(*model, *data, states, count, levels) : Errc::kInvalidArgument;
   }
 };
 

@@ -17,10 +17,15 @@ namespace gnep {
 // Returns kInvalidArgument if data was not made for model's sizes or count is wrong, kNonFinite,
 // kOffRoad or kOutOfRange for a bad state (see GameModel::check_state); data is then unchanged.
 Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count) noexcept;
-// The same, re-sampling only the agents i with sample[i] (sample: count flags; null: every agent):
-// the others keep their previous state and samples. For a caller that reads only some agents'
-// strategies (the planner's hypothesis games read only the road user's). Every state is checked.
-Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count, const bool* sample) noexcept;
+// How much of an agent set_states re-samples: nothing (the agent keeps its previous state and
+// samples), its trajectories with their unary costs and constraints only (its safety zones and
+// broad-phase boxes keep the previous cycle's: pair costs of that data must not be asked), or all.
+enum class Sampling : std::uint8_t { kNone = 0, kTrajectories = 1, kFull = 2 };
+// The same, each agent i sampled as levels[i] says (levels: count entries; null: every agent in
+// full). For a caller that reads only part of the game: the planner's hypothesis games read only
+// the road user's trajectories and feasibility. Every state is checked, sampled or not.
+Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count,
+                const Sampling* levels) noexcept;
 
 // Hot path: weighted interaction costs P_i(ki, kj) and P_j(kj, ki) (i < j); false if the
 // footprints collide (the pair is infeasible; costs then undefined). No allocation, thread-safe.

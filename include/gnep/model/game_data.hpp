@@ -10,11 +10,13 @@
 #include "gnep/model/trajectory.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace gnep {
 
 class GameModel;
+enum class Sampling : std::uint8_t;
 
 class GameData {
  public:
@@ -40,7 +42,7 @@ class GameData {
  private:
   friend class GameModel;
   friend Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count,
-                         const bool* sample) noexcept;
+                         const Sampling* levels) noexcept;
 
   std::vector<double> t_;  // sample times [s]
   int steps_ = 0;
