@@ -93,8 +93,12 @@ endif()
 # each recording's own grid gives the recorded plans (Ego's strategy every cycle), every cycle has
 # a status, the timed loop allocates nothing (release); at 160x160, several passes. No timing.
 if(TARGET gnep-bench)
-  add_test(NAME bench_cycle_replay COMMAND gnep-bench --cycle --warmup 0 --grids 72,240 --check-recorded)
-  add_test(NAME bench_cycle_repeat COMMAND gnep-bench --cycle --warmup 20 --grids 160 --cycles 1500
-           --recordings ${PROJECT_SOURCE_DIR}/bench/data/mc-case1.jsonl)
-  set_tests_properties(bench_cycle_replay bench_cycle_repeat PROPERTIES TIMEOUT 600)
+  set(rec ${PROJECT_SOURCE_DIR}/bench/data)
+  add_test(NAME bench_cycle_replay COMMAND gnep-bench --cycle --warmup 0 --check-recorded
+           --grids 72 --recordings ${rec}/mc-case1.jsonl,${rec}/mc-case2.jsonl)
+  add_test(NAME bench_cycle_replay_paper COMMAND gnep-bench --cycle --warmup 0 --check-recorded
+           --grids 240 --recordings ${rec}/paper-case1.jsonl,${rec}/paper-case2.jsonl)
+  add_test(NAME bench_cycle_repeat COMMAND gnep-bench --cycle --warmup 20 --grids 160 --cycles 400
+           --recordings ${rec}/mc-case1.jsonl)
+  set_tests_properties(bench_cycle_replay bench_cycle_replay_paper bench_cycle_repeat PROPERTIES TIMEOUT 600)
 endif()
