@@ -89,6 +89,8 @@ class PlannerModel {
   int num_routes() const noexcept;
   const PlannerRoute& route(int r) const noexcept;
   const ReferencePath& route_path(int r) const noexcept;
+  // The game of route r (Ego and a human on route r), for diagnostics and benchmarks.
+  const GameModel& route_game(int r) const noexcept;
 
   struct Impl;
   const Impl& impl() const noexcept { return *impl_; }
@@ -107,6 +109,8 @@ struct PlannerWorkspace {
   // Heap bytes it holds: every route game's data, the solver's workspace, the candidates,
   // hypotheses and boxes (docs/embedded.md, "Footprint").
   std::size_t memory_bytes() const noexcept;
+  // Route r's game data as the last plan() left it (its states, samples), for diagnostics and benchmarks.
+  const GameData& route_data(int r) const noexcept;
   std::unique_ptr<Impl> impl;
 };
 
