@@ -1,0 +1,109 @@
+// One closed-loop run of gnep-sim (apps/sim/gnep_sim): scenario, planner, seed -> the summary (the
+// dict of gnep-sim --json) and the trace as arrays.
+#include "convert.hpp"
+
+#include "gnep_sim/closed_loop.hpp"
+#include "gnep_sim/scenario_json.hpp"
+
+#include <nanobind/stl/string.h>
+
+#include <stdexcept>
+
+namespace gnep_py {
+
+namespace {
+
+gnep_sim::SimScenario sim_scenario(nb::handle scenario, const std::string& grid_name) {
+  gnep_sim::GridSize grid;
+  if (grid_name == "paper") grid = gnep_sim::GridSize::kPaper;
+  else if (grid_name == "monte-carlo") grid = gnep_sim::GridSize::kMonteCarlo;
+  else raise_value_error("grid: unknown preset '" + grid_name + "' (paper, monte-carlo)");
+  try {
+    if (nb::isinstance<nb::dict>(scenario)) return gnep_sim::scenario_from_json(to_json(scenario));
+    const std::string name = nb::cast<std::string>(nb::str(scenario));
+    return gnep_sim::resolve_scenario(name, grid);
+  } catch (const std::runtime_error& e) {
+    raise_value_error(e.what());
+  }
+}
+
+gnep_sim::PlannerKind planner_of(const std::string& name) {
+  gnep_sim::PlannerKind k;
+  if (!gnep_sim::parse_planner(name, &k))
+    raise_value_error("planner: unknown planner '" + name + "' (gnep, constant-speed, always-yield, gap-acceptance)");
+  return k;
+}
+
+gnep_sim::GameSolverKind game_solver_of(const std::string& name) {
+  if (name == "pso") return gnep_sim::GameSolverKind::kPso;
+  if (name == "exhaustive") return gnep_sim::GameSolverKind::kExhaustive;
+  raise_value_error("solver: gnep-sim's game solver is pso or exhaustive, got '" + name + "'");
+}
+
+nb::dict trace_of(const gnep_sim::RunRecord& rec) {
+  const std::size_t n = rec.rows.size();
+  const char* names[] = {"t",     "ego_x", "ego_y", "ego_yaw", "ego_v", "ego_a", "ego_s", "ego_d",  "opp_x",
+                         "opp_y", "opp_yaw", "opp_v", "opp_a", "opp_s", "opp_d", "clearance", "j_exact", "solver_ms"};
+  std::vector<std::vector<double>> cols(std::size(names), std::vector<double>(n));
+  std::vector<int> ego_k(n), opp_k(n);
+  std::vector<std::uint8_t> yielding(n);
+  nb::list status;
+  for (std::size_t q = 0; q < n; ++q) {
+    const gnep_sim::TraceRow& r = rec.rows[q];
+    const double v[] = {r.t,     r.ego.x,   r.ego.y, r.ego.yaw, r.ego.v,   r.ego.a,     r.ego_f.s,         r.ego_f.d,
+                        r.opp.x, r.opp.y,   r.opp.yaw, r.opp.v, r.opp.a,   r.opp_f.s,   r.opp_f.d,         r.clearance,
+                        r.result.j_exact, r.result.solver_ms};
+    for (std::size_t c = 0; c < std::size(names); ++c) cols[c][q] = v[c];
+    ego_k[q] = r.result.ego_strategy;
+    opp_k[q] = r.result.opp_strategy;
+    yielding[q] = r.human_yielding ? 1 : 0;
+    status.append(r.result.status);
+  }
+  nb::dict out;
+  for (std::size_t c = 0; c < std::size(names); ++c) out[names[c]] = to_numpy(std::move(cols[c]));
+  out["ego_strategy"] = to_numpy(std::move(ego_k));
+  out["opp_strategy"] = to_numpy(std::move(opp_k));
+  out["human_yielding"] = to_numpy(std::move(yielding)).attr("astype")("bool");
+  out["status"] = status;
+  return out;
+}
+
+}  // namespace
+
+void bind_sim(nb::module_& m) {
+  m.def("sim_scenario", [](nb::handle scenario, const std::string& grid) {
+        return from_json(gnep_sim::scenario_to_json(sim_scenario(scenario, grid)));
+      }, nb::arg("scenario"), nb::arg("grid") = "paper",
+      "The resolved closed-loop scenario (every key, a record: gnep-sim's reader takes a base and overrides) of a "
+      "name (paper-case1, paper-case2), a file path or a dict (docs/sim.md).");
+  m.def("sim_run", [](nb::handle scenario, const std::string& planner, std::uint64_t seed, const std::string& solver,
+                      const std::string& grid, bool draw, bool trace) {
+        gnep_sim::SimScenario sc = sim_scenario(scenario, grid);
+        if (draw) sc = gnep_sim::perturbed(sc, seed);
+        const gnep_sim::PlannerKind kind = planner_of(planner);
+        gnep_sim::RunOptions ro;
+        ro.solver = game_solver_of(solver);
+        ro.keep_trace = trace;
+        gnep_sim::RunRecord rec;
+        {
+          nb::gil_scoped_release unlocked;
+          try {
+            rec = gnep_sim::run_closed_loop(sc, kind, seed, ro);
+          } catch (const std::runtime_error& e) {
+            nb::gil_scoped_acquire locked;
+            raise_value_error(e.what());
+          }
+        }
+        nb::dict out;
+        out["summary"] = from_json(gnep_sim::to_json(rec.summary));
+        out["cycle_ms"] = to_numpy(rec.cycle_ms);
+        if (trace) out["trace"] = trace_of(rec);
+        return out;
+      }, nb::arg("scenario") = "paper-case1", nb::arg("planner") = "gnep", nb::arg("seed") = 1, nb::arg("solver") = "pso",
+      nb::arg("grid") = "paper", nb::arg("draw") = false, nb::arg("trace") = true,
+      "One closed-loop run (gnep-sim --runs 1). draw=True runs the Monte Carlo draw of the seed instead (run i of "
+      "gnep-sim --runs N --seed S is the draw of seed S + i, grid 'monte-carlo'). Returns {'summary': the dict of "
+      "gnep-sim --json, 'cycle_ms': planning time per cycle, 'trace': arrays per cycle}.");
+}
+
+}  // namespace gnep_py
