@@ -41,6 +41,14 @@ add_test(NAME gambit_oracle COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gambit/run.
          ${CMAKE_CURRENT_BINARY_DIR}/gambit)
 set_tests_properties(gambit_oracle PROPERTIES TIMEOUT 1800 SKIP_RETURN_CODE 77)
 
+# The Python package (scripts/test-python.sh: venv, pip install ., pytest tests/python), its
+# results compared with gnep-solve's and gnep-sim's. Not in the sanitizer builds (the extension is not).
+if(NOT GNEP_SANITIZE AND TARGET gnep-sim)
+  add_test(NAME python_package COMMAND ${CMAKE_COMMAND} -E env GNEP_JOBS=2
+           bash ${PROJECT_SOURCE_DIR}/scripts/test-python.sh ${CMAKE_CURRENT_BINARY_DIR}/python ${PROJECT_BINARY_DIR})
+  set_tests_properties(python_package PROPERTIES TIMEOUT 1200 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()
+
 # The CLI, end to end.
 add_test(NAME cli COMMAND ${CMAKE_COMMAND} -E env GNEP_SOLVE=$<TARGET_FILE:gnep-solve>
          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${CMAKE_CURRENT_BINARY_DIR}/cli)
