@@ -15,7 +15,7 @@ if [ ! -x "$venv/bin/python" ]; then
     exit 77
   fi
 fi
-"$venv/bin/pip" install -q "pytest==9.2.0" "matplotlib==3.11.2" "pygambit==16.7.0"
+"$venv/bin/pip" install -q "pytest==9.2.0" "matplotlib==3.11.2" "pygambit==16.7.0" "dask[distributed]==2026.11.0"
 start=$(date +%s)
 CMAKE_BUILD_PARALLEL_LEVEL=${GNEP_JOBS:-2} "$venv/bin/pip" install -q "$root"
 echo "python package: pip install . took $(( $(date +%s) - start )) s"

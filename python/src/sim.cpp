@@ -3,10 +3,13 @@
 #include "convert.hpp"
 
 #include "gnep_sim/closed_loop.hpp"
+#include "gnep_sim/monte_carlo.hpp"
 #include "gnep_sim/scenario_json.hpp"
 
 #include <nanobind/stl/string.h>
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace gnep_py {
@@ -68,6 +71,48 @@ nb::dict trace_of(const gnep_sim::RunRecord& rec) {
   return out;
 }
 
+// A run summary back from its JSON (gnep_sim::to_json's keys; null: NaN), for the Monte Carlo
+// table of summaries that ran elsewhere (python -m gnep.montecarlo).
+gnep_sim::RunSummary summary_from_json(const nlohmann::json& j, std::size_t q) {
+  const std::string where = "summaries[" + std::to_string(q) + "]";
+  const auto num = [&](const char* key) {
+    if (!j.contains(key)) raise_value_error(where + "." + key + ": missing");
+    const nlohmann::json& v = j.at(key);
+    if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
+    if (!v.is_number()) raise_value_error(where + "." + key + ": expected a number");
+    return v.get<double>();
+  };
+  try {
+    gnep_sim::RunSummary s;
+    s.scenario = j.at("scenario").get<std::string>();
+    s.planner = j.at("planner").get<std::string>();
+    if (j.contains("solver")) s.solver = j.at("solver").get<std::string>();
+    s.seed = j.at("seed").get<std::uint64_t>();
+    s.collision = j.at("collision").get<bool>();
+    s.min_clearance_m = num("min_clearance_m");
+    s.ego_enter_conflict_s = num("ego_enter_conflict_s");
+    s.ego_exit_conflict_s = num("ego_exit_conflict_s");
+    s.opp_enter_conflict_s = num("opp_enter_conflict_s");
+    s.opp_exit_conflict_s = num("opp_exit_conflict_s");
+    s.ego_cross_conflict_point_s = num("ego_cross_conflict_point_s");
+    s.opp_cross_conflict_point_s = num("opp_cross_conflict_point_s");
+    s.ego_completion_s = num("ego_completion_s");
+    s.ego_max_jerk_long = num("ego_max_jerk_long");
+    s.ego_max_jerk_lat = num("ego_max_jerk_lat");
+    s.ego_min_speed = num("ego_min_speed");
+    s.ego_stopped = j.at("ego_stopped").get<bool>();
+    s.ego_turn_speed = num("ego_turn_speed");
+    s.opp_min_speed = num("opp_min_speed");
+    s.order = j.at("order").get<std::string>();
+    s.status_counts = j.at("status_counts").get<std::map<std::string, int>>();
+    s.cycles = j.at("cycles").get<int>();
+    s.duration_s = j.at("duration_s").get<double>();
+    return s;
+  } catch (const nlohmann::json::exception& e) {
+    raise_value_error(where + ": " + e.what());
+  }
+}
+
 }  // namespace
 
 void bind_sim(nb::module_& m) {
@@ -104,6 +149,16 @@ void bind_sim(nb::module_& m) {
       "One closed-loop run (gnep-sim --runs 1). draw=True runs the Monte Carlo draw of the seed instead (run i of "
       "gnep-sim --runs N --seed S is the draw of seed S + i, grid 'monte-carlo'). Returns {'summary': the dict of "
       "gnep-sim --json, 'cycle_ms': planning time per cycle, 'trace': arrays per cycle}.");
+  m.def("sim_table", [](nb::list summaries, nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu> cycle_ms) {
+        gnep_sim::McRuns runs;
+        const nlohmann::json all = to_json(summaries);
+        for (std::size_t q = 0; q < all.size(); ++q) runs.summaries.push_back(summary_from_json(all[q], q));
+        runs.cycle_ms.assign(cycle_ms.data(), cycle_ms.data() + cycle_ms.shape(0));
+        const gnep_sim::McTable t = gnep_sim::tabulate(runs);
+        return nb::make_tuple(from_json(gnep_sim::to_json(t)), gnep_sim::markdown_table({t}));
+      }, nb::arg("summaries"), nb::arg("cycle_ms"),
+      "gnep-sim's Monte Carlo table of run summaries (dicts, in run order) and every cycle's planning time: "
+      "(the row of mc_table.json, mc_table.md's text).");
 }
 
 }  // namespace gnep_py
