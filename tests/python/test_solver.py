@@ -68,7 +68,8 @@ def test_gil_is_released_during_solve():
     solver = gnep.Solver(game, "exhaustive", threads=1)
     done, ticks = threading.Event(), [0]
     def solve():
-        solver.solve()
+        for _ in range(5):  # ~1 s here
+            solver.solve()
         done.set()
     th = threading.Thread(target=solve)
     t0 = time.perf_counter()
@@ -78,8 +79,8 @@ def test_gil_is_released_during_solve():
         time.sleep(0.001)
     th.join()
     elapsed = time.perf_counter() - t0
-    if elapsed > 0.1:  # the Python thread kept running while C++ solved
-        assert ticks[0] > 20
+    # the main thread kept running while C++ solved (with the GIL held it would tick about once)
+    assert ticks[0] >= min(20, elapsed / 0.002)
 
 
 def test_table_game_against_pygambit():
