@@ -11,11 +11,10 @@ with its options and a deadline (the GIL released), Planner runs the library's p
 snapshot, sim_run one closed loop of gnep-sim. Bad input raises ValueError with the library's
 message (it names the field).
 """
-from ._gnep import Game, Planner, Scenario, SolveResult, Solver, TableGame, sim_run, sim_scenario, sim_table
+from ._gnep import Game, Planner, Scenario, SolveResult, Solver, TableGame, __version__, sim_run, sim_scenario, sim_table
 
 __all__ = ["Game", "Planner", "Scenario", "SolveResult", "Solver", "TableGame", "sim_run", "sim_scenario", "sim_table",
            "scenario"]
-__version__ = "0.1.0"
 
 
 def scenario(source, n_ego=50, n_opp=50):
