@@ -43,6 +43,13 @@ json row_of(const Overruns& o) {
           {"overrun_us", {{"p50", s.p50}, {"p99", s.p99}, {"max", s.max}}}};
 }
 
+// The planner as gnep-sim validates it on paper case 1 (72 strategies each).
+gnep::PlannerSpec validated_planner() {
+  gnep::ScenarioSpec paper = gnep::paper_scenario(gnep::PaperCase::kSimultaneousCrossing);
+  for (gnep::AgentSpec& a : paper.agents) a.grid = gnep::planner_grid(gnep::kValidatedGrid);
+  return gnep::planner_spec(paper).value();
+}
+
 Overruns solver_overruns(const gnep::GameModel& model, const gnep::GameData& data, gnep::SolverKind kind, int threads,
                          int n, std::mt19937_64& rng) {
   gnep::SolverOptions o = kind == gnep::SolverKind::kPsoPaper ? gnep::SolverOptions::paper() : gnep::SolverOptions{};
@@ -75,14 +82,7 @@ Overruns solver_overruns(const gnep::GameModel& model, const gnep::GameData& dat
 }
 
 Overruns planner_overruns(int threads, int n, std::mt19937_64& rng) {
-  const gnep::ScenarioSpec paper = gnep::paper_scenario(gnep::PaperCase::kSimultaneousCrossing);
-  gnep::PlannerSpec spec;
-  spec.map = paper.intersection;
-  spec.horizon = paper.horizon;
-  spec.ego = paper.agents[0];
-  spec.ego.grid = gnep::planner_grid(gnep::kValidatedGrid);
-  spec.human = gnep::human_model(paper.agents[1]);
-  spec.human.grid = gnep::planner_grid(gnep::kValidatedGrid);
+  gnep::PlannerSpec spec = validated_planner();
   spec.solver.threads = threads;
   Overruns out;
   auto model = gnep::PlannerModel::create(spec);
@@ -129,14 +129,7 @@ Overruns planner_overruns(int threads, int n, std::mt19937_64& rng) {
 // plan() time [us] (p50, p99, max over `reps` cycles) with `objects` road users spread over the
 // conflicting routes (each 2 m behind the previous one on its route, 10 to 40 m along it, 6 m/s).
 json planner_scaling(int objects, int reps, int* matched) {
-  const gnep::ScenarioSpec paper = gnep::paper_scenario(gnep::PaperCase::kSimultaneousCrossing);
-  gnep::PlannerSpec spec;
-  spec.map = paper.intersection;
-  spec.horizon = paper.horizon;
-  spec.ego = paper.agents[0];
-  spec.ego.grid = gnep::planner_grid(gnep::kValidatedGrid);
-  spec.human = gnep::human_model(paper.agents[1]);
-  spec.human.grid = gnep::planner_grid(gnep::kValidatedGrid);
+  gnep::PlannerSpec spec = validated_planner();
   spec.solver.threads = 1;
   auto model = gnep::PlannerModel::create(spec);
   if (!model) return {};

@@ -53,17 +53,16 @@ bool planner_spec(const PlannerOptions& o, PlannerSpec* spec, std::string* error
     *error = "strategies: grid sizes must be in 1..1024";
     return false;
   }
-  const ScenarioSpec paper = paper_scenario(PaperCase::kSimultaneousCrossing, o.ego_strategies, o.opp_strategies);
+  // The paper's cars on the configured map and route, as gnep-sim validates them.
+  ScenarioSpec sc = paper_scenario(PaperCase::kSimultaneousCrossing, o.ego_strategies, o.opp_strategies);
+  sc.intersection = o.map;
+  sc.horizon = o.horizon;
+  sc.agents[0].route = o.ego_route;
+  sc.agents[0].weights.time = 2.5;  // as gnep-sim's validated Ego (docs/sim.md)
+  sc.agents[0].grid = planner_grid(o.ego_strategies);
+  sc.agents[1].grid = planner_grid(o.opp_strategies);
   PlannerSpec& s = *spec;
-  s = PlannerSpec{};
-  s.map = o.map;
-  s.horizon = o.horizon;
-  s.ego = paper.agents[0];
-  s.ego.route = o.ego_route;
-  s.ego.weights.time = 2.5;  // as gnep-sim's validated Ego (docs/sim.md)
-  s.ego.grid = planner_grid(o.ego_strategies);
-  s.human = human_model(paper.agents[1]);
-  s.human.grid = planner_grid(o.opp_strategies);
+  s = planner_spec(sc).value();  // two agents: always a spec
   s.match = o.match;
   s.fallback = o.fallback;
   if (!parse_solver_kind(o.solver.c_str(), &s.solver.kind)) {

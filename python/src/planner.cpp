@@ -164,12 +164,9 @@ void bind_planner(nb::module_& m) {
                       "every other road user (docs/planner.md)")
       .def("__init__", [](Planner* self, const Scenario& sc, const std::string& solver, int threads, std::uint64_t seed,
                           int max_objects) {
-            if (sc.spec.agents.size() != 2) raise_value_error("scenario " + sc.spec.name + ": the planner needs exactly 2 agents");
-            gnep::PlannerSpec spec;
-            spec.map = sc.spec.intersection;
-            spec.horizon = sc.spec.horizon;
-            spec.ego = sc.spec.agents[0];
-            spec.human = sc.spec.agents[1];
+            auto planned = gnep::planner_spec(sc.spec);  // agent 1 through the library's human model
+            if (!planned) raise_value_error(planned.error().message);
+            gnep::PlannerSpec spec = planned.value();
             spec.solver = planner_solver(solver, threads);
             spec.max_objects = max_objects;
             auto model = gnep::PlannerModel::create(spec);

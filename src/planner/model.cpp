@@ -122,6 +122,19 @@ Expected<PlannerWorkspace> PlannerModel::create_workspace(std::uint64_t seed) co
   return ws;
 }
 
+Expected<PlannerSpec> planner_spec(const ScenarioSpec& scenario) {
+  if (scenario.agents.size() != 2)
+    return Error{Errc::kInvalidArgument, "scenario " + scenario.name + ": the planner needs exactly 2 agents (the ego and "
+                                         "the model of every other road user)"};
+  PlannerSpec spec;
+  spec.map = scenario.intersection;
+  spec.horizon = scenario.horizon;
+  spec.ego = scenario.agents[0];
+  spec.human = human_model(scenario.agents[1]);
+  spec.solver.threads = 1;
+  return spec;
+}
+
 std::size_t PlannerWorkspace::memory_bytes() const noexcept {
   if (!impl) return 0;
   const Impl& w = *impl;

@@ -46,14 +46,9 @@ SolveResult solve(const Game& g, SolverKind kind, int threads, std::uint64_t see
 
 // The planner as gnep-sim validates it (paper case 1's map and cars, 72 strategies each).
 PlannerModel paper_planner(int threads) {
-  const ScenarioSpec paper = paper_scenario(PaperCase::kSimultaneousCrossing);
-  PlannerSpec spec;
-  spec.map = paper.intersection;
-  spec.horizon = paper.horizon;
-  spec.ego = paper.agents[0];
-  spec.ego.grid = planner_grid(kValidatedGrid);
-  spec.human = human_model(paper.agents[1]);
-  spec.human.grid = planner_grid(kValidatedGrid);
+  ScenarioSpec paper = paper_scenario(PaperCase::kSimultaneousCrossing);
+  for (AgentSpec& a : paper.agents) a.grid = planner_grid(kValidatedGrid);
+  PlannerSpec spec = planner_spec(paper).value();
   spec.solver.threads = threads;
   spec.max_objects = 8;
   return PlannerModel::create(spec).value();

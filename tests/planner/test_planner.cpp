@@ -21,13 +21,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 PlannerSpec small_spec() {
-  const ScenarioSpec paper = paper_scenario(PaperCase::kSimultaneousCrossing, 30, 30);
-  PlannerSpec spec;
-  spec.map = paper.intersection;
-  spec.horizon = paper.horizon;
-  spec.ego = paper.agents[0];
-  spec.human = human_model(paper.agents[1]);
-  spec.solver.threads = 1;
+  PlannerSpec spec = planner_spec(paper_scenario(PaperCase::kSimultaneousCrossing, 30, 30)).value();
   spec.max_objects = 8;
   return spec;
 }
@@ -98,6 +92,26 @@ TEST_CASE("planner model: the conflicting routes of every other arm; bad options
   auto e3 = PlannerModel::create(bad);
   REQUIRE_FALSE(e3.ok());
   CHECK(e3.error().message.find("fallback.jerk") != std::string::npos);
+}
+
+TEST_CASE("planner_spec: the ego as given, every other road user through the human model; two agents only") {
+  ScenarioSpec sc = paper_scenario(PaperCase::kEarlyCrossing, 20, 30);
+  sc.agents[1].vehicle.limits.a_lat_max = 1.5;  // a scenario's own value for the human: the model's wins
+  const PlannerSpec spec = planner_spec(sc).value();
+  CHECK(spec.ego.route.from_arm == sc.agents[0].route.from_arm);
+  CHECK(spec.ego.vehicle.limits.a_lat_max == sc.agents[0].vehicle.limits.a_lat_max);
+  CHECK(spec.ego.grid.size() == 20);
+  CHECK(spec.human.grid.size() == 30);
+  CHECK(spec.human.vehicle.limits.a_lat_max == kHumanLatAccel);
+  CHECK(spec.human.vehicle.limits.d_max == kHumanDecel);
+  CHECK(spec.horizon.duration == sc.horizon.duration);
+  CHECK(spec.solver.threads == 1);
+  ScenarioSpec three = sc;
+  three.agents.push_back(sc.agents[1]);
+  const auto refused = planner_spec(three);
+  REQUIRE_FALSE(refused.ok());
+  CHECK(refused.error().code == Errc::kInvalidArgument);
+  CHECK(refused.error().message.find("exactly 2 agents") != std::string::npos);
 }
 
 TEST_CASE("map matching: every route of the lane when intent is unknown, the indicated one otherwise") {

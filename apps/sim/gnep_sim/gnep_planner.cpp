@@ -12,12 +12,9 @@ namespace gnep_sim {
 GameSolverKind default_game_solver() noexcept { return GameSolverKind::kPso; }
 
 gnep::PlannerSpec planner_spec(const SimScenario& sc, GameSolverKind kind) {
-  if (sc.game.agents.size() != 2) throw std::runtime_error("scenario " + sc.name + ": needs exactly 2 agents");
-  gnep::PlannerSpec spec;
-  spec.map = sc.game.intersection;
-  spec.horizon = sc.game.horizon;
-  spec.ego = sc.game.agents[0];
-  spec.human = sc.game.agents[1];
+  auto planned = gnep::planner_spec(sc.game);  // agent 1 through the library's human model (as the scenario's)
+  if (!planned) throw std::runtime_error(planned.error().message);
+  gnep::PlannerSpec spec = planned.value();
   // The library's solvers: gnep's PSO, or exhaustive enumeration (every pure GNE of the grid, the
   // one of least total cost returned). One thread: Monte Carlo runs use the cores.
   spec.solver.kind = kind == GameSolverKind::kPso ? gnep::SolverKind::kPso : gnep::SolverKind::kExhaustive;

@@ -140,4 +140,10 @@ inline constexpr double kHumanLatAccel = 6.0;  // [m/s^2]
 inline constexpr double kHumanDecel = 4.0;     // [m/s^2]
 AgentSpec human_model(const AgentSpec& base);
 
+// The planner of a two-agent game scenario, as gnep-sim validates it and gnep-lcmd runs it: its
+// map and horizon, agent 0 the ego, agent 1 every other road user through human_model (its
+// a_lat_max and d_max are the library's model of a human, whatever the scenario gave), one solver
+// thread; the other options their defaults. Errc::kInvalidArgument unless it has two agents.
+Expected<PlannerSpec> planner_spec(const ScenarioSpec& scenario);
+
 }  // namespace gnep

@@ -41,14 +41,10 @@ bool game_row(int agents, int n) {
 }
 
 bool planner_row(int n) {
-  const gnep::ScenarioSpec paper = gnep::paper_scenario(gnep::PaperCase::kSimultaneousCrossing, n, n);
-  gnep::PlannerSpec spec;
-  spec.map = paper.intersection;
-  spec.horizon = paper.horizon;
-  spec.ego = paper.agents[0];
-  spec.ego.grid = gnep::planner_grid(n);
-  spec.human = gnep::human_model(paper.agents[1]);
-  spec.human.grid = gnep::planner_grid(n);
+  gnep::ScenarioSpec paper = gnep::paper_scenario(gnep::PaperCase::kSimultaneousCrossing);
+  for (gnep::AgentSpec& a : paper.agents) a.grid = gnep::planner_grid(n);
+  gnep::PlannerSpec spec = gnep::planner_spec(paper).value();
+  spec.max_objects = 64;
   auto model = gnep::PlannerModel::create(spec);
   if (!model) return false;
   auto ws = model->create_workspace(1);

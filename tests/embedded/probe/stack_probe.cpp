@@ -126,17 +126,12 @@ int main(int argc, char** argv) {
   std::printf("stack probe: %d of 4 solves certified; deepest stack use %ld bytes beyond an empty thread's %ld, "
               "computed bound %ld bytes\n", w.certified, used, baseline, bound);
   // The planner: the paper's case 1 as gnep-sim validates it (72 strategies each, with a stop).
-  const gnep::ScenarioSpec paper = gnep::paper_scenario(gnep::PaperCase::kSimultaneousCrossing);
+  gnep::ScenarioSpec paper = gnep::paper_scenario(gnep::PaperCase::kSimultaneousCrossing);
+  for (gnep::AgentSpec& a : paper.agents) a.grid = gnep::planner_grid(gnep::kValidatedGrid);
   long plan_used = 0;
   int planned = 0, cycles = 0;
   for (int threads : {1, 2}) {
-    gnep::PlannerSpec spec;
-    spec.map = paper.intersection;
-    spec.horizon = paper.horizon;
-    spec.ego = paper.agents[0];
-    spec.ego.grid = gnep::planner_grid(gnep::kValidatedGrid);
-    spec.human = gnep::human_model(paper.agents[1]);
-    spec.human.grid = gnep::planner_grid(gnep::kValidatedGrid);
+    gnep::PlannerSpec spec = gnep::planner_spec(paper).value();
     spec.solver.threads = threads;
     gnep::PlannerModel model = gnep::PlannerModel::create(spec).value();
     gnep::PlannerWorkspace ws = model.create_workspace(1).value();
