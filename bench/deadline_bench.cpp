@@ -52,8 +52,7 @@ gnep::PlannerSpec validated_planner() {
 
 Overruns solver_overruns(const gnep::GameModel& model, const gnep::GameData& data, gnep::SolverKind kind, int threads,
                          int n, std::mt19937_64& rng) {
-  gnep::SolverOptions o = kind == gnep::SolverKind::kPsoPaper ? gnep::SolverOptions::paper() : gnep::SolverOptions{};
-  o.kind = kind;
+  gnep::SolverOptions o = gnep::SolverOptions::of(kind);
   o.threads = threads;
   auto solver = gnep::Solver::create(model, o);
   Overruns out;

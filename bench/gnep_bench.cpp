@@ -55,8 +55,7 @@ struct Row {
 };
 
 gnep::SolverOptions options_for(SolverKind kind, int threads) {
-  gnep::SolverOptions o = kind == SolverKind::kPsoPaper ? gnep::SolverOptions::paper() : gnep::SolverOptions{};
-  o.kind = kind;
+  gnep::SolverOptions o = gnep::SolverOptions::of(kind);
   o.threads = threads;
   return o;
 }

@@ -65,11 +65,12 @@ bool planner_spec(const PlannerOptions& o, PlannerSpec* spec, std::string* error
   s = planner_spec(sc).value();  // two agents: always a spec
   s.match = o.match;
   s.fallback = o.fallback;
-  if (!parse_solver_kind(o.solver.c_str(), &s.solver.kind)) {
+  SolverKind kind;
+  if (!parse_solver_kind(o.solver.c_str(), &kind)) {
     *error = "unknown solver '" + o.solver + "' (pso, pso-paper, ibr, exhaustive)";
     return false;
   }
-  if (s.solver.kind == SolverKind::kPsoPaper) s.solver = SolverOptions::paper();
+  s.solver = SolverOptions::of(kind);
   s.solver.threads = o.solver_threads;
   s.max_objects = kMaxObjectsHard;
   return true;

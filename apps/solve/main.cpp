@@ -223,8 +223,7 @@ void print_result(const gnep::GameModel& game, const gnep::GameData& data, const
 }
 
 gnep::SolverOptions solver_options(gnep::SolverKind kind, long long profiles, const Args& a) {
-  gnep::SolverOptions opt = kind == gnep::SolverKind::kPsoPaper ? gnep::SolverOptions::paper() : gnep::SolverOptions{};
-  opt.kind = kind;
+  gnep::SolverOptions opt = gnep::SolverOptions::of(kind);
   opt.threads = a.threads;
   if (a.all_eq) {
     opt.max_equilibria = static_cast<int>(std::min<long long>(profiles, 1000000));

@@ -150,8 +150,7 @@ gnep::SolverOptions planner_solver(const std::string& name, int threads) {
   gnep::SolverKind kind;
   if (!gnep::parse_solver_kind(name.c_str(), &kind))
     raise_value_error("solver: unknown solver '" + name + "' (pso, pso-paper, ibr, exhaustive)");
-  gnep::SolverOptions o = kind == gnep::SolverKind::kPsoPaper ? gnep::SolverOptions::paper() : gnep::SolverOptions{};
-  o.kind = kind;
+  gnep::SolverOptions o = gnep::SolverOptions::of(kind);
   o.threads = threads;
   return o;
 }

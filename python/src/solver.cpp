@@ -37,8 +37,7 @@ gnep::SolverOptions options_from(const std::string& name, const nb::kwargs& kw) 
   gnep::SolverKind kind;
   if (!gnep::parse_solver_kind(name.c_str(), &kind))
     raise_value_error("solver: unknown solver '" + name + "' (pso, pso-paper, ibr, exhaustive)");
-  gnep::SolverOptions o = kind == gnep::SolverKind::kPsoPaper ? gnep::SolverOptions::paper() : gnep::SolverOptions{};
-  o.kind = kind;
+  gnep::SolverOptions o = gnep::SolverOptions::of(kind);
   for (auto [key_h, value] : kw) {
     const std::string key = nb::cast<std::string>(key_h);
     try {

@@ -38,6 +38,12 @@ bool parse_solver_kind(const char* name, SolverKind* out) noexcept {
   return false;
 }
 
+SolverOptions SolverOptions::of(SolverKind kind) {
+  SolverOptions o = kind == SolverKind::kPsoPaper ? paper() : SolverOptions{};
+  o.kind = kind;
+  return o;
+}
+
 SolverOptions SolverOptions::paper() {
   SolverOptions o;
   o.kind = SolverKind::kPsoPaper;

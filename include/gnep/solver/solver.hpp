@@ -63,6 +63,7 @@ struct SolverOptions {
   int max_ibr_rounds = 200;  // (ibr) rounds of best responses before giving up (cycling)
 
   static SolverOptions paper();  // the paper's plain PSO: random S_hat, no steering, no pruning
+  static SolverOptions of(SolverKind kind);  // a kind's defaults: paper() for kPsoPaper, else these
 };
 
 struct SolveRequest {
