@@ -41,6 +41,14 @@ add_test(NAME gambit_oracle COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gambit/run.
          ${CMAKE_CURRENT_BINARY_DIR}/gambit)
 set_tests_properties(gambit_oracle PROPERTIES TIMEOUT 1800 SKIP_RETURN_CODE 77)
 
+# The Python package (scripts/test-python.sh: venv, pip install ., pytest tests/python), its
+# results compared with gnep-solve's and gnep-sim's. Not in the sanitizer builds (the extension is not).
+if(NOT GNEP_SANITIZE AND TARGET gnep-sim)
+  add_test(NAME python_package COMMAND ${CMAKE_COMMAND} -E env GNEP_JOBS=2
+           bash ${PROJECT_SOURCE_DIR}/scripts/test-python.sh ${CMAKE_CURRENT_BINARY_DIR}/python ${PROJECT_BINARY_DIR})
+  set_tests_properties(python_package PROPERTIES TIMEOUT 1200 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()
+
 # The CLI, end to end.
 add_test(NAME cli COMMAND ${CMAKE_COMMAND} -E env GNEP_SOLVE=$<TARGET_FILE:gnep-solve>
          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${CMAKE_CURRENT_BINARY_DIR}/cli)
@@ -87,4 +95,18 @@ if(GNEP_BUILD_LCM)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
   add_subdirectory(sim)
+endif()
+
+# The planning cycle on recorded closed-loop states (gnep-bench --cycle, bench/data): the replay at
+# each recording's own grid gives the recorded plans (Ego's strategy every cycle), every cycle has
+# a status, the timed loop allocates nothing (release); at 160x160, several passes. No timing.
+if(TARGET gnep-bench)
+  set(rec ${PROJECT_SOURCE_DIR}/bench/data)
+  add_test(NAME bench_cycle_replay COMMAND gnep-bench --cycle --warmup 0 --check-recorded
+           --grids 72 --recordings ${rec}/mc-case1.jsonl,${rec}/mc-case2.jsonl)
+  add_test(NAME bench_cycle_replay_paper COMMAND gnep-bench --cycle --warmup 0 --check-recorded
+           --grids 240 --recordings ${rec}/paper-case1.jsonl,${rec}/paper-case2.jsonl)
+  add_test(NAME bench_cycle_repeat COMMAND gnep-bench --cycle --warmup 20 --grids 160 --cycles 400
+           --recordings ${rec}/mc-case1.jsonl)
+  set_tests_properties(bench_cycle_replay bench_cycle_replay_paper bench_cycle_repeat PROPERTIES TIMEOUT 600)
 endif()

@@ -54,25 +54,25 @@ bool planner_spec(const PlannerOptions& o, PlannerSpec* spec, std::string* error
     *error = "strategies: grid sizes must be in 1..1024";
     return false;
   }
-  const ScenarioSpec paper = paper_scenario(PaperCase::kSimultaneousCrossing, o.ego_strategies, o.opp_strategies);
+  // The paper's cars on the configured map and route, as gnep-sim validates them.
+  ScenarioSpec sc = paper_scenario(PaperCase::kSimultaneousCrossing, o.ego_strategies, o.opp_strategies);
+  sc.intersection = o.map;
+  sc.horizon = o.horizon;
+  sc.agents[0].route = o.ego_route;
+  sc.agents[0].weights.time = 2.5;  // as gnep-sim's validated Ego (docs/sim.md)
+  sc.agents[0].grid = planner_grid(o.ego_strategies);
+  sc.agents[1].grid = planner_grid(o.opp_strategies);
+  sc.agents[0].vehicle = o.ego_vehicle;  // the configured car's limits (--wheelbase, --*-max)
   PlannerSpec& s = *spec;
-  s = PlannerSpec{};
-  s.map = o.map;
-  s.horizon = o.horizon;
-  s.ego = paper.agents[0];
-  s.ego.route = o.ego_route;
-  s.ego.vehicle = o.ego_vehicle;
-  s.ego.weights.time = 2.5;  // as gnep-sim's validated Ego (docs/sim.md)
-  s.ego.grid = planner_grid(o.ego_strategies);
-  s.human = human_model(paper.agents[1]);
-  s.human.grid = planner_grid(o.opp_strategies);
+  s = planner_spec(sc).value();  // two agents: always a spec
   s.match = o.match;
   s.fallback = o.fallback;
-  if (!parse_solver_kind(o.solver.c_str(), &s.solver.kind)) {
+  SolverKind kind;
+  if (!parse_solver_kind(o.solver.c_str(), &kind)) {
     *error = "unknown solver '" + o.solver + "' (pso, pso-paper, ibr, exhaustive)";
     return false;
   }
-  if (s.solver.kind == SolverKind::kPsoPaper) s.solver = SolverOptions::paper();
+  s.solver = SolverOptions::of(kind);
   s.solver.threads = o.solver_threads;
   s.max_objects = kMaxObjectsHard;
   return true;
@@ -109,6 +109,7 @@ std::unique_ptr<Planner> Planner::create(const PlannerSpec& spec, const std::str
 
 void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, PlanOutcome& out) noexcept {
   out.has_ego_plan = out.has_prediction = false;
+  out.num_predictions = 0;
   out.message[0] = '\0';
   const int n = std::clamp(in.num_objects, 0, kMaxObjectsHard);
   for (int i = 0; i < n; ++i) {
@@ -147,8 +148,9 @@ void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, Plan
     copy(r.ego, fallback ? Traj::TYPE_FALLBACK : Traj::TYPE_NORMAL, in.ego.id, in, out.ego_plan);
     out.has_ego_plan = true;
   }
-  if (r.num_predictions > 0) {
-    copy(r.predictions[0], Traj::TYPE_NORMAL, r.predictions[0].object_id, in, out.prediction);
+  out.num_predictions = std::clamp(r.num_predictions, 0, static_cast<int>(r.predictions.size()));
+  if (out.num_predictions > 0) {
+    prediction(0, in, out.prediction);
     out.has_prediction = true;
   }
   const char* route = "-";
@@ -157,6 +159,16 @@ void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, Plan
       to_string(r.status), to_string(r.reason), r.solved ? to_string(r.solve_status) : "none", solver_name_.c_str(),
       static_cast<long long>(r.opponent_id), r.opponent_route >= 0 ? model_->route(r.opponent_route).route.from_arm : -1,
       route, r.objects_matched, r.objects_ignored, r.objects_bad, r.hypotheses, r.ego_strategy, r.opponent_strategy);
+}
+
+void Planner::prediction(int q, const InputSnapshot& in, PlanTrajectory& out) const noexcept {
+  const int n = std::clamp(result_.num_predictions, 0, static_cast<int>(result_.predictions.size()));
+  if (q < 0 || q >= n) {
+    out.num_points = 0;
+    return;
+  }
+  const PlannedTrajectory& p = result_.predictions[static_cast<std::size_t>(q)];
+  copy(p, Traj::TYPE_NORMAL, p.object_id, in, out);
 }
 
 }  // namespace gnep::lcmd

@@ -127,6 +127,31 @@ Expected<PlannerWorkspace> PlannerModel::create_workspace(std::uint64_t seed) co
   return ws;
 }
 
+Expected<PlannerSpec> planner_spec(const ScenarioSpec& scenario) {
+  if (scenario.agents.size() != 2)
+    return Error{Errc::kInvalidArgument, "scenario " + scenario.name + ": the planner needs exactly 2 agents (the ego and "
+                                         "the model of every other road user)"};
+  PlannerSpec spec;
+  spec.map = scenario.intersection;
+  spec.horizon = scenario.horizon;
+  spec.ego = scenario.agents[0];
+  spec.human = human_model(scenario.agents[1]);
+  spec.solver.threads = 1;
+  return spec;
+}
+
+std::size_t PlannerWorkspace::memory_bytes() const noexcept {
+  if (!impl) return 0;
+  const Impl& w = *impl;
+  std::size_t bytes = sizeof(Impl) + w.solo.memory_bytes();
+  for (const GameData& d : w.duels) bytes += sizeof(GameData) + d.memory_bytes();
+  if (w.solver) bytes += sizeof(Solver) + w.solver->workspace_bytes();
+  bytes += w.candidates.capacity() * sizeof(planner_detail::Candidate);
+  bytes += w.hypotheses.capacity() * sizeof(planner_detail::Hypothesis);
+  bytes += w.boxes.capacity() * sizeof(OrientedBox);
+  return bytes;
+}
+
 PlanResult PlannerModel::create_result() const {
   PlanResult r;
   r.predictions.resize(static_cast<std::size_t>(impl_->spec.max_objects));
@@ -139,6 +164,8 @@ const ReferencePath& PlannerModel::ego_path() const noexcept { return impl_->ego
 int PlannerModel::num_routes() const noexcept { return static_cast<int>(impl_->routes.size()); }
 const PlannerRoute& PlannerModel::route(int r) const noexcept { return impl_->routes[static_cast<std::size_t>(r)]; }
 const ReferencePath& PlannerModel::route_path(int r) const noexcept { return impl_->paths[static_cast<std::size_t>(r)]; }
+const GameModel& PlannerModel::route_game(int r) const noexcept { return impl_->duels[static_cast<std::size_t>(r)]; }
+const GameData& PlannerWorkspace::route_data(int r) const noexcept { return impl->duels[static_cast<std::size_t>(r)]; }
 
 const char* to_string(PlanStatus s) noexcept {
   switch (s) {
@@ -161,6 +188,7 @@ const char* to_string(PlanReason r) noexcept {
     case PlanReason::kEgoOffRoute: return "ego-off-route";
     case PlanReason::kModelRefused: return "model-refused";
     case PlanReason::kNoFeasibleProfile: return "no-feasible-profile";
+    case PlanReason::kNoOpponentStrategy: return "no-opponent-strategy";
     case PlanReason::kUnsafe: return "unsafe";
     case PlanReason::kNoEgoStrategy: return "no-ego-strategy";
     case PlanReason::kDeadline: return "deadline";

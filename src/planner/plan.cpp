@@ -162,7 +162,7 @@ void candidate_hypotheses(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w
     const WorldObject& o = snap.objects[cand.object];
     const GameRef g{&m.duels[static_cast<std::size_t>(cand.route)], &w.duels[static_cast<std::size_t>(cand.route)]};
     const AgentState st[2] = {ego, AgentState{cand.s, cand.d, o.v, o.a}};
-    if (g.set_states(st, 2) != Errc::kOk) continue;  // off the model's road: no hypothesis
+    if (g.set_road_user_states(st, 2) != Errc::kOk) continue;  // off the model's road: no hypothesis
     add_hypotheses(m, w, g, c, o, ego.s, ego.v);
     const bool game_object = skip >= 0 && w.candidates[static_cast<std::size_t>(skip)].object == cand.object;
     if (cand.best_of_object && !game_object && r->num_predictions < static_cast<int>(r->predictions.size()))
@@ -257,10 +257,15 @@ bool solve_game(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Wo
     *status = PlanStatus::kEvade;
   }
   if (!ok) {
-    const PlanReason why = s.status == SolveStatus::kDeadline ? PlanReason::kDeadline : PlanReason::kNoFeasibleProfile;
-    // A model failure (an agent has no strategy within its limits) or a deadline miss: the last
-    // plan was checked a cycle ago. Every pair colliding (no evade found): no reuse.
-    fail(m, w, &g, snap.time, snap.ego, why == PlanReason::kDeadline || !interaction_infeasible(g), why, r);
+    // The ego's own strategies were checked before the solve: without a pair, either the
+    // opponent's model has no strategy within its limits or every pair collides.
+    const bool opponent_model = !interaction_infeasible(g);
+    const PlanReason why = s.status == SolveStatus::kDeadline ? PlanReason::kDeadline
+                           : opponent_model                  ? PlanReason::kNoOpponentStrategy
+                                                             : PlanReason::kNoFeasibleProfile;
+    // A model failure or a deadline miss: the last plan was checked a cycle ago. Every pair
+    // colliding (no evade found): no reuse.
+    fail(m, w, &g, snap.time, snap.ego, why != PlanReason::kNoFeasibleProfile, why, r);
   }
   return ok;
 }

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 using namespace gnep;
@@ -20,13 +21,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 PlannerSpec small_spec() {
-  const ScenarioSpec paper = paper_scenario(PaperCase::kSimultaneousCrossing, 30, 30);
-  PlannerSpec spec;
-  spec.map = paper.intersection;
-  spec.horizon = paper.horizon;
-  spec.ego = paper.agents[0];
-  spec.human = human_model(paper.agents[1]);
-  spec.solver.threads = 1;
+  PlannerSpec spec = planner_spec(paper_scenario(PaperCase::kSimultaneousCrossing, 30, 30)).value();
   spec.max_objects = 8;
   return spec;
 }
@@ -97,6 +92,26 @@ TEST_CASE("planner model: the conflicting routes of every other arm; bad options
   auto e3 = PlannerModel::create(bad);
   REQUIRE_FALSE(e3.ok());
   CHECK(e3.error().message.find("fallback.jerk") != std::string::npos);
+}
+
+TEST_CASE("planner_spec: the ego as given, every other road user through the human model; two agents only") {
+  ScenarioSpec sc = paper_scenario(PaperCase::kEarlyCrossing, 20, 30);
+  sc.agents[1].vehicle.limits.a_lat_max = 1.5;  // a scenario's own value for the human: the model's wins
+  const PlannerSpec spec = planner_spec(sc).value();
+  CHECK(spec.ego.route.from_arm == sc.agents[0].route.from_arm);
+  CHECK(spec.ego.vehicle.limits.a_lat_max == sc.agents[0].vehicle.limits.a_lat_max);
+  CHECK(spec.ego.grid.size() == 20);
+  CHECK(spec.human.grid.size() == 30);
+  CHECK(spec.human.vehicle.limits.a_lat_max == kHumanLatAccel);
+  CHECK(spec.human.vehicle.limits.d_max == kHumanDecel);
+  CHECK(spec.horizon.duration == sc.horizon.duration);
+  CHECK(spec.solver.threads == 1);
+  ScenarioSpec three = sc;
+  three.agents.push_back(sc.agents[1]);
+  const auto refused = planner_spec(three);
+  REQUIRE_FALSE(refused.ok());
+  CHECK(refused.error().code == Errc::kInvalidArgument);
+  CHECK(refused.error().message.find("exactly 2 agents") != std::string::npos);
 }
 
 TEST_CASE("map matching: every route of the lane when intent is unknown, the indicated one otherwise") {
@@ -275,6 +290,28 @@ TEST_CASE("a failed cycle re-publishes the last plan for up to reuse_for, shifte
   CHECK(r.ego.points[1].x == first.points[1].x);
   plan(m, ws, snapshot(ego_at(41.2, 6.0), objs, 12.0), Clock::now() - std::chrono::seconds(1), &r);
   CHECK(r.status == PlanStatus::kFallbackStop);  // 2 s old: the minimum-risk manoeuvre
+}
+
+TEST_CASE("a human arriving at its turn faster than its model can slow down: reuse, its own reason") {
+  const PlannerModel& m = model();
+  const int left = route_index(m, kArmSouthWest, Manoeuvre::kLeft);
+  const ArmSpec& arm = m.map().spec().arms[kArmSouthWest];
+  const double turn = arm.length - (arm.turn_start > 0.0 ? arm.turn_start : 2.0 * m.map().spec().lane_width);  // its turn begins [m]
+  auto ws = m.create_workspace(1).value();
+  PlanResult r = m.create_result();
+  std::vector<WorldObject> objs = {object_on(left, 30.0, 6.0)};
+  plan(m, ws, snapshot(ego_at(30.0, 6.0), objs, 10.0), Clock::time_point::max(), &r);
+  REQUIRE(r.solved);
+  REQUIRE(r.has_ego_plan);
+  // 14 m/s at the start of a left turn: no jerk-limited braking keeps its lateral acceleration
+  // within the model's 6 m/s^2.
+  objs = {object_on(left, turn, 14.0)};
+  plan(m, ws, snapshot(ego_at(30.6, 6.0), objs, 10.1), Clock::time_point::max(), &r);
+  INFO(to_string(r.status) << " / " << to_string(r.reason));
+  CHECK(r.solve_status == SolveStatus::kInfeasible);
+  CHECK(r.reason == PlanReason::kNoOpponentStrategy);
+  CHECK(r.status == PlanStatus::kReused);
+  CHECK(std::string(to_string(r.reason)) == "no-opponent-strategy");
 }
 
 TEST_CASE("seeded random snapshots by the hundred: never a crash, always a status and a finite plan") {

@@ -103,6 +103,8 @@ class PlannerModel {
   int num_routes() const noexcept;
   const PlannerRoute& route(int r) const noexcept;
   const ReferencePath& route_path(int r) const noexcept;
+  // The game of route r (Ego and a human on route r), for diagnostics and benchmarks.
+  const GameModel& route_game(int r) const noexcept;
 
   struct Impl;
   const Impl& impl() const noexcept { return *impl_; }
@@ -118,6 +120,11 @@ struct PlannerWorkspace {
   PlannerWorkspace(PlannerWorkspace&&) noexcept;
   PlannerWorkspace& operator=(PlannerWorkspace&&) noexcept;
   ~PlannerWorkspace();
+  // Heap bytes it holds: every route game's data, the solver's workspace, the candidates,
+  // hypotheses and boxes (docs/embedded.md, "Footprint").
+  std::size_t memory_bytes() const noexcept;
+  // Route r's game data as the last plan() left it (its states, samples), for diagnostics and benchmarks.
+  const GameData& route_data(int r) const noexcept;
   std::unique_ptr<Impl> impl;
 };
 
@@ -146,5 +153,11 @@ GridSpec planner_grid(int n);
 inline constexpr double kHumanLatAccel = 6.0;  // [m/s^2]
 inline constexpr double kHumanDecel = 4.0;     // [m/s^2]
 AgentSpec human_model(const AgentSpec& base);
+
+// The planner of a two-agent game scenario, as gnep-sim validates it and gnep-lcmd runs it: its
+// map and horizon, agent 0 the ego, agent 1 every other road user through human_model (its
+// a_lat_max and d_max are the library's model of a human, whatever the scenario gave), one solver
+// thread; the other options their defaults. Errc::kInvalidArgument unless it has two agents.
+Expected<PlannerSpec> planner_spec(const ScenarioSpec& scenario);
 
 }  // namespace gnep
