@@ -493,3 +493,47 @@ TEST_CASE("a workspace made for another model is refused, not read out of bounds
   CHECK(table.error().code == Errc::kInvalidArgument);
   CHECK_FALSE(GameData{}.fits(small));  // an empty workspace fits nothing
 }
+
+// AgentSpec::drivable_only (issue 13): over seeded random states of both paper cases, every
+// strategy it keeps feasible passes the planner's sample-by-sample drivability check (the model's
+// steering-rate bound is conservative), it only ever removes strategies, and what it removes
+// breaks a jerk or steering limit.
+TEST_CASE("drivable_only: a feasible strategy is drivable sample by sample; it removes only undrivable ones") {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int kept = 0, removed = 0;
+  for (PaperCase which : {PaperCase::kSimultaneousCrossing, PaperCase::kEarlyCrossing}) {
+    ScenarioSpec soft = paper_scenario(which, 60, 60);
+    ScenarioSpec hard = soft;
+    hard.agents[0].drivable_only = true;
+    const GameModel ms = GameModel::create(soft).value(), mh = GameModel::create(hard).value();
+    GameData ds = ms.create_data(), dh = mh.create_data();
+    const Vehicle& car = hard.agents[0].vehicle;
+    for (int trial = 0; trial < 150; ++trial) {
+      const AgentState st[2] = {AgentState{10.0 + 50.0 * u(rng), 0.0, 0.5 + 7.5 * u(rng), -2.0 + 3.5 * u(rng)},
+                                AgentState{10.0 + 40.0 * u(rng), 0.0, 1.0 + 7.0 * u(rng), 0.0}};
+      REQUIRE(set_states(ms, ds, st, 2) == Errc::kOk);
+      REQUIRE(set_states(mh, dh, st, 2) == Errc::kOk);
+      for (int k = 0; k < mh.num_strategies(0); ++k) {
+        const bool f_soft = ds.unary_feasible(0, k), f_hard = dh.unary_feasible(0, k);
+        const UnaryConstraints c = dh.unary_constraints(0, k);
+        CAPTURE(trial, k, st[0].s, st[0].v, st[0].a);
+        REQUIRE((!f_hard || f_soft));  // only removes
+        if (f_hard) {
+          ++kept;
+          const Drivability d = check_drivable(dh.trajectory(0, k), mh.num_steps(), car, 1e-9);
+          CAPTURE(to_string(d.limit), d.sample, d.value, d.bound);
+          REQUIRE(d.drivable());
+        } else if (f_soft) {
+          ++removed;
+          REQUIRE(std::max({c.jerk_lon, c.jerk_lat, c.steer, c.steer_rate}) > 1e-9);
+          const Drivability d = check_drivable(dh.trajectory(0, k), mh.num_steps(), car, 1e-9);
+          // The steering-rate bound may remove a strategy the exact check keeps; nothing else.
+          if (d.drivable()) REQUIRE(std::max({c.jerk_lon, c.jerk_lat, c.steer}) <= 1e-9);
+        }
+      }
+    }
+  }
+  CHECK(kept > 1000);
+  CHECK(removed > 1000);
+}

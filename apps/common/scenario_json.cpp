@@ -151,6 +151,7 @@ void parse_agent(const json& j, const std::string& path, AgentSpec* a, Error* er
     for (int q = 0; q < kPathKnots; ++q) a->knot_s[q] = knots[q];
   }
   f.number("knot_relax", &a->knot_relax);
+  f.boolean("drivable_only", &a->drivable_only);
   f.finish();
 }
 
@@ -282,6 +283,7 @@ json scenario_to_json(const ScenarioSpec& sc) {
     j["completion_margin"] = a.completion_margin;
     j["knot_s"] = a.knot_s;
     j["knot_relax"] = a.knot_relax;
+    j["drivable_only"] = a.drivable_only;
     doc["agents"].push_back(j);
   }
   return doc;

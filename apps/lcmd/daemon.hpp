@@ -89,7 +89,7 @@ class Daemon {
   MonoClock::time_point plan_time_{}, last_valid_{}, last_watchdog_{}, last_wake_{}, last_stall_{};
   double stall_ms_ = 0.0, last_stall_ms_ = 0.0;  // threshold; length of the last stall [ms]
   bool armed_ = false, stalled_ = false;
-  std::array<char, 256> text_{};
+  std::array<char, 384> text_{};
   std::array<char, 160> note_text_{};
   // Shared counters.
   std::atomic<std::int64_t> received_{0}, planned_{0}, fallbacks_{0}, watchdog_{0}, late_{0}, superseded_{0},

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 namespace gnep::lcmd {
 
@@ -19,6 +20,12 @@ namespace {
 template <class... Args>
 void say(PlanOutcome& out, const char* fmt, Args... args) noexcept {
   std::snprintf(out.message.data(), out.message.size(), fmt, args...);
+}
+
+template <class... Args>
+void say_more(PlanOutcome& out, const char* fmt, Args... args) noexcept {  // appends, truncating at the end
+  const std::size_t used = std::strlen(out.message.data());
+  if (used + 1 < out.message.size()) std::snprintf(out.message.data() + used, out.message.size() - used, fmt, args...);
 }
 
 void copy(const PlannedTrajectory& from, std::int8_t type, std::int64_t id, const InputSnapshot& in,
@@ -136,8 +143,7 @@ void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, Plan
   const bool fallback = r.status == PlanStatus::kFallbackStop || r.status == PlanStatus::kFallbackClear;
   // The library never hands out a plan that breaks the ego's limits; the daemon checks again
   // before it publishes (a plan that fails is refused: ERR_PLANNER, no trajectory).
-  const Drivability drive = r.has_ego_plan ? check_drivable(r.ego, model_->spec().ego.vehicle, model_->spec().drivable_slack)
-                                           : Drivability{};
+  const Drivability drive = check_published(*model_, r);
   if (!drive.drivable()) {
     out.code = Status::ERR_PLANNER;
     say(out, "refused: the plan breaks the ego's %s limit at point %d (%.3g, limit %.3g)", to_string(drive.limit),
@@ -159,6 +165,9 @@ void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, Plan
       to_string(r.status), to_string(r.reason), r.solved ? to_string(r.solve_status) : "none", solver_name_.c_str(),
       static_cast<long long>(r.opponent_id), r.opponent_route >= 0 ? model_->route(r.opponent_route).route.from_arm : -1,
       route, r.objects_matched, r.objects_ignored, r.objects_bad, r.hypotheses, r.ego_strategy, r.opponent_strategy);
+  if (r.reason == PlanReason::kUndrivable)  // which limit the refused strategy plan broke
+    say_more(out, "; refused plan broke the %s limit at point %d (%.3g, limit %.3g)", to_string(r.drivability.limit),
+             r.drivability.sample, r.drivability.value, r.drivability.bound);
 }
 
 void Planner::prediction(int q, const InputSnapshot& in, PlanTrajectory& out) const noexcept {

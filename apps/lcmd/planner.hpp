@@ -39,7 +39,7 @@ bool planner_spec(const PlannerOptions& options, PlannerSpec* spec, std::string*
 
 struct PlanOutcome {
   std::int16_t code = 0;             // planner_status_t code
-  std::array<char, 192> message{};   // NUL-terminated detail
+  std::array<char, 320> message{};   // NUL-terminated detail
   bool has_ego_plan = false, has_prediction = false;
   PlanTrajectory ego_plan, prediction;  // ego_plan.type: TYPE_NORMAL or TYPE_FALLBACK; prediction: the first
   int num_predictions = 0;           // one per matched road user, most relevant first (Planner::prediction)

@@ -43,6 +43,13 @@ void sample_unary(const GameModel& m, int i, int k, const double* road, detail::
     add_sample(terms, lim, wt, b.j_lon[q], b.j_lat[q], b.offset[q]);
     note_sample(cons, lim, b.v[q], b.a[q], b.a_lat[q], road[t]);
   }
+  if (m.agent(i).drivable_only) {
+    const Vehicle& car = m.agent(i).vehicle;
+    for (int t = 1; t < T; ++t) {
+      const std::size_t q = base + t;
+      note_step(cons, car, dt, b.a[q - 1], b.a[q], b.a_lat[q - 1], b.a_lat[q], b.kappa[q - 1], b.kappa[q]);
+    }
+  }
   b.terms[k] = terms;
   b.constraints[k] = cons;
 }

@@ -8,6 +8,7 @@
 #include "planner/impl.hpp"
 
 #include "gnep/model/scenarios.hpp"
+#include "gnep/planner/drivability.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -119,6 +120,17 @@ AgentSpec human_model(const AgentSpec& base) {
 
 namespace planner_detail {
 
+namespace {
+// Within the ego's speed, acceleration, braking and road limits, and drivable within the
+// emergency limits (publish_limits): what a clearing manoeuvre may do.
+bool emergency_feasible(const PlannerModel::Impl& m, const GameRef& g, int k) noexcept {
+  const UnaryConstraints c = g.data->unary_constraints(0, k);
+  if (std::max({c.speed, c.accel, c.decel, c.road}) > 1e-9) return false;
+  const Vehicle car = publish_limits(m.spec, PlanStatus::kFallbackClear);
+  return check_drivable(g.trajectory(0, k), kMaxPlanPoints, car, m.spec.drivable_slack).drivable();
+}
+}  // namespace
+
 void minimum_risk(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const GameRef* g, double ego_s,
                   double ego_d, const EgoPose& ego, bool ego_matched, PlanResult* result) noexcept {
   const FallbackOptions& f = m.spec.fallback;
@@ -139,7 +151,7 @@ void minimum_risk(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const 
   if (!inside || !have_strategies) {
     const double room = limit - ego_s;
     const double d_hard = std::max(f.decel, m.spec.ego.vehicle.limits.d_max);
-    const double j_hard = std::min(f.jerk_max, m.spec.ego.vehicle.limits.j_lon_max);  // drivable
+    const double j_hard = f.jerk_max;  // beyond the comfort j_lon_max: see emergency_vehicle()
     const bool comfortable = stop_profile(path, ego_s, ego_d, ego, f.decel, f.jerk, dt, nullptr) <= room;
     const bool hard = comfortable || stop_profile(path, ego_s, ego_d, ego, d_hard, j_hard, dt, nullptr) <= room;
     if (hard || !have_strategies) {
@@ -154,7 +166,7 @@ void minimum_risk(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const 
   bool best_feasible = false, best_rests = true;
   double best_gap = -1e300;
   for (int k = 0; k < g->num_strategies(0); ++k) {
-    const bool feasible = g->unary_feasible(0, k) && ego_drivable(m, *g, k);  // within limits, drivable
+    const bool feasible = emergency_feasible(m, *g, k);
     const bool rests = rests_in_zone(m, w, *g, k, ego_s);
     double gap = hypotheses_gap(m, w, *g, k);
     if (result->opponent_strategy >= 0) gap = std::min(gap, pair_gap(*g, k, result->opponent_strategy, m.check_steps));

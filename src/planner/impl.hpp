@@ -107,9 +107,8 @@ double pair_gap(const GameRef& g, int k_ego, int k_opp, int check_steps) noexcep
 // True when Ego's strategy comes to rest in (or at the edge of) the zone of a candidate's route.
 bool rests_in_zone(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const GameRef& g, int k,
                    double ego_s) noexcept;
-// True when Ego's strategy k (in game g) is drivable as published (check_drivable, the ego's limits).
-bool ego_drivable(const PlannerModel::Impl& m, const GameRef& g, int k) noexcept;
-// The checked Ego strategy: k_ego if it passes (drivable included); else the cheapest that passes (against k_opp when
+// The checked Ego strategy (the ego's feasible strategies are drivable: AgentSpec::drivable_only):
+// k_ego if it passes; else the cheapest that passes (against k_opp when
 // k_opp >= 0); else the one with the widest gap to every prediction; -1: no feasible strategy.
 int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const GameRef& g, int k_ego,
                  int k_opp, double ego_s, double* gap) noexcept;

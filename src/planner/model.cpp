@@ -1,6 +1,9 @@
 // Building the planner's model (once: allocates) and its workspaces and results.
 #include "planner/impl.hpp"
 
+#include "gnep/planner/drivability.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -42,6 +45,7 @@ Error check_options(const PlannerSpec& s) {
   if (!positive(b.decel)) return bad("fallback.decel", "must be > 0");
   if (!positive(b.jerk)) return bad("fallback.jerk", "must be > 0");
   if (!positive(b.jerk_max)) return bad("fallback.jerk_max", "must be > 0");
+  if (!positive(b.lat_accel_max)) return bad("fallback.lat_accel_max", "must be > 0");
   if (!std::isfinite(b.zone_margin) || b.zone_margin < 0.0) return bad("fallback.zone_margin", "must be >= 0");
   return {};
 }
@@ -67,6 +71,7 @@ Expected<PlannerModel> PlannerModel::create(const PlannerSpec& spec) {
   game.horizon = spec.horizon;
   AgentSpec ego = spec.ego;
   ego.initial = AgentState{10.0, 0.0, 5.0, 0.0};  // any valid start; plan() sets the real states
+  ego.drivable_only = true;  // the ego plays only what it can drive: the certificate covers the plan
   game.agents = {ego};
   Expected<GameModel> solo = GameModel::create(game);
   if (!solo) return Error{solo.error().code, "ego: " + solo.error().message};
@@ -125,6 +130,23 @@ Expected<PlannerWorkspace> PlannerModel::create_workspace(std::uint64_t seed) co
   w.boxes.resize(w.hypotheses.size() * static_cast<std::size_t>(m.check_steps));
   w.seed = seed;
   return ws;
+}
+
+Vehicle publish_limits(const PlannerSpec& spec, PlanStatus status) noexcept {
+  Vehicle car = spec.ego.vehicle;
+  if (status == PlanStatus::kFallbackStop || status == PlanStatus::kFallbackClear) {
+    const FallbackOptions& f = spec.fallback;
+    car.limits.j_lon_max = std::max(car.limits.j_lon_max, f.jerk_max);
+    car.limits.j_lat_max = std::max(car.limits.j_lat_max, f.jerk_max);
+    car.limits.a_lat_max = std::max(car.limits.a_lat_max, f.lat_accel_max);
+  }
+  return car;
+}
+
+Drivability check_published(const PlannerModel& model, const PlanResult& r) noexcept {
+  if (!r.has_ego_plan) return Drivability{};
+  const PlannerSpec& spec = model.spec();
+  return check_drivable(r.ego, publish_limits(spec, r.status), spec.drivable_slack);
 }
 
 Expected<PlannerSpec> planner_spec(const ScenarioSpec& scenario) {

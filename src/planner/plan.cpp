@@ -35,13 +35,17 @@ bool finite_ego(const EgoPose& e) noexcept {
   return std::isfinite(e.x) && std::isfinite(e.y) && std::isfinite(e.yaw) && std::isfinite(e.v) && std::isfinite(e.a);
 }
 
+// Agent i has a strategy within its own limits (the ego's: drivable too).
+bool has_feasible_strategy(const GameRef& g, int i) noexcept {
+  for (int k = 0; k < g.num_strategies(i); ++k)
+    if (g.unary_feasible(i, k)) return true;
+  return false;
+}
+
 // Each agent has a strategy within its own limits: no feasible profile means every pair collides.
 bool interaction_infeasible(const GameRef& g) noexcept {
-  for (int i = 0; i < g.num_agents(); ++i) {
-    bool any = false;
-    for (int k = 0; k < g.num_strategies(i) && !any; ++k) any = g.unary_feasible(i, k);
-    if (!any) return false;
-  }
+  for (int i = 0; i < g.num_agents(); ++i)
+    if (!has_feasible_strategy(g, i)) return false;
   return true;
 }
 
@@ -115,7 +119,7 @@ void publish(PlannerWorkspace::Impl&, double, PlanResult* r) noexcept { r->has_e
 void drivable_gate(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, double now, const EgoPose& ego,
                    PlanResult* r) noexcept {
   if (!r->has_ego_plan) return;
-  r->drivability = check_drivable(r->ego, m.spec.ego.vehicle, m.spec.drivable_slack);
+  r->drivability = check_drivable(r->ego, publish_limits(m.spec, r->status), m.spec.drivable_slack);
   const PlanStatus st = r->status;
   const bool strategy_plan = st == PlanStatus::kEquilibrium || st == PlanStatus::kChecked ||
                              st == PlanStatus::kEgoAlone || st == PlanStatus::kEvade;
@@ -140,7 +144,7 @@ void drivable_gate(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, doubl
   if (st != PlanStatus::kFallbackStop && r->ego_matched) {
     const Drivability refused = r->drivability;
     minimum_risk(m, w, nullptr, r->ego_s, r->ego_d, ego, true, r);
-    const Drivability stop = check_drivable(r->ego, m.spec.ego.vehicle, m.spec.drivable_slack);
+    const Drivability stop = check_drivable(r->ego, publish_limits(m.spec, r->status), m.spec.drivable_slack);
     r->drivability = refused;
     if (stop.drivable()) return;
   }
@@ -186,16 +190,9 @@ void plan_alone(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Wo
     fail(m, w, nullptr, snap.time, snap.ego, true, PlanReason::kModelRefused, r);
     return;
   }
-  int k = -1;  // the cheapest drivable strategy within its limits (else the cheapest within them)
-  bool k_drivable = false;
-  for (int q = 0; q < g.num_strategies(0); ++q) {
-    if (!g.unary_feasible(0, q)) continue;
-    const bool drivable = ego_drivable(m, g, q);
-    if (k < 0 || (drivable && !k_drivable) || (drivable == k_drivable && g.unary_cost(0, q) < g.unary_cost(0, k))) {
-      k = q;
-      k_drivable = drivable;
-    }
-  }
+  int k = -1;  // the cheapest strategy within its limits (drivable: AgentSpec::drivable_only)
+  for (int q = 0; q < g.num_strategies(0); ++q)
+    if (g.unary_feasible(0, q) && (k < 0 || g.unary_cost(0, q) < g.unary_cost(0, k))) k = q;
   if (k < 0) {
     fail(m, w, &g, snap.time, snap.ego, true, PlanReason::kNoEgoStrategy, r);
     return;
@@ -214,15 +211,12 @@ bool evade(const PlannerModel::Impl& m, const GameRef& g, double opp_v, int* k_e
   const int k_cv = constant_speed_strategy(g, opp_v);
   double widest = -1e300;
   int best = -1;
-  bool best_drivable = false;
   for (int k = 0; k < g.num_strategies(0); ++k) {
     if (!g.unary_feasible(0, k)) continue;
     const double gap = pair_gap(g, k, k_cv, m.check_steps);
-    const bool drivable = ego_drivable(m, g, k);
-    if ((drivable && !best_drivable) || (drivable == best_drivable && gap > widest)) {
+    if (gap > widest) {
       widest = gap;
       best = k;
-      best_drivable = drivable;
     }
   }
   if (best < 0) return false;
@@ -257,11 +251,11 @@ bool solve_game(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Wo
     *status = PlanStatus::kEvade;
   }
   if (!ok) {
-    // The ego's own strategies were checked before the solve: without a pair, either the
-    // opponent's model has no strategy within its limits or every pair collides.
-    const bool opponent_model = !interaction_infeasible(g);
+    // Without a pair: the ego has no drivable strategy within its limits, or the opponent's
+    // model has none within its limits, or every pair collides.
     const PlanReason why = s.status == SolveStatus::kDeadline ? PlanReason::kDeadline
-                           : opponent_model                  ? PlanReason::kNoOpponentStrategy
+                           : !has_feasible_strategy(g, 0)    ? PlanReason::kNoEgoStrategy
+                           : !has_feasible_strategy(g, 1)    ? PlanReason::kNoOpponentStrategy
                                                              : PlanReason::kNoFeasibleProfile;
     // A model failure or a deadline miss: the last plan was checked a cycle ago. Every pair
     // colliding (no evade found): no reuse.
@@ -396,6 +390,10 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   // (3) The solve, (4) the safety layer, (5) the fallback where either finds nothing, (6) the output.
   int k_ego = -1, k_opp = -1;
   PlanStatus status = PlanStatus::kEquilibrium;
+  if (!has_feasible_strategy(g, 0)) {  // nothing drivable to play: no game (the last plan, else the fallback)
+    fail(m, w, &g, snap.time, snap.ego, true, PlanReason::kNoEgoStrategy, r);
+    return done();
+  }
   if (!solve_game(m, w, snap, g, cand, opp, seed, deadline, &k_ego, &k_opp, &status, r)) return done();
   const int k_checked = safety_check(m, w, g, k_ego, k_opp, ego.s, &r->safety_gap);
   if (k_checked < 0) {

@@ -119,31 +119,25 @@ bool rests_in_zone(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w,
   return false;
 }
 
-bool ego_drivable(const PlannerModel::Impl& m, const GameRef& g, int k) noexcept {
-  return check_drivable(g.trajectory(0, k), kMaxPlanPoints, m.spec.ego.vehicle, m.spec.drivable_slack).drivable();
-}
-
 int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const GameRef& g, int k_ego,
                  int k_opp, double ego_s, double* gap) noexcept {
   const double margin = m.spec.safety.check_margin;
   if (k_ego >= 0) {
     const double hyp = hypotheses_gap(m, w, g, k_ego);
-    if (hyp >= margin && !rests_in_zone(m, w, g, k_ego, ego_s) && ego_drivable(m, g, k_ego)) {
+    if (hyp >= margin && !rests_in_zone(m, w, g, k_ego, ego_s)) {
       *gap = hyp;
       return k_ego;
     }
   }
   int best = -1, widest = -1;
-  bool widest_drivable = false;
   double best_cost = 1e300, widest_gap = -1e300, best_gap = 0.0;
   for (int k = 0; k < g.num_strategies(0); ++k) {
-    if (!g.unary_feasible(0, k)) continue;
-    const bool drivable = ego_drivable(m, g, k);
+    if (!g.unary_feasible(0, k)) continue;  // the ego's: drivable (AgentSpec::drivable_only)
     const double hyp = hypotheses_gap(m, w, g, k);
     double c0 = 0.0, c1 = 0.0;
     const bool with_eq = k_opp < 0 || g.pair_costs(0, 1, k, k_opp, &c0, &c1);
     const bool rests = rests_in_zone(m, w, g, k, ego_s);
-    if (with_eq && hyp >= margin && !rests && drivable) {
+    if (with_eq && hyp >= margin && !rests) {
       const double q = g.unary_cost(0, k) + c0;
       if (q < best_cost) {
         best_cost = q;
@@ -151,12 +145,11 @@ int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, c
         best_gap = hyp;
       }
     }
-    // The drivable strategy keeping the widest gap to every prediction (when none passes).
+    // The strategy keeping the widest gap to every prediction (when none passes).
     const double wide = k_opp < 0 ? hyp : std::min(hyp, pair_gap(g, k, k_opp, m.check_steps));
-    if ((drivable && !widest_drivable) || (drivable == widest_drivable && wide > widest_gap)) {
+    if (wide > widest_gap) {
       widest_gap = wide;
       widest = k;
-      widest_drivable = drivable;
     }
   }
   *gap = best >= 0 ? best_gap : widest_gap;

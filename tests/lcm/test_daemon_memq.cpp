@@ -41,7 +41,6 @@ class RunningDaemon {
   explicit RunningDaemon(DaemonConfig config) {
     lcm_ = lcm_create("memq://");
     REQUIRE(lcm_ != nullptr);
-    config.planner.ego_strategies = config.planner.opp_strategies = 20;
     std::string error;
     daemon_ = Daemon::create(config, &error, lcm_);
     INFO(error);

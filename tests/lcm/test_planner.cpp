@@ -163,8 +163,7 @@ TEST_CASE("a deadline already past still returns at once", "[lcm][planner]") {
 TEST_CASE("every solver the daemon offers plans paper case 1", "[lcm][planner]") {
   for (const char* kind : {"pso", "pso-paper", "exhaustive", "ibr"}) {
     DYNAMIC_SECTION(kind) {
-      PlannerOptions po;
-      po.ego_strategies = po.opp_strategies = 20;
+      PlannerOptions po;  // the validated grids (kValidatedGrid): paper_grid(n) has no stop
       po.solver = kind;
       std::string error;
       auto planner = Planner::create(po, &error);

@@ -225,7 +225,9 @@ TEST_CASE("fallback: a jerk-limited stop before the conflict zone while Ego can 
     plan(m, ws, snapshot(ego_at(ego_s, ego_v), objs), Clock::now() - std::chrono::seconds(1), &r);
     INFO("ego v " << ego_v << " drivability " << to_string(r.drivability.limit) << " at " << r.drivability.sample
                   << ": " << r.drivability.value << " / " << r.drivability.bound);
-    CHECK(r.reason == PlanReason::kDeadline);
+    // At 8 m/s, 13 m before the turn, no strategy of the grid slows down for it within the jerk
+    // and steering-rate limits: no game, the same stop.
+    CHECK(r.reason == (ego_v < 8.0 ? PlanReason::kDeadline : PlanReason::kNoEgoStrategy));
     REQUIRE(r.status == PlanStatus::kFallbackStop);
     REQUIRE(r.ego.num_points >= 2);
     double limit = 1e300;
@@ -259,8 +261,10 @@ TEST_CASE("fallback: inside the zone, or too close to stop before it, Ego clears
     auto ws = m.create_workspace(1).value();
     PlanResult r = m.create_result();
     std::vector<WorldObject> objs = {object_on(left, z.zone.b_enter - 25.0, 6.0)};
-    plan(m, ws, snapshot(ego_at(ego_s, 5.0), objs), Clock::now() - std::chrono::seconds(1), &r);
-    INFO("ego s " << ego_s);
+    // 3 m/s: at 5 m/s this close to the turn no plan along it keeps the steering rate within
+    // 0.4 rad/s (not even a stop), and the planner answers ESTOP.
+    plan(m, ws, snapshot(ego_at(ego_s, 3.0), objs), Clock::now() - std::chrono::seconds(1), &r);
+    INFO("ego s " << ego_s << " reason " << to_string(r.reason) << " drivability " << to_string(r.drivability.limit) << " at " << r.drivability.sample << ": " << r.drivability.value << " / " << r.drivability.bound);
     REQUIRE(r.status == PlanStatus::kFallbackClear);
     REQUIRE(r.ego.num_points >= 2);
     CHECK(r.ego_strategy >= 0);
@@ -386,7 +390,8 @@ TEST_CASE("plan() allocates nothing on a warm workspace: solves, hypotheses, bad
     for (int c = 0; c < 20; ++c) {
       for (WorldObject& o : objs) o.x += 0.05;
       const bool past = c % 5 == 4;
-      plan(m, ws, snapshot(ego_at(40.0 + 0.6 * c, 6.0), objs, 0.1 * c + (past ? 5.0 : 0.0)),
+      // 4 m/s: from 6 m/s this close to the turn no strategy is drivable (no solve).
+      plan(m, ws, snapshot(ego_at(40.0 + 0.4 * c, 4.0), objs, 0.1 * c + (past ? 5.0 : 0.0)),
            past ? Clock::now() - std::chrono::seconds(1) : Clock::time_point::max(), &r);
       solved += r.solved;
       fallbacks += r.status == PlanStatus::kFallbackStop || r.status == PlanStatus::kFallbackClear;

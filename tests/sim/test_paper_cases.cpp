@@ -12,18 +12,25 @@ using namespace gnep_sim;
 
 namespace {
 RunSummary run_case(int which) { return run_closed_loop(paper_case(which), PlannerKind::kGnep, 1, RunOptions{}).summary; }
-// Every planning cycle's solve was certified (statuses "certified" or "certified+<safety note>");
-// "ego-alone" cycles (no road user left before its conflict zone) have no solve.
+// Every planning cycle's solve was certified (statuses "certified" or "certified+<safety note>").
+// Cycles without a solve: "ego-alone" (no road user left before its conflict zone) and the rare
+// cycle where the ego has no drivable strategy in its grid (it re-publishes its last plan:
+// "reuse(no-ego-strategy)"; at most 3 per run).
 void every_solve_certified(const RunSummary& s) {
-  int total = 0, certified = 0;
+  int total = 0, certified = 0, undrivable_grid = 0;
   for (const auto& [status, count] : s.status_counts) {
     if (status == "ego-alone") continue;
+    if (status == "reuse(no-ego-strategy)") {
+      undrivable_grid += count;
+      continue;
+    }
     total += count;
     if (status.rfind("certified", 0) == 0) certified += count;
   }
-  INFO("solves " << total << ", certified " << certified);
+  INFO("solves " << total << ", certified " << certified << ", cycles without a drivable ego strategy " << undrivable_grid);
   CHECK(total > 0);
   CHECK(certified == total);
+  CHECK(undrivable_grid <= 3);
 }
 void within(double measured, double paper, double tol) {
   INFO("measured " << measured << ", paper " << paper);

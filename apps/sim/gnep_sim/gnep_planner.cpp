@@ -83,7 +83,7 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
   plan->clear();
   // Every plan the library hands over, checked again against the ego's limits (tests count them).
   if (result_.has_ego_plan)
-    r.drivable = gnep::check_drivable(result_.ego, model_->spec().ego.vehicle, model_->spec().drivable_slack).drivable();
+    r.drivable = gnep::check_published(*model_, result_).drivable();
   if (result_.has_ego_plan)
     set_ego_samples(result_.ego.points.data(), result_.ego.num_points, model_->ego_path(), result_.ego_s, plan);
   if (result_.num_predictions > 0) {

@@ -17,9 +17,17 @@ struct UnaryConstraints {
   double decel = 0.0;      // max (-a) - d_max [m/s^2]
   double lat_accel = 0.0;  // max |a_lat| - a_lat_max [m/s^2]
   double road = 0.0;       // max over footprint corners of minus the road margin [m]
-  double worst() const noexcept { return std::max({speed, accel, decel, lat_accel, road}); }
+  // Only for an agent whose limits are hard (AgentSpec::drivable_only), between consecutive
+  // samples as the planner's drivability check measures them:
+  double jerk_lon = 0.0;   // max |da/dt| - j_lon_max [m/s^3]
+  double jerk_lat = 0.0;   // max |d a_lat/dt| - j_lat_max [m/s^3]
+  double steer = 0.0;      // max |kappa| - tan(steer_max) / wheelbase [1/m]
+  double steer_rate = 0.0; // max bound on |d atan(wheelbase kappa)/dt| - steer_rate_max [rad/s]
+  double worst() const noexcept {
+    return std::max({speed, accel, decel, lat_accel, road, jerk_lon, jerk_lat, steer, steer_rate});
+  }
   // Nothing noted yet: every component at -1e9.
-  static UnaryConstraints none() noexcept { return {-1e9, -1e9, -1e9, -1e9, -1e9}; }
+  static UnaryConstraints none() noexcept { return {-1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9}; }
 };
 
 // Folds one sample into the worst case: speed v [m/s], acceleration a [m/s^2], lateral
@@ -31,6 +39,21 @@ inline void note_sample(UnaryConstraints& c, const VehicleLimits& lim, double v,
   c.decel = std::max(c.decel, -a - lim.d_max);
   c.lat_accel = std::max(c.lat_accel, std::fabs(a_lat) - lim.a_lat_max);
   c.road = std::max(c.road, -road_margin);
+}
+
+// Folds the step from sample (a0, a_lat0, kappa0) to (a1, a_lat1, kappa1), dt [s] apart, into the
+// hard-limit components (AgentSpec::drivable_only). The steering rate is bounded from above
+// without atan: by the mean value theorem |atan(L k1) - atan(L k0)| <= L |k1 - k0| / (1 + L^2 m^2),
+// m = min(|k0|, |k1|) when both have one sign, else 0.
+inline void note_step(UnaryConstraints& c, const Vehicle& car, double dt, double a0, double a1, double a_lat0,
+                      double a_lat1, double kappa0, double kappa1) noexcept {
+  const VehicleLimits& lim = car.limits;
+  const double L = car.wheelbase;
+  c.jerk_lon = std::max(c.jerk_lon, std::fabs(a1 - a0) / dt - lim.j_lon_max);
+  c.jerk_lat = std::max(c.jerk_lat, std::fabs(a_lat1 - a_lat0) / dt - lim.j_lat_max);
+  c.steer = std::max(c.steer, std::fabs(kappa1) - std::tan(lim.steer_max) / L);
+  const double m = kappa0 * kappa1 > 0.0 ? std::min(std::fabs(kappa0), std::fabs(kappa1)) : 0.0;
+  c.steer_rate = std::max(c.steer_rate, L * std::fabs(kappa1 - kappa0) / (dt * (1.0 + L * L * m * m)) - lim.steer_rate_max);
 }
 
 // A strategy satisfies its own constraints (tolerance 1e-9).

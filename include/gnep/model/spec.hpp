@@ -31,6 +31,10 @@ struct AgentSpec {
   // Arc lengths of the path knots [m]; all 0: turn begin - 4 m, path centre, turn end + 4 m.
   std::array<double, kPathKnots> knot_s{{0.0, 0.0, 0.0}};
   double knot_relax = 10.0;  // distance after the last knot over which the offset returns to 0 [m]
+  // The vehicle's jerk and steering limits are hard constraints of this agent's strategies (a
+  // strategy breaking one is infeasible), not only penalised as in the paper: the planner's ego,
+  // whose every published plan must be drivable (gnep/planner/drivability.hpp).
+  bool drivable_only = false;
 };
 
 struct HorizonSpec {

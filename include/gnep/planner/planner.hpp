@@ -46,6 +46,10 @@ struct FallbackOptions {
   double decel = 2.5;           // comfortable stop [m/s^2] (Autoware's emergency-stop default)
   double jerk = 1.5;            // [m/s^3]
   double jerk_max = 5.0;        // the hard stop's jerk [m/s^3]
+  // A minimum-risk manoeuvre (stop or clear) is checked against emergency limits, not the comfort
+  // ones: longitudinal and lateral jerk up to jerk_max, lateral acceleration up to lat_accel_max;
+  // acceleration, braking, steering angle and steering rate stay the vehicle's (publish_limits).
+  double lat_accel_max = 6.0;   // [m/s^2]
   double zone_margin = 0.5;     // the stop leaves the front this far before the zone [m]
 };
 
@@ -133,6 +137,14 @@ struct PlannerWorkspace {
 void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSnapshot& snapshot,
           Clock::time_point deadline, PlanResult* result) noexcept;
 
+// The limits a published plan is checked against (check_drivable, sample by sample): the ego's
+// vehicle limits; a minimum-risk manoeuvre (PlanStatus::kFallbackStop, kFallbackClear) against
+// the emergency limits of FallbackOptions (jerk_max, lat_accel_max, where larger), as when the
+// comfort jerk cannot stop the car before the zone. plan() never publishes a plan that fails this
+// check, and gnep-lcmd checks again before it publishes.
+Vehicle publish_limits(const PlannerSpec& spec, PlanStatus status) noexcept;
+Drivability check_published(const PlannerModel& model, const PlanResult& result) noexcept;
+
 // The minimum-risk stop: a jerk-limited stop from the ego's (v, a) at deceleration decel [m/s^2]
 // and jerk [m/s^3] (easing out to a = 0 at rest), points every dt [s]; along path at offset d0 from
 // arc length s0 when path is not null, else straight ahead from the ego's pose. Returns the
@@ -147,10 +159,11 @@ double jerk_limited_stop(const ReferencePath* path, const EgoPose& ego, double s
 inline constexpr int kValidatedGrid = 72, kPaperExperimentGrid = 240;
 GridSpec planner_grid(int n);
 
-// How the planner models a human driver (docs/sim.md): it corners up to 6 m/s^2 (a model stricter
-// than the human leaves the game without any feasible profile whenever the human enters the turn
-// fast) and is not expected to brake harder than 4 m/s^2 for the ego. gnep-sim and gnep-lcmd both.
-inline constexpr double kHumanLatAccel = 6.0;  // [m/s^2]
+// How the planner models a human driver (docs/sim.md): it corners up to 8 m/s^2, about the tyres'
+// limit (a model stricter than the human leaves the game without any feasible profile whenever the
+// human enters the turn fast: gnep-sim's human reaches 6.9 m/s^2 on the clothoid turns of paper
+// case 1) and is not expected to brake harder than 4 m/s^2 for the ego. gnep-sim and gnep-lcmd both.
+inline constexpr double kHumanLatAccel = 8.0;  // [m/s^2]
 inline constexpr double kHumanDecel = 4.0;     // [m/s^2]
 AgentSpec human_model(const AgentSpec& base);
 

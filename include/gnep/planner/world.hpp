@@ -97,7 +97,7 @@ enum class PlanReason : std::uint8_t {
   kModelRefused = 3,      // the game refused the states (Errc in PlanResult::state_error)
   kNoFeasibleProfile = 4, // the solver found no feasible profile: every pair collides and no evasion exists
   kUnsafe = 5,            // no strategy passed the safety layer
-  kNoEgoStrategy = 6,     // no ego strategy within its own limits
+  kNoEgoStrategy = 6,     // no ego strategy within its own (and drivability) limits
   kDeadline = 7,          // the deadline came before the solver had a profile
   kNoOpponentStrategy = 8,// the opponent's model has no strategy within its limits (e.g. it arrives at
                           // its turn faster than the model can slow down for the curvature)
