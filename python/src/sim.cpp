@@ -71,45 +71,13 @@ nb::dict trace_of(const gnep_sim::RunRecord& rec) {
   return out;
 }
 
-// A run summary back from its JSON (gnep_sim::to_json's keys; null: NaN), for the Monte Carlo
-// table of summaries that ran elsewhere (python -m gnep.montecarlo).
+// A run summary back from its JSON (gnep_sim::summary_from_json), for the Monte Carlo table of
+// summaries that ran elsewhere (python -m gnep.montecarlo).
 gnep_sim::RunSummary summary_from_json(const nlohmann::json& j, std::size_t q) {
-  const std::string where = "summaries[" + std::to_string(q) + "]";
-  const auto num = [&](const char* key) {
-    if (!j.contains(key)) raise_value_error(where + "." + key + ": missing");
-    const nlohmann::json& v = j.at(key);
-    if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
-    if (!v.is_number()) raise_value_error(where + "." + key + ": expected a number");
-    return v.get<double>();
-  };
   try {
-    gnep_sim::RunSummary s;
-    s.scenario = j.at("scenario").get<std::string>();
-    s.planner = j.at("planner").get<std::string>();
-    if (j.contains("solver")) s.solver = j.at("solver").get<std::string>();
-    s.seed = j.at("seed").get<std::uint64_t>();
-    s.collision = j.at("collision").get<bool>();
-    s.min_clearance_m = num("min_clearance_m");
-    s.ego_enter_conflict_s = num("ego_enter_conflict_s");
-    s.ego_exit_conflict_s = num("ego_exit_conflict_s");
-    s.opp_enter_conflict_s = num("opp_enter_conflict_s");
-    s.opp_exit_conflict_s = num("opp_exit_conflict_s");
-    s.ego_cross_conflict_point_s = num("ego_cross_conflict_point_s");
-    s.opp_cross_conflict_point_s = num("opp_cross_conflict_point_s");
-    s.ego_completion_s = num("ego_completion_s");
-    s.ego_max_jerk_long = num("ego_max_jerk_long");
-    s.ego_max_jerk_lat = num("ego_max_jerk_lat");
-    s.ego_min_speed = num("ego_min_speed");
-    s.ego_stopped = j.at("ego_stopped").get<bool>();
-    s.ego_turn_speed = num("ego_turn_speed");
-    s.opp_min_speed = num("opp_min_speed");
-    s.order = j.at("order").get<std::string>();
-    s.status_counts = j.at("status_counts").get<std::map<std::string, int>>();
-    s.cycles = j.at("cycles").get<int>();
-    s.duration_s = j.at("duration_s").get<double>();
-    return s;
-  } catch (const nlohmann::json::exception& e) {
-    raise_value_error(where + ": " + e.what());
+    return gnep_sim::summary_from_json(j);
+  } catch (const std::invalid_argument& e) {
+    raise_value_error("summaries[" + std::to_string(q) + "]." + e.what());
   }
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace gnep_sim {
 
@@ -47,6 +48,49 @@ nlohmann::json to_json(const RunSummary& s) {
   j["cycles"] = s.cycles;
   j["duration_s"] = s.duration_s;
   return j;
+}
+
+RunSummary summary_from_json(const nlohmann::json& j) {
+  const auto num = [&](const char* key) {
+    if (!j.contains(key)) throw std::invalid_argument(std::string(key) + ": missing");
+    const nlohmann::json& v = j.at(key);
+    if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
+    if (!v.is_number()) throw std::invalid_argument(std::string(key) + ": expected a number");
+    return v.get<double>();
+  };
+  try {
+    RunSummary s;
+    s.scenario = j.at("scenario").get<std::string>();
+    s.planner = j.at("planner").get<std::string>();
+    if (j.contains("solver")) s.solver = j.at("solver").get<std::string>();
+    s.seed = j.at("seed").get<std::uint64_t>();
+    s.collision = j.at("collision").get<bool>();
+    s.min_clearance_m = num("min_clearance_m");
+    s.ego_enter_conflict_s = num("ego_enter_conflict_s");
+    s.ego_exit_conflict_s = num("ego_exit_conflict_s");
+    s.opp_enter_conflict_s = num("opp_enter_conflict_s");
+    s.opp_exit_conflict_s = num("opp_exit_conflict_s");
+    s.ego_cross_conflict_point_s = num("ego_cross_conflict_point_s");
+    s.opp_cross_conflict_point_s = num("opp_cross_conflict_point_s");
+    s.ego_completion_s = num("ego_completion_s");
+    s.ego_max_jerk_long = num("ego_max_jerk_long");
+    s.ego_max_jerk_lat = num("ego_max_jerk_lat");
+    s.ego_max_steer = num("ego_max_steer");
+    s.ego_max_steer_rate = num("ego_max_steer_rate");
+    s.plans_checked = j.at("plans_checked").get<int>();
+    s.plans_undrivable = j.at("plans_undrivable").get<int>();
+    s.ego_min_speed = num("ego_min_speed");
+    s.ego_stopped = j.at("ego_stopped").get<bool>();
+    s.ego_turn_speed = num("ego_turn_speed");
+    s.opp_min_speed = num("opp_min_speed");
+    s.order = j.at("order").get<std::string>();
+    s.status_counts = j.at("status_counts").get<std::map<std::string, int>>();
+    s.cycles = j.at("cycles").get<int>();
+    s.duration_s = j.at("duration_s").get<double>();
+    return s;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(e.what());
+  }
 }
 
 }  // namespace gnep_sim

@@ -46,5 +46,7 @@ struct RunSummary {
 };
 
 nlohmann::json to_json(const RunSummary& s);
+// Its inverse (null: NaN; solver_ms is not read); std::invalid_argument naming the key otherwise.
+RunSummary summary_from_json(const nlohmann::json& j);
 
 }  // namespace gnep_sim
