@@ -29,10 +29,15 @@ DriverCommand PlanFollower::command(const Plan& plan, double tau, const Frenet& 
     cmd.kappa = tracking_curvature(ref, at, 0.0, 0.0, std::max(4.0, 1.2 * v));
     return cmd;
   }
-  // Speed: reach the plan's speed of one preview time ahead, in that time (speed feedback; the
-  // plan's own acceleration at its start is the measured one it was made from).
+  // Speed: the plan's acceleration now (feedforward) plus a speed feedback with time constant
+  // preview_. Each plan starts from the (v, a) the last one commanded (continuity), so the command
+  // stays continuous from plan to plan and its rate stays near the plans' own jerk.
   const double v_ahead = interpolate(plan.t, plan.v, tau + preview_);
-  cmd.accel = (v_ahead - v) / preview_;
+  cmd.accel = interpolate(plan.t, plan.a, tau) + (interpolate(plan.t, plan.v, tau) - v) / preview_;
+  // Braking eases out before rest: |a| <= sqrt(2 j v) reaches a = 0 with v = 0 at jerk j, so the
+  // standstill has no brake jerk even when the feedback still asks for deceleration.
+  constexpr double kStopJerk = 1.0;  // [m/s^3]
+  if (cmd.accel < 0.0) cmd.accel = std::max(cmd.accel, -std::sqrt(2.0 * kStopJerk * std::max(v, 0.0)));
   // Hold at rest once (nearly) there: the speed feedback alone eases the stop out (a -> 0 as
   // v -> 0), so the standstill comes without a brake jerk (|a| <= 0.02 m/s^2 when v reaches 0).
   if (v_ahead < 0.05 && v < 0.02) cmd.accel = std::min(cmd.accel, -0.02);
