@@ -3,6 +3,8 @@
 // output. Never allocates, throws or prints.
 #include "planner/impl.hpp"
 
+#include "gnep/planner/drivability.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -33,13 +35,17 @@ bool finite_ego(const EgoPose& e) noexcept {
   return std::isfinite(e.x) && std::isfinite(e.y) && std::isfinite(e.yaw) && std::isfinite(e.v) && std::isfinite(e.a);
 }
 
+// Agent i has a strategy within its own limits (the ego's: drivable too).
+bool has_feasible_strategy(const GameRef& g, int i) noexcept {
+  for (int k = 0; k < g.num_strategies(i); ++k)
+    if (g.unary_feasible(i, k)) return true;
+  return false;
+}
+
 // Each agent has a strategy within its own limits: no feasible profile means every pair collides.
 bool interaction_infeasible(const GameRef& g) noexcept {
-  for (int i = 0; i < g.num_agents(); ++i) {
-    bool any = false;
-    for (int k = 0; k < g.num_strategies(i) && !any; ++k) any = g.unary_feasible(i, k);
-    if (!any) return false;
-  }
+  for (int i = 0; i < g.num_agents(); ++i)
+    if (!has_feasible_strategy(g, i)) return false;
   return true;
 }
 
@@ -80,6 +86,8 @@ void reset(PlanResult* r) noexcept {
   r->safety_gap = 0.0;
   r->checked = false;
   r->has_ego_plan = false;
+  r->continued = false;
+  r->drivability = Drivability{};
   r->ego.num_points = 0;
   r->num_predictions = 0;
 }
@@ -101,11 +109,48 @@ void fail(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const GameRef*
   minimum_risk(m, w, g, r->ego_s, r->ego_d, ego, r->ego_matched, r);
 }
 
-void publish(PlannerWorkspace::Impl& w, double now, PlanResult* r) noexcept {
-  r->has_ego_plan = true;
-  w.last = r->ego;
-  w.have_last = true;
-  w.last_time = now;
+// A strategy plan for the ego (kept as the last plan by drivable_gate once it passes).
+void publish(PlannerWorkspace::Impl&, double, PlanResult* r) noexcept { r->has_ego_plan = true; }
+
+// The last step: a plan that breaks a vehicle limit (check_drivable) is never published: the last
+// published strategy plan while younger than reuse_for (it passed), else the minimum-risk stop if
+// it passes, else no plan (ESTOP); reason kUndrivable. A strategy plan that passes becomes the
+// last plan.
+void drivable_gate(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, double now, const EgoPose& ego,
+                   PlanResult* r) noexcept {
+  if (!r->has_ego_plan) return;
+  r->drivability = check_drivable(r->ego, publish_limits(m.spec, r->status), m.spec.drivable_slack);
+  const PlanStatus st = r->status;
+  const bool strategy_plan = st == PlanStatus::kEquilibrium || st == PlanStatus::kChecked ||
+                             st == PlanStatus::kEgoAlone || st == PlanStatus::kEvade;
+  if (r->drivability.drivable()) {
+    if (strategy_plan) {
+      w.last = r->ego;
+      w.have_last = true;
+      w.last_time = now;
+    }
+    return;
+  }
+  r->reason = PlanReason::kUndrivable;
+  w.have_warm = false;
+  const double age = now - w.last_time;
+  if (st != PlanStatus::kReused && w.have_last && age >= 0.0 && age <= m.spec.safety.reuse_for + 1e-9) {
+    r->ego = w.last;
+    for (int q = 0; q < r->ego.num_points; ++q) r->ego.points[static_cast<std::size_t>(q)].t -= age;
+    r->status = PlanStatus::kReused;
+    return;
+  }
+  // Else the minimum-risk stop (jerk-limited, along the lane) when it is drivable; else no plan.
+  if (st != PlanStatus::kFallbackStop && r->ego_matched) {
+    const Drivability refused = r->drivability;
+    minimum_risk(m, w, nullptr, r->ego_s, r->ego_d, ego, true, r);
+    const Drivability stop = check_drivable(r->ego, publish_limits(m.spec, r->status), m.spec.drivable_slack);
+    r->drivability = refused;
+    if (stop.drivable()) return;
+  }
+  r->has_ego_plan = false;
+  r->ego.num_points = 0;
+  r->status = PlanStatus::kEstop;
 }
 
 }  // namespace
@@ -145,7 +190,7 @@ void plan_alone(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Wo
     fail(m, w, nullptr, snap.time, snap.ego, true, PlanReason::kModelRefused, r);
     return;
   }
-  int k = -1;
+  int k = -1;  // the cheapest strategy within its limits (drivable: AgentSpec::drivable_only)
   for (int q = 0; q < g.num_strategies(0); ++q)
     if (g.unary_feasible(0, q) && (k < 0 || g.unary_cost(0, q) < g.unary_cost(0, k))) k = q;
   if (k < 0) {
@@ -206,11 +251,11 @@ bool solve_game(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Wo
     *status = PlanStatus::kEvade;
   }
   if (!ok) {
-    // The ego's own strategies were checked before the solve: without a pair, either the
-    // opponent's model has no strategy within its limits or every pair collides.
-    const bool opponent_model = !interaction_infeasible(g);
+    // Without a pair: the ego has no drivable strategy within its limits, or the opponent's
+    // model has none within its limits, or every pair collides.
     const PlanReason why = s.status == SolveStatus::kDeadline ? PlanReason::kDeadline
-                           : opponent_model                  ? PlanReason::kNoOpponentStrategy
+                           : !has_feasible_strategy(g, 0)    ? PlanReason::kNoEgoStrategy
+                           : !has_feasible_strategy(g, 1)    ? PlanReason::kNoOpponentStrategy
                                                              : PlanReason::kNoFeasibleProfile;
     // A model failure or a deadline miss: the last plan was checked a cycle ago. Every pair
     // colliding (no evade found): no reuse.
@@ -262,20 +307,55 @@ bool game_states(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const W
 }  // namespace
 }  // namespace planner_detail
 
-void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSnapshot& snap, Clock::time_point deadline,
-          PlanResult* r) noexcept {
+namespace planner_detail {
+namespace {
+
+// The ego state a plan starts from: the last published plan's command at this snapshot's time
+// when it agrees with the measurement (ContinuityOptions), else the measurement. Speed and
+// acceleration only; the pose stays measured.
+EgoPose handover(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const WorldSnapshot& snap,
+                 bool* continued) noexcept {
+  *continued = false;
+  EgoPose e = snap.ego;
+  const ContinuityOptions& c = m.spec.continuity;
+  const double age = snap.time - w.last_time;
+  if (!c.enabled || !w.have_last || !(age >= 0.0) || age > c.max_age || w.last.num_points < 2) return e;
+  const PlannedTrajectory& p = w.last;
+  int q = 0;
+  while (q + 2 < p.num_points && p.points[static_cast<std::size_t>(q + 1)].t <= age) ++q;
+  const TrajectoryPoint& a = p.points[static_cast<std::size_t>(q)];
+  const TrajectoryPoint& b = p.points[static_cast<std::size_t>(q + 1)];
+  const double f = b.t > a.t ? std::clamp((age - a.t) / (b.t - a.t), 0.0, 1.0) : 0.0;
+  const double v = a.v + f * (b.v - a.v), acc = a.a + f * (b.a - a.a);
+  if (std::fabs(v - e.v) > c.speed_tol || std::fabs(acc - e.a) > c.accel_tol) return e;  // re-anchor
+  e.v = std::max(v, 0.0);
+  e.a = acc;
+  *continued = true;
+  return e;
+}
+
+}  // namespace
+}  // namespace planner_detail
+
+void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSnapshot& measured,
+          Clock::time_point deadline, PlanResult* r) noexcept {
   using namespace planner_detail;
   const auto t0 = Clock::now();
   const PlannerModel::Impl& m = model.impl();
   PlannerWorkspace::Impl& w = *workspace.impl;
   reset(r);
+  WorldSnapshot snap = measured;
+  if (snap.ego.known && finite_ego(snap.ego)) snap.ego = handover(m, w, measured, &r->continued);
   w.num_candidates = 0;
   w.num_hypotheses = 0;
   const std::uint64_t seed = w.seed * 1000003ULL + w.cycle++;
-  auto done = [&] { r->time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); };
+  auto done = [&] {
+    drivable_gate(m, w, snap.time, snap.ego, r);
+    r->time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  };
 
-  // (1) Map matching.
-  if (!snap.ego.known || !finite_ego(snap.ego)) {
+  // (1) Map matching, from the state the last plan hands over (continuity).
+  if (!measured.ego.known || !finite_ego(measured.ego)) {
     r->status = PlanStatus::kEstop;
     r->reason = PlanReason::kNoEgoState;
     w.have_warm = false;
@@ -310,6 +390,10 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   // (3) The solve, (4) the safety layer, (5) the fallback where either finds nothing, (6) the output.
   int k_ego = -1, k_opp = -1;
   PlanStatus status = PlanStatus::kEquilibrium;
+  if (!has_feasible_strategy(g, 0)) {  // nothing drivable to play: no game (the last plan, else the fallback)
+    fail(m, w, &g, snap.time, snap.ego, true, PlanReason::kNoEgoStrategy, r);
+    return done();
+  }
   if (!solve_game(m, w, snap, g, cand, opp, seed, deadline, &k_ego, &k_opp, &status, r)) return done();
   const int k_checked = safety_check(m, w, g, k_ego, k_opp, ego.s, &r->safety_gap);
   if (k_checked < 0) {

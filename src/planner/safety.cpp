@@ -12,6 +12,8 @@
 // (c) as here: 0 and 0 collisions, 7 and 22 runs with a stop.
 #include "planner/impl.hpp"
 
+#include "gnep/planner/drivability.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -130,7 +132,7 @@ int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, c
   int best = -1, widest = -1;
   double best_cost = 1e300, widest_gap = -1e300, best_gap = 0.0;
   for (int k = 0; k < g.num_strategies(0); ++k) {
-    if (!g.unary_feasible(0, k)) continue;
+    if (!g.unary_feasible(0, k)) continue;  // the ego's: drivable (AgentSpec::drivable_only)
     const double hyp = hypotheses_gap(m, w, g, k);
     double c0 = 0.0, c1 = 0.0;
     const bool with_eq = k_opp < 0 || g.pair_costs(0, 1, k, k_opp, &c0, &c1);

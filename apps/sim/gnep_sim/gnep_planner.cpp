@@ -1,5 +1,7 @@
 #include "gnep_sim/gnep_planner.hpp"
 
+#include <gnep/planner/drivability.hpp>
+
 #include "gnep_sim/setup_cache.hpp"
 
 #include <algorithm>
@@ -53,6 +55,11 @@ std::string status_string(const gnep::PlanResult& r) {
     case gnep::PlanStatus::kChecked: return solve + checked;
     case gnep::PlanStatus::kEgoAlone: return "ego-alone";
     case gnep::PlanStatus::kEvade: return "evade(" + solve + ")" + checked;
+    default: break;
+  }
+  if (r.reason == gnep::PlanReason::kUndrivable)  // which limit the refused plan broke
+    return std::string(gnep::to_string(r.status)) + "(undrivable:" + gnep::to_string(r.drivability.limit) + ")";
+  switch (r.status) {
     default: return std::string(gnep::to_string(r.status)) + "(" + gnep::to_string(r.reason) + ")";
   }
 }
@@ -74,6 +81,9 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
   r.ego_strategy = result_.ego_strategy;
   r.opp_strategy = result_.opponent_strategy;
   plan->clear();
+  // Every plan the library hands over, checked again against the ego's limits (tests count them).
+  if (result_.has_ego_plan)
+    r.drivable = gnep::check_published(*model_, result_).drivable();
   if (result_.has_ego_plan)
     set_ego_samples(result_.ego.points.data(), result_.ego.num_points, model_->ego_path(), result_.ego_s, plan);
   if (result_.num_predictions > 0) {

@@ -21,6 +21,15 @@ struct IntersectionSpec {
   // Arms in counter-clockwise order. Default: the paper's track, arms to NE, NW, SW, SE.
   std::array<ArmSpec, 4> arms{{{0.7853981633974483}, {2.356194490192345}, {3.9269908169872414}, {5.497787143782138}}};
   double path_ds = 0.05;  // spacing of the reference paths' arc-length tables [m]
+  // Left and right turns: the bound on |dkappa/ds| their clothoids keep where the turn is long
+  // enough [1/m^2]. 0.025: the geometric lateral jerk v^3 dkappa/ds stays within the Zoe's 2.5 m/s^3
+  // up to 4.6 m/s, its steering rate below 0.25 rad/s at 4 m/s.
+  double turn_curvature_rate = 0.025;
+  // How far beyond the intersection's centre a left turn's midpoint passes [m] (> 0: away from
+  // the corner of its lane centre lines): the opposite left turns cross each other as on the
+  // paper's track. 0.15: radius 4.3 m on the default map, the widest with which gnep-sim still
+  // reproduces both paper cases' timings (0.5: 4.9 m, Ego turns faster than the paper's car).
+  double left_turn_past_centre = 0.15;
 };
 
 enum class Manoeuvre : std::uint8_t { kLeft = 0, kStraight = 1, kRight = 2 };
@@ -49,8 +58,15 @@ class Intersection {
   double lane_width() const noexcept { return spec_.lane_width; }
 
   // Arm a route leaves on, and its reference path (approach, turn, exit), with the path's
-  // landmarks (turn begin/end, centre) set. The turn is a septic Hermite curve: curvature and its
-  // slope are continuous, and zero at both joins.
+  // landmarks (turn begin/end, centre) set. A left or right turn is clothoid-arc-clothoid,
+  // symmetric about the lane centre lines' intersection I, each clothoid long enough for
+  // |dkappa/ds| <= turn_curvature_rate where the sweep allows: curvature continuous, its rate
+  // bounded and piecewise constant. Its radius from the lane geometry: a right turn's arc is the
+  // circular arc tangent to both centre lines from where both arms' turns may start (turn_start;
+  // concentric with the curb fillet, 4.7 m on the default map); a left turn's midpoint lies
+  // left_turn_past_centre beyond the intersection's centre, as seen from I (4.3 m on the default
+  // map). Straight on: a septic Hermite curve (curvature and its slope continuous, zero at both
+  // joins).
   int exit_arm(const Route& route) const noexcept;
   Expected<ReferencePath> reference_path(const Route& route) const;
 
