@@ -5,6 +5,7 @@
 // enumeration proves exists, or (unless --no-timing-gate) if its p99 reaches 50 ms.
 #include "bench_support.hpp"
 #include "cycle.hpp"
+#include "under_load.hpp"
 #include "cli.hpp"
 #include "counting_allocator.hpp"
 
@@ -109,6 +110,8 @@ struct Args {
   std::vector<std::string> scenarios{"paper-case1", "paper-case2"};
   bool cycle = false;
   bench::CycleOptions cyc;
+  bool under_load = false;
+  bench::UnderLoadOptions load;
 };
 
 void add_options(CLI::App& app, Args* a) {
@@ -144,6 +147,13 @@ void add_options(CLI::App& app, Args* a) {
   app.add_flag("--compare-threads", a->cyc.compare_threads,
                "--cycle: also solve each played game with 1 and with 2 threads (same seed): both figures; exit 5 "
                "if the answers differ (under load: run a spinner on the other core, bench/README.md)");
+  // One against two solver threads, with and without a stress process on the other core (bench/README.md).
+  app.add_flag("--under-load", a->under_load, "pso with 1 and 2 threads, without and with a forked busy loop on "
+               "--stress-cpu, same run (instead of Table I); --runs solves per row, --grids, --scenario");
+  app.add_option("--solver-cpu", a->load.solver_cpu, "--under-load: pin the solving thread to this CPU")
+      ->capture_default_str()->check(integer_in(0, 1023));
+  app.add_option("--stress-cpu", a->load.stress_cpu, "--under-load: pin the stress loop to this CPU")
+      ->capture_default_str()->check(integer_in(0, 1023));
 }
 
 // Every *.jsonl of bench/data, sorted.
@@ -178,6 +188,33 @@ int cycle_main(CLI::App& app, Args& a) {
     }
   }
   if (failed) std::fprintf(text, "FAIL: allocations in the timed loop, an ESTOP, or a plan unlike the recording's\n");
+  return failed ? kExitCheckFailed : kExitOk;
+}
+
+int under_load_main(CLI::App& app, Args& a) {
+  using namespace gnep::cli;
+  std::FILE* text = a.json_out.to_stdout() ? stderr : stdout;
+  a.load.runs = app.count("--runs") > 0 || a.quick ? a.runs : 1000;
+  if (app.count("--grids") > 0) a.load.grids = a.cyc.grids;
+  a.load.cases.clear();
+  for (const std::string& sc : a.scenarios) a.load.cases.push_back(sc == "paper-case1" ? 1 : 2);
+  json rows = json::array();
+  bool failed = false;
+  const std::string e = bench::run_under_load_bench(a.load, text, &rows, &failed);
+  if (!e.empty()) return fail(app, kExitUsage, e);
+  if (a.json_out.enabled) {
+    json out = {{"machine", {{"cores", bench::cores()}, {"cpu", bench::cpu_model()}, {"compiler", std::string("gcc ") + __VERSION__},
+                             {"build_type", GNEP_BUILD_TYPE}}},
+                {"stress_process", "a fork()ed child: for (;;) ++x, pinned to stress_cpu, SIGKILLed after its phase"},
+                {"rows", rows}};
+    std::string error;
+    if (a.json_out.to_file()) {
+      if (!write_text_file(a.json_out.path, out.dump(2) + "\n", &error)) return fail(app, kExitIo, error);
+    } else {
+      std::cout << out.dump() << "\n";
+    }
+  }
+  if (failed) std::fprintf(text, "FAIL: 1- and 2-thread answers differ, or a solve allocated\n");
   return failed ? kExitCheckFailed : kExitOk;
 }
 
@@ -337,6 +374,7 @@ int main(int argc, char** argv) {
     if (!out->empty() && !check_output_file(*out, &error)) return fail(app, kExitIo, error);
   if (a.convergence_only) return write_convergence_of_case2(a, &error) ? kExitOk : fail(app, kExitIo, error);
   if (a.cycle) return cycle_main(app, a);
+  if (a.under_load) return under_load_main(app, a);
 
   const std::vector<Config> configs = configurations(a.scenarios);
   Outcome outcome;

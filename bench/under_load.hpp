@@ -1,0 +1,27 @@
+// gnep-bench --under-load: one-thread against two-thread solves of the paper cases, with and
+// without a stress process on the other core, in the same run. The stress process is a child the
+// bench fork()s itself: a busy loop (`for (;;) ++x`) pinned to --stress-cpu, killed (SIGKILL)
+// after its phase; the solving thread is pinned to --solver-cpu, the solver's worker keeps its
+// own mask. Answers of the two solvers must be identical (same seed); allocations must be 0.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace bench {
+
+struct UnderLoadOptions {
+  std::vector<int> grids{160};           // strategies per agent (both agents)
+  std::vector<int> cases{1, 2};          // paper cases
+  int runs = 1000;                       // solves per (case, grid, phase, thread count)
+  int solver_cpu = 0, stress_cpu = 1;    // where the solving thread and the stress loop run
+};
+
+// Prints a table on text and appends one JSON row per (case, grid, phase, threads) to rows.
+// Returns an error message (empty on success); *failed when answers differ or a solve allocated.
+std::string run_under_load_bench(const UnderLoadOptions& o, std::FILE* text, nlohmann::json* rows, bool* failed);
+
+}  // namespace bench
