@@ -1,5 +1,7 @@
 #include "gnep/solver/detail/worker.hpp"
 
+#include <chrono>
+
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 #define GNEP_PAUSE() _mm_pause()
@@ -10,8 +12,12 @@
 namespace gnep::detail {
 
 namespace {
-constexpr int kSpinBeforeSleep = 1 << 12;  // the worker spins this many pauses (~0.1 ms) before blocking
-constexpr int kSpinBeforeYield = 1 << 10;  // the caller yields its core after this many
+// Waiting threads pause a few times, then yield: on a core shared with the other thread of the
+// solve (or any other process), sched_yield hands the core over at once, where a pause loop would
+// hold it until the end of its time slice. Uncontended, a yield is a cheap system call.
+constexpr int kPausesBeforeYield = 64;
+constexpr auto kSpinBeforeSleep = std::chrono::microseconds(100);  // the worker then blocks
+constexpr auto kYieldBeforeBlock = std::chrono::microseconds(20);  // the caller, waiting for a chunk
 }  // namespace
 
 Worker::Worker(bool enabled) {
@@ -43,7 +49,11 @@ void Worker::claim_loop(std::uint32_t epoch, int thread) noexcept {
     }
     // A claimed chunk keeps the task open, so fn_ and ctx_ are this task's.
     fn_(ctx_, chunk, thread);
-    done_.fetch_add(1, std::memory_order_release);
+    done_.fetch_add(1);  // seq_cst: ordered before the caller_blocked_ load
+    if (thread != 0 && caller_blocked_.load()) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_cv_.notify_one();
+    }
   }
 }
 
@@ -65,12 +75,20 @@ void Worker::run(Task fn, void* ctx, int chunks) noexcept {
     wake_.notify_one();
   }
   claim_loop(epoch, 0);
+  // The worker holds a chunk. Pause, then yield (its core may be ours), then block: an idle core
+  // lets the kernel move a worker that another process preempted onto it.
   int spins = 0;
+  const auto since = std::chrono::steady_clock::now();
   while (done_.load(std::memory_order_acquire) != chunks) {
-    if (++spins < kSpinBeforeYield) {
+    if (++spins < kPausesBeforeYield) {
       GNEP_PAUSE();
-    } else {
+    } else if (std::chrono::steady_clock::now() - since < kYieldBeforeBlock) {
       std::this_thread::yield();
+    } else {
+      std::unique_lock<std::mutex> lock(mutex_);
+      caller_blocked_.store(true);
+      done_cv_.wait(lock, [&] { return done_.load() == chunks; });
+      caller_blocked_.store(false);
     }
   }
 }
@@ -79,10 +97,17 @@ void Worker::loop() noexcept {
   std::uint32_t seen = 0;
   for (;;) {
     int spins = 0;
+    const auto idle_since = std::chrono::steady_clock::now();
     while (posted_.load(std::memory_order_acquire) == seen && !stop_.load(std::memory_order_relaxed)) {
-      if (++spins < kSpinBeforeSleep && !park_.load(std::memory_order_relaxed)) {
-        GNEP_PAUSE();
-        continue;
+      if (!park_.load(std::memory_order_relaxed)) {
+        if (++spins < kPausesBeforeYield) {
+          GNEP_PAUSE();
+          continue;
+        }
+        if (std::chrono::steady_clock::now() - idle_since < kSpinBeforeSleep) {
+          std::this_thread::yield();
+          continue;
+        }
       }
       std::unique_lock<std::mutex> lock(mutex_);
       sleeping_.store(true);

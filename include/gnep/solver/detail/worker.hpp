@@ -35,6 +35,7 @@ class Worker {
   std::thread thread_;
   std::mutex mutex_;
   std::condition_variable wake_;
+  std::condition_variable done_cv_;  // the caller, blocked until the worker's chunk is done
   // Claim word: epoch (32 bits) | chunk count (16) | next chunk (16).
   std::atomic<std::uint64_t> claim_{0};
   std::atomic<int> done_{0};
@@ -42,6 +43,7 @@ class Worker {
   std::atomic<bool> sleeping_{false};
   std::atomic<bool> stop_{false};
   std::atomic<bool> park_{false};
+  std::atomic<bool> caller_blocked_{false};
   std::uint32_t epoch_ = 0;  // caller's side
   Task fn_ = nullptr;        // written by the caller between tasks, read after a successful claim
   void* ctx_ = nullptr;
