@@ -63,6 +63,19 @@ JSON
 out=$("$solve" --scenario "$work/ok.json" --json)
 [ "$(field 'd["scenario"]' <<<"$out")" = custom ] || fail "custom scenario"
 [ "$(field 'd["grid"][0]' <<<"$out")" = 24 ] || fail "custom grid"
+# The crowded built-ins (3 and 4 cars, both cases) are certified; docs/examples/{three,four}-cars.json
+# (gnep-solve --dump-scenario of the built-ins at 80) give the built-ins' answers.
+examples=$(cd "$(dirname "$0")/../docs/examples" && pwd)
+for sc in three-cars four-cars three-cars-case2 four-cars-case2; do
+  out=$("$solve" --scenario "$sc" --grid 24 --json)
+  [ "$(field 'd["status"]' <<<"$out")" = certified ] || fail "$sc not certified: $out"
+  [ "$(field 'len(d["grid"])' <<<"$out")" = "$([ "${sc#four}" != "$sc" ] && echo 4 || echo 3)" ] || fail "$sc agents: $out"
+done
+for sc in three-cars four-cars; do
+  a=$("$solve" --scenario "$sc" --grid 80 --json | field 'd["profile"]')
+  b=$("$solve" --scenario "$examples/$sc.json" --json | field 'd["profile"]')
+  [ "$a" = "$b" ] || fail "$sc: built-in $a, docs/examples file $b"
+done
 # Bad input: exit code 2 and a message naming the field.
 expect_bad() {
   local file=$1 needle=$2

@@ -189,7 +189,24 @@ Expected<ScenarioSpec> builtin_scenario(const std::string& name, int n_ego, int 
   if (n_ego < 1 || n_opp < 1) return make_error(Errc::kOutOfRange, "grid: strategies per agent must be >= 1");
   if (name == "paper-case1") return paper_scenario(PaperCase::kSimultaneousCrossing, n_ego, n_opp);
   if (name == "paper-case2") return paper_scenario(PaperCase::kEarlyCrossing, n_ego, n_opp);
-  return make_error(Errc::kInvalidArgument, "scenario: unknown built-in '" + name + "' (paper-case1, paper-case2)");
+  for (PaperCase c : {PaperCase::kSimultaneousCrossing, PaperCase::kEarlyCrossing})
+    for (int agents : {3, 4}) {
+      ScenarioSpec sc = crowded_scenario(c, agents, n_ego, n_opp);
+      if (sc.name == name) return sc;
+    }
+  return make_error(Errc::kInvalidArgument, "scenario: unknown built-in '" + name + "' (" + builtin_scenario_list() + ")");
+}
+
+bool is_builtin_scenario(const std::string& name) {
+  for (const char* b : kBuiltinScenarios)
+    if (name == b) return true;
+  return false;
+}
+
+std::string builtin_scenario_list() {
+  std::string list;
+  for (const char* b : kBuiltinScenarios) list += (list.empty() ? "" : ", ") + std::string(b);
+  return list;
 }
 
 Expected<ScenarioSpec> scenario_from_json(const json& doc) {

@@ -11,7 +11,13 @@
 
 namespace gnep::io {
 
-// A built-in scenario by name: "paper-case1" or "paper-case2" (grid n_ego x n_opp).
+// The built-in scenarios: the paper's cases and the crowded ones (gnep/model/scenarios.hpp).
+inline constexpr const char* kBuiltinScenarios[] = {"paper-case1",      "paper-case2",     "three-cars",
+                                                    "four-cars",        "three-cars-case2", "four-cars-case2"};
+bool is_builtin_scenario(const std::string& name);
+std::string builtin_scenario_list();  // "paper-case1, paper-case2, ..."
+
+// A built-in scenario by name (Ego n_ego strategies, every other agent n_opp).
 Expected<ScenarioSpec> builtin_scenario(const std::string& name, int n_ego, int n_opp);
 
 // Parses a scenario document. A "base" key starts from a built-in scenario; every other key

@@ -74,7 +74,8 @@ struct Args {
 };
 
 void add_options(CLI::App& app, Args* a) {
-  app.add_option("--scenario", a->scenario, "paper-case1, paper-case2 or a scenario JSON file (docs/scenario-schema.md)")
+  app.add_option("--scenario", a->scenario, "a built-in scenario (paper-case1, paper-case2, three-cars, four-cars, three-cars-case2, four-cars-case2) or a "
+                 "scenario JSON file (docs/scenario-schema.md)")
       ->capture_default_str();
   a->grid_opt =
       app.add_option("--grid", a->grid_text, "strategies per agent of a built-in scenario: N (N x N) or NxM, 1..1024")
@@ -98,7 +99,7 @@ void add_options(CLI::App& app, Args* a) {
   app.add_flag("--dump-scenario", a->dump, "print the scenario as JSON (the format of --scenario FILE) and exit");
 }
 
-bool is_builtin(const std::string& scenario) { return scenario == "paper-case1" || scenario == "paper-case2"; }
+bool is_builtin(const std::string& scenario) { return gnep::io::is_builtin_scenario(scenario); }
 
 // The scenario of --scenario (and --grid for a built-in one); *usage_error set on failure.
 gnep::Expected<gnep::ScenarioSpec> load_scenario(const Args& a, std::string* usage_error) {
@@ -120,7 +121,7 @@ gnep::Expected<gnep::ScenarioSpec> load_scenario(const Args& a, std::string* usa
   std::string error;
   if (!read_json_file(a.scenario, &doc, &error)) {
     const bool missing = error.find("no such file") != std::string::npos && a.scenario.find('.') == std::string::npos;
-    return failed(missing ? "--scenario: '" + a.scenario + "' is neither paper-case1, paper-case2 nor a file" : error);
+    return failed(missing ? "--scenario: '" + a.scenario + "' is neither a built-in scenario (" + gnep::io::builtin_scenario_list() + ") nor a file" : error);
   }
   auto spec = gnep::io::scenario_from_json(doc);
   if (!spec) return failed(a.scenario + ": " + spec.error().message);

@@ -21,4 +21,12 @@ GridSpec paper_grid(int n);
 // The scenario of one case with n_ego x n_opp strategies (Table I uses 50x50 .. 160x160).
 ScenarioSpec paper_scenario(PaperCase which, int n_ego = 50, int n_opp = 50);
 
+// A paper case extended by cars on the other arms, arriving at about the same time as Ego and
+// Opp: agent 2 from the north-west arm straight on, agent 3 from the south-east arm turning right;
+// agents 4..7 are second cars on NE, SW, NW, SE, 14 m behind the first (ahead where the arm has
+// no room), with the same manoeuvres. 2 <= agents <= kMaxAgents (2: the paper case itself); Ego
+// has n_ego strategies, every other car n_other.
+// Built-in names: "three-cars", "four-cars" (case 1), "three-cars-case2", "four-cars-case2".
+ScenarioSpec crowded_scenario(PaperCase which, int agents, int n_ego = 80, int n_other = 80);
+
 }  // namespace gnep
