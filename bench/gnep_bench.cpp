@@ -42,12 +42,18 @@ constexpr double kGateMs = 50.0;
 
 struct Config {
   gnep::PaperCase which;
-  int n, m;
+  int n, m;          // Ego's strategies, every other agent's
+  int agents = 2;    // > 2: the case extended by cars on the other arms (gnep::crowded_scenario)
 };
+
+// Above this many profiles, exhaustive enumeration (deterministic: the same answer every seed)
+// runs once per configuration, not every run (four cars at 80: 41 M profiles, ~0.5-1 s).
+constexpr double kEnumerateOnceAbove = 1e7;
 
 struct Row {
   std::string solver;
-  int scenario = 0, n = 0, m = 0, runs = 0, certified = 0;
+  int scenario = 0, n = 0, m = 0, agents = 2, runs = 0, certified = 0;
+  long long profiles = 0;  // n * m^(agents - 1): Table I's grid size
   double evaluations_mean = 0, j_exact_max = 0;
   long allocations = 0;
   std::size_t workspace_bytes = 0, game_bytes = 0;
@@ -107,7 +113,7 @@ struct Args {
   bool quick = false, no_gate = false, convergence_only = false;
   std::string convergence_path;
   gnep::cli::JsonTarget json_out;
-  std::vector<std::string> scenarios{"paper-case1", "paper-case2"};
+  std::vector<std::string> scenarios{"paper-case1", "paper-case2", "three-cars", "three-cars-case2", "four-cars", "four-cars-case2"};
   bool cycle = false;
   bench::CycleOptions cyc;
   bool under_load = false;
@@ -122,10 +128,11 @@ void add_options(CLI::App& app, Args* a) {
   app.add_flag("--quick", a->quick, "5 runs per configuration (CI smoke)")->excludes(runs_opt);
   app.add_option("--seed", a->seed, "first seed")->capture_default_str()->check(seed_value());
   app.add_option("--threads", a->threads, "solver threads")->capture_default_str()->check(integer_in(1, 2));
-  app.add_option("--scenario", a->scenarios, "paper cases to run (comma list)")
+  app.add_option("--scenario", a->scenarios, "scenarios to run (comma list): the paper cases at 50x50 .. 160x160, "
+                 "the crowded ones (3 or 4 cars) at 80 strategies each")
       ->capture_default_str()
       ->delimiter(',')
-      ->check(CLI::IsMember({"paper-case1", "paper-case2"}));
+      ->check(CLI::IsMember({"paper-case1", "paper-case2", "three-cars", "four-cars", "three-cars-case2", "four-cars-case2"}));
   add_json(app, &a->json_out, "the figures as JSON");
   app.add_option("--convergence", a->convergence_path, "write the convergence profile of use case 2 (160x160) as CSV");
   app.add_flag("--no-timing-gate", a->no_gate, "do not fail on p99 >= 50 ms (shared CI machines); certification still gates");
@@ -197,7 +204,9 @@ int under_load_main(CLI::App& app, Args& a) {
   a.load.runs = app.count("--runs") > 0 || a.quick ? a.runs : 1000;
   if (app.count("--grids") > 0) a.load.grids = a.cyc.grids;
   a.load.cases.clear();
-  for (const std::string& sc : a.scenarios) a.load.cases.push_back(sc == "paper-case1" ? 1 : 2);
+  for (const std::string& sc : a.scenarios)
+    if (sc == "paper-case1" || sc == "paper-case2") a.load.cases.push_back(sc == "paper-case1" ? 1 : 2);
+  if (a.load.cases.empty()) return fail(app, kExitUsage, "--under-load: --scenario must include paper-case1 or paper-case2");
   json rows = json::array();
   bool failed = false;
   const std::string e = bench::run_under_load_bench(a.load, text, &rows, &failed);
@@ -220,9 +229,15 @@ int under_load_main(CLI::App& app, Args& a) {
 
 std::vector<Config> configurations(const std::vector<std::string>& scenarios) {
   std::vector<Config> configs;
-  for (const std::string& sc : scenarios)
-    for (auto [n, m] : {std::pair{50, 50}, {100, 100}, {100, 160}, {160, 160}})
-      configs.push_back({sc == "paper-case1" ? gnep::PaperCase::kSimultaneousCrossing : gnep::PaperCase::kEarlyCrossing, n, m});
+  for (const std::string& sc : scenarios) {
+    const bool case2 = sc.find("case2") != std::string::npos;
+    const auto which = case2 ? gnep::PaperCase::kEarlyCrossing : gnep::PaperCase::kSimultaneousCrossing;
+    if (sc.rfind("paper-", 0) == 0) {
+      for (auto [n, m] : {std::pair{50, 50}, {100, 100}, {100, 160}, {160, 160}}) configs.push_back({which, n, m, 2});
+    } else {
+      configs.push_back({which, 80, 80, sc.rfind("three", 0) == 0 ? 3 : 4});
+    }
+  }
   return configs;
 }
 
@@ -236,8 +251,12 @@ struct Outcome {
 // One configuration: every solver, warmed up, then `runs` seeds with the solvers interleaved.
 // Returns an error message on a setup failure.
 std::string run_configuration(const Config& cfg, std::size_t index, std::size_t count, const Args& a, Outcome* out) {
-  auto game = gnep::GameModel::create(gnep::paper_scenario(cfg.which, cfg.n, cfg.m));
+  auto game = gnep::GameModel::create(cfg.agents > 2 ? gnep::crowded_scenario(cfg.which, cfg.agents, cfg.n, cfg.m)
+                                                      : gnep::paper_scenario(cfg.which, cfg.n, cfg.m));
   if (!game) return game.error().message;
+  double profiles = 1;
+  for (int i = 0; i < game->num_agents(); ++i) profiles *= game->num_strategies(i);
+  const bool enumerate_once = profiles > kEnumerateOnceAbove;
   const gnep::GameData data = game->create_data();
   std::vector<gnep::Solver> solvers;
   std::vector<Row> cfg_rows;
@@ -250,20 +269,25 @@ std::string run_configuration(const Config& cfg, std::size_t index, std::size_t 
     r.scenario = static_cast<int>(cfg.which);
     r.n = cfg.n;
     r.m = cfg.m;
+    r.agents = cfg.agents;
+    r.profiles = static_cast<long long>(profiles);
     r.workspace_bytes = s->workspace_bytes();
     r.game_bytes = data.memory_bytes();
     solvers.push_back(std::move(s.value()));
     cfg_rows.push_back(r);
   }
+  bool exhaustive_has_eq = false;
   for (int run = 0; run < a.runs; ++run) {
-    std::fprintf(stderr, "\r[%zu/%zu] case %d %dx%d  run %d/%d   ", index + 1, count, static_cast<int>(cfg.which), cfg.n,
-                 cfg.m, run + 1, a.runs);
+    std::fprintf(stderr, "\r[%zu/%zu] case %d %dx%d (%d agents)  run %d/%d   ", index + 1, count, static_cast<int>(cfg.which),
+                 cfg.n, cfg.m, cfg.agents, run + 1, a.runs);
     gnep::SolveRequest req;
     req.seed = a.seed + static_cast<std::uint64_t>(run);
-    bool exhaustive_has_eq = false, pso_certified = false;
+    if (!enumerate_once) exhaustive_has_eq = false;  // else run 0's answer holds for every seed
+    bool pso_certified = false;
     // Rotate the order so that no solver always runs first after another's cache footprint.
     for (std::size_t q = 0; q < solvers.size(); ++q) {
       const std::size_t k = (q + static_cast<std::size_t>(run)) % solvers.size();
+      if (kSolvers[k] == SolverKind::kExhaustive && enumerate_once && run > 0) continue;
       gnep_testing::arm_allocation_counter();
       const auto t0 = std::chrono::steady_clock::now();
       const gnep::SolveResult res = solvers[k].solve(*game, data, req);
@@ -284,8 +308,8 @@ std::string run_configuration(const Config& cfg, std::size_t index, std::size_t 
     if (exhaustive_has_eq && !pso_certified) {
       out->missed_certificate = true;
       if (out->failures_listed++ < 10)
-        std::fprintf(stderr, "\ngnep-bench: pso missed a certificate: case %d %dx%d seed %llu\n", static_cast<int>(cfg.which), cfg.n,
-                     cfg.m, static_cast<unsigned long long>(req.seed));
+        std::fprintf(stderr, "\ngnep-bench: pso missed a certificate: case %d %dx%d (%d agents) seed %llu\n",
+                     static_cast<int>(cfg.which), cfg.n, cfg.m, cfg.agents, static_cast<unsigned long long>(req.seed));
     }
   }
   for (Row& r : cfg_rows) {
@@ -296,19 +320,26 @@ std::string run_configuration(const Config& cfg, std::size_t index, std::size_t 
   return {};
 }
 
+json grid_json(const Row& r) {
+  json g = json::array({r.n});
+  for (int i = 1; i < r.agents; ++i) g.push_back(r.m);
+  return g;
+}
+
 // The table, in the paper's columns and more.
 void print_table(std::FILE* text, const std::vector<Row>& rows, const Args& a) {
   std::fprintf(text, "gnep-bench: %d runs per configuration, %d solver thread(s); %s, %d cores; %s build\n\n", a.runs, a.threads,
               bench::cpu_model().c_str(), bench::cores(), GNEP_BUILD_TYPE);
-  std::fprintf(text, "%-4s %-9s %-10s %16s %9s %9s %17s %8s %8s %8s %7s %9s\n", "case", "grid", "solver", "evals/grid",
+  std::fprintf(text, "%-4s %-11s %-10s %16s %9s %9s %17s %8s %8s %8s %7s %9s\n", "case", "grid", "solver", "evals/grid",
               "J max", "certified", "time ms mean±95%", "p50", "p99", "max", "allocs", "memory kB");
   for (const Row& r : rows) {
-    char grid[32], evals[48], cert[32], mean[48];
-    std::snprintf(grid, sizeof grid, "%dx%d", r.n, r.m);
-    std::snprintf(evals, sizeof evals, "%.0f/%d", r.evaluations_mean, r.n * r.m);
+    char evals[48], cert[32], mean[48];
+    std::string grid = std::to_string(r.n);
+    for (int i = 1; i < r.agents; ++i) grid += "x" + std::to_string(r.m);
+    std::snprintf(evals, sizeof evals, "%.0f/%lld", r.evaluations_mean, r.profiles);
     std::snprintf(cert, sizeof cert, "%d/%d", r.certified, r.runs);
     std::snprintf(mean, sizeof mean, "%.3f±%.3f", r.time.mean, r.time.ci95);
-    std::fprintf(text, "%-4d %-9s %-10s %16s %9.3g %9s %17s %8.3f %8.3f %8.3f %7ld %9.0f\n", r.scenario, grid,
+    std::fprintf(text, "%-4d %-11s %-10s %16s %9.3g %9s %17s %8.3f %8.3f %8.3f %7ld %9.0f\n", r.scenario, grid.c_str(),
                 r.solver.c_str(), evals, r.j_exact_max, cert, mean, r.time.p50, r.time.p99, r.time.max, r.allocations,
                 static_cast<double>(r.workspace_bytes + r.game_bytes) / 1024.0);
   }
@@ -323,11 +354,11 @@ json print_speedups(std::FILE* text, const std::vector<Row>& rows, bool* gate_fa
   for (std::size_t i = 0; i < rows.size(); i += 4) {
     const Row& p = rows[i];
     if (p.time.p99 >= kGateMs) *gate_failed = true;
-    std::fprintf(text, "  case %d %dx%d:", p.scenario, p.n, p.m);
+    std::fprintf(text, "  case %d %dx%d%s:", p.scenario, p.n, p.m, p.agents > 2 ? (" " + std::to_string(p.agents) + " agents").c_str() : "");
     for (std::size_t k = 1; k < 4; ++k) {
       const double ratio = rows[i + k].time.p50 / p.time.p50;
       std::fprintf(text, "  %s %.1fx", rows[i + k].solver.c_str(), ratio);
-      speedups.push_back({{"scenario", p.scenario}, {"grid", {p.n, p.m}}, {"baseline", rows[i + k].solver}, {"ratio_of_medians", ratio}});
+      speedups.push_back({{"scenario", p.scenario}, {"grid", grid_json(p)}, {"agents", p.agents}, {"baseline", rows[i + k].solver}, {"ratio_of_medians", ratio}});
     }
     std::fprintf(text, "\n");
   }
@@ -340,8 +371,8 @@ json to_json(const Outcome& o, const json& speedups, bool gate_failed, const Arg
                     {"build_type", GNEP_BUILD_TYPE}, {"threads", a.threads}};
   out["runs_per_configuration"] = a.runs;
   for (const Row& r : o.rows)
-    out["rows"].push_back({{"solver", r.solver}, {"scenario", r.scenario}, {"grid", {r.n, r.m}}, {"runs", r.runs},
-                           {"certified", r.certified}, {"evaluations_mean", r.evaluations_mean}, {"grid_size", r.n * r.m},
+    out["rows"].push_back({{"solver", r.solver}, {"scenario", r.scenario}, {"grid", grid_json(r)}, {"agents", r.agents},
+                           {"runs", r.runs}, {"certified", r.certified}, {"evaluations_mean", r.evaluations_mean}, {"grid_size", r.profiles},
                            {"j_exact_max", number_or_null(r.j_exact_max)}, {"allocations", r.allocations},
                            {"workspace_bytes", r.workspace_bytes}, {"game_bytes", r.game_bytes},
                            {"time_ms", {{"mean", r.time.mean}, {"ci95", r.time.ci95}, {"p50", r.time.p50},
