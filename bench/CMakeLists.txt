@@ -1,6 +1,6 @@
 # Benchmarks: gnep-bench (Table I, and --cycle: the planning cycle), gnep-microbench (the parts
 # that set the speed) and gnep-deadline-bench (how late a call returns after its deadline).
-add_executable(gnep-bench gnep_bench.cpp cycle.cpp under_load.cpp)
+add_executable(gnep-bench gnep_bench.cpp cycle.cpp under_load.cpp scaling.cpp)
 add_executable(gnep-microbench microbench.cpp)
 add_executable(gnep-deadline-bench deadline_bench.cpp)
 foreach(t gnep-bench gnep-microbench gnep-deadline-bench)

@@ -6,6 +6,7 @@
 #include "bench_support.hpp"
 #include "cycle.hpp"
 #include "under_load.hpp"
+#include "scaling.hpp"
 #include "cli.hpp"
 #include "counting_allocator.hpp"
 
@@ -118,6 +119,8 @@ struct Args {
   bench::CycleOptions cyc;
   bool under_load = false;
   bench::UnderLoadOptions load;
+  bool scaling = false;
+  bench::ScalingOptions scale;
 };
 
 void add_options(CLI::App& app, Args* a) {
@@ -157,6 +160,13 @@ void add_options(CLI::App& app, Args* a) {
   // One against two solver threads, with and without a stress process on the other core (bench/README.md).
   app.add_flag("--under-load", a->under_load, "pso with 1 and 2 threads, without and with a forked busy loop on "
                "--stress-cpu, same run (instead of Table I); --runs solves per row, --grids, --scenario");
+  // How the solve grows with the grid and the agents (bench/README.md, "scaling").
+  app.add_flag("--scaling", a->scaling, "solve and set_states+solve vs strategies per agent (25..640, 2 agents) and vs agents "
+               "(2..8 at 40 and 80), pso/ibr/exhaustive, into --out DIR (instead of Table I); --runs per point (default 30); "
+               "--quick: a seconds-long subset");
+  app.add_option("--out", a->scale.out_dir, "--scaling: output directory (scaling.json, scaling.csv)");
+  app.add_option("--limit-ms", a->scale.limit_ms, "--scaling: a solver stops growing along a sweep past one solve this long")
+      ->capture_default_str()->check(CLI::Range(1.0, 600000.0));
   app.add_option("--solver-cpu", a->load.solver_cpu, "--under-load: pin the solving thread to this CPU")
       ->capture_default_str()->check(integer_in(0, 1023));
   app.add_option("--stress-cpu", a->load.stress_cpu, "--under-load: pin the stress loop to this CPU")
@@ -224,6 +234,25 @@ int under_load_main(CLI::App& app, Args& a) {
     }
   }
   if (failed) std::fprintf(text, "FAIL: 1- and 2-thread answers differ, or a solve allocated\n");
+  return failed ? kExitCheckFailed : kExitOk;
+}
+
+int scaling_main(CLI::App& app, Args& a) {
+  using namespace gnep::cli;
+  if (a.scale.out_dir.empty()) return fail(app, kExitUsage, "--scaling needs --out DIR");
+  a.scale.threads = a.threads;
+  a.scale.runs = app.count("--runs") > 0 ? a.runs : 30;
+  if (a.quick) {  // CI: a few small points, every code path (a solver stopped by the limit included)
+    a.scale.runs = 3;
+    a.scale.grid_sizes = {25, 50};
+    a.scale.agent_counts = {2, 3, 4};
+    a.scale.agent_grids = {12};
+    if (app.count("--limit-ms") == 0) a.scale.limit_ms = 0.5;
+  }
+  bool failed = false;
+  const std::string e = bench::run_scaling_bench(a.scale, stdout, &failed);
+  if (!e.empty()) return fail(app, kExitIo, e);
+  if (failed) std::printf("FAIL: a solve allocated or certified a profile whose exact J is not 0\n");
   return failed ? kExitCheckFailed : kExitOk;
 }
 
@@ -406,6 +435,7 @@ int main(int argc, char** argv) {
   if (a.convergence_only) return write_convergence_of_case2(a, &error) ? kExitOk : fail(app, kExitIo, error);
   if (a.cycle) return cycle_main(app, a);
   if (a.under_load) return under_load_main(app, a);
+  if (a.scaling) return scaling_main(app, a);
 
   const std::vector<Config> configs = configurations(a.scenarios);
   Outcome outcome;

@@ -110,4 +110,9 @@ if(TARGET gnep-bench)
   add_test(NAME bench_cycle_repeat COMMAND gnep-bench --cycle --warmup 20 --grids 160 --cycles 400
            --recordings ${rec}/mc-case1.jsonl)
   set_tests_properties(bench_cycle_replay bench_cycle_replay_paper bench_cycle_repeat PROPERTIES TIMEOUT 600)
+  # The scaling sweeps' code paths on a few small points (no timing asserted): 0 allocations, no
+  # false certificate, both files written.
+  add_test(NAME bench_scaling_quick COMMAND gnep-bench --scaling --quick --out ${CMAKE_CURRENT_BINARY_DIR}/scaling-quick)
+  # One against two threads with and without the stress loop: identical answers, 0 allocations.
+  add_test(NAME bench_under_load_quick COMMAND gnep-bench --under-load --runs 20 --grids 50)
 endif()
