@@ -6,6 +6,7 @@
 #include <gnep/gnep.hpp>
 
 #include <sched.h>
+#include <sys/prctl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -31,9 +32,13 @@ bool pin_to(int cpu) {
 
 // The stress process: a forked child spinning on `cpu` until killed. Returns its pid, -1 on failure.
 pid_t start_stress(int cpu) {
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid != 0) return pid;
-  pin_to(cpu);  // async-signal-safe syscalls only in the child
+  // Async-signal-safe system calls only in the child; it dies with the bench, even a killed one.
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (getppid() != parent) _exit(0);
+  pin_to(cpu);
   volatile unsigned long x = 0;
   for (;;) x = x + 1;
 }
@@ -59,7 +64,11 @@ json summary_json(const Summary& s) { return {{"p50", s.p50}, {"p99", s.p99}, {"
 
 std::string run_under_load_bench(const UnderLoadOptions& o, std::FILE* text, json* rows, bool* failed) {
   *failed = false;
-  if (!pin_to(o.solver_cpu)) return "--solver-cpu " + std::to_string(o.solver_cpu) + ": sched_setaffinity: " + std::strerror(errno);
+  // The solvers' workers are created with the process's own mask (a thread inherits its
+  // creator's), then only the solving thread is pinned.
+  cpu_set_t own;
+  CPU_ZERO(&own);
+  if (sched_getaffinity(0, sizeof own, &own) != 0) return std::string("sched_getaffinity: ") + std::strerror(errno);
   std::fprintf(text, "gnep-bench --under-load: %d solves per row; solving thread on CPU %d, stress loop (forked busy loop) on CPU %d; %s, %d cores\n\n",
                o.runs, o.solver_cpu, o.stress_cpu, cpu_model().c_str(), cores());
   std::fprintf(text, "%-4s %-9s %-7s %7s %8s %8s %8s %7s %9s\n", "case", "grid", "stress", "threads", "p50 ms", "p99 ms", "max ms",
@@ -70,6 +79,7 @@ std::string run_under_load_bench(const UnderLoadOptions& o, std::FILE* text, jso
       auto game = gnep::GameModel::create(gnep::paper_scenario(which, g, g));
       if (!game) return game.error().message;
       const gnep::GameData data = game->create_data();
+      if (sched_setaffinity(0, sizeof own, &own) != 0) return std::string("sched_setaffinity: ") + std::strerror(errno);
       std::vector<gnep::Solver> solvers;  // [0]: 1 thread, [1]: 2 threads
       for (int t : {1, 2}) {
         gnep::SolverOptions opt = gnep::SolverOptions::of(gnep::SolverKind::kPso);
@@ -78,6 +88,7 @@ std::string run_under_load_bench(const UnderLoadOptions& o, std::FILE* text, jso
         if (!s) return s.error().message;
         solvers.push_back(std::move(s.value()));
       }
+      if (!pin_to(o.solver_cpu)) return "--solver-cpu " + std::to_string(o.solver_cpu) + ": sched_setaffinity: " + std::strerror(errno);
       for (bool stress : {false, true}) {
         const pid_t child = stress ? start_stress(o.stress_cpu) : 0;
         if (child < 0) return std::string("stress process: fork: ") + std::strerror(errno);

@@ -1,8 +1,9 @@
 // gnep-bench --under-load: one-thread against two-thread solves of the paper cases, with and
 // without a stress process on the other core, in the same run. The stress process is a child the
 // bench fork()s itself: a busy loop (`for (;;) ++x`) pinned to --stress-cpu, killed (SIGKILL)
-// after its phase; the solving thread is pinned to --solver-cpu, the solver's worker keeps its
-// own mask. Answers of the two solvers must be identical (same seed); allocations must be 0.
+// after its phase (and with the bench, PR_SET_PDEATHSIG); the solving thread is pinned to
+// --solver-cpu after the solvers are created, so the two-thread solver's worker keeps the
+// process's mask (a thread inherits its creator's). Answers of the two solvers must be identical (same seed); allocations must be 0.
 #pragma once
 
 #include <nlohmann/json.hpp>
