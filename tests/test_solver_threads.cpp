@@ -77,12 +77,13 @@ TEST_CASE("the worker runs every chunk exactly once, on either thread, for any c
 
 TEST_CASE("chunked evaluation: 1 and 2 threads give bit-identical answers over seeded random games", "[solver][threads][determinism]") {
   const SolverKind kinds[] = {SolverKind::kPso, SolverKind::kPsoPaper, SolverKind::kIbr, SolverKind::kExhaustive};
-  for (std::uint64_t seed = 0; seed < 24; ++seed) {  // intersections, 2 to 4 agents
+  // Sizes kept small: the ThreadSanitizer suite runs this too (~60x slower).
+  for (std::uint64_t seed = 0; seed < 12; ++seed) {  // intersections, 2 to 4 agents
     auto g = gnep_testing::make_game(fixtures::random_scenario(seed, 2 + static_cast<int>(seed % 3), seed % 2 == 1));
     REQUIRE(g.ok());
     for (SolverKind k : kinds) require_identical(g->model, g->data, k, seed + 1);
   }
-  for (std::uint64_t seed = 0; seed < 40; ++seed) {  // tables: potential and not, 2 to 5 agents
+  for (std::uint64_t seed = 0; seed < 24; ++seed) {  // tables: potential and not, 2 to 5 agents
     RandomGameSpec spec;
     spec.agents = 2 + static_cast<int>(seed % 4);
     spec.potential = seed % 2 == 0;
