@@ -15,7 +15,8 @@ endfunction()
 gnep_test(test_geometry test_geometry.cpp)
 gnep_test(test_model test_model.cpp test_expected.cpp)
 gnep_test(test_solver test_solver.cpp test_solver_random.cpp test_solver_deadline.cpp
-          test_solver_preconditions.cpp)
+          test_solver_preconditions.cpp test_solver_threads.cpp
+          test_solver_crowded.cpp)
 gnep_test(test_alloc test_alloc.cpp)
 target_link_libraries(test_alloc PRIVATE gnep_counting_allocator)
 gnep_test(test_io test_io.cpp)
@@ -109,4 +110,9 @@ if(TARGET gnep-bench)
   add_test(NAME bench_cycle_repeat COMMAND gnep-bench --cycle --warmup 20 --grids 160 --cycles 400
            --recordings ${rec}/mc-case1.jsonl)
   set_tests_properties(bench_cycle_replay bench_cycle_replay_paper bench_cycle_repeat PROPERTIES TIMEOUT 600)
+  # The scaling sweeps' code paths on a few small points (no timing asserted): 0 allocations, no
+  # false certificate, both files written.
+  add_test(NAME bench_scaling_quick COMMAND gnep-bench --scaling --quick --out ${CMAKE_CURRENT_BINARY_DIR}/scaling-quick)
+  # One against two threads with and without the stress loop: identical answers, 0 allocations.
+  add_test(NAME bench_under_load_quick COMMAND gnep-bench --under-load --runs 20 --grids 50)
 endif()
