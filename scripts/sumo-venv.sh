@@ -9,6 +9,9 @@ ROOT=$(cd "$(dirname "$0")/.." && pwd)
 VENV=${1:-$ROOT/build/sumo-venv}
 PINS=(eclipse-sumo==1.28.0 libsumo==1.28.0 traci==1.28.0 sumolib==1.28.0 lcm==1.5.3)
 STAMP="$VENV/.gnep-pins"
+mkdir -p "$(dirname "$VENV")"
+exec 9> "$VENV.lock"  # one maker at a time (two ctest trees may share the venv)
+flock 9
 if [[ -x "$VENV/bin/python" && -f "$STAMP" && "$(cat "$STAMP")" == "${PINS[*]}" ]] &&
   "$VENV/bin/python" -c "import libsumo, traci, sumolib, lcm" 2> /dev/null; then
   echo "$VENV"

@@ -84,6 +84,7 @@ endif()
 
 if(GNEP_BUILD_LCM)
   add_subdirectory(lcm)
+  add_subdirectory(sumo)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
   add_subdirectory(sim)

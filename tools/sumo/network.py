@@ -30,6 +30,7 @@ class Path:
     x: list = field(default_factory=list)
     y: list = field(default_factory=list)
     yaw: list = field(default_factory=list)
+    kappa: list = field(default_factory=list)
 
     @property
     def length(self):
@@ -43,6 +44,10 @@ class Path:
         dyaw = math.atan2(math.sin(self.yaw[i + 1] - self.yaw[i]), math.cos(self.yaw[i + 1] - self.yaw[i]))
         return (self.x[i] + f * (self.x[i + 1] - self.x[i]), self.y[i] + f * (self.y[i + 1] - self.y[i]),
                 self.yaw[i] + f * dyaw)
+
+    def kappa_at(self, s):
+        ds = self.s[1] - self.s[0]
+        return self.kappa[min(max(int(round(s / ds)), 0), len(self.s) - 1)]
 
     def project(self, px, py, s_hint=None, window=15.0):
         """Arc length of the point of the path nearest (px, py) and its distance; searched within
@@ -75,6 +80,7 @@ def read_paths(csv_path):
             p.x.append(float(r["x"]))
             p.y.append(float(r["y"]))
             p.yaw.append(float(r["yaw"]))
+            p.kappa.append(float(r["kappa"]))
     return paths
 
 
