@@ -253,10 +253,11 @@ def run(net, paths, junction_type, scenario, seed, ego_driver, work, link=None, 
                         rec["sumo_collisions"] += 1
                         rec["collision_partners"].append(dict(t=round(t, 1), other=other, type=c.type,
                                                               footprint_gap=gaps_now.get(other)))
-            # SUMO's own footprint on a curve is not the rigid rectangle of the front pose (seen: 0.51 m apart)
+            # steps where SUMO reports a contact the rigid rectangles do not show (its footprint on a
+            # curve is not the rectangle of the front pose: seen 0.5-1.2 m apart, after a first contact)
             if any(gaps_now.get(o, 1e9) > 0.6 for o in sumo_now):
                 rec["inconsistent_collision_steps"] += 1
-                rec.setdefault("inconsistent", []).append((round(t, 1), {o: gaps_now.get(o) for o in sumo_now}))
+                rec.setdefault("inconsistent", []).append([round(t, 1), {o: gaps_now.get(o) for o in sumo_now}])
             # jerk of what the ego executed
             alat = ego["v"] ** 2 * ego["kappa"]
             if a_prev is not None and t > 3 * DT:

@@ -126,6 +126,7 @@ def internal_shape(paths, arms, arm, manoeuvre, cut=CUT):
         pts.append((p.x[i], p.y[i]))
         i += 1
     pts.append(p.at(s1)[:2])
+    pts = [q for k, q in enumerate(pts) if k == 0 or math.hypot(q[0] - pts[k - 1][0], q[1] - pts[k - 1][1]) > 1e-6]
     return pts, s0, s1
 
 

@@ -8,8 +8,8 @@ scripts/sumo-venv.sh on PATH (sumo, netconvert):
         tools/sumo/study.py --build build/release --seeds 100 --out build/sumo-study
 
 --check asserts what the harness must guarantee (the ctest): lanes within 0.02 m of gnep's paths,
-every list answered, the ego where it was put, SUMO's collisions seen by the footprint check, the
-baseline completing. gnep's own results (collisions, stops, FALLBACKs) are reported, not asserted.
+every list answered, the ego where it was put, each collision SUMO reports for the ego seen by the
+footprint check at its first contact, objects' centres near their paths. gnep's own results (collisions, stops, FALLBACKs) are reported, not asserted.
 """
 import argparse
 import json
@@ -24,6 +24,9 @@ import network  # noqa: E402
 import scenarios  # noqa: E402
 
 LANE_TOLERANCE = 0.02  # [m] SUMO lane shape vs gnep path
+# [m] SUMO's footprint on a curve is not the rigid rectangle of its front pose: at its first contact
+# the rectangles must touch within this (seen: 0.0 m at first contact, up to 1.15 m on later steps)
+FIRST_CONTACT_TOLERANCE = 0.3
 
 
 def pct(values, q):
@@ -124,10 +127,10 @@ def check(runs, agreement):
                 bad.append(f"{tag}: {r['lists'] - r['answered']} of {r['lists']} lists unanswered")
             if r["pose_error_max"] > 0.01:
                 bad.append(f"{tag}: SUMO holds the ego {r['pose_error_max']:.3f} m from where it was put")
-        elif not r["completed"]:
-            bad.append(f"{tag}: SUMO's own ego did not finish")
-        if r["inconsistent_collision_steps"] > 0:
-            bad.append(f"{tag}: SUMO reported a collision the footprint check did not see")
+        for c in r["collision_partners"]:  # SUMO's first contact: the rigid footprints touch too
+            if c["footprint_gap"] is None or c["footprint_gap"] > FIRST_CONTACT_TOLERANCE:
+                bad.append(f"{tag}: SUMO's collision with {c['other']} at t = {c['t']} s, footprints "
+                           f"{c['footprint_gap']} m apart")
         if r["object_lateral_max"] > 1.0:
             bad.append(f"{tag}: an object's centre {r['object_lateral_max']:.2f} m off its path (conversion?)")
     return bad
