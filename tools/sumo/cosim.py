@@ -152,7 +152,7 @@ def run(net, paths, junction_type, scenario, seed, ego_driver, work, link=None, 
     rec = dict(junction=junction_type, scenario=scenario, seed=seed, ego=ego_driver, cars=len(cars), completed=False,
                time=None, sumo_collisions=0, footprint_collision_steps=0, first_collision_t=None, min_gap=None,
                stops=[], stop_line_compliant=None, lists=0, answered=0, codes={}, fallbacks=0, err_answers=0,
-               max_jerk_lon=0.0, max_jerk_lat=0.0, latency_ms=[], pose_error_max=0.0, sumo_speed_error_max=0.0, object_lateral_max=0.0,
+               max_jerk_lon=0.0, max_jerk_lat=0.0, latency_ms=[], pose_error_max=0.0, sumo_speed_error_max=0.0, min_gap_ahead=None, object_lateral_max=0.0,
                collision_partners=[], inconsistent_collision_steps=0, stuck_s=None)
     obj_ids, seq = {}, 0
     try:
@@ -234,9 +234,11 @@ def run(net, paths, junction_type, scenario, seed, ego_driver, work, link=None, 
                 gp = g2.gap(ego_rect, g2.rectangle(cx, cy, oyaw, L, W))
                 rec["min_gap"] = gp if rec["min_gap"] is None else min(rec["min_gap"], gp)
                 gaps_now[vid] = gp
+                r = ts.vehicle.getRouteID(vid)
+                if int(r[1]) == ego_arm and path.project(cx, cy, ego["s"])[0] > ego["s"]:  # ahead on the ego's arm
+                    rec["min_gap_ahead"] = gp if rec["min_gap_ahead"] is None else min(rec["min_gap_ahead"], gp)
                 if gp == 0.0:
                     overlap_now.add(vid)
-                r = ts.vehicle.getRouteID(vid)
                 ref = paths[(int(r[1]), r[2:])]
                 rec["object_lateral_max"] = max(rec["object_lateral_max"], ref.project(cx, cy)[1])
             if overlap_now:

@@ -59,6 +59,7 @@ def summarise(runs):
                 collisions_sumo=sum(1 for r in rs if r["sumo_collisions"] > 0),
                 collisions_footprint=sum(1 for r in rs if r["footprint_collision_steps"] > 0),
                 min_gap_p5=pct([r["min_gap"] for r in rs if r["min_gap"] is not None], 0.05),
+                min_gap_ahead_min=min([r["min_gap_ahead"] for r in rs if r["min_gap_ahead"] is not None], default=None),
                 completed=len(done),
                 stuck=n - len(done),
                 completion_median_s=pct([r["time"] for r in done], 0.5),
@@ -92,7 +93,7 @@ def fmt(v, nd=2):
 
 def markdown(table, stamp):
     cols = [("runs", "runs"), ("collisions_sumo", "collided (SUMO)"), ("collisions_footprint", "collided (footprints)"),
-            ("min_gap_p5", "min gap p5 [m]"), ("stuck", "stuck"), ("completion_median_s", "completion median [s]"),
+            ("min_gap_p5", "min gap p5 [m]"), ("min_gap_ahead_min", "min gap to a car ahead [m]"), ("stuck", "stuck"), ("completion_median_s", "completion median [s]"),
             ("completion_ratio_median", "÷ SUMO ego, median"), ("stops_per_run", "stops/run"),
             ("stops_inside_junction", "stops past the line"), ("stop_line_compliance", "stop-line compliance"),
             ("fallback_share", "FALLBACK lists"), ("err_share", "ERR answers"), ("jerk_le_2_5_share", "jerk ≤ 2.5"),
