@@ -15,6 +15,7 @@ import argparse
 import json
 import math
 import os
+import signal
 import sys
 import time
 
@@ -138,6 +139,7 @@ def check(runs, agreement):
 
 
 def main():
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))  # the daemon of the current run is stopped too
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--build", required=True, help="gnep build tree (gnep-solve, gnep-lcmd, lcmtypes/python)")
     ap.add_argument("--out", required=True, help="output directory")
@@ -167,13 +169,15 @@ def main():
     lcmd_args = list(a.lcmd_arg)
     runs, agreement = [], {}
     t_start = time.time()
+    nets = {}
+    for jt in a.junctions.split(","):  # every network first; then seed by seed, each junction in turn
+        nets[jt] = network.write_network(paths, jt, os.path.join(a.out, jt))
+        agreement[jt] = network.lane_agreement(nets[jt], paths)
+        os.makedirs(os.path.join(a.out, jt, "runs"), exist_ok=True)
     with open(os.path.join(a.out, "runs.jsonl"), "w") as log:
-        for jt in a.junctions.split(","):
-            net = network.write_network(paths, jt, os.path.join(a.out, jt))
-            agreement[jt] = network.lane_agreement(net, paths)
-            work = os.path.join(a.out, jt, "runs")
-            os.makedirs(work, exist_ok=True)
-            for seed in range(a.seed0, a.seed0 + a.seeds):
+        for seed in range(a.seed0, a.seed0 + a.seeds):
+            for jt in a.junctions.split(","):
+                work = os.path.join(a.out, jt, "runs")
                 names = a.scenarios.split(",")
                 if names == ["mixed"]:
                     names = [scenarios.SCENARIOS[seed % len(scenarios.SCENARIOS)]]
@@ -182,7 +186,7 @@ def main():
                     for ego in drivers:
                         daemon = cosim.Daemon(lcmd, os.path.join(work, "lcmd.log"), lcmd_args) if ego == "gnep" else None
                         try:
-                            r = cosim.run(net, paths, jt, sc, seed, ego, work, link)
+                            r = cosim.run(nets[jt], paths, jt, sc, seed, ego, work, link)
                         finally:
                             if daemon:
                                 rc, text = daemon.stop()
