@@ -6,8 +6,5 @@
 #   run_sumo_cosim.sh SOURCE_DIR BUILD_DIR WORK_DIR [SEEDS]
 set -euo pipefail
 SRC=$1 BUILD=$2 WORK=$3 SEEDS=${4:-5}
-# Outside the namespace: pip needs the registry the first time, the run itself does not.
-VENV=$(bash "$SRC/scripts/sumo-venv.sh") || exit $?
 rm -rf "$WORK" && mkdir -p "$WORK"
-exec bash "$SRC/scripts/lcm-netns.sh" env PATH="$VENV/bin:$PATH" "$VENV/bin/python" "$SRC/tools/sumo/study.py" \
-  --build "$BUILD" --out "$WORK" --seeds "$SEEDS" --scenarios mixed --check
+exec bash "$SRC/tools/sumo/run-study.sh" --build "$BUILD" --out "$WORK" --seeds "$SEEDS" --scenarios mixed --check
