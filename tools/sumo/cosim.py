@@ -130,8 +130,9 @@ def write_routes(path, cars, ego_arm, ego_manoeuvre, ego_driver):
         f.write(f'  <vehicle id="ego" type="ego" route="r{ego_arm}{ego_manoeuvre}" depart="0" '
                 f'departPos="{ego_front:.2f}" departSpeed="{scenarios.EGO_V0:.2f}"/>\n')
         for c in cars:
+            checks = ' insertionChecks="none"' if c.get("place") else ""
             f.write(f'  <vehicle id="{c["id"]}" type="car" route="r{c["arm"]}{c["manoeuvre"]}" depart="{c["depart"]:.1f}" '
-                    f'departPos="{c["pos"]:.2f}" departSpeed="{c["speed"]:.2f}"/>\n')
+                    f'departPos="{c["pos"]:.2f}" departSpeed="{c["speed"]:.2f}"{checks}/>\n')
         f.write("</routes>\n")
     _ = ego_driver
 
@@ -163,10 +164,11 @@ def run(net, paths, junction_type, scenario, seed, ego_driver, work, link=None, 
         ego = dict(x=x, y=y, yaw=yaw, v=scenarios.EGO_V0, a=0.0, kappa=0.0, s=scenarios.EGO_S0)
         plan, plan_t0 = None, 0.0
         stopped, crossed_line, a_prev, alat_prev = False, False, None, None
-        collided_pairs = set()
+        collided_pairs, seen = set(), set()
         t = DT
         while t < T_MAX + 1e-9:
             ids = [v for v in ts.vehicle.getIDList() if v != "ego"]
+            seen.update(ids)
             others = {}
             for vid in ids:
                 fx, fy = ts.vehicle.getPosition(vid)
@@ -281,6 +283,7 @@ def run(net, paths, junction_type, scenario, seed, ego_driver, work, link=None, 
                 break
         if not rec["completed"]:
             rec["stuck_s"] = round(ego["s"], 2)
+        rec["cars_on_map"] = len(seen)  # of rec["cars"]: the others departed later than the run lasted
     finally:
         ts.close()
     lat = sorted(rec.pop("latency_ms"))

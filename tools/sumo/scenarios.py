@@ -1,7 +1,8 @@
 """Seeded traffic around the ego (arm 0, left turn by default, from s = 28 m at 7 m/s: the paper's
 ego). Arrival times are drawn so that the other car reaches the junction when the ego does.
 
-Each vehicle: id, arm, manoeuvre, depart [s], pos [m, front bumper on in{arm}], speed [m/s].
+Each vehicle: id, arm, manoeuvre, depart [s], pos [m, front bumper on in{arm}], speed [m/s]; place: put
+there without SUMO's insertion checks (which kept a car 12-20 m ahead of the ego waiting forever).
 """
 import random
 
@@ -51,7 +52,7 @@ def draw(kind, seed, arm_length=60.0, cut=10.5, ego_arm=0):
         for arm in range(4):
             t = rng.uniform(-6.0, 0.0)
             while t < 25.0:
-                pos = 0.0 if t >= 0.0 else min(-t * 8.0, arm_length - cut - 8.0)
+                pos = 0.0 if t >= 0.0 else min(-t * 8.0, arm_length - cut - 15.0)  # room to stop for the junction
                 if arm == ego_arm and abs(pos - EGO_S0) < 12.0:  # keep clear of the ego at insertion
                     t += rng.expovariate(rate)
                     continue
@@ -59,8 +60,10 @@ def draw(kind, seed, arm_length=60.0, cut=10.5, ego_arm=0):
                                  speed=rng.uniform(6.0, 9.0)))
                 n += 1
                 t += max(rng.expovariate(rate), 1.5)
-        if rng.random() < 0.5:  # a car ahead of the ego on its lane
-            cars.append(dict(id="ahead", arm=ego_arm, manoeuvre=rng.choice(MANOEUVRES), depart=0.0,
-                             pos=EGO_S0 + rng.uniform(12.0, 20.0), speed=rng.uniform(5.0, 7.0)))
+        if rng.random() < 0.5:  # a car ahead of the ego on its lane, clear of the flow's cars there
+            pos = EGO_S0 + rng.uniform(12.0, 20.0)
+            if all(abs(c["pos"] - pos) > 10.0 for c in cars if c["arm"] == ego_arm and c["depart"] == 0.0):
+                cars.append(dict(id="ahead", arm=ego_arm, manoeuvre=rng.choice(MANOEUVRES), depart=0.0, pos=pos,
+                                 speed=rng.uniform(5.0, 7.0), place=True))
     cars.sort(key=lambda c: c["depart"])
     return cars

@@ -50,7 +50,7 @@ def summarise(runs):
             n = len(rs)
             done = [r for r in rs if r["completed"]]
             lists = sum(r["lists"] for r in rs)
-            lat = [x for r in rs for x in r.get("latency_sorted", [])]
+            lat = [x for r in rs for x in r.get("latency_sorted", r.get("latency_ms", []))]
             ratio = [r["time"] / base_time[(r["scenario"], r["seed"])] for r in done
                      if (r["scenario"], r["seed"]) in base_time]
             crossing = [r for r in rs if r["stop_line_compliant"] is not None]
@@ -138,6 +138,22 @@ def check(runs, agreement):
     return bad
 
 
+def write_summary(runs, out, what, lane_dev):
+    """summary.json and summary.md (the table) into out, stamped with date, machine and load."""
+    table = summarise(runs)
+    stamp = (f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, {os.uname().nodename}, {os.cpu_count()} cpus, "
+             f"load {os.getloadavg()[0]:.2f}, {what}")
+    with open(os.path.join(out, "summary.json"), "w") as f:
+        json.dump(dict(stamp=stamp, lane_deviation_max_m=lane_dev, table=table), f, indent=2)
+    md = markdown(table, stamp)
+    if lane_dev:
+        md += "\nSUMO lane shapes vs gnep's paths, max distance: " + ", ".join(
+            f"{jt} {d * 100:.2f} cm" for jt, d in lane_dev.items()) + "\n"
+    with open(os.path.join(out, "summary.md"), "w") as f:
+        f.write(md)
+    print(md)
+
+
 def main():
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))  # the daemon of the current run is stopped too
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -151,7 +167,15 @@ def main():
     ap.add_argument("--lcmd-arg", action="append", default=[], help="an extra gnep-lcmd argument (repeatable)")
     ap.add_argument("--no-baseline", action="store_true")
     ap.add_argument("--check", action="store_true", help="fail (exit 1) when a harness guarantee breaks")
+    ap.add_argument("--summarise", metavar="RUNS_JSONL", help="only write --out/summary.{json,md} from a runs.jsonl "
+                    "(e.g. of a study cut short) and exit")
     a = ap.parse_args()
+    if a.summarise:
+        with open(a.summarise) as f:
+            runs = [json.loads(line) for line in f if line.strip()]
+        os.makedirs(a.out, exist_ok=True)
+        write_summary(runs, a.out, f"from {a.summarise}", None)
+        return 0
     for name in a.junctions.split(","):
         if name not in network.JUNCTION_TYPES:
             ap.error(f"--junctions: '{name}' is not one of {', '.join(network.JUNCTION_TYPES)}")
@@ -194,24 +218,16 @@ def main():
                             r["daemon_rc"] = rc
                             r["daemon_summary"] = [ln for ln in text.splitlines() if "stopped:" in ln][-1:]
                         runs.append(r)
-                        log.write(json.dumps({k: v for k, v in r.items() if k != "latency_sorted"}) + "\n")
+                        rec = {k: v for k, v in r.items() if k != "latency_sorted"}
+                        rec["latency_ms"] = [round(x, 3) for x in r["latency_sorted"]]
+                        log.write(json.dumps(rec) + "\n")
                         log.flush()
                         print(f"{jt} {sc} seed {seed} {ego}: {'done %.1f s' % r['time'] if r['completed'] else 'STUCK'}"
                               f", collisions {r['sumo_collisions']}, min gap {fmt(r['min_gap'])} m, stops {len(r['stops'])}"
                               + (f", lists {r['lists']}, fallbacks {r['fallbacks']}, ERR {r['err_answers']}"
                                  if ego == "gnep" else ""), flush=True)
-    table = summarise(runs)
-    lane_dev = {jt: max(v[0] for v in per.values()) for jt, per in agreement.items()}
-    stamp = (f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, {os.uname().nodename}, {os.cpu_count()} cpus, "
-             f"load {os.getloadavg()[0]:.2f}, {len(runs)} runs in {time.time() - t_start:.0f} s")
-    with open(os.path.join(a.out, "summary.json"), "w") as f:
-        json.dump(dict(stamp=stamp, lane_deviation_max_m=lane_dev, table=table), f, indent=2)
-    md = markdown(table, stamp)
-    md += "\nSUMO lane shapes vs gnep's paths, max distance: " + ", ".join(
-        f"{jt} {d * 100:.2f} cm" for jt, d in lane_dev.items()) + "\n"
-    with open(os.path.join(a.out, "summary.md"), "w") as f:
-        f.write(md)
-    print(md)
+    stamp = f"{len(runs)} runs in {time.time() - t_start:.0f} s"
+    write_summary(runs, a.out, stamp, {jt: max(v[0] for v in per.values()) for jt, per in agreement.items()})
     if a.check:
         bad = check(runs, agreement)
         for b in bad:
