@@ -114,7 +114,7 @@ def sumo_args(net, routes, seed):
             "--default.action-step-length", str(DT)]
 
 
-def write_routes(path, cars, ego_arm, ego_manoeuvre, ego_driver):
+def write_routes(path, cars, ego_arm, ego_manoeuvre):
     """Routes of every (arm, manoeuvre), one vType, and the cars; the ego departs at t = 0 from the
     paper's state (SUMO's departPos is the front bumper)."""
     with open(path, "w") as f:
@@ -134,7 +134,6 @@ def write_routes(path, cars, ego_arm, ego_manoeuvre, ego_driver):
             f.write(f'  <vehicle id="{c["id"]}" type="car" route="r{c["arm"]}{c["manoeuvre"]}" depart="{c["depart"]:.1f}" '
                     f'departPos="{c["pos"]:.2f}" departSpeed="{c["speed"]:.2f}"{checks}/>\n')
         f.write("</routes>\n")
-    _ = ego_driver
 
 
 def run(net, paths, junction_type, scenario, seed, ego_driver, work, link=None, ego_arm=0, ego_manoeuvre="left"):
@@ -148,7 +147,7 @@ def run(net, paths, junction_type, scenario, seed, ego_driver, work, link=None, 
     s_done = path.length - (arms.lengths[exit_arm] - network.CUT) + 5.0  # ego centre 5 m past the junction
     cars = scenarios.draw(scenario, seed, arms.lengths[ego_arm], network.CUT, ego_arm)
     routes = os.path.join(work, f"{junction_type}-{scenario}-{seed}-{ego_driver}.rou.xml")
-    write_routes(routes, cars, ego_arm, ego_manoeuvre, ego_driver)
+    write_routes(routes, cars, ego_arm, ego_manoeuvre)
     ts.start(sumo_args(net, routes, seed))
     rec = dict(junction=junction_type, scenario=scenario, seed=seed, ego=ego_driver, cars=len(cars), completed=False,
                time=None, sumo_collisions=0, footprint_collision_steps=0, first_collision_t=None, min_gap=None,

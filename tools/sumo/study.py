@@ -24,6 +24,7 @@ import cosim  # noqa: E402
 import network  # noqa: E402
 import scenarios  # noqa: E402
 
+JERK_LIMIT = 2.5  # [m/s^3] the Zoe's j_lon_max and j_lat_max; counted with the library's 1 % drivability slack
 LANE_TOLERANCE = 0.02  # [m] SUMO lane shape vs gnep path
 # [m] SUMO's footprint on a curve is not the rigid rectangle of its front pose: at its first contact
 # the rectangles must touch within this (seen: 0.0 m at first contact, up to 1.15 m on later steps)
@@ -69,7 +70,7 @@ def summarise(runs):
                 stops_inside_junction=sum(1 for r in rs for s in r["stops"] if s["to_line"] < -0.3),
                 stop_line_compliance=(sum(1 for r in crossing if r["stop_line_compliant"]) / len(crossing)
                                       if crossing and jt == "allway_stop" else None),
-                jerk_le_2_5_share=sum(1 for j in jerk if j <= 2.5 + 1e-6) / n if n else None,
+                jerk_le_2_5_share=sum(1 for j in jerk if j <= JERK_LIMIT * 1.01) / n if n else None,
                 jerk_max_median=pct(jerk, 0.5),
             )
             if ego == "gnep":
