@@ -69,7 +69,7 @@ def summarise(runs):
                 stops_per_run=sum(len(r["stops"]) for r in rs) / n if n else None,
                 stops_inside_junction=sum(1 for r in rs for s in r["stops"] if s["to_line"] < -0.3),
                 stop_line_compliance=(sum(1 for r in crossing if r["stop_line_compliant"]) / len(crossing)
-                                      if crossing and jt == "allway_stop" else None),
+                                      if crossing and jt.startswith("allway_stop") else None),
                 jerk_le_2_5_share=sum(1 for j in jerk if j <= JERK_LIMIT * 1.01) / n if n else None,
                 jerk_max_median=pct(jerk, 0.5),
             )
@@ -93,7 +93,7 @@ def fmt(v, nd=2):
     return str(v)
 
 
-def markdown(table, stamp):
+def markdown(table, stamp, keys=network.JUNCTION_TYPES):
     cols = [("runs", "runs"), ("collisions_sumo", "collided (SUMO)"), ("collisions_footprint", "collided (footprints)"),
             ("min_gap_p5", "min gap p5 [m]"), ("min_gap_ahead_min", "min gap to a car ahead [m]"), ("stuck", "stuck"), ("completion_median_s", "completion median [s]"),
             ("completion_ratio_median", "÷ SUMO ego, median"), ("stops_per_run", "stops/run"),
@@ -102,7 +102,7 @@ def markdown(table, stamp):
             ("latency_p99_ms", "latency p99 [ms]")]
     lines = [f"<!-- {stamp} -->", "", "| junction | ego | " + " | ".join(c[1] for c in cols) + " |",
              "|---|---|" + "---|" * len(cols)]
-    for jt in network.JUNCTION_TYPES:
+    for jt in keys:
         for ego in ("gnep", "sumo"):
             row = table.get(jt, {}).get(ego)
             if row:
@@ -147,6 +147,9 @@ def write_summary(runs, out, what, lane_dev):
     with open(os.path.join(out, "summary.json"), "w") as f:
         json.dump(dict(stamp=stamp, lane_deviation_max_m=lane_dev, table=table), f, indent=2)
     md = markdown(table, stamp)
+    by_scenario = [dict(r, junction=f"{r['junction']} / {r['scenario']}") for r in runs]
+    keys = [f"{jt} / {sc}" for jt in network.JUNCTION_TYPES for sc in scenarios.SCENARIOS]
+    md += "\nBy scenario:\n\n" + markdown(summarise(by_scenario), stamp, keys).split("\n", 2)[2]
     if lane_dev:
         md += "\nSUMO lane shapes vs gnep's paths, max distance: " + ", ".join(
             f"{jt} {d * 100:.2f} cm" for jt, d in lane_dev.items()) + "\n"
