@@ -7,4 +7,5 @@
 set -euo pipefail
 SRC=$1 BUILD=$2 WORK=$3 SEEDS=${4:-5}
 rm -rf "$WORK" && mkdir -p "$WORK"
+python3 "$SRC/tools/sumo/test_geometry2d.py"  # the pose conventions and the footprint check, first
 exec bash "$SRC/tools/sumo/run-study.sh" --build "$BUILD" --out "$WORK" --seeds "$SEEDS" --scenarios mixed --check
