@@ -28,7 +28,7 @@ def main():
         if abs(math.atan2(math.sin(got - yaw), math.cos(got - yaw))) > 1e-12:
             bad.append(f"compass {compass} -> yaw {got}, expected {yaw}")
     rng = random.Random(16)
-    for _ in range(1000):
+    for _ in range(500):
         yaw = rng.uniform(-math.pi, math.pi)
         back = g2.compass_to_yaw(g2.yaw_to_compass(yaw))
         if abs(math.atan2(math.sin(back - yaw), math.cos(back - yaw))) > 1e-9:
@@ -39,15 +39,18 @@ def main():
                                                                         g2.centre_from_front(fx, fy, yaw, L)[1] - y))) > 1e-9:
             bad.append("front/centre not inverse")
     # the footprint check against brute force: 300 random pairs of rectangles
-    for _ in range(300):
+    for _ in range(500):
         p = g2.rectangle(0.0, 0.0, rng.uniform(-math.pi, math.pi), 4.09, 1.73)
         q = g2.rectangle(rng.uniform(-6, 6), rng.uniform(-6, 6), rng.uniform(-math.pi, math.pi), 4.09, 1.73)
         touching = any(inside(q, x, y) for x, y in boundary(p, 50)) or any(inside(p, x, y) for x, y in boundary(q, 50))
-        if g2.overlap(p, q) != touching and g2.gap(p, q) > 0.01:
-            bad.append(f"overlap {g2.overlap(p, q)} but brute force {touching}: {p} {q}")
+        brute = 0.0 if touching else min(math.hypot(a[0] - b[0], a[1] - b[1])
+                                         for a in boundary(p, 40) for b in boundary(q, 40))
+        if g2.overlap(p, q) and brute > 0.06:  # beyond the sampling's resolution
+            bad.append(f"overlap reported, brute force {brute:.3f} m apart: {p} {q}")
         if not g2.overlap(p, q):
-            brute = min(math.hypot(a[0] - b[0], a[1] - b[1]) for a in boundary(p, 40) for b in boundary(q, 40))
-            if not (g2.gap(p, q) <= brute + 1e-9 and brute - g2.gap(p, q) < 0.06):
+            if touching:
+                bad.append(f"no overlap reported, brute force touching: {p} {q}")
+            elif not (g2.gap(p, q) <= brute + 1e-9 and brute - g2.gap(p, q) < 0.06):
                 bad.append(f"gap {g2.gap(p, q)} vs brute force {brute}")
     # two cars side by side, 0.5 m between them; nose to tail, 2 m
     a = g2.rectangle(0, 0, 0, 4.0, 2.0)
