@@ -33,7 +33,7 @@ if [ "${GNEP_TEST_SKIP_SANITIZERS:-0}" = 1 ]; then exit 0; fi
 step "AddressSanitizer + UndefinedBehaviorSanitizer build and tests"
 configure build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGNEP_SANITIZE=address,undefined -DGNEP_BUILD_BENCH=OFF
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build/asan -j "$jobs" --output-on-failure --timeout 1800
+  ctest --test-dir build/asan -j "$jobs" --output-on-failure --timeout 1800 -LE sumo  # the harness is Python; the daemon is covered by the lcm tests
 
 step "ThreadSanitizer build and tests (the two-thread solver)"
 cmake -S . -B build/tsan -G Ninja -DGNEP_WARNINGS_AS_ERRORS=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \

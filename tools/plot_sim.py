@@ -197,6 +197,33 @@ def speeds(trace, summary, title, path):
     plt.close(fig)
 
 
+def steering(trace, title, path, steer_max=0.59, rate_max=0.4):
+    """Ego's executed road-wheel angle and its rate, with the vehicle limits (issue 13)."""
+    t = [num(r, "t") for r in trace]
+    st = [num(r, "ego_steer") for r in trace]
+    rate = [0.0] + [(st[q] - st[q - 1]) / (t[q] - t[q - 1]) if t[q] > t[q - 1] else 0.0 for q in range(1, len(t))]
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(11, 5.0), sharex=True)
+    a1.plot(t, st, color=EGO, lw=2, label="Ego road-wheel angle")
+    for y in (steer_max, -steer_max):
+        a1.axhline(y, color="#aa0000", ls="--", lw=1)
+    a1.set_ylabel("steer [rad]")
+    a1.grid(alpha=0.3)
+    a1.legend(loc="upper left", fontsize=8)
+    a2.plot(t, rate, color=EGO, lw=1.5, label="its rate (executed, 0.1 s samples)")
+    for y in (rate_max, -rate_max):
+        a2.axhline(y, color="#aa0000", ls="--", lw=1, label="limit" if y > 0 else None)
+    a2.set_ylabel("steer rate [rad/s]")
+    a2.set_xlabel("t [s]")
+    a2.set_xlim(0, t[-1])
+    a2.grid(alpha=0.3)
+    a2.legend(loc="upper left", fontsize=8)
+    a1.set_title(f"{title}: Ego's steering (kinematic single-track, wheelbase 2.59 m)", fontsize=10)
+    fig.tight_layout()
+    fig.text(0.995, 0.003, stamp(), ha="right", va="bottom", fontsize=6, color="#777777")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def solver_time(trace, title, path):
     t = [num(r, "t") for r in trace]
     ms = [num(r, "solver_ms") for r in trace]
@@ -230,7 +257,8 @@ def main():
         top_views(trace, plans, layers, summary, title, os.path.join(args.out, stem + "_topviews.png"))
         speeds(trace, summary, title, os.path.join(args.out, stem + "_speeds.png"))
         solver_time(trace, title, os.path.join(args.out, stem + "_solver.png"))
-        print("wrote", os.path.join(args.out, stem + "_{topviews,speeds,solver}.png"))
+        steering(trace, title, os.path.join(args.out, stem + "_steering.png"))
+        print("wrote", os.path.join(args.out, stem + "_{topviews,speeds,solver,steering}.png"))
 
 
 if __name__ == "__main__":
