@@ -183,6 +183,23 @@ std::vector<std::string> default_recordings() {
   return files;
 }
 
+// --json: {"machine": {...}, <extra keys>, "rows": rows}, to the file or stdout.
+int write_rows(CLI::App& app, const Args& a, const json& extra, const json& rows) {
+  using namespace gnep::cli;
+  if (!a.json_out.enabled) return kExitOk;
+  json out = {{"machine", {{"cores", bench::cores()}, {"cpu", bench::cpu_model()}, {"compiler", std::string("gcc ") + __VERSION__},
+                           {"build_type", GNEP_BUILD_TYPE}}}};
+  for (const auto& [key, value] : extra.items()) out[key] = value;
+  out["rows"] = rows;
+  std::string error;
+  if (a.json_out.to_file()) {
+    if (!write_text_file(a.json_out.path, out.dump(2) + "\n", &error)) return fail(app, kExitIo, error);
+  } else {
+    std::cout << out.dump() << "\n";
+  }
+  return kExitOk;
+}
+
 int cycle_main(CLI::App& app, Args& a) {
   using namespace gnep::cli;
   std::FILE* text = a.json_out.to_stdout() ? stderr : stdout;
@@ -193,17 +210,7 @@ int cycle_main(CLI::App& app, Args& a) {
   bool failed = false;
   const std::string e = bench::run_cycle_bench(a.cyc, text, &rows, &failed);
   if (!e.empty()) return fail(app, kExitUsage, e);
-  if (a.json_out.enabled) {
-    json out = {{"machine", {{"cores", bench::cores()}, {"cpu", bench::cpu_model()}, {"compiler", std::string("gcc ") + __VERSION__},
-                             {"build_type", GNEP_BUILD_TYPE}}},
-                {"rows", rows}};
-    std::string error;
-    if (a.json_out.to_file()) {
-      if (!write_text_file(a.json_out.path, out.dump(2) + "\n", &error)) return fail(app, kExitIo, error);
-    } else {
-      std::cout << out.dump() << "\n";
-    }
-  }
+  if (const int rc = write_rows(app, a, json::object(), rows); rc != kExitOk) return rc;
   if (failed) std::fprintf(text, "FAIL: allocations in the timed loop, an ESTOP, or a plan unlike the recording's\n");
   return failed ? kExitCheckFailed : kExitOk;
 }
@@ -221,18 +228,8 @@ int under_load_main(CLI::App& app, Args& a) {
   bool failed = false;
   const std::string e = bench::run_under_load_bench(a.load, text, &rows, &failed);
   if (!e.empty()) return fail(app, kExitUsage, e);
-  if (a.json_out.enabled) {
-    json out = {{"machine", {{"cores", bench::cores()}, {"cpu", bench::cpu_model()}, {"compiler", std::string("gcc ") + __VERSION__},
-                             {"build_type", GNEP_BUILD_TYPE}}},
-                {"stress_process", "a fork()ed child: for (;;) ++x, pinned to stress_cpu, SIGKILLed after its phase"},
-                {"rows", rows}};
-    std::string error;
-    if (a.json_out.to_file()) {
-      if (!write_text_file(a.json_out.path, out.dump(2) + "\n", &error)) return fail(app, kExitIo, error);
-    } else {
-      std::cout << out.dump() << "\n";
-    }
-  }
+  const json stress = {{"stress_process", "a fork()ed child: for (;;) ++x, pinned to stress_cpu, SIGKILLed after its phase"}};
+  if (const int rc = write_rows(app, a, stress, rows); rc != kExitOk) return rc;
   if (failed) std::fprintf(text, "FAIL: 1- and 2-thread answers differ, or a solve allocated\n");
   return failed ? kExitCheckFailed : kExitOk;
 }
