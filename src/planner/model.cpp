@@ -46,6 +46,7 @@ Error check_options(const PlannerSpec& s) {
   if (!positive(b.jerk)) return bad("fallback.jerk", "must be > 0");
   if (!positive(b.jerk_max)) return bad("fallback.jerk_max", "must be > 0");
   if (!positive(b.lat_accel_max)) return bad("fallback.lat_accel_max", "must be > 0");
+  if (!(s.plan_margin > 0.0 && s.plan_margin <= 1.0)) return bad("plan_margin", "must be in (0, 1]");
   if (!std::isfinite(b.zone_margin) || b.zone_margin < 0.0) return bad("fallback.zone_margin", "must be >= 0");
   return {};
 }
@@ -72,6 +73,10 @@ Expected<PlannerModel> PlannerModel::create(const PlannerSpec& spec) {
   AgentSpec ego = spec.ego;
   ego.initial = AgentState{10.0, 0.0, 5.0, 0.0};  // any valid start; plan() sets the real states
   ego.drivable_only = true;  // the ego plays only what it can drive: the certificate covers the plan
+  VehicleLimits& lim = ego.vehicle.limits;
+  lim.j_lon_max *= spec.plan_margin;
+  lim.j_lat_max *= spec.plan_margin;
+  lim.steer_rate_max *= spec.plan_margin;
   game.agents = {ego};
   Expected<GameModel> solo = GameModel::create(game);
   if (!solo) return Error{solo.error().code, "ego: " + solo.error().message};

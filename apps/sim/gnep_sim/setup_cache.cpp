@@ -64,7 +64,7 @@ std::string planner_key(const gnep::PlannerSpec& p) {
   put(o, f.wait_decel); put(o, f.rest_speed); put(o, f.rest_margin); put(o, f.zone_lat_margin); put(o, f.reuse_for);
   const gnep::FallbackOptions& b = p.fallback;
   put(o, b.decel); put(o, b.jerk); put(o, b.jerk_max); put(o, b.lat_accel_max); put(o, b.zone_margin);
-  put(o, p.max_objects);
+  put(o, p.max_objects); put(o, p.plan_margin); put(o, p.drivable_slack);
   return o.str();
 }
 

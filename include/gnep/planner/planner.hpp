@@ -77,6 +77,10 @@ struct PlannerSpec {
   ContinuityOptions continuity;
   int max_objects = 64;         // objects looked at per snapshot (more: counted, not looked at)
   double drivable_slack = 0.01; // relative slack of the drivability check (1 %: integrated profiles)
+  // The share of the ego's jerk and steering-rate limits its strategies may use (the rest is the
+  // tracking controller's: its corrections add to the plan's jerk); the published check keeps the
+  // full limits.
+  double plan_margin = 0.85;
 };
 
 // A route another road user may take, with its conflict zone against the ego's route.
