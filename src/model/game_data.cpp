@@ -45,9 +45,10 @@ void sample_unary(const GameModel& m, int i, int k, const double* road, detail::
   }
   if (m.agent(i).drivable_only) {
     const Vehicle& car = m.agent(i).vehicle;
+    const double kappa_max = std::tan(car.limits.steer_max) / car.wheelbase;
     for (int t = 1; t < T; ++t) {
       const std::size_t q = base + t;
-      note_step(cons, car, dt, b.a[q - 1], b.a[q], b.a_lat[q - 1], b.a_lat[q], b.kappa[q - 1], b.kappa[q]);
+      note_step(cons, car, kappa_max, dt, b.a[q - 1], b.a[q], b.a_lat[q - 1], b.a_lat[q], b.kappa[q - 1], b.kappa[q]);
     }
   }
   b.terms[k] = terms;

@@ -45,13 +45,14 @@ inline void note_sample(UnaryConstraints& c, const VehicleLimits& lim, double v,
 // hard-limit components (AgentSpec::drivable_only). The steering rate is bounded from above
 // without atan: by the mean value theorem |atan(L k1) - atan(L k0)| <= L |k1 - k0| / (1 + L^2 m^2),
 // m = min(|k0|, |k1|) when both have one sign, else 0.
-inline void note_step(UnaryConstraints& c, const Vehicle& car, double dt, double a0, double a1, double a_lat0,
-                      double a_lat1, double kappa0, double kappa1) noexcept {
+// kappa_max = tan(steer_max) / wheelbase [1/m], computed once by the caller.
+inline void note_step(UnaryConstraints& c, const Vehicle& car, double kappa_max, double dt, double a0, double a1,
+                      double a_lat0, double a_lat1, double kappa0, double kappa1) noexcept {
   const VehicleLimits& lim = car.limits;
   const double L = car.wheelbase;
   c.jerk_lon = std::max(c.jerk_lon, std::fabs(a1 - a0) / dt - lim.j_lon_max);
   c.jerk_lat = std::max(c.jerk_lat, std::fabs(a_lat1 - a_lat0) / dt - lim.j_lat_max);
-  c.steer = std::max(c.steer, std::fabs(kappa1) - std::tan(lim.steer_max) / L);
+  c.steer = std::max(c.steer, std::fabs(kappa1) - kappa_max);
   const double m = kappa0 * kappa1 > 0.0 ? std::min(std::fabs(kappa0), std::fabs(kappa1)) : 0.0;
   c.steer_rate = std::max(c.steer_rate, L * std::fabs(kappa1 - kappa0) / (dt * (1.0 + L * L * m * m)) - lim.steer_rate_max);
 }
