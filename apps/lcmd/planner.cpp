@@ -66,7 +66,7 @@ bool planner_spec(const PlannerOptions& o, PlannerSpec* spec, std::string* error
   sc.intersection = o.map;
   sc.horizon = o.horizon;
   sc.agents[0].route = o.ego_route;
-  sc.agents[0].weights.time = 2.5;  // as gnep-sim's validated Ego (docs/sim.md)
+  sc.agents[0].weights.time = kValidatedEgoTimeWeight;  // as gnep-sim's validated Ego
   sc.agents[0].grid = planner_grid(o.ego_strategies);
   sc.agents[1].grid = planner_grid(o.opp_strategies);
   sc.agents[0].vehicle = o.ego_vehicle;  // the configured car's limits (--wheelbase, --*-max)

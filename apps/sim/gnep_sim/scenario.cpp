@@ -32,7 +32,7 @@ SimScenario paper_case(int which, GridSize grid) {
   // Ego values progress 2.5x the library's default (time weight 1): with the default, the
   // equilibrium turn speed of an unhindered Ego is about 3 m/s and it crossed 1-2 s later than
   // the paper's car in both cases.
-  ego.weights.time = 2.5;
+  ego.weights.time = gnep::kValidatedEgoTimeWeight;
   if (case1) {
     // Both arrive together; the human, slightly ahead, claims the zone (assertive), slows for the
     // turn and accelerates out; Ego has to hold back.

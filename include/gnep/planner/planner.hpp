@@ -161,6 +161,9 @@ double jerk_limited_stop(const ReferencePath* path, const EgoPose& ego, double s
 // speeds x 3 reach times), and n = 240, the paper experiments' (5 x 12 x 4). Any other n:
 // paper_grid(n), which has no stop and is not what gnep-sim validates.
 inline constexpr int kValidatedGrid = 72, kPaperExperimentGrid = 240;
+// The ego's time weight gnep-sim validates and gnep-lcmd runs (docs/sim.md: with the default 1 an
+// unhindered ego turned far slower than the paper's car).
+inline constexpr double kValidatedEgoTimeWeight = 2.5;
 GridSpec planner_grid(int n);
 
 // How the planner models a human driver (docs/sim.md): it corners up to 8 m/s^2, about the tyres'
