@@ -1,6 +1,8 @@
 // The two-thread evaluation (detail::Worker): every chunk runs exactly once whichever thread
 // claims it, and the solvers' answers over seeded random games are bit-identical with 1 and 2
 // threads (the chunks write only their own outputs; the caller never waits for an unstarted one).
+// A worker stalled inside a chunk (Worker::test_stall_hook sleeps there, as a preemption would)
+// is detected by the caller, which runs the rest of the solve alone; park() turns it back on.
 #include "solver_fixtures.hpp"
 #include "support/game_fixture.hpp"
 
@@ -9,8 +11,10 @@
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <cstring>
 #include <random>
+#include <thread>
 #include <vector>
 
 using namespace gnep;
@@ -33,9 +37,57 @@ void chunk_task(void* ctx, int c, int thread) noexcept {
   log->out[static_cast<std::size_t>(c)] = x;
 }
 
+// The stall hook's state. The worker stalls in the chunk where the countdown reaches 0, sleeping
+// until the caller has counted a stall (or 2 s: then the caller missed it and the test fails).
+std::atomic<const detail::Worker*> g_worker{nullptr};
+std::atomic<int> g_countdown{-1};
+std::atomic<int> g_stalls_before{0};
+std::atomic<bool> g_fired{false}, g_seen{false};
+
+void stall_until_seen(int) {
+  if (g_countdown.fetch_sub(1) != 0) return;
+  g_fired = true;
+  const detail::Worker* w = g_worker.load();
+  const int before = g_stalls_before.load();
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while (w->stalls() == before && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::microseconds(100));
+  g_seen = w->stalls() != before;
+}
+
+// Every other chunk the worker runs sleeps 0.3 ms (a preemption, in any solver's task).
+std::atomic<int> g_chunks_seen{0}, g_sleeps{0};
+void stall_every_other(int) {
+  if (g_chunks_seen.fetch_add(1) % 2 != 1) return;
+  g_sleeps.fetch_add(1);
+  std::this_thread::sleep_for(std::chrono::microseconds(300));
+}
+
+struct HookGuard {  // the hook is process-wide: cleared even when a REQUIRE throws
+  explicit HookGuard(void (*hook)(int)) { detail::Worker::test_stall_hook = hook; }
+  ~HookGuard() { detail::Worker::test_stall_hook = nullptr; }
+  HookGuard(const HookGuard&) = delete;
+  HookGuard& operator=(const HookGuard&) = delete;
+};
+
+// A chunk of 2-6 µs, so that a worker woken by run() finds chunks left to claim.
+void slow_chunk_task(void* ctx, int c, int thread) noexcept {
+  auto* log = static_cast<ChunkLog*>(ctx);
+  log->runs[static_cast<std::size_t>(c)].fetch_add(1);
+  log->thread[static_cast<std::size_t>(c)] = thread;
+  double x = c;
+  for (int k = 0; k < 2000 * (1 + c % 3); ++k) x = x * 1.0000001 + 0.5;
+  log->out[static_cast<std::size_t>(c)] = x;
+}
+double slow_chunk_value(int c) {
+  double x = c;
+  for (int k = 0; k < 2000 * (1 + c % 3); ++k) x = x * 1.0000001 + 0.5;
+  return x;
+}
+
 template <class Model>
-void require_identical(const Model& m, const typename Model::Data& d, SolverKind kind, std::uint64_t seed) {
-  const SolveResult a = fixtures::solve(m, d, kind, seed, 1), b = fixtures::solve(m, d, kind, seed, 2);
+void require_identical(const Model& m, const typename Model::Data& d, SolverKind kind, std::uint64_t seed,
+                       SolverOptions opt = {}) {
+  const SolveResult a = fixtures::solve(m, d, kind, seed, 1, opt), b = fixtures::solve(m, d, kind, seed, 2, opt);
   CAPTURE(to_string(kind), seed, to_string(a.status), to_string(b.status));
   REQUIRE(a.status == b.status);
   REQUIRE(a.profile == b.profile);
@@ -91,4 +143,81 @@ TEST_CASE("chunked evaluation: 1 and 2 threads give bit-identical answers over s
     const TableGame t = TableGame::random(spec, 5000 + seed);
     for (SolverKind k : kinds) require_identical(t, TableData{}, k, seed + 1);
   }
+}
+
+TEST_CASE("a worker stalled in a chunk: the caller takes over, every chunk exactly once, the worker back after park", "[solver][threads][stall]") {
+  std::mt19937 rng(1414);
+  detail::Worker w(true);
+  g_worker = &w;
+  HookGuard guard(&stall_until_seen);
+  int stalled_solves = 0;
+  for (int solve = 0; solve < 200; ++solve) {  // a solve: a few tasks, then park()
+    g_stalls_before = w.stalls();
+    g_fired = g_seen = false;
+    g_countdown = solve % 4 == 3 ? -1000000 : static_cast<int>(rng() % 6);  // every 4th: no stall
+    const int tasks = 1 + static_cast<int>(rng() % 6);
+    bool after_stall = false;
+    for (int task = 0; task < tasks; ++task) {
+      const int n = 1 + static_cast<int>(rng() % 97);
+      ChunkLog log(n);
+      w.run(&slow_chunk_task, &log, n);
+      for (int c = 0; c < n; ++c) {
+        CAPTURE(solve, task, n, c, after_stall);
+        REQUIRE(log.runs[static_cast<std::size_t>(c)].load() == 1);
+        REQUIRE(log.out[static_cast<std::size_t>(c)] == slow_chunk_value(c));
+        if (after_stall) REQUIRE(log.thread[static_cast<std::size_t>(c)] == 0);  // the rest of the solve alone
+      }
+      if (g_fired && !after_stall) {
+        CAPTURE(solve, task);
+        REQUIRE(g_seen.load());  // the caller counted the stall while the worker slept
+        REQUIRE(w.disabled());
+        REQUIRE(w.stalls() == g_stalls_before + 1);
+        after_stall = true;
+        ++stalled_solves;
+      }
+    }
+    if (!g_fired) REQUIRE(w.stalls() == g_stalls_before);  // no false stall on a running worker
+    w.park();
+    REQUIRE_FALSE(w.disabled());
+  }
+  CHECK(stalled_solves >= 30);  // the worker claimed enough chunks for the hook to fire often
+  // Turned back on: the worker takes chunks again.
+  detail::Worker::test_stall_hook = nullptr;
+  int by_worker = 0;
+  for (int task = 0; task < 200 && by_worker == 0; ++task) {
+    ChunkLog log(97);
+    w.run(&slow_chunk_task, &log, 97);
+    for (int c = 0; c < 97; ++c) by_worker += log.thread[static_cast<std::size_t>(c)] == 1;
+  }
+  CHECK(by_worker > 0);
+}
+
+TEST_CASE("1 and 2 threads bit-identical with a worker that stalls in its chunks", "[solver][threads][stall][determinism]") {
+  HookGuard guard(&stall_every_other);
+  g_chunks_seen = g_sleeps = 0;
+  const SolverKind kinds[] = {SolverKind::kPso, SolverKind::kIbr, SolverKind::kExhaustive};
+  SolverOptions collect;  // every iteration runs: solves long enough for the worker to join
+  collect.collect_equilibria = true;
+  for (PaperCase c : {PaperCase::kSimultaneousCrossing, PaperCase::kEarlyCrossing}) {
+    auto g = gnep_testing::make_game(paper_scenario(c, 100, 100));
+    REQUIRE(g.ok());
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      for (SolverKind k : kinds) require_identical(g->model, g->data, k, seed);
+      require_identical(g->model, g->data, SolverKind::kPso, seed, collect);
+    }
+  }
+  for (std::uint64_t seed = 0; seed < 8; ++seed) {
+    auto g = gnep_testing::make_game(fixtures::random_scenario(seed, 2 + static_cast<int>(seed % 3), seed % 2 == 0));
+    REQUIRE(g.ok());
+    for (SolverKind k : kinds) require_identical(g->model, g->data, k, seed + 7);
+  }
+  for (std::uint64_t seed = 0; seed < 8; ++seed) {
+    RandomGameSpec spec;
+    spec.agents = 2 + static_cast<int>(seed % 3);
+    spec.potential = seed % 2 == 1;
+    for (int i = 0; i < spec.agents; ++i) spec.sizes[i] = 5 + static_cast<int>((seed * (i + 5)) % 15);
+    const TableGame t = TableGame::random(spec, 7100 + seed);
+    for (SolverKind k : kinds) require_identical(t, TableData{}, k, seed + 3);
+  }
+  CHECK(g_sleeps.load() >= 3);  // the worker did stall (it seldom joins solves this short)
 }

@@ -2,6 +2,12 @@
 
 #include <chrono>
 
+#if defined(__linux__)
+#include <pthread.h>
+#include <sched.h>
+#include <time.h>
+#endif
+
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 #define GNEP_PAUSE() _mm_pause()
@@ -17,8 +23,29 @@ namespace {
 // hold it until the end of its time slice. Uncontended, a yield is a cheap system call.
 constexpr int kPausesBeforeYield = 64;
 constexpr auto kSpinBeforeSleep = std::chrono::microseconds(100);  // the worker then blocks
-constexpr auto kYieldBeforeBlock = std::chrono::microseconds(20);  // the caller, waiting for a chunk
+// The caller, waiting for the worker's chunk: every kStallCheck it reads the worker's CPU clock;
+// less than a quarter of that interval of progress is a stall (preempted, or blocked). A running
+// chunk is waited for by yielding, then (after kYieldBeforeBlock) blocked on.
+constexpr auto kStallCheck = std::chrono::microseconds(10);
+constexpr auto kStallWithoutClock = std::chrono::microseconds(50);  // where the clock cannot be read
+constexpr auto kYieldBeforeBlock = std::chrono::microseconds(200);
+
+// A thread's CPU time [ns], -1 if it cannot be read.
+std::int64_t cpu_time_ns(std::thread& t) noexcept {
+#if defined(__linux__)
+  clockid_t id;
+  if (pthread_getcpuclockid(t.native_handle(), &id) != 0) return -1;
+  timespec ts;
+  if (clock_gettime(id, &ts) != 0) return -1;
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+#else
+  (void)t;
+  return -1;
+#endif
+}
 }  // namespace
+
+std::atomic<void (*)(int)> Worker::test_stall_hook{nullptr};
 
 Worker::Worker(bool enabled) {
   if (enabled) thread_ = std::thread([this] { loop(); });
@@ -48,6 +75,9 @@ void Worker::claim_loop(std::uint32_t epoch, int thread) noexcept {
       }
     }
     // A claimed chunk keeps the task open, so fn_ and ctx_ are this task's.
+    if (thread != 0) {
+      if (auto* hook = test_stall_hook.load(std::memory_order_relaxed)) hook(chunk);
+    }
     fn_(ctx_, chunk, thread);
     done_.fetch_add(1);  // seq_cst: ordered before the caller_blocked_ load
     if (thread != 0 && caller_blocked_.load()) {
@@ -59,7 +89,7 @@ void Worker::claim_loop(std::uint32_t epoch, int thread) noexcept {
 
 void Worker::run(Task fn, void* ctx, int chunks) noexcept {
   if (chunks <= 0) return;
-  if (!thread_.joinable()) {
+  if (!thread_.joinable() || disabled_) {
     for (int c = 0; c < chunks; ++c) fn(ctx, c, 0);
     return;
   }
@@ -75,27 +105,84 @@ void Worker::run(Task fn, void* ctx, int chunks) noexcept {
     wake_.notify_one();
   }
   claim_loop(epoch, 0);
-  // The worker holds a chunk. Pause, then yield (its core may be ours), then block: an idle core
-  // lets the kernel move a worker that another process preempted onto it.
-  int spins = 0;
-  const auto since = std::chrono::steady_clock::now();
+  if (done_.load(std::memory_order_acquire) != chunks) wait_for_worker(chunks);
+}
+
+// The worker holds a chunk. Pause, then yield (its core may be ours) while its CPU clock shows it
+// running; stalled, it is moved onto this core, which the caller leaves to it (blocked), and the
+// rest of the solve runs on the caller alone.
+void Worker::wait_for_worker(int chunks) noexcept {
+  using Clock = std::chrono::steady_clock;
+  for (int spins = 0; spins < kPausesBeforeYield; ++spins) {
+    if (done_.load(std::memory_order_acquire) == chunks) return;
+    GNEP_PAUSE();
+  }
+  const auto since = Clock::now();
+  auto mark = since;
+  std::int64_t cpu_mark = cpu_time_ns(thread_);
   while (done_.load(std::memory_order_acquire) != chunks) {
-    if (++spins < kPausesBeforeYield) {
-      GNEP_PAUSE();
-    } else if (std::chrono::steady_clock::now() - since < kYieldBeforeBlock) {
-      std::this_thread::yield();
-    } else {
-      std::unique_lock<std::mutex> lock(mutex_);
-      caller_blocked_.store(true);
-      done_cv_.wait(lock, [&] { return done_.load() == chunks; });
-      caller_blocked_.store(false);
+    const auto now = Clock::now();
+    if (now - mark >= kStallCheck) {
+      const std::int64_t cpu = cpu_time_ns(thread_);
+      const std::int64_t wall = std::chrono::duration_cast<std::chrono::nanoseconds>(now - mark).count();
+      const bool stalled = cpu < 0 || cpu_mark < 0 ? now - since >= kStallWithoutClock : cpu - cpu_mark < wall / 4;
+      if (stalled) {
+        stalls_.fetch_add(1, std::memory_order_relaxed);
+        disabled_ = true;
+        park_.store(true, std::memory_order_relaxed);  // it sleeps after its chunk
+        move_worker_here();
+        block_until_done(chunks);
+        return;
+      }
+      cpu_mark = cpu;
+      mark = now;
     }
+    if (now - since >= kYieldBeforeBlock) {
+      block_until_done(chunks);
+      return;
+    }
+    std::this_thread::yield();
   }
 }
 
+void Worker::block_until_done(int chunks) noexcept {
+  std::unique_lock<std::mutex> lock(mutex_);
+  caller_blocked_.store(true);
+  done_cv_.wait(lock, [&] { return done_.load() == chunks; });
+  caller_blocked_.store(false);
+}
+
+// Pins the worker to the caller's current CPU: a descheduled worker is queued there at once (the
+// kernel's load balancing would not move a task that just ran). The worker restores its own mask
+// before it next sleeps or after it wakes.
+bool Worker::move_worker_here() noexcept {
+#if defined(__linux__)
+  const int cpu = sched_getcpu();
+  if (cpu < 0 || cpu >= CPU_SETSIZE) return false;
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(cpu, &one);
+  if (pthread_setaffinity_np(thread_.native_handle(), sizeof one, &one) != 0) return false;
+  moved_.store(true);
+  return true;
+#else
+  return false;
+#endif
+}
+
 void Worker::loop() noexcept {
+#if defined(__linux__)
+  cpu_set_t own;  // the mask this thread was created with (its creator's)
+  const bool have_own = sched_getaffinity(0, sizeof own, &own) == 0;
+  const auto restore_mask = [&] {
+    if (moved_.load(std::memory_order_relaxed) && moved_.exchange(false) && have_own) sched_setaffinity(0, sizeof own, &own);
+  };
+#else
+  const auto restore_mask = [] {};
+#endif
   std::uint32_t seen = 0;
   for (;;) {
+    restore_mask();
     int spins = 0;
     const auto idle_since = std::chrono::steady_clock::now();
     while (posted_.load(std::memory_order_acquire) == seen && !stop_.load(std::memory_order_relaxed)) {
@@ -109,10 +196,13 @@ void Worker::loop() noexcept {
           continue;
         }
       }
-      std::unique_lock<std::mutex> lock(mutex_);
-      sleeping_.store(true);
-      wake_.wait(lock, [&] { return posted_.load() != seen || stop_.load(); });
-      sleeping_.store(false);
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        sleeping_.store(true);
+        wake_.wait(lock, [&] { return posted_.load() != seen || stop_.load(); });
+        sleeping_.store(false);
+      }
+      restore_mask();
       spins = 0;
     }
     if (stop_.load()) return;

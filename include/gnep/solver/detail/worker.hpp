@@ -3,6 +3,12 @@
 // one at a time, so when the worker is not scheduled the caller does them all and never waits
 // for more than one chunk in flight. Chunks write only their own outputs, so results do not
 // depend on which thread ran what, nor on the thread count. No allocation; a plain std::thread.
+//
+// A worker descheduled while it holds a chunk (its core taken by another process) would make the
+// caller wait for a time slice (ms). The caller, waiting, reads the worker's CPU clock: when it
+// made no progress for kStallCheck, the caller moves it onto its own core (which it then leaves
+// to it, blocked) and runs the rest of the solve alone: at most one such wait per solve, bounded
+// by the chunk's own length plus a migration. park() (end of a solve) turns the worker back on.
 #pragma once
 
 #include <atomic>
@@ -24,13 +30,28 @@ class Worker {
 
   bool parallel() const noexcept { return thread_.joinable(); }
   void run(Task fn, void* ctx, int chunks) noexcept;  // chunks <= 65535
-  // Lets the worker sleep at once instead of spinning for the next task (end of a solve), so that
-  // an idle solver never takes a core from anyone else. The next run() wakes it.
-  void park() noexcept { park_.store(true, std::memory_order_relaxed); }
+  // End of a solve: lets the worker sleep at once instead of spinning for the next task, so that
+  // an idle solver never takes a core from anyone else, and turns it back on if a stall turned
+  // it off. The next run() wakes it.
+  void park() noexcept {
+    park_.store(true, std::memory_order_relaxed);
+    disabled_ = false;
+  }
+  // Caller's side, for tests and diagnostics: stalls seen since construction, and whether the
+  // caller runs the rest of this solve alone.
+  int stalls() const noexcept { return stalls_.load(std::memory_order_relaxed); }
+  bool disabled() const noexcept { return disabled_; }
+
+  // Test hook: when set, the worker thread calls it before every chunk it runs (a sleep there
+  // stalls the worker as a preemption would). Not for production code; nullptr by default.
+  static std::atomic<void (*)(int chunk)> test_stall_hook;
 
  private:
   void loop() noexcept;
   void claim_loop(std::uint32_t epoch, int thread) noexcept;
+  void wait_for_worker(int chunks) noexcept;
+  void block_until_done(int chunks) noexcept;
+  bool move_worker_here() noexcept;  // false if the platform cannot
 
   std::thread thread_;
   std::mutex mutex_;
@@ -44,7 +65,10 @@ class Worker {
   std::atomic<bool> stop_{false};
   std::atomic<bool> park_{false};
   std::atomic<bool> caller_blocked_{false};
+  std::atomic<bool> moved_{false};  // the caller pinned the worker to its core; the worker undoes it
+  std::atomic<int> stalls_{0};      // written by the caller; atomic so that a test hook may poll it
   std::uint32_t epoch_ = 0;  // caller's side
+  bool disabled_ = false;    // caller's side: the worker stalled in this solve
   Task fn_ = nullptr;        // written by the caller between tasks, read after a successful claim
   void* ctx_ = nullptr;
 };
