@@ -3,11 +3,13 @@
 #include <gnep/gnep.hpp>
 
 #include "counting_allocator.hpp"
+#include "gnep/solver/detail/worker.hpp"
 #include "support/game_fixture.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <new>
@@ -81,4 +83,41 @@ TEST_CASE("solve() and set_states() allocate nothing on a warm workspace", "[all
         CHECK(allocations == 0);
       }
   }
+}
+
+namespace {
+std::atomic<int> g_worker_chunks{0};
+void stall_every_third(int) {  // the worker sleeps in every third chunk: the caller's take-over path
+  if (g_worker_chunks.fetch_add(1) % 3 == 2) std::this_thread::sleep_for(std::chrono::microseconds(200));
+}
+}  // namespace
+
+TEST_CASE("solve() allocates nothing when the worker stalls and the caller takes over", "[alloc]") {
+#ifdef GNEP_SANITIZED
+  WARN("skipped under sanitizers: they replace the allocator");
+  return;
+#endif
+  auto game = gnep_testing::make_game(paper_scenario(PaperCase::kSimultaneousCrossing, 100, 100));
+  REQUIRE(game.ok());
+  SolverOptions o;
+  o.threads = 2;
+  o.collect_equilibria = true;  // every iteration: long enough for the worker to join
+  auto solver = Solver::create(game->model, o);
+  REQUIRE(solver.ok());
+  SolveRequest req;
+  solver->solve(game->model, game->data, req);  // warm-up
+  g_worker_chunks = 0;
+  detail::Worker::test_stall_hook = &stall_every_third;
+  long allocations = 0;
+  {
+    AllocationScope a;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      req.seed = seed;
+      (void)solver->solve(game->model, game->data, req);
+    }
+    allocations = a.count();
+  }
+  detail::Worker::test_stall_hook = nullptr;
+  CHECK(allocations == 0);
+  CHECK(g_worker_chunks.load() >= 3);  // the worker slept in a chunk at least once
 }
