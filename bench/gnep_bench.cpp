@@ -144,7 +144,7 @@ void add_options(CLI::App& app, Args* a) {
   app.add_flag("--cycle", a->cycle, "the whole planning cycle on recorded closed-loop states (instead of Table I)");
   app.add_option("--recordings", a->cyc.files, "--cycle: snapshot recordings (gnep-sim --record-snapshots); default: "
                  "every bench/data/*.jsonl")->delimiter(',')->check(CLI::ExistingFile);
-  app.add_option("--grids", a->cyc.grids, "--cycle: strategies per agent (comma list)")
+  app.add_option("--grids", a->cyc.grids, "--cycle, --under-load, --scaling (its grid sweep): strategies per agent (comma list)")
       ->capture_default_str()->delimiter(',')->check(integer_in(1, 4096));
   app.add_option("--cycles", a->cyc.cycles, "--cycle: timed cycles per recording and grid, cycling through the "
                  "recording (0: one pass)")->capture_default_str()->check(CLI::Range(0L, 100000000L));
@@ -165,6 +165,8 @@ void add_options(CLI::App& app, Args* a) {
                "(2..8 at 40 and 80), pso/ibr/exhaustive, into --out DIR (instead of Table I); --runs per point (default 30); "
                "--quick: a seconds-long subset");
   app.add_option("--out", a->scale.out_dir, "--scaling: output directory (scaling.json, scaling.csv)");
+  app.add_option("--sweep", a->scale.sweeps, "--scaling: which sweeps (comma list)")
+      ->capture_default_str()->delimiter(',')->check(CLI::IsMember({"grid", "agents"}));
   app.add_option("--limit-ms", a->scale.limit_ms, "--scaling: a solver stops growing along a sweep past one solve this long")
       ->capture_default_str()->check(CLI::Range(1.0, 600000.0));
   app.add_option("--solver-cpu", a->load.solver_cpu, "--under-load: pin the solving thread to this CPU")
@@ -246,6 +248,7 @@ int scaling_main(CLI::App& app, Args& a) {
     a.scale.agent_grids = {12};
     if (app.count("--limit-ms") == 0) a.scale.limit_ms = 0.5;
   }
+  if (app.count("--grids") > 0) a.scale.grid_sizes = a.cyc.grids;
   bool failed = false;
   const std::string e = bench::run_scaling_bench(a.scale, stdout, &failed);
   if (!e.empty()) return fail(app, kExitIo, e);

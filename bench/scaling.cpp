@@ -145,12 +145,13 @@ std::string run_scaling_bench(const ScalingOptions& o, std::FILE* text, bool* fa
     points.push_back(p);
     return {};
   };
+  const auto wanted = [&](const char* sweep) { return std::find(o.sweeps.begin(), o.sweeps.end(), sweep) != o.sweeps.end(); };
   for (int c : o.cases)
-    for (int K : o.grid_sizes)
+    for (int K : wanted("grid") ? o.grid_sizes : std::vector<int>{})
       for (SolverKind kind : kSolvers)
         if (std::string e = run_point("grid", c, 2, K, kind, "grid/" + std::to_string(c) + "/" + gnep::to_string(kind)); !e.empty()) return e;
   for (int c : o.cases)
-    for (int K : o.agent_grids)
+    for (int K : wanted("agents") ? o.agent_grids : std::vector<int>{})
       for (int n : o.agent_counts)
         for (SolverKind kind : kSolvers)
           if (std::string e = run_point("agents", c, n, K, kind, "agents/" + std::to_string(c) + "/" + std::to_string(K) + "/" + gnep::to_string(kind));

@@ -20,6 +20,7 @@ struct ScalingOptions {
   std::vector<int> agent_counts{2, 3, 4, 5, 6, 7, 8};
   std::vector<int> agent_grids{40, 80};                    // strategies per agent in the agent sweep
   std::vector<int> cases{1, 2};
+  std::vector<std::string> sweeps{"grid", "agents"};
   int runs = 30;             // timed solves per point (distinct seeds)
   int threads = 2;
   double limit_ms = 2000.0;  // a solver stops growing past a solve this long
