@@ -54,10 +54,9 @@ void stall_until_seen(int) {
   g_seen = w->stalls() != before;
 }
 
-// Every other chunk the worker runs sleeps 0.3 ms (a preemption, in any solver's task).
-std::atomic<int> g_chunks_seen{0}, g_sleeps{0};
-void stall_every_other(int) {
-  if (g_chunks_seen.fetch_add(1) % 2 != 1) return;
+// Every chunk the worker runs sleeps 0.3 ms first (a preemption, in any solver's task).
+std::atomic<int> g_sleeps{0};
+void stall_always(int) {
   g_sleeps.fetch_add(1);
   std::this_thread::sleep_for(std::chrono::microseconds(300));
 }
@@ -147,7 +146,7 @@ TEST_CASE("chunked evaluation: 1 and 2 threads give bit-identical answers over s
 
 TEST_CASE("a worker stalled in a chunk: the caller takes over, every chunk exactly once, the worker back after park", "[solver][threads][stall]") {
   std::mt19937 rng(1414);
-  detail::Worker w(true);
+  detail::Worker w(true, 0);  // back on at the next solve
   g_worker = &w;
   HookGuard guard(&stall_until_seen);
   int stalled_solves = 0;
@@ -192,9 +191,45 @@ TEST_CASE("a worker stalled in a chunk: the caller takes over, every chunk exact
   CHECK(by_worker > 0);
 }
 
+TEST_CASE("after a stall the caller runs the next solves_alone_after_stall solves alone, then the worker again", "[solver][threads][stall]") {
+  constexpr int kAlone = 3;
+  detail::Worker w(true, kAlone);
+  g_worker = &w;
+  HookGuard guard(&stall_until_seen);
+  for (int round = 0; round < 3; ++round) {
+    CAPTURE(round);
+    g_stalls_before = w.stalls();
+    g_fired = g_seen = false;
+    g_countdown = 0;  // the worker's next chunk stalls
+    for (int task = 0; task < 200 && !g_fired; ++task) {  // until the worker claims one
+      ChunkLog log(97);
+      w.run(&slow_chunk_task, &log, 97);
+      if (!g_fired) w.park();  // a solve without a stall: nothing changes
+      REQUIRE(w.stalls() == g_stalls_before + (g_fired ? 1 : 0));
+    }
+    REQUIRE(g_fired.load());
+    REQUIRE(g_seen.load());
+    REQUIRE(w.disabled());
+    g_countdown = -1000000;
+    for (int solve = 0; solve <= kAlone; ++solve) {  // the stalled solve's park, then kAlone solves alone
+      w.park();
+      CAPTURE(solve);
+      REQUIRE(w.disabled() == (solve < kAlone));
+      if (solve < kAlone) {
+        ChunkLog log(97);
+        w.run(&slow_chunk_task, &log, 97);
+        for (int c = 0; c < 97; ++c) {
+          REQUIRE(log.runs[static_cast<std::size_t>(c)].load() == 1);
+          REQUIRE(log.thread[static_cast<std::size_t>(c)] == 0);
+        }
+      }
+    }
+  }
+}
+
 TEST_CASE("1 and 2 threads bit-identical with a worker that stalls in its chunks", "[solver][threads][stall][determinism]") {
-  HookGuard guard(&stall_every_other);
-  g_chunks_seen = g_sleeps = 0;
+  HookGuard guard(&stall_always);
+  g_sleeps = 0;
   const SolverKind kinds[] = {SolverKind::kPso, SolverKind::kIbr, SolverKind::kExhaustive};
   SolverOptions collect;  // every iteration runs: solves long enough for the worker to join
   collect.collect_equilibria = true;

@@ -30,6 +30,15 @@ constexpr auto kStallCheck = std::chrono::microseconds(10);
 constexpr auto kStallWithoutClock = std::chrono::microseconds(50);  // where the clock cannot be read
 constexpr auto kYieldBeforeBlock = std::chrono::microseconds(200);
 
+// The CPU the calling thread runs on, -1 if unknown (vDSO on Linux: tens of ns).
+int current_cpu() noexcept {
+#if defined(__linux__)
+  return sched_getcpu();
+#else
+  return -1;
+#endif
+}
+
 // A thread's CPU time [ns], -1 if it cannot be read.
 std::int64_t cpu_time_ns(std::thread& t) noexcept {
 #if defined(__linux__)
@@ -47,7 +56,7 @@ std::int64_t cpu_time_ns(std::thread& t) noexcept {
 
 std::atomic<void (*)(int)> Worker::test_stall_hook{nullptr};
 
-Worker::Worker(bool enabled) {
+Worker::Worker(bool enabled, int solves_alone_after_stall) : solves_alone_(solves_alone_after_stall) {
   if (enabled) thread_ = std::thread([this] { loop(); });
 }
 
@@ -76,6 +85,7 @@ void Worker::claim_loop(std::uint32_t epoch, int thread) noexcept {
     }
     // A claimed chunk keeps the task open, so fn_ and ctx_ are this task's.
     if (thread != 0) {
+      worker_cpu_.store(current_cpu(), std::memory_order_relaxed);
       if (auto* hook = test_stall_hook.load(std::memory_order_relaxed)) hook(chunk);
     }
     fn_(ctx_, chunk, thread);
@@ -108,40 +118,45 @@ void Worker::run(Task fn, void* ctx, int chunks) noexcept {
   if (done_.load(std::memory_order_acquire) != chunks) wait_for_worker(chunks);
 }
 
-// The worker holds a chunk. Pause, then yield (its core may be ours) while its CPU clock shows it
-// running; stalled, it is moved onto this core, which the caller leaves to it (blocked), and the
-// rest of the solve runs on the caller alone.
+// The worker holds a chunk. While its CPU clock shows it running, the caller pauses (on another
+// core) or yields (on this one: a yield would hand this core to any other process for a time
+// slice). Stalled, the worker is moved onto this core and given it (the caller yields), and the
+// caller runs the rest of this solve and the next solves_alone_ ones alone.
 void Worker::wait_for_worker(int chunks) noexcept {
   using Clock = std::chrono::steady_clock;
   for (int spins = 0; spins < kPausesBeforeYield; ++spins) {
     if (done_.load(std::memory_order_acquire) == chunks) return;
     GNEP_PAUSE();
   }
+  const int here = current_cpu();
   const auto since = Clock::now();
   auto mark = since;
   std::int64_t cpu_mark = cpu_time_ns(thread_);
+  bool stalled = false;
   while (done_.load(std::memory_order_acquire) != chunks) {
     const auto now = Clock::now();
-    if (now - mark >= kStallCheck) {
+    if (!stalled && now - mark >= kStallCheck) {
       const std::int64_t cpu = cpu_time_ns(thread_);
       const std::int64_t wall = std::chrono::duration_cast<std::chrono::nanoseconds>(now - mark).count();
-      const bool stalled = cpu < 0 || cpu_mark < 0 ? now - since >= kStallWithoutClock : cpu - cpu_mark < wall / 4;
+      stalled = cpu < 0 || cpu_mark < 0 ? now - since >= kStallWithoutClock : cpu - cpu_mark < wall / 4;
       if (stalled) {
         stalls_.fetch_add(1, std::memory_order_relaxed);
         disabled_ = true;
+        off_solves_ = solves_alone_;
         park_.store(true, std::memory_order_relaxed);  // it sleeps after its chunk
-        move_worker_here();
-        block_until_done(chunks);
-        return;
+        if (here < 0 || worker_cpu_.load(std::memory_order_relaxed) != here) move_worker_here(here);
       }
       cpu_mark = cpu;
       mark = now;
     }
-    if (now - since >= kYieldBeforeBlock) {
+    if (now - since >= kYieldBeforeBlock) {  // a long chunk: sleep until it is done
       block_until_done(chunks);
       return;
     }
-    std::this_thread::yield();
+    if (stalled || here < 0 || worker_cpu_.load(std::memory_order_relaxed) == here)
+      std::this_thread::yield();
+    else
+      GNEP_PAUSE();
   }
 }
 
@@ -155,9 +170,8 @@ void Worker::block_until_done(int chunks) noexcept {
 // Pins the worker to the caller's current CPU: a descheduled worker is queued there at once (the
 // kernel's load balancing would not move a task that just ran). The worker restores its own mask
 // before it next sleeps or after it wakes.
-bool Worker::move_worker_here() noexcept {
+bool Worker::move_worker_here(int cpu) noexcept {
 #if defined(__linux__)
-  const int cpu = sched_getcpu();
   if (cpu < 0 || cpu >= CPU_SETSIZE) return false;
   cpu_set_t one;
   CPU_ZERO(&one);
@@ -166,6 +180,7 @@ bool Worker::move_worker_here() noexcept {
   moved_.store(true);
   return true;
 #else
+  (void)cpu;
   return false;
 #endif
 }

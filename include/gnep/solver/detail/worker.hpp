@@ -6,9 +6,10 @@
 //
 // A worker descheduled while it holds a chunk (its core taken by another process) would make the
 // caller wait for a time slice (ms). The caller, waiting, reads the worker's CPU clock: when it
-// made no progress for kStallCheck, the caller moves it onto its own core (which it then leaves
-// to it, blocked) and runs the rest of the solve alone: at most one such wait per solve, bounded
-// by the chunk's own length plus a migration. park() (end of a solve) turns the worker back on.
+// made no progress for 10 µs, the caller moves it onto its own core (and yields it that core),
+// then runs the rest of the solve, and the next `solves_alone_after_stall` solves, alone (a core
+// once contended is likely to be again). At most one such wait per stall, bounded by the rest of
+// the chunk plus a migration when the caller's core has nothing else to run.
 #pragma once
 
 #include <atomic>
@@ -23,7 +24,8 @@ class Worker {
  public:
   using Task = void (*)(void* ctx, int chunk, int thread);
 
-  explicit Worker(bool enabled);
+  static constexpr int kSolvesAloneAfterStall = 64;
+  explicit Worker(bool enabled, int solves_alone_after_stall = kSolvesAloneAfterStall);
   ~Worker();
   Worker(const Worker&) = delete;
   Worker& operator=(const Worker&) = delete;
@@ -31,14 +33,14 @@ class Worker {
   bool parallel() const noexcept { return thread_.joinable(); }
   void run(Task fn, void* ctx, int chunks) noexcept;  // chunks <= 65535
   // End of a solve: lets the worker sleep at once instead of spinning for the next task, so that
-  // an idle solver never takes a core from anyone else, and turns it back on if a stall turned
-  // it off. The next run() wakes it.
+  // an idle solver never takes a core from anyone else; after a stall, counts down the solves
+  // run alone. The next run() wakes it.
   void park() noexcept {
     park_.store(true, std::memory_order_relaxed);
-    disabled_ = false;
+    if (disabled_ && off_solves_-- <= 0) disabled_ = false;
   }
   // Caller's side, for tests and diagnostics: stalls seen since construction, and whether the
-  // caller runs the rest of this solve alone.
+  // caller runs alone (the rest of this solve, or a following one).
   int stalls() const noexcept { return stalls_.load(std::memory_order_relaxed); }
   bool disabled() const noexcept { return disabled_; }
 
@@ -51,7 +53,7 @@ class Worker {
   void claim_loop(std::uint32_t epoch, int thread) noexcept;
   void wait_for_worker(int chunks) noexcept;
   void block_until_done(int chunks) noexcept;
-  bool move_worker_here() noexcept;  // false if the platform cannot
+  bool move_worker_here(int cpu) noexcept;  // false if the platform cannot
 
   std::thread thread_;
   std::mutex mutex_;
@@ -67,8 +69,11 @@ class Worker {
   std::atomic<bool> caller_blocked_{false};
   std::atomic<bool> moved_{false};  // the caller pinned the worker to its core; the worker undoes it
   std::atomic<int> stalls_{0};      // written by the caller; atomic so that a test hook may poll it
+  std::atomic<int> worker_cpu_{-1};  // the CPU the worker last claimed a chunk on
   std::uint32_t epoch_ = 0;  // caller's side
-  bool disabled_ = false;    // caller's side: the worker stalled in this solve
+  bool disabled_ = false;    // caller's side: the worker stalled in this solve or a recent one
+  int off_solves_ = 0;       // caller's side: solves still to run alone after this one
+  int solves_alone_;
   Task fn_ = nullptr;        // written by the caller between tasks, read after a successful claim
   void* ctx_ = nullptr;
 };
