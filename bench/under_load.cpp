@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -76,7 +77,9 @@ std::string run_under_load_bench(const UnderLoadOptions& o, std::FILE* text, jso
   for (int c : o.cases) {
     const auto which = c == 1 ? gnep::PaperCase::kSimultaneousCrossing : gnep::PaperCase::kEarlyCrossing;
     for (int g : o.grids) {
-      auto game = gnep::GameModel::create(gnep::paper_scenario(which, g, g));
+      gnep::GameCapacity cap;
+      cap.max_strategies = std::max(cap.max_strategies, g);  // grids above the default capacity (640)
+      auto game = gnep::GameModel::create(gnep::paper_scenario(which, g, g), cap);
       if (!game) return game.error().message;
       const gnep::GameData data = game->create_data();
       if (sched_setaffinity(0, sizeof own, &own) != 0) return std::string("sched_setaffinity: ") + std::strerror(errno);
