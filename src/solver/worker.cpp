@@ -25,7 +25,8 @@ constexpr int kPausesBeforeYield = 64;
 constexpr auto kSpinBeforeSleep = std::chrono::microseconds(100);  // the worker then blocks
 // The caller, waiting for the worker's chunk: every kStallCheck it reads the worker's CPU clock;
 // less than a quarter of that interval of progress is a stall (preempted, or blocked). A running
-// chunk is waited for by yielding, then (after kYieldBeforeBlock) blocked on.
+// chunk is waited for by pausing (worker on another core) or yielding (on the caller's), and
+// after kYieldBeforeBlock by blocking.
 constexpr auto kStallCheck = std::chrono::microseconds(10);
 constexpr auto kStallWithoutClock = std::chrono::microseconds(50);  // where the clock cannot be read
 constexpr auto kYieldBeforeBlock = std::chrono::microseconds(200);
