@@ -51,6 +51,8 @@ inline void zone_step(double dx, double dy, double d2, const EllipseShape& A, co
 template <bool kCull, bool kCount>
 bool pair_kernel(const GameModel& m, const GameData& data, int i, int j, int ki, int kj, PairTerms* out,
                  BroadPhaseCounts* counts) noexcept {
+  data.sample_row(i, ki);
+  data.sample_row(j, kj);
   const detail::TrajectoryBank& A = data.bank(i);
   const detail::TrajectoryBank& B = data.bank(j);
   const int T = m.num_steps(), W = m.num_windows(), KW = GameModel::kWindow;

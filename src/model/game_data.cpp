@@ -4,21 +4,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 namespace gnep {
 
 namespace {
 
-// Every perspective group's safety ellipse of agent i's car along row k of its bank.
-void sample_zones(const GameModel& m, int i, int k, detail::TrajectoryBank* bank) noexcept {
+// Every perspective group's safety ellipse of the car along row k of its bank.
+void sample_zones(const std::vector<SafetyZone>& zones, int T, int k, detail::TrajectoryBank* bank) noexcept {
   detail::TrajectoryBank& b = *bank;
-  const Vehicle& car = m.agent(i).vehicle;
-  const int T = m.num_steps(), K = b.strategies, G = m.num_groups();
+  const Vehicle& car = b.car;
+  const int K = b.strategies, G = static_cast<int>(zones.size());
   const std::size_t base = static_cast<std::size_t>(k) * T;
   for (int t = 0; t < T; ++t) {
     const std::size_t q = base + t;
     for (int gi = 0; gi < G; ++gi) {
-      const SafetyZone& z = m.group_zone(gi);
+      const SafetyZone& z = zones[static_cast<std::size_t>(gi)];
       const double ea = z.semi_long(car, b.v[q]), eb = z.semi_lat(car, b.v[q]);
       const std::size_t gq = (static_cast<std::size_t>(gi) * K + k) * T + t;
       b.shape[gq] = shape_of_cs(b.c[q], b.s[q], ea, eb);
@@ -27,47 +28,19 @@ void sample_zones(const GameModel& m, int i, int k, detail::TrajectoryBank* bank
   }
 }
 
-// Row k's unary terms (trapezoidal weights) and its own constraints, given the footprint's road
-// margin per step [m].
-void sample_unary(const GameModel& m, int i, int k, const double* road, detail::TrajectoryBank* bank) noexcept {
+// Row k's broad-phase window boxes (W windows), inflated by the largest reach of any
+// perspective's zone (mu_cut times its larger semi-axis) or the footprint's half diagonal.
+void sample_windows(const std::vector<SafetyZone>& zones, int T, int W, int k, detail::TrajectoryBank* bank) noexcept {
   detail::TrajectoryBank& b = *bank;
-  const VehicleLimits& lim = m.agent(i).vehicle.limits;
-  const int T = m.num_steps();
-  const double dt = m.dt();
-  const std::size_t base = static_cast<std::size_t>(k) * T;
-  UnaryTerms terms;
-  UnaryConstraints cons = UnaryConstraints::none();
-  for (int t = 0; t < T; ++t) {
-    const std::size_t q = base + t;
-    const double wt = (t == 0 || t == T - 1) ? 0.5 * dt : dt;
-    add_sample(terms, lim, wt, b.j_lon[q], b.j_lat[q], b.offset[q]);
-    note_sample(cons, lim, b.v[q], b.a[q], b.a_lat[q], road[t]);
-  }
-  if (m.agent(i).drivable_only) {
-    const Vehicle& car = m.agent(i).vehicle;
-    const double kappa_max = std::tan(car.limits.steer_max) / car.wheelbase;
-    for (int t = 1; t < T; ++t) {
-      const std::size_t q = base + t;
-      note_step(cons, car, kappa_max, dt, b.a[q - 1], b.a[q], b.a_lat[q - 1], b.a_lat[q], b.kappa[q - 1], b.kappa[q]);
-    }
-  }
-  b.terms[k] = terms;
-  b.constraints[k] = cons;
-}
-
-// Row k's broad-phase window boxes, inflated by the largest reach of any perspective's zone
-// (mu_cut times its larger semi-axis) or the footprint's half diagonal.
-void sample_windows(const GameModel& m, int i, int k, detail::TrajectoryBank* bank) noexcept {
-  detail::TrajectoryBank& b = *bank;
-  const int T = m.num_steps(), K = b.strategies, G = m.num_groups(), W = m.num_windows();
-  const double r_fp = m.agent(i).vehicle.half_diagonal();
+  const int K = b.strategies, G = static_cast<int>(zones.size());
+  const double r_fp = b.car.half_diagonal();
   const std::size_t base = static_cast<std::size_t>(k) * T;
   for (int w = 0; w < W; ++w) {
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     for (int t = w * GameModel::kWindow; t < std::min(T, (w + 1) * GameModel::kWindow); ++t) {
       double r = r_fp;
       for (int gi = 0; gi < G; ++gi)
-        r = std::max(r, m.group_zone(gi).mu_cut * b.radius[(static_cast<std::size_t>(gi) * K + k) * T + t]);
+        r = std::max(r, zones[static_cast<std::size_t>(gi)].mu_cut * b.radius[(static_cast<std::size_t>(gi) * K + k) * T + t]);
       const std::size_t q = base + t;
       x0 = std::min(x0, b.x[q] - r); x1 = std::max(x1, b.x[q] + r);
       y0 = std::min(y0, b.y[q] - r); y1 = std::max(y1, b.y[q] + r);
@@ -75,6 +48,42 @@ void sample_windows(const GameModel& m, int i, int k, detail::TrajectoryBank* ba
     double* box = &b.window_box[(static_cast<std::size_t>(k) * W + w) * 4];
     box[0] = x0; box[1] = x1; box[2] = y0; box[3] = y1;
   }
+}
+
+// Row k's unary terms (trapezoidal weights), its own constraints, feasibility and cost, from its
+// path and speed tables (the values sample_trajectory writes, not written here). scratch: 3 T.
+void sample_unary(const GameModel& m, int i, int k, const detail::PathTable& tb, const detail::SpeedTable& spd,
+                  double goal, double* scratch, detail::TrajectoryBank* bank) noexcept {
+  detail::TrajectoryBank& b = *bank;
+  const AgentSpec& agent = m.agent(i);
+  const VehicleLimits& lim = agent.vehicle.limits;
+  const int T = m.num_steps();
+  const double dt = m.dt();
+  double *acc = scratch, *a_lat = scratch + T, *kappa = scratch + 2 * T;
+  UnaryTerms terms;
+  UnaryConstraints cons = UnaryConstraints::none();
+  int j = 0;
+  for (int t = 0; t < T; ++t) {
+    const double v = spd.v[t], a = spd.a[t];
+    const detail::PathSample p = detail::path_sample(tb, spd.progress[t], &j);
+    const double al = detail::lateral_accel(v, p.kappa);
+    const double wt = (t == 0 || t == T - 1) ? 0.5 * dt : dt;
+    add_sample(terms, lim, wt, spd.j[t], detail::lateral_jerk(v, a, p.kappa, p.dkappa), p.d);
+    note_sample(cons, lim, v, a, al, p.road);
+    acc[t] = a;
+    a_lat[t] = al;
+    kappa[t] = p.kappa;
+  }
+  if (agent.drivable_only) {
+    const Vehicle& car = agent.vehicle;
+    const double kappa_max = std::tan(car.limits.steer_max) / car.wheelbase;
+    for (int t = 1; t < T; ++t) note_step(cons, car, kappa_max, dt, acc[t - 1], acc[t], a_lat[t - 1], a_lat[t], kappa[t - 1], kappa[t]);
+  }
+  terms.time = completion_time(spd.progress.data(), T, dt, spd.v[T - 1], goal);
+  b.terms[k] = terms;
+  b.constraints[k] = cons;
+  b.unary_cost[k] = weighted(agent.weights, terms);
+  b.feasible[k] = satisfied(cons) ? 1 : 0;
 }
 
 }  // namespace
@@ -91,10 +100,11 @@ Errc set_states(const GameModel& model, GameData& data, const AgentState* states
     if (e != Errc::kOk) return e;
   }
   const int T = model.num_steps();
+  std::copy_n(&model.group_zone(0), model.num_groups(), data.group_zone_.begin());
+  data.windows_ = model.num_windows();
   for (int i = 0; i < count; ++i) {
     const Sampling level = levels != nullptr ? levels[i] : Sampling::kFull;
     if (level == Sampling::kNone) continue;
-    const bool interactions = level == Sampling::kFull;
     const AgentState& st = states[i];
     data.states_[i] = st;
     auto& paths = data.path_tables_[i];
@@ -110,30 +120,58 @@ Errc set_states(const GameModel& model, GameData& data, const AgentState* states
       detail::build_path_table(model, i, p, st, need_sigma, goal_s - st.s, &paths[p]);
     const StrategyGrid& grid = model.grid(i);
     detail::TrajectoryBank& b = data.banks_[i];
+    b.car = a.vehicle;
+    std::copy(grid.path_index.begin(), grid.path_index.end(), b.path_index.begin());
+    std::copy(grid.speed_index.begin(), grid.speed_index.end(), b.speed_index.begin());
+    b.sampled.next_cycle();  // every row's samples are now stale: written on first read
     for (int k = 0; k < b.strategies; ++k) {
       const detail::PathTable& tb = paths[grid.path_index[k]];
-      detail::sample_trajectory(model, tb, speeds[grid.speed_index[k]], k, &b, data.road_.data());
-      if (interactions) sample_zones(model, i, k, &b);
-      sample_unary(model, i, k, data.road_.data(), &b);
-      const std::size_t base = static_cast<std::size_t>(k) * T;
       const double goal = detail::driven_distance(tb, goal_s - st.s, model.table_step());
-      b.terms[k].time = completion_time(&b.progress[base], T, model.dt(), b.v[base + T - 1], goal);
-      b.unary_cost[k] = weighted(a.weights, b.terms[k]);
-      b.feasible[k] = satisfied(b.constraints[k]) ? 1 : 0;
-      if (interactions) sample_windows(model, i, k, &b);
+      sample_unary(model, i, k, tb, speeds[grid.speed_index[k]], goal, data.scratch_.data(), &b);
     }
   }
   return Errc::kOk;
 }
 
+void GameData::fill_row(int i, int k) const noexcept {
+  detail::TrajectoryBank& b = banks_[i];
+  std::atomic<std::uint32_t>& tag = b.sampled.tag[k];
+  const std::uint32_t done = b.sampled.done, busy = done + 1;
+  std::uint32_t seen = tag.load(std::memory_order_acquire);
+  for (int spins = 0;; ++spins) {
+    if (seen == done) return;
+    if (seen != busy) {
+      if (!tag.compare_exchange_weak(seen, busy, std::memory_order_acquire, std::memory_order_acquire)) continue;
+      const auto& paths = path_tables_[static_cast<std::size_t>(i)];
+      const auto& speeds = speed_tables_[static_cast<std::size_t>(i)];
+      detail::sample_trajectory(steps_, paths[static_cast<std::size_t>(b.path_index[k])],
+                                speeds[static_cast<std::size_t>(b.speed_index[k])], k, &b);
+      sample_zones(group_zone_, steps_, k, &b);
+      sample_windows(group_zone_, steps_, windows_, k, &b);
+      tag.store(done, std::memory_order_release);
+      return;
+    }
+    // The other thread is sampling this row (a few microseconds): wait for its release.
+    if (spins >= 64) std::this_thread::yield();
+    seen = tag.load(std::memory_order_acquire);
+  }
+}
+
+double GameData::progress(int i, int k, int step) const noexcept {
+  const detail::TrajectoryBank& b = banks_[i];
+  return speed_tables_[static_cast<std::size_t>(i)][static_cast<std::size_t>(b.speed_index[k])].progress[step];
+}
+
 bool GameData::fits(const GameModel& model) const noexcept {
   const int n = model.num_agents();
-  if (num_agents() != n || steps_ != model.num_steps()) return false;
+  if (num_agents() != n || steps_ != model.num_steps() || group_zone_.size() != static_cast<std::size_t>(model.num_groups()))
+    return false;
   for (int i = 0; i < n; ++i) {
     const detail::TrajectoryBank& b = banks_[i];
     const std::size_t kt = static_cast<std::size_t>(b.strategies) * steps_;
     if (b.strategies != model.num_strategies(i) || b.shape.size() != kt * model.num_groups() ||
         b.window_box.size() != static_cast<std::size_t>(b.strategies) * model.num_windows() * 4 ||
+        b.sampled.n != b.strategies || b.path_index.size() != static_cast<std::size_t>(b.strategies) ||
         path_tables_[i].size() != model.grid(i).paths.size() || speed_tables_[i].size() != model.grid(i).speeds.size())
       return false;
     for (const detail::PathTable& pt : path_tables_[i])
@@ -143,6 +181,7 @@ bool GameData::fits(const GameModel& model) const noexcept {
 }
 
 TrajectoryView GameData::trajectory(int i, int k) const noexcept {
+  sample_row(i, k);
   const detail::TrajectoryBank& b = banks_[i];
   const std::size_t o = static_cast<std::size_t>(k) * steps_;
   return {t_.data(), &b.x[o], &b.y[o], &b.yaw[o], &b.v[o], &b.a[o], &b.j_lon[o], &b.kappa[o], &b.a_lat[o],

@@ -133,7 +133,9 @@ GameData GameModel::create_data() const {
   d.t_ = t_;
   d.steps_ = T;
   d.states_.resize(n);
-  d.road_.assign(T, 0.0);
+  d.windows_ = windows_;
+  d.group_zone_ = group_zone_;
+  d.scratch_.assign(3 * static_cast<std::size_t>(T), 0.0);
   d.banks_.resize(n);
   d.path_tables_.resize(n);
   d.speed_tables_.resize(n);
@@ -152,6 +154,10 @@ GameData GameModel::create_data() const {
     b.terms.assign(K, UnaryTerms{});
     b.constraints.assign(K, UnaryConstraints{});
     b.feasible.assign(K, 0);
+    b.car = agents_[i].vehicle;
+    b.path_index = grids_[i].path_index;
+    b.speed_index = grids_[i].speed_index;
+    b.sampled = detail::RowTags(K);
     d.speed_tables_[i].resize(grids_[i].speeds.size());
     for (detail::SpeedTable& sp : d.speed_tables_[i])
       for (auto* arr : {&sp.v, &sp.a, &sp.j, &sp.progress}) arr->assign(T, 0.0);

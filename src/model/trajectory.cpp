@@ -160,40 +160,19 @@ void build_speed_table(const GameModel& model, int i, int q, const AgentState& s
   }
 }
 
-void sample_trajectory(const GameModel& model, const PathTable& tb, const SpeedTable& spd, int k, TrajectoryBank* bank,
-                       double* road_out) noexcept {
+void sample_trajectory(int T, const PathTable& tb, const SpeedTable& spd, int k, TrajectoryBank* bank) noexcept {
   TrajectoryBank& b = *bank;
-  const int T = model.num_steps();
   const std::size_t base = static_cast<std::size_t>(k) * T;
   int j = 0;  // walking index into the path table
   for (int t = 0; t < T; ++t) {
-    const SpeedSample sp{spd.v[t], spd.a[t], spd.j[t]};
-    const double sigma = spd.progress[t];
-    while (j + 2 < tb.used && tb.sigma[j + 1] <= sigma) ++j;
-    double x, y, yaw, c, s, kappa, dkappa, d, road;
-    const double span = tb.sigma[j + 1] - tb.sigma[j];
-    const double w = span > 0.0 ? (sigma - tb.sigma[j]) / span : 0.0;
-    if (w <= 1.0) {
-      auto lerp = [&](const std::vector<double>& v) { return v[j] + w * (v[j + 1] - v[j]); };
-      x = lerp(tb.x); y = lerp(tb.y); yaw = lerp(tb.yaw); c = lerp(tb.c); s = lerp(tb.s);
-      kappa = lerp(tb.kappa); dkappa = lerp(tb.dkappa); d = lerp(tb.d);
-      road = std::min(tb.road[j], tb.road[j + 1]);
-    } else {  // past the table: straight along the last heading
-      const int e = tb.used - 1;
-      const double extra = sigma - tb.sigma[e];
-      yaw = tb.yaw[e]; c = tb.c[e]; s = tb.s[e];
-      x = tb.x[e] + extra * c;
-      y = tb.y[e] + extra * s;
-      kappa = 0.0; dkappa = 0.0; d = tb.d[e];
-      road = 1e9;  // beyond the table, i.e. beyond the route's end
-    }
+    const double v = spd.v[t], a = spd.a[t], sigma = spd.progress[t];
+    const PathSample p = path_sample(tb, sigma, &j);
     const std::size_t q = base + t;
-    b.x[q] = x; b.y[q] = y; b.yaw[q] = yaw; b.c[q] = c; b.s[q] = s;
-    b.v[q] = sp.v; b.a[q] = sp.a; b.j_lon[q] = sp.j; b.kappa[q] = kappa;
-    b.a_lat[q] = sp.v * sp.v * kappa;                                         // [m/s^2]
-    b.j_lat[q] = 2.0 * sp.v * sp.a * kappa + sp.v * sp.v * sp.v * dkappa;     // d/dt (v^2 kappa) [m/s^3]
-    b.progress[q] = sigma; b.offset[q] = d;
-    road_out[t] = road;
+    b.x[q] = p.x; b.y[q] = p.y; b.yaw[q] = p.yaw; b.c[q] = p.c; b.s[q] = p.s;
+    b.v[q] = v; b.a[q] = a; b.j_lon[q] = spd.j[t]; b.kappa[q] = p.kappa;
+    b.a_lat[q] = lateral_accel(v, p.kappa);
+    b.j_lat[q] = lateral_jerk(v, a, p.kappa, p.dkappa);
+    b.progress[q] = sigma; b.offset[q] = p.d;
   }
 }
 

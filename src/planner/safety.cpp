@@ -53,7 +53,7 @@ int goes_strategy(const GameRef& g, int check_steps) noexcept {
   for (int k = 0; k < g.num_strategies(1); ++k) {
     if (!g.unary_feasible(1, k)) continue;
     const double amp = max_offset(g.grid(1).strategies[static_cast<std::size_t>(k)]);
-    const double progress = g.trajectory(1, k).progress[last];
+    const double progress = g.data->progress(1, k, last);  // without sampling the row
     // The straightest path first, then the farthest progress.
     if (amp < best_amp - 1e-9 || (amp < best_amp + 1e-9 && progress > best_progress)) {
       best_amp = amp;

@@ -13,13 +13,15 @@
 
 namespace gnep {
 
-// Re-samples every strategy from new agent states (one planning cycle). Never allocates.
+// Re-samples every strategy from new agent states (one planning cycle): each strategy's unary
+// cost, terms, constraints and feasibility now; its trajectory, safety ellipses and broad-phase
+// boxes on first read (the values a full sampling writes, bit for bit). Never allocates.
 // Returns kInvalidArgument if data was not made for model's sizes or count is wrong, kNonFinite,
 // kOffRoad or kOutOfRange for a bad state (see GameModel::check_state); data is then unchanged.
 Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count) noexcept;
 // How much of an agent set_states re-samples: nothing (the agent keeps its previous state and
-// samples), its trajectories with their unary costs and constraints only (its safety zones and
-// broad-phase boxes keep the previous cycle's: pair costs of that data must not be asked), or all.
+// samples), or all (kTrajectories and kFull are the same since the interaction data is sampled
+// on first read; kTrajectories is kept for callers that name it).
 enum class Sampling : std::uint8_t { kNone = 0, kTrajectories = 1, kFull = 2 };
 // The same, each agent i sampled as levels[i] says (levels: count entries; null: every agent in
 // full). For a caller that reads only part of the game: the planner's hypothesis games read only

@@ -1,6 +1,8 @@
 // The intersection game's per-cycle data: the agents' states and every strategy sampled from them
 // (trajectories, safety zones, unary costs and constraints). Made by GameModel::create_data(),
-// sized once; set_states(model, data, ...) overwrites it each cycle without allocating.
+// sized once; set_states(model, data, ...) overwrites it each cycle without allocating. A
+// strategy's samples are written on first read (any reader: trajectory(), the pair costs,
+// footprints), exactly as a full sampling writes them; two threads may read at once.
 #pragma once
 
 #include "gnep/model/constraints.hpp"
@@ -36,7 +38,17 @@ class GameData {
   // Bytes of trajectory storage held (for the bench's workspace figures).
   std::size_t memory_bytes() const noexcept;
 
-  // The sampled storage, for the model's own kernels (src/model).
+  // Driven distance [m] of strategy k at `step` (trajectory(i, k).progress[step], without sampling
+  // the row).
+  double progress(int i, int k, int step) const noexcept;
+
+  // Samples row k of agent i's bank unless this cycle's samples are there (thread-safe: one
+  // thread samples, another reading the row waits for it). Every reader of bank() calls it first.
+  void sample_row(int i, int k) const noexcept {
+    const detail::TrajectoryBank& b = banks_[i];
+    if (b.sampled.tag[k].load(std::memory_order_acquire) != b.sampled.done) fill_row(i, k);
+  }
+  // The sampled storage, for the model's own kernels (src/model): rows read must be sample_row'd.
   const detail::TrajectoryBank& bank(int i) const noexcept { return banks_[i]; }
 
  private:
@@ -44,13 +56,16 @@ class GameData {
   friend Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count,
                          const Sampling* levels) noexcept;
 
+  void fill_row(int i, int k) const noexcept;
+
   std::vector<double> t_;  // sample times [s]
-  int steps_ = 0;
+  int steps_ = 0, windows_ = 0;
   std::vector<AgentState> states_;
-  std::vector<detail::TrajectoryBank> banks_;
+  mutable std::vector<detail::TrajectoryBank> banks_;  // rows sampled on first read
+  std::vector<SafetyZone> group_zone_;  // the model's perspective groups (for rows sampled later)
   std::vector<std::vector<detail::PathTable>> path_tables_;
   std::vector<std::vector<detail::SpeedTable>> speed_tables_;
-  std::vector<double> road_;  // one strategy's road margin per step [m] (scratch)
+  std::vector<double> scratch_;  // one strategy's a, a_lat, kappa per step (set_states' scratch)
 };
 
 }  // namespace gnep
