@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 using namespace gnep;
@@ -536,4 +537,108 @@ TEST_CASE("drivable_only: a feasible strategy is drivable sample by sample; it r
   }
   CHECK(kept > 1000);
   CHECK(removed > 1000);
+}
+
+namespace {
+
+// Row k of agent i in two data, every sampled value compared bit for bit (the 13 per-step arrays,
+// every perspective's ellipse and radius, the window boxes). Both rows are sampled first.
+bool same_row(const GameModel& model, const GameData& a, const GameData& b, int i, int k) {
+  a.sample_row(i, k);
+  b.sample_row(i, k);
+  const detail::TrajectoryBank& A = a.bank(i);
+  const detail::TrajectoryBank& B = b.bank(i);
+  const int T = model.num_steps(), W = model.num_windows(), K = A.strategies;
+  const std::size_t o = static_cast<std::size_t>(k) * T;
+  auto same = [](const void* x, const void* y, std::size_t bytes) { return std::memcmp(x, y, bytes) == 0; };
+  const std::size_t row = T * sizeof(double);
+  for (auto v : {&detail::TrajectoryBank::x, &detail::TrajectoryBank::y, &detail::TrajectoryBank::yaw,
+                        &detail::TrajectoryBank::c, &detail::TrajectoryBank::s, &detail::TrajectoryBank::v,
+                        &detail::TrajectoryBank::a, &detail::TrajectoryBank::j_lon, &detail::TrajectoryBank::kappa,
+                        &detail::TrajectoryBank::a_lat, &detail::TrajectoryBank::j_lat,
+                        &detail::TrajectoryBank::progress, &detail::TrajectoryBank::offset})
+    if (!same(&(A.*v)[o], &(B.*v)[o], row)) return false;
+  for (int g = 0; g < model.num_groups(); ++g) {
+    const std::size_t go = (static_cast<std::size_t>(g) * K + k) * T;
+    if (!same(&A.shape[go], &B.shape[go], T * sizeof(EllipseShape)) || !same(&A.radius[go], &B.radius[go], row))
+      return false;
+  }
+  const std::size_t wo = static_cast<std::size_t>(k) * W * 4;
+  return same(&A.window_box[wo], &B.window_box[wo], W * 4 * sizeof(double));
+}
+
+bool same_unary(const GameData& a, const GameData& b, int i, int k) {
+  const UnaryTerms &x = a.unary_terms(i, k), &y = b.unary_terms(i, k);
+  const UnaryConstraints &p = a.unary_constraints(i, k), &q = b.unary_constraints(i, k);
+  const double u = a.unary_cost(i, k), v = b.unary_cost(i, k);
+  return std::memcmp(&x, &y, sizeof x) == 0 && std::memcmp(&p, &q, sizeof p) == 0 && std::memcmp(&u, &v, sizeof u) == 0 &&
+         a.unary_feasible(i, k) == b.unary_feasible(i, k);
+}
+
+}  // namespace
+
+TEST_CASE("rows sampled on first read are the full sampling's, bit for bit, whatever was read before", "[model][data][lazy]") {
+  // A reused workspace read in random order over 300 seeded cycles (some agents kept, stale rows
+  // read before the new states, copies made mid-cycle) against a reference sampled in full right
+  // after each set_states: every value of every row, every unary term, random pairs' costs.
+  const GameModel model = GameModel::create(paper_scenario(PaperCase::kEarlyCrossing, 36, 30)).value();
+  GameData lazy = model.create_data(), full = model.create_data();
+  std::mt19937_64 rng(20261216);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const int T = model.num_steps();
+  int compared_rows = 0, compared_pairs = 0;
+  for (int cycle = 0; cycle < 300; ++cycle) {
+    // Stale rows read before the new states (they must be re-sampled after set_states).
+    for (int r = 0; r < 5; ++r) {
+      const int i = static_cast<int>(rng() % 2);
+      (void)lazy.trajectory(i, static_cast<int>(rng() % model.num_strategies(i))).x[0];
+    }
+    AgentState st[2] = {model.agent(0).initial, model.agent(1).initial};
+    for (AgentState& x : st) {
+      x.s += 25.0 * U(rng) - 5.0;
+      x.v = 9.0 * U(rng);
+      x.a = -2.5 + 4.0 * U(rng);
+      x.d = 0.4 * (U(rng) - 0.5);
+    }
+    Sampling levels[2] = {Sampling::kFull, Sampling::kFull};
+    if (cycle % 5 == 3) levels[cycle % 2] = Sampling::kNone;  // that agent keeps its last cycle
+    if (cycle % 7 == 2) levels[(cycle + 1) % 2] = Sampling::kTrajectories;
+    REQUIRE(set_states(model, lazy, st, 2, levels) == Errc::kOk);
+    const AgentState held[2] = {lazy.state(0), lazy.state(1)};
+    REQUIRE(set_states(model, full, held, 2) == Errc::kOk);
+    for (int i = 0; i < 2; ++i)
+      for (int k = 0; k < model.num_strategies(i); ++k) full.sample_row(i, k);  // the full sampling
+    // Part of the rows read the way the solver reads them (pairs), in random order.
+    double c0, c1, r0, r1;
+    for (int p = 0; p < 40; ++p) {
+      const int k0 = static_cast<int>(rng() % model.num_strategies(0)), k1 = static_cast<int>(rng() % model.num_strategies(1));
+      const bool ok = pair_costs(model, lazy, 0, 1, k0, k1, &c0, &c1);
+      REQUIRE(ok == pair_costs(model, full, 0, 1, k0, k1, &r0, &r1));
+      if (ok) REQUIRE((std::memcmp(&c0, &r0, sizeof c0) == 0 && std::memcmp(&c1, &r1, sizeof c1) == 0));
+      ++compared_pairs;
+    }
+    const GameData* check = &lazy;
+    GameData copy;
+    if (cycle % 11 == 5) {  // a copy made mid-cycle is the same workspace
+      copy = lazy;
+      check = &copy;
+    }
+    for (int i = 0; i < 2; ++i)
+      for (int k = 0; k < model.num_strategies(i); ++k) {
+        REQUIRE(same_unary(*check, full, i, k));
+        REQUIRE(same_row(model, *check, full, i, k));
+        ++compared_rows;
+        // The unary terms are those of the row's own samples.
+        const TrajectoryView tr = check->trajectory(i, k);
+        UnaryTerms u;
+        for (int t = 0; t < T; ++t)
+          add_sample(u, model.agent(i).vehicle.limits, (t == 0 || t == T - 1) ? 0.5 * model.dt() : model.dt(), tr.j_lon[t],
+                     tr.j_lat[t], tr.offset[t]);
+        const UnaryTerms& w = check->unary_terms(i, k);
+        REQUIRE((u.jerk_lon == w.jerk_lon && u.jerk_lat == w.jerk_lat && u.jerk_limit == w.jerk_limit && u.offset == w.offset));
+        REQUIRE(check->progress(i, k, T - 1) == tr.progress[T - 1]);
+      }
+  }
+  CHECK(compared_rows == 300 * (36 + 30));
+  CHECK(compared_pairs == 300 * 40);
 }

@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cstring>
 #include <random>
+#include <thread>
 #include <vector>
 
 using namespace gnep;
@@ -90,5 +91,51 @@ TEST_CASE("chunked evaluation: 1 and 2 threads give bit-identical answers over s
     for (int i = 0; i < spec.agents; ++i) spec.sizes[i] = 4 + static_cast<int>((seed * (i + 3)) % 17);
     const TableGame t = TableGame::random(spec, 5000 + seed);
     for (SolverKind k : kinds) require_identical(t, TableData{}, k, seed + 1);
+  }
+}
+
+TEST_CASE("two threads reading a cycle's rows at once (the pair costs) see the full sampling's values", "[solver][threads][lazy]") {
+  // The rows of a GameData are sampled on first read; both solver threads read them. Two threads
+  // evaluate every pair of a fresh cycle in opposite orders (racing for the same rows); each pair's
+  // costs must be those of a workspace sampled in full before any read. TSan runs this too.
+  const GameModel model = GameModel::create(paper_scenario(PaperCase::kSimultaneousCrossing, 24, 24)).value();
+  GameData shared = model.create_data(), full = model.create_data();
+  std::mt19937_64 rng(1216);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const int K0 = model.num_strategies(0), K1 = model.num_strategies(1), pairs = K0 * K1;
+  struct Cost { double c0 = 0.0, c1 = 0.0; bool ok = false; };
+  std::vector<Cost> got[2] = {std::vector<Cost>(static_cast<std::size_t>(pairs)), std::vector<Cost>(static_cast<std::size_t>(pairs))};
+  for (int cycle = 0; cycle < 30; ++cycle) {
+    AgentState st[2] = {model.agent(0).initial, model.agent(1).initial};
+    for (AgentState& x : st) {
+      x.s += 20.0 * U(rng);
+      x.v = 1.0 + 8.0 * U(rng);
+      x.a = -2.0 + 3.0 * U(rng);
+    }
+    REQUIRE(set_states(model, shared, st, 2) == Errc::kOk);
+    REQUIRE(set_states(model, full, st, 2) == Errc::kOk);
+    for (int i = 0; i < 2; ++i)
+      for (int k = 0; k < model.num_strategies(i); ++k) full.sample_row(i, k);
+    auto reader = [&](int who) {
+      for (int n = 0; n < pairs; ++n) {
+        const int p = who == 0 ? n : pairs - 1 - n;
+        Cost& c = got[who][static_cast<std::size_t>(p)];
+        c.ok = pair_costs(model, shared, 0, 1, p / K1, p % K1, &c.c0, &c.c1);
+      }
+    };
+    std::thread other(reader, 1);
+    reader(0);
+    other.join();
+    for (int p = 0; p < pairs; ++p) {
+      Cost ref;
+      ref.ok = pair_costs(model, full, 0, 1, p / K1, p % K1, &ref.c0, &ref.c1);
+      for (const auto& g : got) {
+        const Cost& c = g[static_cast<std::size_t>(p)];
+        REQUIRE(c.ok == ref.ok);
+        if (ref.ok) REQUIRE((std::memcmp(&c.c0, &ref.c0, sizeof(double)) == 0 && std::memcmp(&c.c1, &ref.c1, sizeof(double)) == 0));
+      }
+    }
+    const TrajectoryView a = shared.trajectory(0, cycle % K0), b = full.trajectory(0, cycle % K0);
+    REQUIRE(std::memcmp(a.x, b.x, sizeof(double) * static_cast<std::size_t>(a.steps)) == 0);
   }
 }
