@@ -52,7 +52,7 @@ void sample_windows(const std::vector<SafetyZone>& zones, int T, int W, int k, d
 
 // Row k's unary terms (trapezoidal weights), its own constraints, feasibility and cost, from its
 // path and speed tables (the values sample_trajectory writes, not written here). scratch: 3 T.
-void sample_unary(const GameModel& m, int i, int k, const detail::PathTable& tb, const detail::SpeedTable& spd,
+void sample_unary(const GameModel& m, int i, int k, detail::PathTable& tb, const detail::SpeedTable& spd,
                   double goal, double* scratch, detail::TrajectoryBank* bank) noexcept {
   detail::TrajectoryBank& b = *bank;
   const AgentSpec& agent = m.agent(i);
@@ -65,7 +65,8 @@ void sample_unary(const GameModel& m, int i, int k, const detail::PathTable& tb,
   int j = 0;
   for (int t = 0; t < T; ++t) {
     const double v = spd.v[t], a = spd.a[t];
-    const detail::PathSample p = detail::path_sample(tb, spd.progress[t], &j);
+    const detail::PathSample p =
+        detail::path_sample(tb, spd.progress[t], &j, [&](int n) { return detail::road_margin_at(m, i, &tb, n); });
     const double al = detail::lateral_accel(v, p.kappa);
     const double wt = (t == 0 || t == T - 1) ? 0.5 * dt : dt;
     add_sample(terms, lim, wt, spd.j[t], detail::lateral_jerk(v, a, p.kappa, p.dkappa), p.d);
@@ -125,7 +126,7 @@ Errc set_states(const GameModel& model, GameData& data, const AgentState* states
     std::copy(grid.speed_index.begin(), grid.speed_index.end(), b.speed_index.begin());
     b.sampled.next_cycle();  // every row's samples are now stale: written on first read
     for (int k = 0; k < b.strategies; ++k) {
-      const detail::PathTable& tb = paths[grid.path_index[k]];
+      detail::PathTable& tb = paths[grid.path_index[k]];
       const double goal = detail::driven_distance(tb, goal_s - st.s, model.table_step());
       sample_unary(model, i, k, tb, speeds[grid.speed_index[k]], goal, data.scratch_.data(), &b);
     }
