@@ -52,7 +52,7 @@ void sample_windows(const std::vector<SafetyZone>& zones, int T, int W, int k, d
 
 // Row k's unary terms (trapezoidal weights), its own constraints, feasibility and cost, from its
 // path and speed tables (the values sample_trajectory writes, not written here). scratch: 3 T.
-void sample_unary(const GameModel& m, int i, int k, detail::PathTable& tb, const detail::SpeedTable& spd,
+void unary_row(const GameModel& m, int i, int k, detail::PathTable& tb, const detail::SpeedTable& spd,
                   double goal, double* scratch, detail::TrajectoryBank* bank) noexcept {
   detail::TrajectoryBank& b = *bank;
   const AgentSpec& agent = m.agent(i);
@@ -117,21 +117,44 @@ Errc set_states(const GameModel& model, GameData& data, const AgentState* states
       detail::build_speed_table(model, i, q, st, &speeds[q]);
       need_sigma = std::max(need_sigma, speeds[q].progress[T - 1]);
     }
-    for (int p = 0; p < static_cast<int>(paths.size()); ++p)
-      detail::build_path_table(model, i, p, st, need_sigma, goal_s - st.s, &paths[p]);
+    data.need_sigma_[i] = need_sigma;
+    data.need_ds_[i] = goal_s - st.s;
     const StrategyGrid& grid = model.grid(i);
     detail::TrajectoryBank& b = data.banks_[i];
     b.car = a.vehicle;
     std::copy(grid.path_index.begin(), grid.path_index.end(), b.path_index.begin());
     std::copy(grid.speed_index.begin(), grid.speed_index.end(), b.speed_index.begin());
     b.sampled.next_cycle();  // every row's samples are now stale: written on first read
-    for (int k = 0; k < b.strategies; ++k) {
-      detail::PathTable& tb = paths[grid.path_index[k]];
-      const double goal = detail::driven_distance(tb, goal_s - st.s, model.table_step());
-      sample_unary(model, i, k, tb, speeds[grid.speed_index[k]], goal, data.scratch_.data(), &b);
+    const bool now = level != Sampling::kOnDemand;
+    std::fill(data.path_ready_[i].begin(), data.path_ready_[i].end(), 0);
+    std::fill(data.unary_ready_[i].begin(), data.unary_ready_[i].end(), 0);
+    if (now) {
+      for (int p = 0; p < static_cast<int>(paths.size()); ++p) {
+        detail::build_path_table(model, i, p, st, need_sigma, goal_s - st.s, &paths[p]);
+        data.path_ready_[i][static_cast<std::size_t>(p)] = 1;
+      }
+      for (int k = 0; k < b.strategies; ++k) sample_unary(model, data, i, k);
     }
   }
   return Errc::kOk;
+}
+
+void sample_unary(const GameModel& model, GameData& data, int i, int k) noexcept {
+  unsigned char& ready = data.unary_ready_[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)];
+  if (ready != 0) return;
+  const StrategyGrid& grid = model.grid(i);
+  const int p = grid.path_index[k];
+  detail::PathTable& tb = data.path_tables_[static_cast<std::size_t>(i)][static_cast<std::size_t>(p)];
+  const AgentState& st = data.states_[static_cast<std::size_t>(i)];
+  if (data.path_ready_[static_cast<std::size_t>(i)][static_cast<std::size_t>(p)] == 0) {
+    detail::build_path_table(model, i, p, st, data.need_sigma_[static_cast<std::size_t>(i)],
+                             data.need_ds_[static_cast<std::size_t>(i)], &tb);
+    data.path_ready_[static_cast<std::size_t>(i)][static_cast<std::size_t>(p)] = 1;
+  }
+  const double goal = detail::driven_distance(tb, data.need_ds_[static_cast<std::size_t>(i)], model.table_step());
+  unary_row(model, i, k, tb, data.speed_tables_[static_cast<std::size_t>(i)][static_cast<std::size_t>(grid.speed_index[k])],
+            goal, data.scratch_.data(), &data.banks_[static_cast<std::size_t>(i)]);
+  ready = 1;
 }
 
 void GameData::fill_row(int i, int k) const noexcept {
@@ -173,6 +196,7 @@ bool GameData::fits(const GameModel& model) const noexcept {
     if (b.strategies != model.num_strategies(i) || b.shape.size() != kt * model.num_groups() ||
         b.window_box.size() != static_cast<std::size_t>(b.strategies) * model.num_windows() * 4 ||
         b.sampled.n != b.strategies || b.path_index.size() != static_cast<std::size_t>(b.strategies) ||
+        unary_ready_[i].size() != static_cast<std::size_t>(b.strategies) || path_ready_[i].size() != model.grid(i).paths.size() ||
         path_tables_[i].size() != model.grid(i).paths.size() || speed_tables_[i].size() != model.grid(i).speeds.size())
       return false;
     for (const detail::PathTable& pt : path_tables_[i])

@@ -138,6 +138,10 @@ GameData GameModel::create_data() const {
   d.scratch_.assign(3 * static_cast<std::size_t>(T), 0.0);
   d.banks_.resize(n);
   d.path_tables_.resize(n);
+  d.path_ready_.resize(n);
+  d.unary_ready_.resize(n);
+  d.need_sigma_.assign(n, 0.0);
+  d.need_ds_.assign(n, 0.0);
   d.speed_tables_.resize(n);
   for (int i = 0; i < n; ++i) {
     detail::TrajectoryBank& b = d.banks_[i];
@@ -162,6 +166,8 @@ GameData GameModel::create_data() const {
     for (detail::SpeedTable& sp : d.speed_tables_[i])
       for (auto* arr : {&sp.v, &sp.a, &sp.j, &sp.progress}) arr->assign(T, 0.0);
     d.path_tables_[i].resize(grids_[i].paths.size());
+    d.path_ready_[i].assign(grids_[i].paths.size(), 0);
+    d.unary_ready_[i].assign(static_cast<std::size_t>(K), 0);
     for (detail::PathTable& pt : d.path_tables_[i]) {
       pt.n = table_points_;
       for (auto* arr : {&pt.sigma, &pt.x, &pt.y, &pt.yaw, &pt.c, &pt.s, &pt.kappa, &pt.dkappa, &pt.d, &pt.road})

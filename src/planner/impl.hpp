@@ -31,17 +31,24 @@ struct GameRef {
   int num_strategies(int i) const noexcept { return model->num_strategies(i); }
   int num_steps() const noexcept { return model->num_steps(); }
   const StrategyGrid& grid(int i) const noexcept { return model->grid(i); }
-  bool unary_feasible(int i, int k) const noexcept { return data->unary_feasible(i, k); }
-  double unary_cost(int i, int k) const noexcept { return data->unary_cost(i, k); }
-  TrajectoryView trajectory(int i, int k) const noexcept { return data->trajectory(i, k); }
-  OrientedBox footprint(int i, int k, int step) const noexcept { return gnep::footprint(*model, *data, i, k, step); }
+  // Each read first samples the strategy's unary values when its game was set on demand (a
+  // hypothesis game: set_road_user_states); a no-op check otherwise.
+  bool unary_feasible(int i, int k) const noexcept { return ready(i, k).unary_feasible(i, k); }
+  double unary_cost(int i, int k) const noexcept { return ready(i, k).unary_cost(i, k); }
+  TrajectoryView trajectory(int i, int k) const noexcept { return ready(i, k).trajectory(i, k); }
+  OrientedBox footprint(int i, int k, int step) const noexcept { return gnep::footprint(*model, ready(i, k), i, k, step); }
   bool pair_costs(int i, int j, int ki, int kj, double* ci, double* cj) const noexcept {
     return gnep::pair_costs(*model, *data, i, j, ki, kj, ci, cj);
   }
+  const GameData& ready(int i, int k) const noexcept {
+    gnep::sample_unary(*model, *data, i, k);
+    return *data;
+  }
   Errc set_states(const AgentState* states, int count) const noexcept { return gnep::set_states(*model, *data, states, count); }
-  // Only the road user's trajectories and feasibility (agent 1): what a hypothesis game reads.
+  // Only the road user (agent 1), each strategy sampled when first read: what a hypothesis game
+  // reads (its feasibility, progress and a few trajectories).
   Errc set_road_user_states(const AgentState* states, int count) const noexcept {
-    const Sampling levels[2] = {Sampling::kNone, Sampling::kTrajectories};
+    const Sampling levels[2] = {Sampling::kNone, Sampling::kOnDemand};
     return count == 2 ? gnep::set_states(*model, *data, states, count, levels) : Errc::kInvalidArgument;
   }
 };

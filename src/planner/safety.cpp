@@ -30,14 +30,38 @@ double max_offset(const Strategy& st) noexcept {
 }  // namespace
 
 int constant_speed_strategy(const GameRef& g, double v) noexcept {
+  // The feasible strategy of least error (ties: the lowest index), else 0. Speed error first, then
+  // the straightest path, then the longest reach time (the gentlest). Candidates in increasing
+  // (error, index) order, so that only they are sampled (a hypothesis game samples on demand).
   const StrategyGrid& grid = g.grid(1);
+  auto error = [&](int k) {
+    const Strategy& st = grid.strategies[static_cast<std::size_t>(k)];
+    return std::fabs(st.speed.v_target - v) + 0.1 * max_offset(st) - 0.001 * st.speed.t_reach;
+  };
+  double last_err = -1e300;
+  int last = -1;
+  for (int tries = 0; tries < 8; ++tries) {
+    int next = -1;
+    double next_err = 1e300;
+    for (int k = 0; k < grid.size(); ++k) {
+      const double err = error(k);
+      const bool after = err > last_err || (err == last_err && k > last);
+      if (after && (next < 0 || err < next_err)) {
+        next = k;
+        next_err = err;
+      }
+    }
+    if (next < 0 || !(next_err < 1e300)) return 0;  // no candidate left: none is feasible
+    if (g.unary_feasible(1, next)) return next;  // within the model's limits (e.g. slowed for the turn)
+    last = next;
+    last_err = next_err;
+  }
+  // Eight infeasible in a row: the plain scan (each strategy once).
   int best = 0;
   double best_err = 1e300;
   for (int k = 0; k < grid.size(); ++k) {
-    if (!g.unary_feasible(1, k)) continue;  // within the model's limits (e.g. slowed for the turn)
-    const Strategy& st = grid.strategies[static_cast<std::size_t>(k)];
-    // Speed error first, then the straightest path, then the longest reach time (the gentlest).
-    const double err = std::fabs(st.speed.v_target - v) + 0.1 * max_offset(st) - 0.001 * st.speed.t_reach;
+    if (!g.unary_feasible(1, k)) continue;
+    const double err = error(k);
     if (err < best_err) {
       best_err = err;
       best = k;

@@ -20,14 +20,22 @@ namespace gnep {
 // kOffRoad or kOutOfRange for a bad state (see GameModel::check_state); data is then unchanged.
 Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count) noexcept;
 // How much of an agent set_states re-samples: nothing (the agent keeps its previous state and
-// samples), or all (kTrajectories and kFull are the same since the interaction data is sampled
-// on first read; kTrajectories is kept for callers that name it).
-enum class Sampling : std::uint8_t { kNone = 0, kTrajectories = 1, kFull = 2 };
+// samples), all (kTrajectories and kFull are the same since the interaction data is sampled on
+// first read; kTrajectories is kept for callers that name it), or kOnDemand: its speed profiles
+// now, each strategy's unary cost, terms, constraints and feasibility (and its path's table)
+// only when sample_unary() asks for it. A kOnDemand strategy's unary values and samples must
+// not be read before sample_unary(model, data, i, k) (the planner's hypothesis games read a few).
+enum class Sampling : std::uint8_t { kNone = 0, kTrajectories = 1, kFull = 2, kOnDemand = 3 };
 // The same, each agent i sampled as levels[i] says (levels: count entries; null: every agent in
 // full). For a caller that reads only part of the game: the planner's hypothesis games read only
 // the road user's trajectories and feasibility. Every state is checked, sampled or not.
 Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count,
                 const Sampling* levels) noexcept;
+
+// Strategy k of agent i, sampled kOnDemand this cycle: its path table (if not yet) and its unary
+// cost, terms, constraints and feasibility, the values kFull gives. A no-op once done or when
+// the agent was sampled in full. Not thread-safe (the caller's thread, before any reader).
+void sample_unary(const GameModel& model, GameData& data, int i, int k) noexcept;
 
 // Hot path: weighted interaction costs P_i(ki, kj) and P_j(kj, ki) (i < j); false if the
 // footprints collide (the pair is infeasible; costs then undefined). No allocation, thread-safe.

@@ -55,6 +55,7 @@ class GameData {
   friend class GameModel;
   friend Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count,
                          const Sampling* levels) noexcept;
+  friend void sample_unary(const GameModel& model, GameData& data, int i, int k) noexcept;
 
   void fill_row(int i, int k) const noexcept;
 
@@ -65,6 +66,10 @@ class GameData {
   std::vector<SafetyZone> group_zone_;  // the model's perspective groups (for rows sampled later)
   std::vector<std::vector<detail::PathTable>> path_tables_;
   std::vector<std::vector<detail::SpeedTable>> speed_tables_;
+  // Sampling::kOnDemand: per agent, which paths' tables and strategies' unary values are this
+  // cycle's (1) and the tables' reach (the farthest driven distance, the goal's arc length) [m].
+  std::vector<std::vector<unsigned char>> path_ready_, unary_ready_;
+  std::vector<double> need_sigma_, need_ds_;
   std::vector<double> scratch_;  // one strategy's a, a_lat, kappa per step (set_states' scratch)
 };
 
