@@ -85,7 +85,7 @@ json summary_json(const std::vector<double>& v) {
 }
 
 struct Times {
-  std::vector<double> cycle, set_states, solve, solve_by_threads[2];
+  std::vector<double> cycle, set_states, solve, full_sampling, solve_by_threads[2];
   long thread_mismatches = 0;
   std::array<long, 8> statuses{};
   long mismatches = 0, checked = 0, no_plan = 0;
@@ -100,6 +100,7 @@ void replay(std::vector<Replay>& replays, long warmup, long timed, bool check, T
   t->cycle.reserve(static_cast<std::size_t>(timed));
   t->set_states.reserve(static_cast<std::size_t>(timed));
   t->solve.reserve(static_cast<std::size_t>(timed));
+  t->full_sampling.reserve(static_cast<std::size_t>(timed));
   for (auto& v : t->solve_by_threads) v.reserve(static_cast<std::size_t>(timed));
   std::size_t ri = 0, ci = 0;
   for (long n = 0; n < warmup + timed; ++n) {
@@ -123,9 +124,15 @@ void replay(std::vector<Replay>& replays, long warmup, long timed, bool check, T
       req.seed = static_cast<std::uint64_t>(n) + 1;
       r.solver->solve(game, mine, req);
       const auto t4 = Clock::now();
+      // The previous design's sampling (every strategy's rows each cycle), for comparison.
+      gnep::set_states(game, mine, st, 2);
+      for (int i = 0; i < 2; ++i)
+        for (int k = 0; k < game.num_strategies(i); ++k) mine.sample_row(i, k);
+      const auto t5 = Clock::now();
       if (n >= warmup) {
         t->set_states.push_back(ms(t2, t3));
         t->solve.push_back(ms(t3, t4));
+        t->full_sampling.push_back(ms(t4, t5));
       }
       if (r.by_threads[0]) {  // 1 and 2 threads on the same game and seed, in alternating order
         gnep::SolveResult out[2];
@@ -161,10 +168,10 @@ int case_of(const gnep_sim::SnapshotRun& run) { return run.scenario.value("base"
 
 void print_row(std::FILE* text, const std::string& file, int grid, const Times& t, long allocations, int case_no) {
   auto p = [](const std::vector<double>& v, double q) { return v.empty() ? 0.0 : gnep_stats::percentile(v, q); };
-  std::fprintf(text, "%-26s %4d %3dx%-3d %8zu | %7.3f %7.3f %8.3f %7.3f | %7.3f %7.3f | %7.3f %7.3f | %6ld\n",
+  std::fprintf(text, "%-26s %4d %3dx%-3d %8zu | %7.3f %7.3f %8.3f %7.3f | %7.3f %7.3f | %7.3f %7.3f | %7.3f %7.3f | %6ld\n",
                file.c_str(), case_no, grid, grid, t.cycle.size(), p(t.cycle, 50), p(t.cycle, 99), p(t.cycle, 99.999),
                gnep_stats::max_of(t.cycle), p(t.set_states, 50), p(t.set_states, 99), p(t.solve, 50), p(t.solve, 99),
-               allocations);
+               p(t.full_sampling, 50), p(t.full_sampling, 99), allocations);
 }
 
 }  // namespace
@@ -174,8 +181,8 @@ std::string run_cycle_bench(const CycleOptions& o, std::FILE* text, json* rows, 
   std::fprintf(text, "gnep-bench --cycle: recorded closed-loop states through gnep::plan (steady_clock; %ld warm-up cycles; "
                "solver threads %d; planning thread %s)\n", o.warmup, o.threads,
                o.pin_cpu >= 0 ? ("pinned to CPU " + std::to_string(o.pin_cpu)).c_str() : "not pinned");
-  std::fprintf(text, "%-26s %4s %-7s %8s | %-33s | %-15s | %-15s | %s\n", "recording", "case", "grid", "cycles",
-               "plan() ms p50 p99 p99.999 max", "set_states p50 p99", "solve p50 p99", "allocs");
+  std::fprintf(text, "%-26s %4s %-7s %8s | %-33s | %-15s | %-15s | %-15s | %s\n", "recording", "case", "grid", "cycles",
+               "plan() ms p50 p99 p99.999 max", "set_states p50 p99", "solve p50 p99", "full sampling", "allocs");
   for (const std::string& file : o.files) {
     std::vector<gnep_sim::SnapshotRun> runs;
     try {
@@ -219,7 +226,8 @@ std::string run_cycle_bench(const CycleOptions& o, std::FILE* text, json* rows, 
                   {"grid", {grid, grid}}, {"agents", 2}, {"threads", o.threads}, {"cycles", t.cycle.size()},
                   {"warmup", o.warmup}, {"clock", "steady_clock"}, {"pinned_cpu", o.pin_cpu},
                   {"time_ms", summary_json(t.cycle)}, {"set_states_ms", summary_json(t.set_states)},
-                  {"solve_ms", summary_json(t.solve)}, {"allocations", allocations},
+                  {"solve_ms", summary_json(t.solve)},
+                  {"full_sampling_ms", summary_json(t.full_sampling)}, {"allocations", allocations},
                   {"counting_allocator", gnep_testing::counting_available()}, {"statuses", statuses},
                   {"cycles_without_plan", t.no_plan}};
       if (check) {

@@ -1,7 +1,8 @@
 // gnep-bench --cycle: the whole planning cycle on recorded closed-loop states (bench/data/*.jsonl,
 // gnep-sim --record-snapshots): each snapshot through the library planner (gnep::plan, built from
 // the recording's scenario), beside the set_states and the solve of the played game alone for the
-// same cycles; allocations counted over the timed loop; steady_clock.
+// same cycles (the solve samples the rows it reads), and the previous design's full sampling
+// (set_states and every row); allocations counted over the timed loop; steady_clock.
 #pragma once
 
 #include <nlohmann/json.hpp>
