@@ -53,7 +53,7 @@ void sample_windows(const std::vector<SafetyZone>& zones, int T, int W, int k, d
 // Row k's unary terms (trapezoidal weights), its own constraints, feasibility and cost, from its
 // path and speed tables (the values sample_trajectory writes, not written here). scratch: 3 T.
 void unary_row(const GameModel& m, int i, int k, detail::PathTable& tb, const detail::SpeedTable& spd,
-                  double goal, double* scratch, detail::TrajectoryBank* bank) noexcept {
+               double goal, double* scratch, detail::TrajectoryBank* bank) noexcept {
   detail::TrajectoryBank& b = *bank;
   const AgentSpec& agent = m.agent(i);
   const VehicleLimits& lim = agent.vehicle.limits;
