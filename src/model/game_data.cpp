@@ -52,7 +52,7 @@ void sample_windows(const std::vector<SafetyZone>& zones, int T, int W, int k, d
 
 // Row k's unary terms (trapezoidal weights), its own constraints, feasibility and cost, from its
 // path and speed tables (the values sample_trajectory writes, not written here). scratch: 3 T.
-void unary_row(const GameModel& m, int i, int k, detail::PathTable& tb, const detail::SpeedTable& spd,
+void unary_row(const GameModel& m, int i, int k, const detail::PathTable& tb, const detail::SpeedTable& spd,
                double goal, double* scratch, detail::TrajectoryBank* bank) noexcept {
   detail::TrajectoryBank& b = *bank;
   const AgentSpec& agent = m.agent(i);
@@ -65,8 +65,7 @@ void unary_row(const GameModel& m, int i, int k, detail::PathTable& tb, const de
   int j = 0;
   for (int t = 0; t < T; ++t) {
     const double v = spd.v[t], a = spd.a[t];
-    const detail::PathSample p =
-        detail::path_sample(tb, spd.progress[t], &j, [&](int n) { return detail::road_margin_at(m, i, &tb, n); });
+    const detail::PathSample p = detail::path_sample(tb, spd.progress[t], &j);
     const double al = detail::lateral_accel(v, p.kappa);
     const double wt = (t == 0 || t == T - 1) ? 0.5 * dt : dt;
     add_sample(terms, lim, wt, spd.j[t], detail::lateral_jerk(v, a, p.kappa, p.dkappa), p.d);

@@ -23,9 +23,7 @@ void build_speed_table(const GameModel& model, int i, int q, const AgentState& s
 struct PathSample {
   double x, y, yaw, c, s, kappa, dkappa, d, road;
 };
-// road(n): the table's road margin at point n (the unary pass computes it on first read).
-template <class Road>
-inline PathSample path_sample(const PathTable& tb, double sigma, int* walk, Road&& road) noexcept {
+inline PathSample path_sample(const PathTable& tb, double sigma, int* walk) noexcept {
   int j = *walk;
   while (j + 2 < tb.used && tb.sigma[j + 1] <= sigma) ++j;
   *walk = j;
@@ -36,7 +34,7 @@ inline PathSample path_sample(const PathTable& tb, double sigma, int* walk, Road
     auto lerp = [&](const std::vector<double>& v) { return v[j] + w * (v[j + 1] - v[j]); };
     p.x = lerp(tb.x); p.y = lerp(tb.y); p.yaw = lerp(tb.yaw); p.c = lerp(tb.c); p.s = lerp(tb.s);
     p.kappa = lerp(tb.kappa); p.dkappa = lerp(tb.dkappa); p.d = lerp(tb.d);
-    p.road = std::min(road(j), road(j + 1));
+    p.road = std::min(tb.road[j], tb.road[j + 1]);
   } else {  // past the table: straight along the last heading
     const int e = tb.used - 1;
     const double extra = sigma - tb.sigma[e];
@@ -48,12 +46,6 @@ inline PathSample path_sample(const PathTable& tb, double sigma, int* walk, Road
   }
   return p;
 }
-inline PathSample path_sample(const PathTable& tb, double sigma, int* walk) noexcept {
-  return path_sample(tb, sigma, walk, [&](int n) { return tb.road[n]; });
-}
-// Point n's road margin of path table tb of agent i: computed on first read (build_path_table
-// leaves it unknown, NaN), then kept for the cycle.
-double road_margin_at(const GameModel& model, int i, PathTable* tb, int n) noexcept;
 inline double lateral_accel(double v, double kappa) noexcept { return v * v * kappa; }  // [m/s^2]
 inline double lateral_jerk(double v, double a, double kappa, double dkappa) noexcept {   // d/dt (v^2 kappa) [m/s^3]
   return 2.0 * v * a * kappa + v * v * v * dkappa;

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace gnep {
 
@@ -102,6 +101,7 @@ void build_path_table(const GameModel& model, int i, int p, const AgentState& st
     v_bound = std::max(v_bound, strat.speed.v_target + std::max(st.a, 0.0) * strat.speed.t_reach);
   const double reach = v_bound * model.spec().horizon.duration * 1.05 + 5.0;
   tb.used = std::min(tb.n, static_cast<int>(reach / step) + 3);
+  const double hl = 0.5 * a.vehicle.length, hw = 0.5 * a.vehicle.width;
   double sigma = 0.0, g_prev = 1.0, yaw_prev = 0.0;
   for (int n = 0; n < tb.used; ++n) {
     const double s = st.s + n * step;
@@ -125,9 +125,8 @@ void build_path_table(const GameModel& model, int i, int p, const AgentState& st
     const double c = std::cos(yaw), sn = std::sin(yaw);
     tb.c[n] = c;
     tb.s[n] = sn;
-    // Past the end of its route the map says nothing: no road constraint there. Else computed
-    // on first read (road_margin_at).
-    tb.road[n] = s > ref.length() ? 1e9 : std::numeric_limits<double>::quiet_NaN();
+    // Past the end of its route the map says nothing: no road constraint there.
+    tb.road[n] = s > ref.length() ? 1e9 : footprint_road_margin(model.intersection(), tb.x[n], tb.y[n], c, sn, hl, hw);
     // Far enough: sampling walks to the first point past need_sigma and reads it and its
     // neighbour; the goal's driven distance reads the points around need_ds.
     if (n >= 2 && tb.sigma[n - 2] > need_sigma && (n - 2) * step > need_ds + step) {
@@ -140,16 +139,6 @@ void build_path_table(const GameModel& model, int i, int p, const AgentState& st
     const double dsig = tb.sigma[hi] - tb.sigma[lo];
     tb.dkappa[n] = dsig > 0.0 ? (tb.kappa[hi] - tb.kappa[lo]) / dsig : 0.0;
   }
-}
-
-double road_margin_at(const GameModel& model, int i, PathTable* table, int n) noexcept {
-  PathTable& tb = *table;
-  if (std::isnan(tb.road[n])) {
-    const Vehicle& car = model.agent(i).vehicle;
-    tb.road[n] = footprint_road_margin(model.intersection(), tb.x[n], tb.y[n], tb.c[n], tb.s[n], 0.5 * car.length,
-                                       0.5 * car.width);
-  }
-  return tb.road[n];
 }
 
 void build_speed_table(const GameModel& model, int i, int q, const AgentState& st, SpeedTable* table) noexcept {
