@@ -642,3 +642,37 @@ TEST_CASE("rows sampled on first read are the full sampling's, bit for bit, what
   CHECK(compared_rows == 300 * (36 + 30));
   CHECK(compared_pairs == 300 * 40);
 }
+
+TEST_CASE("Sampling::kOnDemand: each strategy asked for is the full sampling's, bit for bit", "[model][data][lazy]") {
+  // 200 seeded cycles: agent 1 set on demand, a random subset of its strategies asked for (some
+  // twice), each compared (unary values, every sampled value) with a workspace sampled in full.
+  const GameModel model = GameModel::create(paper_scenario(PaperCase::kSimultaneousCrossing, 30, 40)).value();
+  GameData part = model.create_data(), full = model.create_data();
+  std::mt19937_64 rng(1412);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  int asked = 0;
+  for (int cycle = 0; cycle < 200; ++cycle) {
+    AgentState st[2] = {model.agent(0).initial, model.agent(1).initial};
+    for (AgentState& x : st) {
+      x.s += 30.0 * U(rng) - 5.0;
+      x.v = 10.0 * U(rng);
+      x.a = -3.0 + 4.5 * U(rng);
+    }
+    const Sampling levels[2] = {Sampling::kNone, Sampling::kOnDemand};
+    REQUIRE(set_states(model, part, st, 2, levels) == Errc::kOk);
+    const AgentState held[2] = {part.state(0), st[1]};
+    REQUIRE(set_states(model, full, held, 2) == Errc::kOk);
+    CHECK(part.state(1).s == st[1].s);
+    for (int n = 0; n < 12; ++n) {
+      const int k = static_cast<int>(rng() % model.num_strategies(1));
+      sample_unary(model, part, 1, k);
+      REQUIRE(same_unary(part, full, 1, k));
+      REQUIRE(same_row(model, part, full, 1, k));
+      REQUIRE(part.progress(1, k, model.num_steps() - 1) == full.progress(1, k, model.num_steps() - 1));
+      ++asked;
+    }
+    sample_unary(model, part, 0, 0);  // an agent sampled in full (or kept): a no-op
+    REQUIRE(same_unary(part, full, 0, 0));
+  }
+  CHECK(asked == 2400);
+}
