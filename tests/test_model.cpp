@@ -129,6 +129,137 @@ TEST_CASE("speed profiles start from the current state and reach their target", 
       }
 }
 
+TEST_CASE("a speed profile with an initial jerk starts with it and reaches its target as before", "[model]") {
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 400; ++trial) {
+    const SpeedShape shape = trial % 2 ? SpeedShape::kQuartic : SpeedShape::kQuintic;
+    const SpeedParams p{9.0 * u(rng), 1.5 + 3.0 * u(rng), shape};
+    const double v0 = 0.5 + 8.0 * u(rng), a0 = -2.0 + 3.5 * u(rng), j0 = -3.0 + 6.0 * u(rng);
+    CAPTURE(trial, to_string(shape), p.v_target, p.t_reach, v0, a0, j0);
+    const SpeedSample s0 = speed_at(p, v0, a0, j0, 0.0);
+    CHECK(s0.v == Approx(v0).epsilon(1e-12));
+    CHECK(s0.a == Approx(a0).margin(1e-12));
+    CHECK(s0.j == Approx(j0).margin(1e-12));
+    // From t_reach on the profile is the target's, with a = j = 0 continuous there.
+    const SpeedSample end = speed_at(p, v0, a0, j0, p.t_reach), before = speed_at(p, v0, a0, j0, p.t_reach - 1e-7);
+    CHECK(end.v == p.v_target);
+    if (before.v > 0.0) {
+      CHECK(before.v == Approx(p.v_target).margin(1e-6));
+      CHECK(before.a == Approx(0.0).margin(1e-5));
+      CHECK(before.j == Approx(0.0).margin(1e-4));
+    }
+    // a and j are the derivatives of v and a.
+    for (double t = 0.05; t < p.t_reach - 0.05; t += 0.1) {
+      const SpeedSample m = speed_at(p, v0, a0, j0, t - 1e-5), c = speed_at(p, v0, a0, j0, t),
+                        q = speed_at(p, v0, a0, j0, t + 1e-5);
+      if (m.v <= 0.0 || q.v <= 0.0) continue;
+      CHECK((q.v - m.v) / 2e-5 == Approx(c.a).margin(1e-5));
+      CHECK((q.a - m.a) / 2e-5 == Approx(c.j).margin(1e-4));
+    }
+    // With the profile's own initial jerk the profile is the free one.
+    const double own = speed_at(p, v0, a0, 0.0).j;
+    for (double t = 0.0; t < p.t_reach; t += 0.25) {
+      const SpeedSample f = speed_at(p, v0, a0, t), w = speed_at(p, v0, a0, own, t);
+      CHECK(w.v == Approx(f.v).margin(1e-12));
+      CHECK(w.a == Approx(f.a).margin(1e-12));
+      CHECK(w.j == Approx(f.j).margin(1e-11));
+    }
+  }
+}
+
+TEST_CASE("an offset curve may start with a slope and a curvature; d stays C3 at the knots", "[model]") {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    OffsetCurve oc;
+    oc.n = 3;
+    oc.s = {};
+    oc.d = {};
+    oc.s[0] = 20.0 * u(rng);
+    oc.s[1] = oc.s[0] + 3.0 + 20.0 * u(rng);
+    oc.s[2] = oc.s[1] + 5.0 + 20.0 * u(rng);
+    oc.d[0] = -1.0 + 2.0 * u(rng);
+    oc.d[1] = -1.0 + 2.0 * u(rng);
+    oc.d[2] = 0.0;
+    OffsetCurve plain = oc;
+    oc.d1_start = -0.4 + 0.8 * u(rng);
+    oc.d2_start = -0.5 + 1.0 * u(rng);
+    CAPTURE(trial, oc.s[0], oc.s[1], oc.d[0], oc.d[1], oc.d1_start, oc.d2_start);
+    double d0, d1, d2;
+    oc.eval(oc.s[0], &d0, &d1, &d2);
+    CHECK(d0 == oc.d[0]);
+    CHECK(d1 == oc.d1_start);
+    CHECK(d2 == oc.d2_start);
+    oc.eval(oc.s[0] + 1e-9, &d0, &d1, &d2);
+    CHECK(d1 == Approx(oc.d1_start).margin(1e-7));
+    CHECK(d2 == Approx(oc.d2_start).margin(1e-6));
+    // At the first knot and beyond it is the curve without start rates.
+    for (double x : {oc.s[1] - 1e-9, oc.s[1], oc.s[1] + 0.5 * (oc.s[2] - oc.s[1]), oc.s[2] + 1.0}) {
+      double p0, p1, p2;
+      oc.eval(x, &d0, &d1, &d2);
+      plain.eval(x, &p0, &p1, &p2);
+      CHECK(d0 == Approx(p0).margin(1e-9));
+      CHECK(d1 == Approx(p1).margin(1e-7));
+      CHECK(d2 == Approx(p2).margin(1e-5));
+    }
+    // d' and d'' are the derivatives of d and d' along the first blend.
+    const double h = 1e-5;
+    for (double x = oc.s[0] + 0.1; x < oc.s[1] - 0.1; x += 0.37) {
+      double m0, m1, m2, q0, q1, q2;
+      oc.eval(x - h, &m0, &m1, &m2);
+      oc.eval(x, &d0, &d1, &d2);
+      oc.eval(x + h, &q0, &q1, &q2);
+      CHECK((q0 - m0) / (2 * h) == Approx(d1).margin(1e-6));
+      CHECK((q1 - m1) / (2 * h) == Approx(d2).margin(1e-5));
+    }
+  }
+}
+
+TEST_CASE("set_states with rates: every strategy starts with the given jerk, heading and curvature", "[model]") {
+  std::mt19937_64 rng(37);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int checked = 0;
+  for (PaperCase which : {PaperCase::kSimultaneousCrossing, PaperCase::kEarlyCrossing}) {
+    gnep_testing::ModelData g = make(paper_scenario(which, 40, 40));
+    const ReferencePath& path = g.model.path(0);
+    for (int trial = 0; trial < 60; ++trial) {
+      AgentState st[2] = {AgentState{10.0 + 50.0 * u(rng), -0.4 + 0.8 * u(rng), 0.5 + 7.5 * u(rng), -1.5 + 2.5 * u(rng)},
+                          g.data.state(1)};
+      st[0].rates = true;
+      st[0].j = -2.0 + 4.0 * u(rng);
+      st[0].d1 = -0.2 + 0.4 * u(rng);
+      st[0].d2 = -0.1 + 0.2 * u(rng);
+      CAPTURE(trial, st[0].s, st[0].d, st[0].v, st[0].a, st[0].j, st[0].d1, st[0].d2);
+      REQUIRE(set_states(g.model, g.data, st, 2) == Errc::kOk);
+      const PathPoint r = path.at(st[0].s);
+      const double A = 1.0 - r.kappa * st[0].d, gg = std::sqrt(A * A + st[0].d1 * st[0].d1);
+      const double yaw = r.yaw + std::atan2(st[0].d1, A);
+      const double kappa = (A * (r.kappa * A + st[0].d2) - st[0].d1 * (-r.dkappa * st[0].d - 2.0 * r.kappa * st[0].d1)) /
+                           (gg * gg * gg);
+      for (int k = 0; k < g.model.num_strategies(0); ++k) {
+        const TrajectoryView tv = g.data.trajectory(0, k);
+        REQUIRE(tv.j_lon[0] == Approx(st[0].j).margin(1e-9));
+        REQUIRE(tv.a[0] == Approx(st[0].a).margin(1e-12));
+        REQUIRE(wrap_angle(tv.yaw[0] - yaw) == Approx(0.0).margin(1e-9));
+        REQUIRE(tv.kappa[0] == Approx(kappa).margin(1e-9));
+        ++checked;
+      }
+    }
+    // Without rates the same states give the paper's profiles: its own jerk, the lane's heading.
+    AgentState plain[2] = {AgentState{30.0, 0.0, 6.0, 0.5}, g.data.state(1)};
+    REQUIRE(set_states(g.model, g.data, plain, 2) == Errc::kOk);
+    const double yaw_before = g.data.trajectory(0, 3).yaw[0], j_before = g.data.trajectory(0, 3).j_lon[0];
+    plain[0].rates = true;
+    plain[0].j = 0.7;
+    plain[0].d1 = 0.1;
+    REQUIRE(set_states(g.model, g.data, plain, 2) == Errc::kOk);
+    CHECK(g.data.trajectory(0, 3).j_lon[0] != j_before);
+    CHECK(g.data.trajectory(0, 3).yaw[0] != yaw_before);
+  }
+  CHECK(checked > 4000);
+}
+
 // A receding-horizon loop: every 0.1 s a fresh plan from the current (v, a), followed for 0.1 s.
 // The quartic ramp's free initial jerk lets the loop accelerate out of a stop; the quintic's
 // initial jerk -6 a0 / T keeps decaying what acceleration it has (it settles near 0.16 dv / T).
@@ -373,6 +504,17 @@ TEST_CASE("set_states rejects bad states and keeps the game as it was", "[model]
   st[0] = g.data.state(0);
   st[0].v = -1.0;
   CHECK(set_states(g.model, g.data, st, 2) == Errc::kOutOfRange);
+  st[0] = g.data.state(0);
+  st[0].rates = true;
+  st[0].j = std::nan("");
+  CHECK(set_states(g.model, g.data, st, 2) == Errc::kNonFinite);
+  st[0].j = 0.0;
+  st[0].d1 = 1.5;  // 56 deg off the lane's heading
+  CHECK(set_states(g.model, g.data, st, 2) == Errc::kOutOfRange);
+  st[0].d1 = 0.0;
+  st[0].d2 = -3.0;
+  CHECK(set_states(g.model, g.data, st, 2) == Errc::kOutOfRange);
+  st[0] = g.data.state(0);
   CHECK(set_states(g.model, g.data, st, 1) == Errc::kInvalidArgument);
   CHECK(set_states(g.model, g.data, nullptr, 2) == Errc::kInvalidArgument);
   CHECK(g.data.trajectory(0, 5).x[40] == x_before);
@@ -510,8 +652,14 @@ TEST_CASE("drivable_only: a feasible strategy is drivable sample by sample; it r
     GameData ds = ms.create_data(), dh = mh.create_data();
     const Vehicle& car = hard.agents[0].vehicle;
     for (int trial = 0; trial < 150; ++trial) {
-      const AgentState st[2] = {AgentState{10.0 + 50.0 * u(rng), 0.0, 0.5 + 7.5 * u(rng), -2.0 + 3.5 * u(rng)},
-                                AgentState{10.0 + 40.0 * u(rng), 0.0, 1.0 + 7.0 * u(rng), 0.0}};
+      AgentState st[2] = {AgentState{10.0 + 50.0 * u(rng), 0.0, 0.5 + 7.5 * u(rng), -2.0 + 3.5 * u(rng)},
+                          AgentState{10.0 + 40.0 * u(rng), 0.0, 1.0 + 7.0 * u(rng), 0.0}};
+      if (trial % 2) {  // continuing a last plan: its jerk, heading and curvature (AgentState::rates)
+        st[0].rates = true;
+        st[0].j = -2.0 + 4.0 * u(rng);
+        st[0].d1 = -0.1 + 0.2 * u(rng);
+        st[0].d2 = -0.05 + 0.1 * u(rng);
+      }
       REQUIRE(set_states(ms, ds, st, 2) == Errc::kOk);
       REQUIRE(set_states(mh, dh, st, 2) == Errc::kOk);
       for (int k = 0; k < mh.num_strategies(0); ++k) {

@@ -128,6 +128,41 @@ inline double septic_step_d2(double u) noexcept {
   return 420.0 * w * w * (1.0 - 2.0 * u);
 }
 
+// Septic Hermite blends from a start slope / curvature to rest: on [0, 1] the value and first
+// three derivatives are 0 at u = 1; at u = 0 the value is 0 and (d1, d2, d3) = (1, 0, 0) for
+// septic_slope and (0, 1, 0) for septic_bend. Derivatives: _d1, _d2 (in u).
+inline double septic_slope(double u) noexcept {
+  if (u <= 0.0 || u >= 1.0) return 0.0;
+  const double m = 1.0 - u;
+  return u * m * m * m * m * (1.0 + u * (4.0 + 10.0 * u));
+}
+inline double septic_slope_d1(double u) noexcept {
+  if (u >= 1.0) return 0.0;
+  if (u <= 0.0) return 1.0;
+  const double u3 = u * u * u;
+  return 1.0 + u3 * (-80.0 + u * (225.0 + u * (-216.0 + 70.0 * u)));
+}
+inline double septic_slope_d2(double u) noexcept {
+  if (u <= 0.0 || u >= 1.0) return 0.0;
+  return u * u * (-240.0 + u * (900.0 + u * (-1080.0 + 420.0 * u)));
+}
+inline double septic_bend(double u) noexcept {
+  if (u <= 0.0 || u >= 1.0) return 0.0;
+  const double m = 1.0 - u;
+  return 0.5 * u * u * m * m * m * m * (1.0 + 4.0 * u);
+}
+inline double septic_bend_d1(double u) noexcept {
+  if (u <= 0.0 || u >= 1.0) return 0.0;
+  const double u2 = u * u;
+  return u * (1.0 + u2 * (-20.0 + u * (50.0 + u * (-45.0 + 14.0 * u))));
+}
+inline double septic_bend_d2(double u) noexcept {
+  if (u >= 1.0) return 0.0;
+  if (u <= 0.0) return 1.0;
+  const double u2 = u * u;
+  return 1.0 + u2 * (-60.0 + u * (200.0 + u * (-225.0 + 84.0 * u)));
+}
+
 inline double wrap_angle(double a) noexcept {  // to (-pi, pi]
   constexpr double kTwoPi = 6.283185307179586;
   a = std::fmod(a + 3.141592653589793, kTwoPi);

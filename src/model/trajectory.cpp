@@ -7,7 +7,11 @@
 
 namespace gnep {
 
-SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double t) noexcept {
+namespace {
+
+// The profile from (v0, a0); with_jerk: plus c u^2 (1-u)^3 / 2 in u = t / t_reach, c making the
+// initial jerk j0 (v and a at t = 0 and everything from t_reach on are unchanged).
+SpeedSample speed_profile(const SpeedParams& p, double v0, double a0, bool with_jerk, double j0, double t) noexcept {
   SpeedSample out;
   const double T = p.t_reach;
   if (t >= T) {
@@ -15,26 +19,44 @@ SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double t) noexc
     return out;
   }
   const double u = std::max(t, 0.0) / T, m = 1.0 - u, dv = p.v_target - v0;
-  double s0, s1, s2;  // S, dS/du, d2S/du2
+  double s0, s1, s2, s2_at0;  // S, dS/du, d2S/du2, d2S/du2 at u = 0
   if (p.shape == SpeedShape::kQuintic) {
     s0 = smootherstep(u);
     s1 = smootherstep_d1(u);
     s2 = smootherstep_d2(u);
+    s2_at0 = 0.0;
   } else {  // 6u^2 - 8u^3 + 3u^4
     s0 = u * u * (6.0 + u * (3.0 * u - 8.0));
     s1 = 12.0 * u * m * m;
     s2 = 12.0 * m * (1.0 - 3.0 * u);
+    s2_at0 = 12.0;
   }
   out.v = v0 + dv * s0 + a0 * T * u * m * m * m;
   out.a = dv * s1 / T + a0 * m * m * (1.0 - 4.0 * u);
   out.j = dv * s2 / (T * T) + a0 * 6.0 * m * (2.0 * u - 1.0) / T;
+  if (with_jerk) {
+    const double c = j0 * T * T - dv * s2_at0 + 6.0 * a0 * T;  // d2v/du2 wanted minus the profile's, at u = 0
+    out.v += 0.5 * c * u * u * m * m * m;
+    out.a += c * u * m * m * (1.0 - 2.5 * u) / T;
+    out.j += c * (1.0 + u * (-9.0 + u * (18.0 - 10.0 * u))) / (T * T);
+  }
   if (out.v <= 0.0) out = SpeedSample{};  // stopped: the vehicle does not reverse
   return out;
 }
 
+}  // namespace
+
+SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double t) noexcept {
+  return speed_profile(p, v0, a0, false, 0.0, t);
+}
+
+SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double j0, double t) noexcept {
+  return speed_profile(p, v0, a0, true, j0, t);
+}
+
 void OffsetCurve::eval(double x, double* d0, double* d1, double* d2) const noexcept {
   if (x <= s[0]) {
-    *d0 = d[0]; *d1 = 0.0; *d2 = 0.0;
+    *d0 = d[0]; *d1 = x == s[0] ? d1_start : 0.0; *d2 = x == s[0] ? d2_start : 0.0;
     return;
   }
   for (int q = 0; q + 1 < n; ++q) {
@@ -43,6 +65,11 @@ void OffsetCurve::eval(double x, double* d0, double* d1, double* d2) const noexc
       *d0 = d[q] + dd * septic_step(u);
       *d1 = dd * septic_step_d1(u) / h;
       *d2 = dd * septic_step_d2(u) / (h * h);
+      if (q == 0 && (d1_start != 0.0 || d2_start != 0.0)) {
+        *d0 += h * d1_start * septic_slope(u) + h * h * d2_start * septic_bend(u);
+        *d1 += d1_start * septic_slope_d1(u) + h * d2_start * septic_bend_d1(u);
+        *d2 += d1_start * septic_slope_d2(u) / h + d2_start * septic_bend_d2(u);
+      }
       return;
     }
   }
@@ -61,6 +88,10 @@ OffsetCurve offset_curve(const AgentSpec& a, const PathParams& pp, const AgentSt
   oc.s[0] = st.s;
   oc.d[0] = st.d;
   oc.n = 1;
+  if (st.rates) {
+    oc.d1_start = st.d1;
+    oc.d2_start = st.d2;
+  }
   const double knot_lead = std::max(5.0, st.v * 1.0);
   for (int q = 0; q < kPathKnots; ++q) {
     if (a.knot_s[q] > st.s + knot_lead) {
@@ -148,9 +179,10 @@ void build_speed_table(const GameModel& model, int i, int q, const AgentState& s
   const double* t_ = model.times();
   double sigma = 0.0;
   for (int t = 0; t < model.num_steps(); ++t) {
-    const SpeedSample s = speed_at(sp, st.v, st.a, t_[t]);
+    const SpeedSample s = st.rates ? speed_at(sp, st.v, st.a, st.j, t_[t]) : speed_at(sp, st.v, st.a, t_[t]);
     if (t > 0) {  // Simpson's rule over [t-1, t]
-      const double vm = speed_at(sp, st.v, st.a, t_[t] - 0.5 * dt).v;
+      const double th = t_[t] - 0.5 * dt;
+      const double vm = st.rates ? speed_at(sp, st.v, st.a, st.j, th).v : speed_at(sp, st.v, st.a, th).v;
       sigma += dt * (tb.v[t - 1] + 4.0 * vm + s.v) / 6.0;
     }
     tb.v[t] = s.v;

@@ -310,28 +310,64 @@ bool game_states(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const W
 namespace planner_detail {
 namespace {
 
-// The ego state a plan starts from: the last published plan's command at this snapshot's time
-// when it agrees with the measurement (ContinuityOptions), else the measurement. Speed and
-// acceleration only; the pose stays measured.
-EgoPose handover(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const WorldSnapshot& snap,
-                 bool* continued) noexcept {
-  *continued = false;
-  EgoPose e = snap.ego;
+// What a plan starts from (ContinuityOptions): the last published plan's command at this
+// snapshot's time when it agrees with the measurement, else the measurement (re-anchoring).
+struct Handover {
+  EgoPose ego;             // the measured pose with the commanded speed and acceleration
+  bool continued = false;  // speed and acceleration from the last plan
+  bool rates = false;      // ... and its jerk (the slope of its acceleration samples) [m/s^3]
+  bool lateral = false;    // ... and its heading [rad] and curvature [1/m]
+  double j = 0.0, yaw = 0.0, kappa = 0.0;
+};
+
+Handover handover(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const WorldSnapshot& snap) noexcept {
+  Handover h;
+  h.ego = snap.ego;
   const ContinuityOptions& c = m.spec.continuity;
   const double age = snap.time - w.last_time;
-  if (!c.enabled || !w.have_last || !(age >= 0.0) || age > c.max_age || w.last.num_points < 2) return e;
+  if (!c.enabled || !w.have_last || !(age >= 0.0) || age > c.max_age || w.last.num_points < 2) return h;
   const PlannedTrajectory& p = w.last;
   int q = 0;
   while (q + 2 < p.num_points && p.points[static_cast<std::size_t>(q + 1)].t <= age) ++q;
   const TrajectoryPoint& a = p.points[static_cast<std::size_t>(q)];
   const TrajectoryPoint& b = p.points[static_cast<std::size_t>(q + 1)];
-  const double f = b.t > a.t ? std::clamp((age - a.t) / (b.t - a.t), 0.0, 1.0) : 0.0;
+  const double span = b.t - a.t;
+  const double f = span > 0.0 ? std::clamp((age - a.t) / span, 0.0, 1.0) : 0.0;
   const double v = a.v + f * (b.v - a.v), acc = a.a + f * (b.a - a.a);
-  if (std::fabs(v - e.v) > c.speed_tol || std::fabs(acc - e.a) > c.accel_tol) return e;  // re-anchor
-  e.v = std::max(v, 0.0);
-  e.a = acc;
-  *continued = true;
-  return e;
+  if (std::fabs(v - h.ego.v) > c.speed_tol || std::fabs(acc - h.ego.a) > c.accel_tol) return h;  // re-anchor
+  h.ego.v = std::max(v, 0.0);
+  h.ego.a = acc;
+  h.continued = true;
+  if (!c.rates || !(span > 0.0)) return h;
+  h.rates = true;
+  h.j = (b.a - a.a) / span;
+  h.yaw = a.yaw + f * wrap_angle(b.yaw - a.yaw);
+  h.kappa = a.kappa + f * (b.kappa - a.kappa);
+  h.lateral = std::fabs(wrap_angle(h.yaw - snap.ego.yaw)) <= c.yaw_tol;
+  return h;
+}
+
+// The ego's game state at (s, d) on its path; with the handed-over rates, the offset slope and
+// curvature that give the commanded heading and curvature there (the inverse of the path
+// table's yaw = yaw_ref + atan2(d', A), kappa(d, d', d''), A = 1 - kappa_ref d), dropped when
+// out of the model's range (the lane's own heading then, as without continuity).
+AgentState ego_state(const PlannerModel::Impl& m, const Handover& h, double s, double d) noexcept {
+  AgentState st{s, d, h.ego.v, h.ego.a};
+  if (!h.rates) return st;
+  st.rates = true;
+  st.j = h.j;
+  if (!h.lateral) return st;
+  const PathPoint r = m.ego_path.at(s);
+  const double A = 1.0 - r.kappa * d;
+  if (!(A > 0.2)) return st;
+  const double d1 = A * std::tan(wrap_angle(h.yaw - r.yaw));
+  const double g = std::sqrt(A * A + d1 * d1);
+  const double d2 = (h.kappa * g * g * g + d1 * (-r.dkappa * d - 2.0 * r.kappa * d1)) / A - r.kappa * A;
+  if (std::fabs(d1) <= 0.5 && std::fabs(d2) <= 1.0) {
+    st.d1 = d1;
+    st.d2 = d2;
+  }
+  return st;
 }
 
 }  // namespace
@@ -345,7 +381,12 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   PlannerWorkspace::Impl& w = *workspace.impl;
   reset(r);
   WorldSnapshot snap = measured;
-  if (snap.ego.known && finite_ego(snap.ego)) snap.ego = handover(m, w, measured, &r->continued);
+  Handover hand;
+  if (snap.ego.known && finite_ego(snap.ego)) {
+    hand = handover(m, w, measured);
+    snap.ego = hand.ego;
+    r->continued = hand.continued;
+  }
   w.num_candidates = 0;
   w.num_hypotheses = 0;
   const std::uint64_t seed = w.seed * 1000003ULL + w.cycle++;
@@ -373,7 +414,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
     const PlannerRoute& route = m.routes[static_cast<std::size_t>(w.candidates[static_cast<std::size_t>(c)].route)];
     w.first_stop_limit = std::min(w.first_stop_limit, route.ego_stop_limit);
   }
-  const AgentState ego{r->ego_s, r->ego_d, snap.ego.v, snap.ego.a};
+  const AgentState ego = ego_state(m, hand, r->ego_s, r->ego_d);
 
   // (2) Game states and hypotheses (the game's candidate last: its game keeps its states).
   if (gc >= 0) r->num_predictions = r->predictions.empty() ? 0 : 1;  // slot 0: the game's opponent

@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -294,6 +295,99 @@ TEST_CASE("a failed cycle re-publishes the last plan for up to reuse_for, shifte
   CHECK(r.ego.points[1].x == first.points[1].x);
   plan(m, ws, snapshot(ego_at(41.2, 6.0), objs, 12.0), Clock::now() - std::chrono::seconds(1), &r);
   CHECK(r.status == PlanStatus::kFallbackStop);  // 2 s old: the minimum-risk manoeuvre
+}
+
+namespace {
+
+// The last plan's command at time t [s] from its start, as the handover reads it.
+TrajectoryPoint command_at(const PlannedTrajectory& p, double t, double* slope) {
+  int q = 0;
+  while (q + 2 < p.num_points && p.points[static_cast<std::size_t>(q + 1)].t <= t) ++q;
+  const TrajectoryPoint &a = p.points[static_cast<std::size_t>(q)], &b = p.points[static_cast<std::size_t>(q + 1)];
+  const double f = std::clamp((t - a.t) / (b.t - a.t), 0.0, 1.0);
+  *slope = (b.a - a.a) / (b.t - a.t);
+  TrajectoryPoint c = a;
+  c.x = a.x + f * (b.x - a.x);
+  c.y = a.y + f * (b.y - a.y);
+  c.yaw = a.yaw + f * wrap_angle(b.yaw - a.yaw);
+  c.v = a.v + f * (b.v - a.v);
+  c.a = a.a + f * (b.a - a.a);
+  c.kappa = a.kappa + f * (b.kappa - a.kappa);
+  return c;
+}
+
+struct HandoverSteps {
+  int continued = 0;
+  double v = 0.0, a = 0.0, yaw = 0.0, kappa = 0.0, slope = 0.0;  // largest steps at a handover
+};
+
+// A closed loop with perfect tracking: each 0.1 s the ego is where the last plan put it, the
+// human drives its route at constant speed; the steps of the command at each continued handover.
+HandoverSteps perfect_tracking(PaperCase which, bool rates) {
+  const ScenarioSpec sc = paper_scenario(which, kValidatedGrid, kValidatedGrid);
+  PlannerSpec spec = planner_spec(sc).value();
+  spec.ego.grid = planner_grid(kValidatedGrid);
+  spec.human.grid = planner_grid(kValidatedGrid);
+  spec.continuity.rates = rates;
+  const PlannerModel m = PlannerModel::create(spec).value();
+  auto ws = m.create_workspace(3).value();
+  PlanResult r = m.create_result();
+  const Intersection map = Intersection::create(sc.intersection).value();
+  const ReferencePath opp_path = map.reference_path(sc.agents[1].route).value();
+  const AgentState& o0 = sc.agents[1].initial;
+  const PathPoint e0 = m.ego_path().at(sc.agents[0].initial.s);
+  EgoPose ego{true, e0.x, e0.y, e0.yaw, sc.agents[0].initial.v, 0.0};
+  PlannedTrajectory last;
+  bool have_last = false;
+  HandoverSteps out;
+  for (int cycle = 0; cycle < 60; ++cycle) {
+    const double t = 0.1 * cycle;
+    const PathPoint o = opp_path.at(o0.s + o0.v * t);
+    const std::vector<WorldObject> objs = {WorldObject{9, o.x, o.y, o.yaw, o0.v, 0.0, Intent::kUnknown}};
+    plan(m, ws, snapshot(ego, objs, t), Clock::time_point::max(), &r);
+    REQUIRE(r.has_ego_plan);
+    const bool strategy = r.status == PlanStatus::kEquilibrium || r.status == PlanStatus::kChecked ||
+                          r.status == PlanStatus::kEgoAlone || r.status == PlanStatus::kEvade;
+    if (have_last && strategy && r.continued) {
+      double old_slope = 0.0;
+      const TrajectoryPoint c = command_at(last, 0.1, &old_slope);
+      const TrajectoryPoint& n = r.ego.points[0];
+      const double new_slope = (r.ego.points[1].a - n.a) / (r.ego.points[1].t - n.t);
+      ++out.continued;
+      out.v = std::max(out.v, std::fabs(n.v - c.v));
+      out.a = std::max(out.a, std::fabs(n.a - c.a));
+      out.yaw = std::max(out.yaw, std::fabs(wrap_angle(n.yaw - c.yaw)));
+      out.kappa = std::max(out.kappa, std::fabs(n.kappa - c.kappa));
+      out.slope = std::max(out.slope, std::fabs(new_slope - old_slope));
+    }
+    // Perfect tracking: the pose and command of the published plan 0.1 s on.
+    double slope = 0.0;
+    const TrajectoryPoint next = command_at(r.ego, 0.1, &slope);
+    ego = EgoPose{true, next.x, next.y, next.yaw, next.v, next.a};
+    last = r.ego;
+    have_last = strategy;
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("continuity: a plan starts with the last plan's speed, acceleration, jerk, heading and curvature") {
+  for (PaperCase which : {PaperCase::kSimultaneousCrossing, PaperCase::kEarlyCrossing}) {
+    const HandoverSteps with = perfect_tracking(which, true), without = perfect_tracking(which, false);
+    CAPTURE(static_cast<int>(which), with.continued, with.v, with.a, with.yaw, with.kappa, with.slope);
+    CAPTURE(without.continued, without.v, without.a, without.yaw, without.kappa, without.slope);
+    REQUIRE(with.continued >= 40);
+    CHECK(with.v < 1e-9);
+    CHECK(with.a < 1e-9);
+    CHECK(with.yaw < 1e-6);
+    CHECK(with.kappa < 1e-4);
+    // The acceleration's rate: the new plan's first segment against the last plan's at the
+    // handover (one 0.1 s segment of jerk change apart at most) — without rates it jumps.
+    CHECK(with.slope < 0.5);
+    CHECK(with.slope < 0.5 * without.slope);
+    CHECK(without.yaw + without.kappa > with.yaw + with.kappa);
+  }
 }
 
 TEST_CASE("a human arriving at its turn faster than its model can slow down: reuse, its own reason") {

@@ -15,8 +15,15 @@ namespace gnep {
 
 // State of an agent on its route: arc length s along its reference path [m], lateral offset d
 // [m] (> 0 left), speed v [m/s] and longitudinal acceleration a [m/s^2].
+// An agent's state: arc length s and lateral offset d along its route [m], speed [m/s],
+// acceleration [m/s^2]. With rates (continuity from a last plan, docs/planner.md) every strategy
+// also starts with jerk j [m/s^3], offset slope d1 = dd/ds [-] and offset curvature d2 = d''(s)
+// [1/m], i.e. with the last plan's jerk, heading and curvature; without, with each profile's own
+// jerk and d' = d'' = 0 (the paper's).
 struct AgentState {
   double s = 0.0, d = 0.0, v = 0.0, a = 0.0;
+  bool rates = false;
+  double j = 0.0, d1 = 0.0, d2 = 0.0;
 };
 
 struct AgentSpec {

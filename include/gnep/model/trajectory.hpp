@@ -13,15 +13,21 @@ namespace gnep {
 struct SpeedSample {
   double v = 0.0, a = 0.0, j = 0.0;
 };
-// The speed half of a strategy, from the current speed v0 [m/s] and acceleration a0 [m/s^2].
+// The speed half of a strategy, from the current speed v0 [m/s] and acceleration a0 [m/s^2]; its
+// initial jerk is the profile's own (the quartic's 12 dv / T^2 - 6 a0 / T, the quintic's -6 a0 / T).
 SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double t) noexcept;
+// The same profile starting with jerk j0 [m/s^3] (continuity from a last plan, AgentState::rates):
+// plus c u^2 (1 - u)^3 / 2, u = t / t_reach, which keeps v0, a0 and everything from t_reach on.
+SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double j0, double t) noexcept;
 
 // The path half: lateral offset d(s) [m] through knots (s_q, d_q), joined by septic smoothstep
 // blends so that d is C3 and the driven curvature and its slope stay continuous. Constant before
-// the first knot and after the last.
+// the first knot and after the last. The first blend may start with a slope d' [-] and a
+// curvature d'' [1/m] (continuity from a last plan: septic_slope, septic_bend), 0 by default.
 struct OffsetCurve {
   std::array<double, kPathKnots + 2> s{}, d{};  // knots [m]
   int n = 0;
+  double d1_start = 0.0, d2_start = 0.0;        // d' and d'' at s[0]
   // d, d' = dd/ds and d'' at arc length x [m].
   void eval(double x, double* d0, double* d1, double* d2) const noexcept;
 };
