@@ -136,13 +136,14 @@ TEST_CASE("a speed profile with an initial jerk starts with it and reaches its t
     const SpeedShape shape = trial % 2 ? SpeedShape::kQuartic : SpeedShape::kQuintic;
     const SpeedParams p{9.0 * u(rng), 1.5 + 3.0 * u(rng), shape};
     const double v0 = 0.5 + 8.0 * u(rng), a0 = -2.0 + 3.5 * u(rng), j0 = -3.0 + 6.0 * u(rng);
-    CAPTURE(trial, to_string(shape), p.v_target, p.t_reach, v0, a0, j0);
-    const SpeedSample s0 = speed_at(p, v0, a0, j0, 0.0);
+    const double blend = trial % 3 == 0 ? 1e9 : 0.3 + 2.0 * u(rng);  // the reach time, or shorter
+    CAPTURE(trial, to_string(shape), p.v_target, p.t_reach, v0, a0, j0, blend);
+    const SpeedSample s0 = speed_at(p, v0, a0, j0, blend, 0.0);
     CHECK(s0.v == Approx(v0).epsilon(1e-12));
     CHECK(s0.a == Approx(a0).margin(1e-12));
     CHECK(s0.j == Approx(j0).margin(1e-12));
     // From t_reach on the profile is the target's, with a = j = 0 continuous there.
-    const SpeedSample end = speed_at(p, v0, a0, j0, p.t_reach), before = speed_at(p, v0, a0, j0, p.t_reach - 1e-7);
+    const SpeedSample end = speed_at(p, v0, a0, j0, blend, p.t_reach), before = speed_at(p, v0, a0, j0, blend, p.t_reach - 1e-7);
     CHECK(end.v == p.v_target);
     if (before.v > 0.0) {
       CHECK(before.v == Approx(p.v_target).margin(1e-6));
@@ -151,16 +152,23 @@ TEST_CASE("a speed profile with an initial jerk starts with it and reaches its t
     }
     // a and j are the derivatives of v and a.
     for (double t = 0.05; t < p.t_reach - 0.05; t += 0.1) {
-      const SpeedSample m = speed_at(p, v0, a0, j0, t - 1e-5), c = speed_at(p, v0, a0, j0, t),
-                        q = speed_at(p, v0, a0, j0, t + 1e-5);
+      const SpeedSample m = speed_at(p, v0, a0, j0, blend, t - 1e-5), c = speed_at(p, v0, a0, j0, blend, t),
+                        q = speed_at(p, v0, a0, j0, blend, t + 1e-5);
       if (m.v <= 0.0 || q.v <= 0.0) continue;
       CHECK((q.v - m.v) / 2e-5 == Approx(c.a).margin(1e-5));
       CHECK((q.a - m.a) / 2e-5 == Approx(c.j).margin(1e-4));
     }
+    // From the blend time on it is the free profile.
+    for (double t = std::min(blend, p.t_reach); t < p.t_reach + 0.5; t += 0.1) {
+      const SpeedSample f = speed_at(p, v0, a0, t), w = speed_at(p, v0, a0, j0, blend, t);
+      CHECK(w.v == f.v);
+      CHECK(w.a == f.a);
+      CHECK(w.j == f.j);
+    }
     // With the profile's own initial jerk the profile is the free one.
     const double own = speed_at(p, v0, a0, 0.0).j;
     for (double t = 0.0; t < p.t_reach; t += 0.25) {
-      const SpeedSample f = speed_at(p, v0, a0, t), w = speed_at(p, v0, a0, own, t);
+      const SpeedSample f = speed_at(p, v0, a0, t), w = speed_at(p, v0, a0, own, blend, t);
       CHECK(w.v == Approx(f.v).margin(1e-12));
       CHECK(w.a == Approx(f.a).margin(1e-12));
       CHECK(w.j == Approx(f.j).margin(1e-11));
@@ -216,7 +224,7 @@ TEST_CASE("an offset curve may start with a slope and a curvature; d stays C3 at
   }
 }
 
-TEST_CASE("set_states with rates: every strategy starts with the given jerk, heading and curvature", "[model]") {
+TEST_CASE("set_states with a jerk and a heading: every strategy starts with the given jerk, heading and curvature", "[model]") {
   std::mt19937_64 rng(37);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int checked = 0;
@@ -226,7 +234,7 @@ TEST_CASE("set_states with rates: every strategy starts with the given jerk, hea
     for (int trial = 0; trial < 60; ++trial) {
       AgentState st[2] = {AgentState{10.0 + 50.0 * u(rng), -0.4 + 0.8 * u(rng), 0.5 + 7.5 * u(rng), -1.5 + 2.5 * u(rng)},
                           g.data.state(1)};
-      st[0].rates = true;
+      st[0].has_jerk = st[0].has_heading = true;
       st[0].j = -2.0 + 4.0 * u(rng);
       st[0].d1 = -0.2 + 0.4 * u(rng);
       st[0].d2 = -0.1 + 0.2 * u(rng);
@@ -250,7 +258,7 @@ TEST_CASE("set_states with rates: every strategy starts with the given jerk, hea
     AgentState plain[2] = {AgentState{30.0, 0.0, 6.0, 0.5}, g.data.state(1)};
     REQUIRE(set_states(g.model, g.data, plain, 2) == Errc::kOk);
     const double yaw_before = g.data.trajectory(0, 3).yaw[0], j_before = g.data.trajectory(0, 3).j_lon[0];
-    plain[0].rates = true;
+    plain[0].has_jerk = plain[0].has_heading = true;
     plain[0].j = 0.7;
     plain[0].d1 = 0.1;
     REQUIRE(set_states(g.model, g.data, plain, 2) == Errc::kOk);
@@ -505,7 +513,7 @@ TEST_CASE("set_states rejects bad states and keeps the game as it was", "[model]
   st[0].v = -1.0;
   CHECK(set_states(g.model, g.data, st, 2) == Errc::kOutOfRange);
   st[0] = g.data.state(0);
-  st[0].rates = true;
+  st[0].has_jerk = st[0].has_heading = true;
   st[0].j = std::nan("");
   CHECK(set_states(g.model, g.data, st, 2) == Errc::kNonFinite);
   st[0].j = 0.0;
@@ -655,7 +663,7 @@ TEST_CASE("drivable_only: a feasible strategy is drivable sample by sample; it r
       AgentState st[2] = {AgentState{10.0 + 50.0 * u(rng), 0.0, 0.5 + 7.5 * u(rng), -2.0 + 3.5 * u(rng)},
                           AgentState{10.0 + 40.0 * u(rng), 0.0, 1.0 + 7.0 * u(rng), 0.0}};
       if (trial % 2) {  // continuing a last plan: its jerk, heading and curvature (AgentState::rates)
-        st[0].rates = true;
+        st[0].has_jerk = st[0].has_heading = true;
         st[0].j = -2.0 + 4.0 * u(rng);
         st[0].d1 = -0.1 + 0.2 * u(rng);
         st[0].d2 = -0.05 + 0.1 * u(rng);

@@ -115,9 +115,6 @@ std::unique_ptr<Planner> Planner::create(const PlannerSpec& spec, const std::str
 }
 
 void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, PlanOutcome& out) noexcept {
-  out.has_ego_plan = out.has_prediction = false;
-  out.num_predictions = 0;
-  out.message[0] = '\0';
   const int n = std::clamp(in.num_objects, 0, kMaxObjectsHard);
   for (int i = 0; i < n; ++i) {
     const TrackedObject& o = in.objects[static_cast<std::size_t>(i)];
@@ -128,9 +125,14 @@ void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, Plan
   snap.ego = EgoPose{in.has_ego, in.ego.x, in.ego.y, in.ego.yaw, in.ego.v, in.ego.a};
   snap.objects = objects_.data();
   snap.num_objects = n;
-  gnep::PlanResult& r = result_;
-  gnep::plan(*model_, workspace_, snap, deadline, &r);
+  gnep::plan(*model_, workspace_, snap, deadline, &result_);
+  publish(result_, in, out);
+}
 
+void Planner::publish(const gnep::PlanResult& r, const InputSnapshot& in, PlanOutcome& out) const noexcept {
+  out.has_ego_plan = out.has_prediction = false;
+  out.num_predictions = 0;
+  out.message[0] = '\0';
   out.code = code_of(r);
   out.solve_ms = r.time_ms;
   out.j_exact = r.j_exact;
@@ -156,7 +158,7 @@ void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, Plan
   }
   out.num_predictions = std::clamp(r.num_predictions, 0, static_cast<int>(r.predictions.size()));
   if (out.num_predictions > 0) {
-    prediction(0, in, out.prediction);
+    prediction(r, 0, in, out.prediction);
     out.has_prediction = true;
   }
   const char* route = "-";
@@ -171,12 +173,16 @@ void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, Plan
 }
 
 void Planner::prediction(int q, const InputSnapshot& in, PlanTrajectory& out) const noexcept {
-  const int n = std::clamp(result_.num_predictions, 0, static_cast<int>(result_.predictions.size()));
+  prediction(result_, q, in, out);
+}
+
+void Planner::prediction(const gnep::PlanResult& r, int q, const InputSnapshot& in, PlanTrajectory& out) noexcept {
+  const int n = std::clamp(r.num_predictions, 0, static_cast<int>(r.predictions.size()));
   if (q < 0 || q >= n) {
     out.num_points = 0;
     return;
   }
-  const PlannedTrajectory& p = result_.predictions[static_cast<std::size_t>(q)];
+  const PlannedTrajectory& p = r.predictions[static_cast<std::size_t>(q)];
   copy(p, Traj::TYPE_NORMAL, p.object_id, in, out);
 }
 

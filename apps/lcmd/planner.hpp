@@ -63,10 +63,15 @@ class Planner {
   // in: a snapshot that passed decode_and_check and the input gate. deadline: when the solve must
   // have returned. Never allocates.
   void plan(const InputSnapshot& in, MonoClock::time_point deadline, PlanOutcome& out) noexcept;
+  // What plan() publishes of a library result r for the snapshot in: its code, message, ego
+  // trajectory and first prediction. A plan that breaks the ego's limits (gnep::check_published)
+  // is refused: ERR_PLANNER naming the limit, no trajectory. Never allocates.
+  void publish(const gnep::PlanResult& r, const InputSnapshot& in, PlanOutcome& out) const noexcept;
   // Prediction q < out.num_predictions of the last plan() on in, as published (TYPE_NORMAL): the
   // game opponent's equilibrium trajectory first, then every other matched road user's
   // constant-speed trajectory along its most relevant route. Never allocates.
   void prediction(int q, const InputSnapshot& in, PlanTrajectory& out) const noexcept;
+  static void prediction(const gnep::PlanResult& r, int q, const InputSnapshot& in, PlanTrajectory& out) noexcept;
 
   const PlannerModel& model() const noexcept { return *model_; }
   const ReferencePath& ego_path() const noexcept { return model_->ego_path(); }

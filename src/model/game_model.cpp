@@ -113,9 +113,9 @@ Error GameModel::check_initial_states() const {
     if (st.v < 0.0 || st.v > 70.0) return make_error(e, f + ".v: must be in [0, 70] m/s");
     if (std::fabs(st.a) > 20.0) return make_error(e, f + ".a: |a| must be <= 20 m/s^2");
     if (std::fabs(st.d) > 5.0) return make_error(e, f + ".d: |d| must be <= 5 m");
-    if (st.rates && std::fabs(st.j) > 50.0) return make_error(e, f + ".j: |j| must be <= 50 m/s^3");
-    if (st.rates && std::fabs(st.d1) > 1.0) return make_error(e, f + ".d1: |dd/ds| must be <= 1");
-    if (st.rates && std::fabs(st.d2) > 2.0) return make_error(e, f + ".d2: |d''(s)| must be <= 2 1/m");
+    if (st.has_jerk && std::fabs(st.j) > 50.0) return make_error(e, f + ".j: |j| must be <= 50 m/s^3");
+    if (st.has_heading && std::fabs(st.d1) > 1.0) return make_error(e, f + ".d1: |dd/ds| must be <= 1");
+    if (st.has_heading && std::fabs(st.d2) > 2.0) return make_error(e, f + ".d2: |d''(s)| must be <= 2 1/m");
     return make_error(e, f + ".s: must be in [-50, path length + 50] m (path length " +
                              std::to_string(static_cast<int>(paths_[i].length())) + " m)");
   }
@@ -125,9 +125,13 @@ Error GameModel::check_initial_states() const {
 Errc GameModel::check_state(int i, const AgentState& st) const noexcept {
   if (!all_finite(st.s, st.d, st.v, st.a)) return Errc::kNonFinite;
   if (st.v < 0.0 || st.v > 70.0 || std::fabs(st.a) > 20.0 || std::fabs(st.d) > 5.0) return Errc::kOutOfRange;
-  if (st.rates) {  // heading within 45 deg of the lane's, |kappa offset| and |jerk| physical
-    if (!all_finite(st.j, st.d1, st.d2)) return Errc::kNonFinite;
-    if (std::fabs(st.j) > 50.0 || std::fabs(st.d1) > 1.0 || std::fabs(st.d2) > 2.0) return Errc::kOutOfRange;
+  if (st.has_jerk) {
+    if (!std::isfinite(st.j)) return Errc::kNonFinite;
+    if (std::fabs(st.j) > 50.0) return Errc::kOutOfRange;
+  }
+  if (st.has_heading) {  // within 45 deg of the lane's heading, |d''| physical
+    if (!all_finite(st.d1, st.d2)) return Errc::kNonFinite;
+    if (std::fabs(st.d1) > 1.0 || std::fabs(st.d2) > 2.0) return Errc::kOutOfRange;
   }
   if (st.s < -50.0 || st.s > paths_[i].length() + 50.0) return Errc::kOutOfRange;
   if (!intersection_.on_road(paths_[i].point(st.s, st.d))) return Errc::kOffRoad;

@@ -9,9 +9,10 @@ namespace gnep {
 
 namespace {
 
-// The profile from (v0, a0); with_jerk: plus c u^2 (1-u)^3 / 2 in u = t / t_reach, c making the
-// initial jerk j0 (v and a at t = 0 and everything from t_reach on are unchanged).
-SpeedSample speed_profile(const SpeedParams& p, double v0, double a0, bool with_jerk, double j0, double t) noexcept {
+// The profile from (v0, a0); with_jerk: plus c w^2 (1-w)^3 / 2 in w = t / tau, c making the
+// initial jerk j0 (v and a at t = 0 and everything from tau on are unchanged).
+SpeedSample speed_profile(const SpeedParams& p, double v0, double a0, bool with_jerk, double j0, double blend,
+                          double t) noexcept {
   SpeedSample out;
   const double T = p.t_reach;
   if (t >= T) {
@@ -34,11 +35,13 @@ SpeedSample speed_profile(const SpeedParams& p, double v0, double a0, bool with_
   out.v = v0 + dv * s0 + a0 * T * u * m * m * m;
   out.a = dv * s1 / T + a0 * m * m * (1.0 - 4.0 * u);
   out.j = dv * s2 / (T * T) + a0 * 6.0 * m * (2.0 * u - 1.0) / T;
-  if (with_jerk) {
-    const double c = j0 * T * T - dv * s2_at0 + 6.0 * a0 * T;  // d2v/du2 wanted minus the profile's, at u = 0
-    out.v += 0.5 * c * u * u * m * m * m;
-    out.a += c * u * m * m * (1.0 - 2.5 * u) / T;
-    out.j += c * (1.0 + u * (-9.0 + u * (18.0 - 10.0 * u))) / (T * T);
+  const double tau = std::min(blend, T);
+  if (with_jerk && tau > 0.0 && t < tau) {
+    const double w = std::max(t, 0.0) / tau, n = 1.0 - w;
+    const double c = (j0 - dv * s2_at0 / (T * T) + 6.0 * a0 / T) * tau * tau;  // d2v/dw2 wanted minus the profile's, at 0
+    out.v += 0.5 * c * w * w * n * n * n;
+    out.a += c * w * n * n * (1.0 - 2.5 * w) / tau;
+    out.j += c * (1.0 + w * (-9.0 + w * (18.0 - 10.0 * w))) / (tau * tau);
   }
   if (out.v <= 0.0) out = SpeedSample{};  // stopped: the vehicle does not reverse
   return out;
@@ -47,11 +50,11 @@ SpeedSample speed_profile(const SpeedParams& p, double v0, double a0, bool with_
 }  // namespace
 
 SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double t) noexcept {
-  return speed_profile(p, v0, a0, false, 0.0, t);
+  return speed_profile(p, v0, a0, false, 0.0, 0.0, t);
 }
 
-SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double j0, double t) noexcept {
-  return speed_profile(p, v0, a0, true, j0, t);
+SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double j0, double blend, double t) noexcept {
+  return speed_profile(p, v0, a0, true, j0, blend, t);
 }
 
 void OffsetCurve::eval(double x, double* d0, double* d1, double* d2) const noexcept {
@@ -88,7 +91,7 @@ OffsetCurve offset_curve(const AgentSpec& a, const PathParams& pp, const AgentSt
   oc.s[0] = st.s;
   oc.d[0] = st.d;
   oc.n = 1;
-  if (st.rates) {
+  if (st.has_heading) {
     oc.d1_start = st.d1;
     oc.d2_start = st.d2;
   }
@@ -177,12 +180,13 @@ void build_speed_table(const GameModel& model, int i, int q, const AgentState& s
   SpeedTable& tb = *table;
   const double dt = model.dt();
   const double* t_ = model.times();
+  const double blend = model.agent(i).jerk_blend;
   double sigma = 0.0;
   for (int t = 0; t < model.num_steps(); ++t) {
-    const SpeedSample s = st.rates ? speed_at(sp, st.v, st.a, st.j, t_[t]) : speed_at(sp, st.v, st.a, t_[t]);
+    const SpeedSample s = st.has_jerk ? speed_at(sp, st.v, st.a, st.j, blend, t_[t]) : speed_at(sp, st.v, st.a, t_[t]);
     if (t > 0) {  // Simpson's rule over [t-1, t]
       const double th = t_[t] - 0.5 * dt;
-      const double vm = st.rates ? speed_at(sp, st.v, st.a, st.j, th).v : speed_at(sp, st.v, st.a, th).v;
+      const double vm = st.has_jerk ? speed_at(sp, st.v, st.a, st.j, blend, th).v : speed_at(sp, st.v, st.a, th).v;
       sigma += dt * (tb.v[t - 1] + 4.0 * vm + s.v) / 6.0;
     }
     tb.v[t] = s.v;

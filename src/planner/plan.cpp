@@ -315,8 +315,8 @@ namespace {
 struct Handover {
   EgoPose ego;             // the measured pose with the commanded speed and acceleration
   bool continued = false;  // speed and acceleration from the last plan
-  bool rates = false;      // ... and its jerk (the slope of its acceleration samples) [m/s^3]
-  bool lateral = false;    // ... and its heading [rad] and curvature [1/m]
+  bool jerk = false;       // ... and its jerk (the slope of its acceleration samples) [m/s^3]
+  bool heading = false;    // ... and its heading [rad] and curvature [1/m]
   double j = 0.0, yaw = 0.0, kappa = 0.0;
 };
 
@@ -338,25 +338,24 @@ Handover handover(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, 
   h.ego.v = std::max(v, 0.0);
   h.ego.a = acc;
   h.continued = true;
-  if (!c.rates || !(span > 0.0)) return h;
-  h.rates = true;
+  if (!(span > 0.0)) return h;
+  h.jerk = c.jerk;
   h.j = (b.a - a.a) / span;
   h.yaw = a.yaw + f * wrap_angle(b.yaw - a.yaw);
   h.kappa = a.kappa + f * (b.kappa - a.kappa);
-  h.lateral = std::fabs(wrap_angle(h.yaw - snap.ego.yaw)) <= c.yaw_tol;
+  h.heading = c.heading && std::fabs(wrap_angle(h.yaw - snap.ego.yaw)) <= c.yaw_tol;
   return h;
 }
 
-// The ego's game state at (s, d) on its path; with the handed-over rates, the offset slope and
-// curvature that give the commanded heading and curvature there (the inverse of the path
-// table's yaw = yaw_ref + atan2(d', A), kappa(d, d', d''), A = 1 - kappa_ref d), dropped when
-// out of the model's range (the lane's own heading then, as without continuity).
+// The ego's game state at (s, d) on its path; with the handed-over heading and curvature, the
+// offset slope and curvature that give them there (the inverse of the path table's
+// yaw = yaw_ref + atan2(d', A), kappa(d, d', d''), A = 1 - kappa_ref d), dropped when out of the
+// model's range (the lane's own heading then, as without continuity).
 AgentState ego_state(const PlannerModel::Impl& m, const Handover& h, double s, double d) noexcept {
   AgentState st{s, d, h.ego.v, h.ego.a};
-  if (!h.rates) return st;
-  st.rates = true;
-  st.j = h.j;
-  if (!h.lateral) return st;
+  st.has_jerk = h.jerk;
+  st.j = h.jerk ? h.j : 0.0;
+  if (!h.heading) return st;
   const PathPoint r = m.ego_path.at(s);
   const double A = 1.0 - r.kappa * d;
   if (!(A > 0.2)) return st;
@@ -364,6 +363,7 @@ AgentState ego_state(const PlannerModel::Impl& m, const Handover& h, double s, d
   const double g = std::sqrt(A * A + d1 * d1);
   const double d2 = (h.kappa * g * g * g + d1 * (-r.dkappa * d - 2.0 * r.kappa * d1)) / A - r.kappa * A;
   if (std::fabs(d1) <= 0.5 && std::fabs(d2) <= 1.0) {
+    st.has_heading = true;
     st.d1 = d1;
     st.d2 = d2;
   }

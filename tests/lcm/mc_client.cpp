@@ -1,8 +1,11 @@
 // gnep-sim's Monte Carlo through the daemon: every draw of gnep-sim's closed loop (its human driver
 // model, its kinematic cars, its footprint check) with Ego planned by a running gnep-lcmd over LCM:
 // each cycle the sim's state goes out as an object_list_t and the daemon's trajectory comes back
-// (lock-step). Reports collisions, FALLBACKs (each with its status message), every status code and
-// the latency (list published -> trajectory received).
+// (lock-step). Reports collisions, FALLBACKs (each with its status message), every status code,
+// the latency (list published -> trajectory received), every received plan checked against the
+// ego's limits (gnep::check_drivable: the vehicle's for a normal plan, the emergency limits for a
+// FALLBACK) and the executed motion (p95 over draws of each draw's largest jerk, steering rate).
+// Fails on a collision, a missing answer, an undrivable plan or an executed-jerk p95 over the limit.
 //   gnep_lcm_mc_client CASE DRAWS SEED   (LCM_DEFAULT_URL: the udpm provider)
 #include "lcm_test_support.hpp"
 #include "snapshot.hpp"
@@ -10,6 +13,9 @@
 #include "gnep_sim/closed_loop.hpp"
 #include "gnep_sim/scenario.hpp"
 #include "gnep_sim/summary.hpp"
+
+#include <gnep/planner/drivability.hpp>
+#include <gnep/planner/planner.hpp>
 
 #include <gnep_lcm/object_list_t.hpp>
 #include <gnep_lcm/planner_status_t.hpp>
@@ -61,7 +67,8 @@ gnep_lcm::object_t car(std::int64_t id, const CarState& c) {
 class LcmPlanner final : public Planner {
  public:
   // seq from the wall clock: increasing across client processes talking to one daemon.
-  LcmPlanner(lcm_t* lcm, const gnep::ReferencePath& path) : lcm_(lcm), path_(&path), seq_(gnep::lcmd::wall_utime()) {
+  LcmPlanner(lcm_t* lcm, const gnep::ReferencePath& path, const gnep::PlannerSpec& spec)
+      : lcm_(lcm), path_(&path), spec_(spec), seq_(gnep::lcmd::wall_utime()) {
 
     lcm_subscribe(lcm_, "GNEP_TRAJECTORY", &on_traj, &answers_);
     lcm_subscribe(lcm_, "GNEP_STATUS", &on_status, &answers_);
@@ -113,6 +120,7 @@ class LcmPlanner final : public Planner {
       ++fallbacks;
       if (fallback_notes.size() < 20) fallback_notes.push_back(answers_.status.message);
     }
+    check(t);
     plan->clear();
     set_ego_samples(t.points.data(), t.num_points, *path_, in.ego_f.s, plan);
     return r;
@@ -124,10 +132,33 @@ class LcmPlanner final : public Planner {
   std::map<std::string, long> err_planner_kinds;  // ERR_PLANNER answers by published status and reason
   std::vector<double> latency_ms;
   std::vector<std::string> fallback_notes;
+  long plans_checked = 0, plans_undrivable = 0;
+  std::vector<std::string> undrivable_notes;
 
  private:
+  // The received plan against the limits the library publishes it within.
+  void check(const gnep_lcm::trajectory_t& t) {
+    gnep::PlannedTrajectory p;
+    p.num_points = std::min(t.num_points, gnep::kMaxPlanPoints);
+    for (int q = 0; q < p.num_points; ++q) {
+      const auto& x = t.points[static_cast<std::size_t>(q)];
+      p.points[static_cast<std::size_t>(q)] = gnep::TrajectoryPoint{x.t, x.x, x.y, x.yaw, x.v, x.a, x.kappa, x.s};
+    }
+    const bool fallback = t.type != gnep_lcm::trajectory_t::TYPE_NORMAL;
+    const gnep::Vehicle limits =
+        gnep::publish_limits(spec_, fallback ? gnep::PlanStatus::kFallbackStop : gnep::PlanStatus::kEquilibrium);
+    const gnep::Drivability d = gnep::check_drivable(p, limits, spec_.drivable_slack);
+    ++plans_checked;
+    if (d.drivable()) return;
+    ++plans_undrivable;
+    if (undrivable_notes.size() < 20)
+      undrivable_notes.push_back(std::string(gnep::to_string(d.limit)) + " at point " + std::to_string(d.sample) +
+                                 ": " + std::to_string(d.value) + " > " + std::to_string(d.bound));
+  }
+
   lcm_t* lcm_;
   const gnep::ReferencePath* path_;
+  gnep::PlannerSpec spec_;
   Answers answers_;
   std::int64_t seq_;
 };
@@ -150,11 +181,13 @@ int main(int argc, char** argv) {
   const SimScenario base = paper_case(which, GridSize::kMonteCarlo);
   const gnep::Intersection map = gnep::Intersection::create(base.game.intersection).value();
   const gnep::ReferencePath ego_path = map.reference_path(base.game.agents[0].route).value();
-  LcmPlanner planner(lcm, ego_path);
+  // The daemon's spec as gnep-sim validates it (gnep-lcmd's defaults: the same vehicle and limits).
+  const gnep::PlannerSpec spec = gnep::planner_spec(base.game).value();
+  LcmPlanner planner(lcm, ego_path, spec);
   RunOptions opt;
   opt.planner = &planner;
   int collisions = 0, stops = 0, incomplete = 0;
-  std::vector<double> clearance;
+  std::vector<double> clearance, jerk_lon, jerk_lat, steer, steer_rate;
   for (int d = 0; d < draws; ++d) {
     const std::uint64_t seed = seed0 + static_cast<std::uint64_t>(d);
     const SimScenario sc = draws == 1 && seed == 1 ? base : perturbed(base, seed);
@@ -164,6 +197,10 @@ int main(int argc, char** argv) {
     stops += s.ego_stopped;
     incomplete += !std::isfinite(s.ego_completion_s);
     clearance.push_back(s.min_clearance_m);
+    jerk_lon.push_back(s.ego_max_jerk_long);
+    jerk_lat.push_back(s.ego_max_jerk_lat);
+    steer.push_back(s.ego_max_steer);
+    steer_rate.push_back(s.ego_max_steer_rate);
     if (s.collision) std::printf("collision: draw seed %llu\n", static_cast<unsigned long long>(seed));
   }
   std::printf("paper-case%d through gnep-lcmd: %d draws (seeds %llu..), collisions %d, stops %d, incomplete %d, "
@@ -177,6 +214,19 @@ int main(int argc, char** argv) {
               percentile(planner.latency_ms, 50.0), percentile(planner.latency_ms, 99.0), mx, planner.latency_ms.size());
   for (const auto& [kind, n] : planner.err_planner_kinds) std::printf("ERR_PLANNER %ld: %s\n", n, kind.c_str());
   for (const std::string& n : planner.fallback_notes) std::printf("FALLBACK: %s\n", n.c_str());
+  const gnep::VehicleLimits& car = spec.ego.vehicle.limits;
+  const double p95_lon = percentile(jerk_lon, 95.0), p95_lat = percentile(jerk_lat, 95.0);
+  std::printf("executed motion, p95 / max over draws of each draw's largest: jerk lon %.2f / %.2f, lat %.2f / %.2f "
+              "m/s^3 (limits %.2f, %.2f); steer %.3f / %.3f rad; steer rate %.3f / %.3f rad/s (limit %.2f)\n",
+              p95_lon, *std::max_element(jerk_lon.begin(), jerk_lon.end()), p95_lat,
+              *std::max_element(jerk_lat.begin(), jerk_lat.end()), car.j_lon_max, car.j_lat_max, percentile(steer, 95.0),
+              *std::max_element(steer.begin(), steer.end()), percentile(steer_rate, 95.0),
+              *std::max_element(steer_rate.begin(), steer_rate.end()), car.steer_rate_max);
+  std::printf("received plans checked against the ego's limits: %ld, undrivable %ld\n", planner.plans_checked,
+              planner.plans_undrivable);
+  for (const std::string& n : planner.undrivable_notes) std::printf("UNDRIVABLE: %s\n", n.c_str());
   lcm_destroy(lcm);
-  return collisions == 0 && planner.missing == 0 ? 0 : 1;
+  const bool motion_ok = p95_lon <= car.j_lon_max && p95_lat <= car.j_lat_max;
+  if (!motion_ok) std::printf("FAILED: executed jerk p95 over the vehicle's limit\n");
+  return collisions == 0 && planner.missing == 0 && planner.plans_undrivable == 0 && motion_ok ? 0 : 1;
 }

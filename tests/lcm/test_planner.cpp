@@ -182,3 +182,46 @@ TEST_CASE("every solver the daemon offers plans paper case 1", "[lcm][planner]")
   CHECK_FALSE(Planner::create(bad, &error));
   CHECK_FALSE(error.empty());
 }
+
+TEST_CASE("the daemon refuses to publish a plan that breaks a vehicle limit: a status, no trajectory", "[lcm][planner]") {
+  auto planner = small_planner();
+  const InputSnapshot in = snapshot_of(paper_list(3, kNow));
+  auto out = std::make_unique<PlanOutcome>();
+  planner->plan(in, MonoClock::now() + std::chrono::seconds(2), *out);
+  REQUIRE(out->has_ego_plan);
+  const std::int16_t code = out->code;
+  // What the library handed out passes, and publishing it again gives the same outcome.
+  const gnep::PlanResult good = planner->last_result();
+  REQUIRE(check_published(planner->model(), good).drivable());
+  planner->publish(good, in, *out);
+  CHECK(out->code == code);
+  CHECK(out->has_ego_plan);
+  struct Breach {
+    const char* limit;
+    void (*apply)(TrajectoryPoint&);
+  };
+  const Breach breaches[] = {
+      {"a_max", [](TrajectoryPoint& p) { p.a = 9.0; }},
+      {"curvature", [](TrajectoryPoint& p) { p.kappa = 0.9; }},  // tighter than the Zoe's turning circle
+      {"a_lat", [](TrajectoryPoint& p) { p.kappa = 0.15; p.v = 7.0; }},
+  };
+  for (const Breach& b : breaches) {
+    for (int at : {1, 20, 60}) {
+      gnep::PlanResult bad = good;
+      b.apply(bad.ego.points[static_cast<std::size_t>(at)]);
+      const Drivability d = check_published(planner->model(), bad);
+      CAPTURE(b.limit, at, to_string(d.limit), d.sample);
+      REQUIRE_FALSE(d.drivable());
+      auto refused = std::make_unique<PlanOutcome>();
+      refused->has_ego_plan = true;  // stale from a last cycle: must be cleared
+      planner->publish(bad, in, *refused);
+      INFO(refused->message.data());
+      CHECK(refused->code == S::ERR_PLANNER);
+      CHECK_FALSE(refused->has_ego_plan);
+      CHECK_FALSE(refused->has_prediction);
+      const std::string msg = refused->message.data();
+      CHECK(msg.find("refused") != std::string::npos);
+      CHECK(msg.find(to_string(d.limit)) != std::string::npos);
+    }
+  }
+}

@@ -328,7 +328,7 @@ HandoverSteps perfect_tracking(PaperCase which, bool rates) {
   PlannerSpec spec = planner_spec(sc).value();
   spec.ego.grid = planner_grid(kValidatedGrid);
   spec.human.grid = planner_grid(kValidatedGrid);
-  spec.continuity.rates = rates;
+  spec.continuity.jerk = spec.continuity.heading = rates;  // (off by default: docs/planner.md)
   const PlannerModel m = PlannerModel::create(spec).value();
   auto ws = m.create_workspace(3).value();
   PlanResult r = m.create_result();
@@ -382,10 +382,11 @@ TEST_CASE("continuity: a plan starts with the last plan's speed, acceleration, j
     CHECK(with.a < 1e-9);
     CHECK(with.yaw < 1e-6);
     CHECK(with.kappa < 1e-4);
-    // The acceleration's rate: the new plan's first segment against the last plan's at the
-    // handover (one 0.1 s segment of jerk change apart at most) — without rates it jumps.
-    CHECK(with.slope < 0.5);
-    CHECK(with.slope < 0.5 * without.slope);
+    // The acceleration's rate: the new plan's first 0.1 s segment against the last plan's at the
+    // handover (they differ by the jerk's change over one segment: AgentSpec::jerk_blend, 1 s) —
+    // without the jerk it jumps to each profile's own.
+    CHECK(with.slope < 1.0);
+    CHECK(with.slope < 0.4 * without.slope);
     CHECK(without.yaw + without.kappa > with.yaw + with.kappa);
   }
 }

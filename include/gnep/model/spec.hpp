@@ -16,14 +16,16 @@ namespace gnep {
 // State of an agent on its route: arc length s along its reference path [m], lateral offset d
 // [m] (> 0 left), speed v [m/s] and longitudinal acceleration a [m/s^2].
 // An agent's state: arc length s and lateral offset d along its route [m], speed [m/s],
-// acceleration [m/s^2]. With rates (continuity from a last plan, docs/planner.md) every strategy
-// also starts with jerk j [m/s^3], offset slope d1 = dd/ds [-] and offset curvature d2 = d''(s)
-// [1/m], i.e. with the last plan's jerk, heading and curvature; without, with each profile's own
-// jerk and d' = d'' = 0 (the paper's).
+// acceleration [m/s^2]. Continuing a last plan (docs/planner.md) every strategy may also start
+// with its jerk j [m/s^3] (has_jerk) and with its heading and curvature, as an offset slope
+// d1 = dd/ds [-] and offset curvature d2 = d''(s) [1/m] (has_heading); without, with each
+// profile's own jerk and d' = d'' = 0 (the paper's).
 struct AgentState {
   double s = 0.0, d = 0.0, v = 0.0, a = 0.0;
-  bool rates = false;
-  double j = 0.0, d1 = 0.0, d2 = 0.0;
+  bool has_jerk = false;
+  double j = 0.0;
+  bool has_heading = false;
+  double d1 = 0.0, d2 = 0.0;
 };
 
 struct AgentSpec {
@@ -38,6 +40,9 @@ struct AgentSpec {
   // Arc lengths of the path knots [m]; all 0: turn begin - 4 m, path centre, turn end + 4 m.
   std::array<double, kPathKnots> knot_s{{0.0, 0.0, 0.0}};
   double knot_relax = 10.0;  // distance after the last knot over which the offset returns to 0 [m]
+  // A given initial jerk (AgentState::has_jerk) blends into each profile's own within this time
+  // (at most the profile's reach time) [s].
+  double jerk_blend = 1.0;
   // The vehicle's jerk and steering limits are hard constraints of this agent's strategies (a
   // strategy breaking one is infeasible), not only penalised as in the paper: the planner's ego,
   // whose every published plan must be drivable (gnep/planner/drivability.hpp).

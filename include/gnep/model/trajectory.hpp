@@ -16,9 +16,10 @@ struct SpeedSample {
 // The speed half of a strategy, from the current speed v0 [m/s] and acceleration a0 [m/s^2]; its
 // initial jerk is the profile's own (the quartic's 12 dv / T^2 - 6 a0 / T, the quintic's -6 a0 / T).
 SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double t) noexcept;
-// The same profile starting with jerk j0 [m/s^3] (continuity from a last plan, AgentState::rates):
-// plus c u^2 (1 - u)^3 / 2, u = t / t_reach, which keeps v0, a0 and everything from t_reach on.
-SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double j0, double t) noexcept;
+// The same profile starting with jerk j0 [m/s^3] (continuity from a last plan, AgentState::has_jerk):
+// plus c w^2 (1 - w)^3 / 2, w = t / tau, tau = min(blend, t_reach) [s], which keeps v0, a0 and
+// everything from tau on.
+SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double j0, double blend, double t) noexcept;
 
 // The path half: lateral offset d(s) [m] through knots (s_q, d_q), joined by septic smoothstep
 // blends so that d is C3 and the driven curvature and its slope stay continuous. Constant before

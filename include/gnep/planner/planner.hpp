@@ -53,15 +53,18 @@ struct FallbackOptions {
   double zone_margin = 0.5;     // the stop leaves the front this far before the zone [m]
 };
 
-// Continuity from plan to plan (docs/planner.md): each plan starts from the speed, acceleration
-// and jerk the last published plan commands at this snapshot's time, and with its heading and
-// curvature (AgentState::rates), not from the measured ones, while they agree within these
-// tolerances (else from the measurement: re-anchoring; the heading alone re-anchors to the lane's
-// own). The position stays the measured one (map matching): a tracking error moves the plan's
-// start but does not kink its speed, acceleration, jerk or curvature.
+// Continuity from plan to plan (docs/planner.md): each plan starts from the speed and
+// acceleration the last published plan commands at this snapshot's time, not from the measured
+// ones, while they agree within these tolerances (else from the measurement: re-anchoring). The
+// position stays the measured one (map matching): a tracking error moves the plan's start but
+// does not kink its speed or acceleration. Optionally also its jerk and its heading and
+// curvature (AgentState::has_jerk, has_heading; the heading alone re-anchors to the lane's own
+// beyond yaw_tol): off by default, because gnep-sim's Monte Carlo measured both worse with the
+// validated grids (docs/planner.md: the grid then often has no drivable strategy).
 struct ContinuityOptions {
   bool enabled = true;
-  bool rates = true;        // also the jerk, heading and curvature (false: speed and acceleration only)
+  bool jerk = false;        // also the jerk (AgentState::has_jerk; blended into each profile's own: AgentSpec::jerk_blend)
+  bool heading = false;     // also the heading and curvature (AgentState::has_heading)
   double speed_tol = 0.5;   // |v measured - v commanded| above which the plan re-anchors [m/s]
   double accel_tol = 0.8;   // |a measured - a commanded| above which the plan re-anchors [m/s^2]
   double yaw_tol = 0.15;    // |yaw measured - yaw commanded| above which the heading re-anchors [rad]
