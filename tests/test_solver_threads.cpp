@@ -233,28 +233,33 @@ TEST_CASE("1 and 2 threads bit-identical with a worker that stalls in its chunks
   const SolverKind kinds[] = {SolverKind::kPso, SolverKind::kIbr, SolverKind::kExhaustive};
   SolverOptions collect;  // every iteration runs: solves long enough for the worker to join
   collect.collect_equilibria = true;
-  for (PaperCase c : {PaperCase::kSimultaneousCrossing, PaperCase::kEarlyCrossing}) {
-    auto g = gnep_testing::make_game(paper_scenario(c, 100, 100));
-    REQUIRE(g.ok());
-    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-      for (SolverKind k : kinds) require_identical(g->model, g->data, k, seed);
-      require_identical(g->model, g->data, SolverKind::kPso, seed, collect);
+  // The worker seldom joins solves this short (on a loaded machine, hardly ever): the same set
+  // again until it has stalled a few times (every round's answers identical), at most 20 rounds.
+  for (int round = 0; round < 20 && g_sleeps.load() < 3; ++round) {
+    CAPTURE(round);
+    for (PaperCase c : {PaperCase::kSimultaneousCrossing, PaperCase::kEarlyCrossing}) {
+      auto g = gnep_testing::make_game(paper_scenario(c, 100, 100));
+      REQUIRE(g.ok());
+      for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+        for (SolverKind k : kinds) require_identical(g->model, g->data, k, seed);
+        require_identical(g->model, g->data, SolverKind::kPso, seed, collect);
+      }
+    }
+    for (std::uint64_t seed = 0; seed < 8; ++seed) {
+      auto g = gnep_testing::make_game(fixtures::random_scenario(seed, 2 + static_cast<int>(seed % 3), seed % 2 == 0));
+      REQUIRE(g.ok());
+      for (SolverKind k : kinds) require_identical(g->model, g->data, k, seed + 7);
+    }
+    for (std::uint64_t seed = 0; seed < 8; ++seed) {
+      RandomGameSpec spec;
+      spec.agents = 2 + static_cast<int>(seed % 3);
+      spec.potential = seed % 2 == 1;
+      for (int i = 0; i < spec.agents; ++i) spec.sizes[i] = 5 + static_cast<int>((seed * (i + 5)) % 15);
+      const TableGame t = TableGame::random(spec, 7100 + seed);
+      for (SolverKind k : kinds) require_identical(t, TableData{}, k, seed + 3);
     }
   }
-  for (std::uint64_t seed = 0; seed < 8; ++seed) {
-    auto g = gnep_testing::make_game(fixtures::random_scenario(seed, 2 + static_cast<int>(seed % 3), seed % 2 == 0));
-    REQUIRE(g.ok());
-    for (SolverKind k : kinds) require_identical(g->model, g->data, k, seed + 7);
-  }
-  for (std::uint64_t seed = 0; seed < 8; ++seed) {
-    RandomGameSpec spec;
-    spec.agents = 2 + static_cast<int>(seed % 3);
-    spec.potential = seed % 2 == 1;
-    for (int i = 0; i < spec.agents; ++i) spec.sizes[i] = 5 + static_cast<int>((seed * (i + 5)) % 15);
-    const TableGame t = TableGame::random(spec, 7100 + seed);
-    for (SolverKind k : kinds) require_identical(t, TableData{}, k, seed + 3);
-  }
-  CHECK(g_sleeps.load() >= 3);  // the worker did stall (it seldom joins solves this short)
+  CHECK(g_sleeps.load() >= 3);  // the worker did stall
 }
 
 TEST_CASE("two threads reading a cycle's rows at once (the pair costs) see the full sampling's values", "[solver][threads][lazy]") {
