@@ -194,7 +194,12 @@ int main(int argc, char** argv) {
   c.pump(1500.0);  // the last answers
 
   // --- Every list one status; the order and age of plans.
+  // A stop (SIGSTOP) that lands after the daemon's last age check and before its send delivers a
+  // plan judged fresh late; no process can prevent that, and the trajectory's source_utime is what
+  // its receiver judges. Told apart by the daemon's own cycle time at its decision (cycle_ms,
+  // taken at the check): counted, printed, at most one per stall; any other stale plan fails.
   int missing = 0, duplicate = 0, superseded = 0, stale_plans = 0, late_unsaid = 0, deadline_missed = 0;
+  int stopped_after_check = 0;
   std::map<int, int> codes;
   for (const auto& [seq, s] : g_sent) {
     missing += s.statuses == 0;
@@ -205,9 +210,11 @@ int main(int argc, char** argv) {
     if (s.status.trajectory_type == T::TYPE_NORMAL) {
       const double age_ms = static_cast<double>(s.status.utime - s.status.source_utime) * 1e-3 - s.status.solve_ms;
       if (age_ms > stale_ms + 20.0) {
-        ++stale_plans;
-        std::printf("stale plan: seq %lld planned at age %.1f ms (%s)\n", static_cast<long long>(seq), age_ms,
-                    s.status.message.c_str());
+        const bool after_check = s.status.cycle_ms <= stale_ms;
+        (after_check ? stopped_after_check : stale_plans)++;
+        std::printf("%s: seq %lld planned at age %.1f ms, decided at %.1f ms (%s)\n",
+                    after_check ? "stopped between the daemon's age check and its send" : "stale plan",
+                    static_cast<long long>(seq), age_ms, s.status.cycle_ms, s.status.message.c_str());
       }
       deadline_missed += s.status.code == S::DEADLINE_MISSED;
       late_unsaid += s.status.cycle_ms > deadline_ms && s.status.code != S::DEADLINE_MISSED;
@@ -229,6 +236,7 @@ int main(int argc, char** argv) {
   expect(missing == 0, "every list gets a status");
   expect(duplicate == 0, "no list gets two statuses");
   expect(stale_plans == 0, "no NORMAL plan from a list older than --stale-ms");
+  expect(stopped_after_check <= (mode == "stall" ? gaps : 0), "at most one plan per stall stopped after its check");
   expect(out_of_order == 0, "never a plan of an older list after a newer one");
   expect(late_unsaid == 0, "a plan published after its deadline says DEADLINE_MISSED");
 
@@ -288,7 +296,9 @@ int main(int argc, char** argv) {
       if (first->trajectory.type == T::TYPE_NORMAL) {
         const Sent& s = g_sent[first->trajectory.source_seq];
         const double age = std::chrono::duration<double, std::milli>(first->at - s.at).count();
-        expect(age <= stale_ms + deadline_ms + 50.0, "the first plan after a stall is for a fresh list");
+        // Fresh, or decided fresh before the stop landed (above: stopped between check and send).
+        expect(age <= stale_ms + deadline_ms + 50.0 || (s.statuses > 0 && s.status.cycle_ms <= stale_ms),
+               "the first plan after a stall is for a fresh list");
       } else {
         expect(!why.empty(), "a FALLBACK after a stall comes with its reason");
       }
