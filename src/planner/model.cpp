@@ -150,8 +150,11 @@ Vehicle publish_limits(const PlannerSpec& spec, PlanStatus status) noexcept {
 
 Drivability check_published(const PlannerModel& model, const PlanResult& r) noexcept {
   if (!r.has_ego_plan) return Drivability{};
-  const PlannerSpec& spec = model.spec();
-  return check_drivable(r.ego, publish_limits(spec, r.status), spec.drivable_slack);
+  return check_published(model.spec(), r.status, r.ego);
+}
+
+Drivability check_published(const PlannerSpec& spec, PlanStatus status, const PlannedTrajectory& plan) noexcept {
+  return check_drivable(plan, publish_limits(spec, status), spec.drivable_slack);
 }
 
 Expected<PlannerSpec> planner_spec(const ScenarioSpec& scenario) {

@@ -119,7 +119,7 @@ void publish(PlannerWorkspace::Impl&, double, PlanResult* r) noexcept { r->has_e
 void drivable_gate(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, double now, const EgoPose& ego,
                    PlanResult* r) noexcept {
   if (!r->has_ego_plan) return;
-  r->drivability = check_drivable(r->ego, publish_limits(m.spec, r->status), m.spec.drivable_slack);
+  r->drivability = check_published(m.spec, r->status, r->ego);
   const PlanStatus st = r->status;
   const bool strategy_plan = st == PlanStatus::kEquilibrium || st == PlanStatus::kChecked ||
                              st == PlanStatus::kEgoAlone || st == PlanStatus::kEvade;
@@ -144,7 +144,7 @@ void drivable_gate(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, doubl
   if (st != PlanStatus::kFallbackStop && r->ego_matched) {
     const Drivability refused = r->drivability;
     minimum_risk(m, w, nullptr, r->ego_s, r->ego_d, ego, true, r);
-    const Drivability stop = check_drivable(r->ego, publish_limits(m.spec, r->status), m.spec.drivable_slack);
+    const Drivability stop = check_published(m.spec, r->status, r->ego);
     r->drivability = refused;
     if (stop.drivable()) return;
   }

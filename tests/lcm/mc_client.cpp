@@ -145,9 +145,8 @@ class LcmPlanner final : public Planner {
       p.points[static_cast<std::size_t>(q)] = gnep::TrajectoryPoint{x.t, x.x, x.y, x.yaw, x.v, x.a, x.kappa, x.s};
     }
     const bool fallback = t.type != gnep_lcm::trajectory_t::TYPE_NORMAL;
-    const gnep::Vehicle limits =
-        gnep::publish_limits(spec_, fallback ? gnep::PlanStatus::kFallbackStop : gnep::PlanStatus::kEquilibrium);
-    const gnep::Drivability d = gnep::check_drivable(p, limits, spec_.drivable_slack);
+    const gnep::Drivability d = gnep::check_published(
+        spec_, fallback ? gnep::PlanStatus::kFallbackStop : gnep::PlanStatus::kEquilibrium, p);
     ++plans_checked;
     if (d.drivable()) return;
     ++plans_undrivable;

@@ -154,6 +154,9 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
 // check, and gnep-lcmd checks again before it publishes.
 Vehicle publish_limits(const PlannerSpec& spec, PlanStatus status) noexcept;
 Drivability check_published(const PlannerModel& model, const PlanResult& result) noexcept;
+// The same check of a trajectory published with status (e.g. one received over LCM: a FALLBACK
+// as kFallbackStop).
+Drivability check_published(const PlannerSpec& spec, PlanStatus status, const PlannedTrajectory& plan) noexcept;
 
 // The minimum-risk stop: a jerk-limited stop from the ego's (v, a) at deceleration decel [m/s^2]
 // and jerk [m/s^3] (easing out to a = 0 at rest), points every dt [s]; along path at offset d0 from
