@@ -130,46 +130,51 @@ TEST_CASE("speed profiles start from the current state and reach their target", 
       }
 }
 
-TEST_CASE("a speed profile with an initial jerk starts with it and reaches its target as before", "[model]") {
+TEST_CASE("a speed profile with an initial jerk starts with it, hands it back and reaches its target as before", "[model]") {
   std::mt19937_64 rng(29);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int trial = 0; trial < 400; ++trial) {
     const SpeedShape shape = trial % 2 ? SpeedShape::kQuartic : SpeedShape::kQuintic;
     const SpeedParams p{9.0 * u(rng), 1.5 + 3.0 * u(rng), shape};
     const double v0 = 0.5 + 8.0 * u(rng), a0 = -2.0 + 3.5 * u(rng), j0 = -3.0 + 6.0 * u(rng);
-    const double blend = trial % 3 == 0 ? 1e9 : 0.3 + 2.0 * u(rng);  // the reach time, or shorter
+    const double blend = 0.3 + 4.0 * u(rng);  // shorter or longer than the reach time
     CAPTURE(trial, to_string(shape), p.v_target, p.t_reach, v0, a0, j0, blend);
     const SpeedSample s0 = speed_at(p, v0, a0, j0, blend, 0.0);
     CHECK(s0.v == Approx(v0).epsilon(1e-12));
     CHECK(s0.a == Approx(a0).margin(1e-12));
     CHECK(s0.j == Approx(j0).margin(1e-12));
-    // From t_reach on the profile is the target's, with a = j = 0 continuous there.
-    const SpeedSample end = speed_at(p, v0, a0, j0, blend, p.t_reach), before = speed_at(p, v0, a0, j0, blend, p.t_reach - 1e-7);
+    // From max(t_reach, blend) on the profile is the target's, with a = j = 0 continuous there.
+    const double settle = std::max(p.t_reach, blend);
+    const SpeedSample end = speed_at(p, v0, a0, j0, blend, settle), before = speed_at(p, v0, a0, j0, blend, settle - 1e-7);
     CHECK(end.v == p.v_target);
     if (before.v > 0.0) {
       CHECK(before.v == Approx(p.v_target).margin(1e-6));
       CHECK(before.a == Approx(0.0).margin(1e-5));
       CHECK(before.j == Approx(0.0).margin(1e-4));
     }
-    // a and j are the derivatives of v and a.
-    for (double t = 0.05; t < p.t_reach - 0.05; t += 0.1) {
+    // a and j are the derivatives of v and a (the hand-back is C1 in j at blend / 12).
+    const SpeedSample free0 = speed_at(p, v0, a0, 0.0);
+    const double e = j0 - free0.j;  // the hand-back's size
+    for (double t = 0.05; t < settle + 0.3; t += 0.1) {
       const SpeedSample m = speed_at(p, v0, a0, j0, blend, t - 1e-5), c = speed_at(p, v0, a0, j0, blend, t),
                         q = speed_at(p, v0, a0, j0, blend, t + 1e-5);
-      if (m.v <= 0.0 || q.v <= 0.0) continue;
+      if (m.v <= 0.0 || q.v <= 0.0 || std::fabs(t - p.t_reach) < 2e-5) continue;
       CHECK((q.v - m.v) / 2e-5 == Approx(c.a).margin(1e-5));
       CHECK((q.a - m.a) / 2e-5 == Approx(c.j).margin(1e-4));
+      // After the kernel (blend / 12) the jerk differs from the free profile's by at most 0.136 |e|.
+      const SpeedSample f = speed_at(p, v0, a0, t);
+      if (t >= blend / 12.0 && c.v > 0.0 && f.v > 0.0) CHECK(std::fabs(c.j - f.j) <= 0.136 * std::fabs(e) + 1e-9);
     }
-    // From the blend time on it is the free profile.
-    for (double t = std::min(blend, p.t_reach); t < p.t_reach + 0.5; t += 0.1) {
+    // From the blend time on it is the free profile, bit for bit.
+    for (double t = blend; t < settle + 0.5; t += 0.1) {
       const SpeedSample f = speed_at(p, v0, a0, t), w = speed_at(p, v0, a0, j0, blend, t);
       CHECK(w.v == f.v);
       CHECK(w.a == f.a);
       CHECK(w.j == f.j);
     }
     // With the profile's own initial jerk the profile is the free one.
-    const double own = speed_at(p, v0, a0, 0.0).j;
     for (double t = 0.0; t < p.t_reach; t += 0.25) {
-      const SpeedSample f = speed_at(p, v0, a0, t), w = speed_at(p, v0, a0, own, blend, t);
+      const SpeedSample f = speed_at(p, v0, a0, t), w = speed_at(p, v0, a0, free0.j, blend, t);
       CHECK(w.v == Approx(f.v).margin(1e-12));
       CHECK(w.a == Approx(f.a).margin(1e-12));
       CHECK(w.j == Approx(f.j).margin(1e-11));
@@ -223,6 +228,41 @@ TEST_CASE("an offset curve may start with a slope and a curvature; d stays C3 at
       CHECK((q1 - m1) / (2 * h) == Approx(d2).margin(1e-5));
     }
   }
+}
+
+TEST_CASE("offset curves: the knots beyond max(5 m, 1 s) ahead; continued, the ones the last had", "[model]") {
+  gnep_testing::ModelData g = make(paper_scenario(PaperCase::kSimultaneousCrossing, 40, 40));
+  const AgentSpec& a = g.model.agent(0);
+  const PathParams pp{{0.3, 0.6, 0.3}};
+  const auto knots = [](const OffsetCurve& oc) { return oc.n - 2; };  // between the start and the return to 0
+  int seen[kPathKnots + 1] = {};
+  for (double s = a.knot_s[0] - 20.0; s < a.knot_s[2] + 2.0; s += 0.25) {
+    for (double v : {1.0, 4.0, 8.0}) {
+      AgentState st{s, 0.1, v, 0.0};
+      const OffsetCurve lead = offset_curve(a, pp, st);
+      int expect = 0;
+      for (double k : a.knot_s) expect += k > s + std::max(5.0, v) ? 1 : 0;
+      CAPTURE(s, v, lead.n);
+      REQUIRE(knots(lead) == expect);
+      ++seen[expect];
+      // Continuing that curve (the planner's handover): the same knots until each is within the gap.
+      st.has_heading = true;
+      st.first_knot = lead.first_knot();
+      for (double ahead = 0.0; ahead < 8.0; ahead += 0.5) {
+        AgentState later = st;
+        later.s = s + ahead;
+        const OffsetCurve cont = offset_curve(a, pp, later);
+        int keep = 0;
+        for (int q = 1; q + 1 < lead.n; ++q) keep += lead.s[q] > later.s + kKnotMinGap ? 1 : 0;
+        CAPTURE(ahead, cont.n);
+        REQUIRE(knots(cont) == keep);
+        if (keep > 0) REQUIRE(cont.first_knot() > later.s + kKnotMinGap);
+      }
+    }
+  }
+  for (int c = 0; c <= kPathKnots; ++c) CHECK(seen[c] > 0);  // every count of knots was met
+  AgentState none{a.knot_s[2] + 1.0, 0.0, 3.0, 0.0};
+  CHECK(std::isinf(offset_curve(a, pp, none).first_knot()));
 }
 
 TEST_CASE("set_states with a jerk and a heading: every strategy starts with the given jerk, heading and curvature", "[model]") {
@@ -523,6 +563,9 @@ TEST_CASE("set_states rejects bad states and keeps the game as it was", "[model]
   st[0].d1 = 0.0;
   st[0].d2 = -3.0;
   CHECK(set_states(g.model, g.data, st, 2) == Errc::kOutOfRange);
+  st[0].d2 = 0.0;
+  st[0].first_knot = std::nan("");
+  CHECK(set_states(g.model, g.data, st, 2) == Errc::kNonFinite);
   st[0] = g.data.state(0);
   CHECK(set_states(g.model, g.data, st, 1) == Errc::kInvalidArgument);
   CHECK(set_states(g.model, g.data, nullptr, 2) == Errc::kInvalidArgument);

@@ -132,6 +132,7 @@ Errc GameModel::check_state(int i, const AgentState& st) const noexcept {
   if (st.has_heading) {  // within 45 deg of the lane's heading, |d''| physical
     if (!all_finite(st.d1, st.d2)) return Errc::kNonFinite;
     if (std::fabs(st.d1) > 1.0 || std::fabs(st.d2) > 2.0) return Errc::kOutOfRange;
+    if (std::isnan(st.first_knot)) return Errc::kNonFinite;
   }
   if (st.s < -50.0 || st.s > paths_[i].length() + 50.0) return Errc::kOutOfRange;
   if (!intersection_.on_road(paths_[i].point(st.s, st.d))) return Errc::kOffRoad;

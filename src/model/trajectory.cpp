@@ -4,44 +4,79 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace gnep {
 
 namespace {
 
-// The profile from (v0, a0); with_jerk: plus c w^2 (1-w)^3 / 2 in w = t / tau, c making the
-// initial jerk j0 (v and a at t = 0 and everything from tau on are unchanged).
+// The jerk hand-back added to a profile whose own initial jerk misses j0 by e (jerk_handback()):
+// a kernel e (1 - t/eps)^2 on [0, eps) hands the jerk back to the profile's within eps = tau/12,
+// and a slow correction psi(t/tau), psi = w^2 (1-w)^2 (c1 + c2 w), takes back the acceleration
+// and speed the kernel added, so that dv = da = dj = 0 from tau on (the moments of kernel and
+// correction agree). Its jerk overshoots by ~0.13 e (a quintic blend c w^2 (1-w)^3 / 2: 0.37 e).
+struct Handback {
+  double dv = 0.0, da = 0.0, dj = 0.0;
+};
+Handback jerk_handback(double e, double tau, double t) noexcept {
+  Handback h;
+  if (!(tau > 0.0) || t >= tau || e == 0.0) return h;
+  const double eps = tau / 12.0;
+  // Kernel: dj = e (1-x)^2, x = t / eps, integrated twice (and its plateau after eps).
+  if (t < eps) {
+    const double x = t / eps, m = 1.0 - x;
+    h.dj = e * m * m;
+    h.da = e * eps * x * (1.0 + x * (-1.0 + x / 3.0));
+    h.dv = e * eps * eps * x * x * (0.5 + x * (-1.0 / 3.0 + x / 12.0));
+  } else {
+    h.da = e * eps / 3.0;
+    h.dv = e * eps * eps / 4.0 + e * eps / 3.0 * (t - eps);
+  }
+  // Correction: its integral e eps / 3 and first moment e eps^2 / 12 over [0, tau] are the kernel's.
+  const double A = e * eps / (3.0 * tau), B = e * eps * eps / (12.0 * tau * tau);
+  const double c2 = 840.0 * (B - 0.5 * A), c1 = 30.0 * A - 0.5 * c2;
+  const double p2 = c1, p3 = c2 - 2.0 * c1, p4 = c1 - 2.0 * c2, p5 = c2;  // psi = sum p_n w^n
+  const double w = t / tau;
+  h.dj -= w * w * (p2 + w * (p3 + w * (p4 + w * p5)));
+  h.da -= tau * w * w * w * (p2 / 3.0 + w * (p3 / 4.0 + w * (p4 / 5.0 + w * p5 / 6.0)));
+  h.dv -= tau * tau * w * w * w * w * (p2 / 12.0 + w * (p3 / 20.0 + w * (p4 / 30.0 + w * p5 / 42.0)));
+  return h;
+}
+
+// The profile from (v0, a0); with_jerk: plus the hand-back from j0 to its own initial jerk over
+// blend [s] (v and a at t = 0, and everything from t = blend on, are unchanged).
 SpeedSample speed_profile(const SpeedParams& p, double v0, double a0, bool with_jerk, double j0, double blend,
                           double t) noexcept {
   SpeedSample out;
   const double T = p.t_reach;
+  const double dv = p.v_target - v0;
+  double s2_at0 = 0.0;  // d2S/du2 at u = 0
   if (t >= T) {
     out.v = std::max(p.v_target, 0.0);
-    return out;
+    if (p.shape == SpeedShape::kQuartic) s2_at0 = 12.0;
+  } else {
+    const double u = std::max(t, 0.0) / T, m = 1.0 - u;
+    double s0, s1, s2;  // S, dS/du, d2S/du2
+    if (p.shape == SpeedShape::kQuintic) {
+      s0 = smootherstep(u);
+      s1 = smootherstep_d1(u);
+      s2 = smootherstep_d2(u);
+    } else {  // 6u^2 - 8u^3 + 3u^4
+      s0 = u * u * (6.0 + u * (3.0 * u - 8.0));
+      s1 = 12.0 * u * m * m;
+      s2 = 12.0 * m * (1.0 - 3.0 * u);
+      s2_at0 = 12.0;
+    }
+    out.v = v0 + dv * s0 + a0 * T * u * m * m * m;
+    out.a = dv * s1 / T + a0 * m * m * (1.0 - 4.0 * u);
+    out.j = dv * s2 / (T * T) + a0 * 6.0 * m * (2.0 * u - 1.0) / T;
   }
-  const double u = std::max(t, 0.0) / T, m = 1.0 - u, dv = p.v_target - v0;
-  double s0, s1, s2, s2_at0;  // S, dS/du, d2S/du2, d2S/du2 at u = 0
-  if (p.shape == SpeedShape::kQuintic) {
-    s0 = smootherstep(u);
-    s1 = smootherstep_d1(u);
-    s2 = smootherstep_d2(u);
-    s2_at0 = 0.0;
-  } else {  // 6u^2 - 8u^3 + 3u^4
-    s0 = u * u * (6.0 + u * (3.0 * u - 8.0));
-    s1 = 12.0 * u * m * m;
-    s2 = 12.0 * m * (1.0 - 3.0 * u);
-    s2_at0 = 12.0;
-  }
-  out.v = v0 + dv * s0 + a0 * T * u * m * m * m;
-  out.a = dv * s1 / T + a0 * m * m * (1.0 - 4.0 * u);
-  out.j = dv * s2 / (T * T) + a0 * 6.0 * m * (2.0 * u - 1.0) / T;
-  const double tau = std::min(blend, T);
-  if (with_jerk && tau > 0.0 && t < tau) {
-    const double w = std::max(t, 0.0) / tau, n = 1.0 - w;
-    const double c = (j0 - dv * s2_at0 / (T * T) + 6.0 * a0 / T) * tau * tau;  // d2v/dw2 wanted minus the profile's, at 0
-    out.v += 0.5 * c * w * w * n * n * n;
-    out.a += c * w * n * n * (1.0 - 2.5 * w) / tau;
-    out.j += c * (1.0 + w * (-9.0 + w * (18.0 - 10.0 * w))) / (tau * tau);
+  if (with_jerk) {
+    const double e = j0 - (dv * s2_at0 / (T * T) - 6.0 * a0 / T);  // j0 minus the profile's own initial jerk
+    const Handback h = jerk_handback(e, blend, std::max(t, 0.0));
+    out.v += h.dv;
+    out.a += h.da;
+    out.j += h.dj;
   }
   if (out.v <= 0.0) out = SpeedSample{};  // stopped: the vehicle does not reverse
   return out;
@@ -79,13 +114,13 @@ void OffsetCurve::eval(double x, double* d0, double* d1, double* d2) const noexc
   *d0 = d[n - 1]; *d1 = 0.0; *d2 = 0.0;
 }
 
-namespace detail {
+double OffsetCurve::first_knot() const noexcept { return n > 2 ? s[1] : std::numeric_limits<double>::infinity(); }
 
-namespace {
-
-// The offset curve of path p from state st: knots too close ahead would force a sharp lateral
-// blend (every strategy breaking the lateral acceleration limit), so only knots at least
-// max(5 m, 1 s of travel) ahead shape the path; it returns to 0 over knot_relax after the last.
+// Knots too close ahead would force a sharp blend from the lane's heading (every strategy breaking
+// the lateral acceleration limit), so without a handed-over heading only knots at least max(5 m,
+// 1 s of travel) ahead shape the path. Continuing a last plan (has_heading), the path keeps the
+// knots that plan had ahead until each is within kKnotMinGap: dropping one the last plan was
+// blending towards would bend its continuation. It returns to 0 over knot_relax after the last.
 OffsetCurve offset_curve(const AgentSpec& a, const PathParams& pp, const AgentState& st) noexcept {
   OffsetCurve oc;
   oc.s[0] = st.s;
@@ -97,8 +132,10 @@ OffsetCurve offset_curve(const AgentSpec& a, const PathParams& pp, const AgentSt
   }
   const double knot_lead = std::max(5.0, st.v * 1.0);
   for (int q = 0; q < kPathKnots; ++q) {
-    if (a.knot_s[q] > st.s + knot_lead) {
-      oc.s[oc.n] = a.knot_s[q];
+    const double k = a.knot_s[q];
+    const bool use = st.has_heading ? k >= st.first_knot && k > st.s + kKnotMinGap : k > st.s + knot_lead;
+    if (use) {
+      oc.s[oc.n] = k;
       oc.d[oc.n] = pp.offsets[q];
       ++oc.n;
     }
@@ -108,6 +145,10 @@ OffsetCurve offset_curve(const AgentSpec& a, const PathParams& pp, const AgentSt
   ++oc.n;
   return oc;
 }
+
+namespace detail {
+
+namespace {
 
 // Road margin [m] of a footprint (half length hl, half width hw) at (x, y) with heading (c, s).
 double footprint_road_margin(const Intersection& map, double x, double y, double c, double sn, double hl,

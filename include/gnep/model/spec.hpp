@@ -26,7 +26,12 @@ struct AgentState {
   double j = 0.0;
   bool has_heading = false;
   double d1 = 0.0, d2 = 0.0;
+  // With has_heading, the offset curves take the path knots at or beyond this arc length [m]
+  // that are more than kKnotMinGap ahead (continuing a last plan: the knots it still had ahead,
+  // +inf: none); without, the knots beyond max(5 m, 1 s of travel) ahead (offset_curve).
+  double first_knot = -1e300;
 };
+inline constexpr double kKnotMinGap = 0.5;  // [m]
 
 struct AgentSpec {
   std::string name = "agent";
@@ -40,9 +45,10 @@ struct AgentSpec {
   // Arc lengths of the path knots [m]; all 0: turn begin - 4 m, path centre, turn end + 4 m.
   std::array<double, kPathKnots> knot_s{{0.0, 0.0, 0.0}};
   double knot_relax = 10.0;  // distance after the last knot over which the offset returns to 0 [m]
-  // A given initial jerk (AgentState::has_jerk) blends into each profile's own within this time
-  // (at most the profile's reach time) [s].
-  double jerk_blend = 1.0;
+  // A given initial jerk (AgentState::has_jerk) is handed back to each profile's own within
+  // jerk_blend / 12 and the speed and acceleration that adds are taken back by jerk_blend [s]
+  // (speed_at; may exceed the reach time).
+  double jerk_blend = 3.0;
   // The vehicle's jerk and steering limits are hard constraints of this agent's strategies (a
   // strategy breaking one is infeasible), not only penalised as in the paper: the planner's ego,
   // whose every published plan must be drivable (gnep/planner/drivability.hpp).

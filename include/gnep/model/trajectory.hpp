@@ -3,6 +3,7 @@
 // How the game samples every strategy of a grid each cycle: src/model/trajectory.cpp.
 #pragma once
 
+#include "gnep/model/spec.hpp"
 #include "gnep/model/strategy.hpp"
 
 #include <array>
@@ -17,8 +18,9 @@ struct SpeedSample {
 // initial jerk is the profile's own (the quartic's 12 dv / T^2 - 6 a0 / T, the quintic's -6 a0 / T).
 SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double t) noexcept;
 // The same profile starting with jerk j0 [m/s^3] (continuity from a last plan, AgentState::has_jerk):
-// plus c w^2 (1 - w)^3 / 2, w = t / tau, tau = min(blend, t_reach) [s], which keeps v0, a0 and
-// everything from tau on.
+// the jerk is handed back to the profile's own within blend / 12 and the speed and acceleration
+// that adds are taken back by blend [s] (its jerk then stays within 0.136 |j0 - j_own| of the
+// profile's); v0, a0 and everything from blend on are kept.
 SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double j0, double blend, double t) noexcept;
 
 // The path half: lateral offset d(s) [m] through knots (s_q, d_q), joined by septic smoothstep
@@ -31,7 +33,13 @@ struct OffsetCurve {
   double d1_start = 0.0, d2_start = 0.0;        // d' and d'' at s[0]
   // d, d' = dd/ds and d'' at arc length x [m].
   void eval(double x, double* d0, double* d1, double* d2) const noexcept;
+  // The first path knot it goes through [m] (+inf: none; AgentState::first_knot).
+  double first_knot() const noexcept;
 };
+// Path pp of agent a from state st: starts at (st.s, st.d) (with has_heading: slope st.d1 and
+// curvature st.d2), through the path knots AgentState::first_knot selects, back to 0 over
+// knot_relax after the last.
+OffsetCurve offset_curve(const AgentSpec& a, const PathParams& pp, const AgentState& st) noexcept;
 
 // A read-only view of one sampled trajectory (strategy k of agent i): times [s], pose (x, y [m],
 // yaw [rad]), speed [m/s], acceleration [m/s^2], jerks [m/s^3], curvature [1/m], lateral
