@@ -90,6 +90,9 @@ struct PlannerWorkspace::Impl {
   PlannedTrajectory last;
   bool have_last = false;
   double last_time = -1e300;
+  // The lateral offset curve of the last published strategy plan (its heading and curvature are
+  // handed over along the lane: ContinuityOptions::heading), and the one of the plan being made.
+  OffsetCurve last_curve{}, plan_curve{};
   std::uint64_t seed = 1, cycle = 0;
 };
 

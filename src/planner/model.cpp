@@ -26,6 +26,8 @@ Error check_options(const PlannerSpec& s) {
   const ContinuityOptions& c = s.continuity;
   if (!positive(c.speed_tol) || !positive(c.accel_tol) || !std::isfinite(c.max_age) || c.max_age < 0.0)
     return bad("continuity", "speed_tol and accel_tol must be > 0, max_age >= 0");
+  if (!positive(c.yaw_tol) || !positive(c.offset_tol) || !std::isfinite(c.heading_min_speed) || c.heading_min_speed < 0.0)
+    return bad("continuity", "yaw_tol and offset_tol must be > 0, heading_min_speed >= 0");
   if (!std::isfinite(s.drivable_slack) || s.drivable_slack < 0.0 || s.drivable_slack > 1.0)
     return bad("drivable_slack", "must be in [0, 1]");
   const MatchOptions& m = s.match;

@@ -31,6 +31,12 @@ void write_trajectory(const GameRef& g, int agent, int k, std::int64_t id, int r
 
 namespace {
 
+// The ego's offset curve of strategy k from state ego (what the game sampled it from).
+OffsetCurve ego_curve(const GameRef& g, int k, const AgentState& ego) noexcept {
+  const StrategyGrid& grid = g.grid(0);
+  return offset_curve(g.model->agent(0), grid.paths[static_cast<std::size_t>(grid.path_index[static_cast<std::size_t>(k)])], ego);
+}
+
 bool finite_ego(const EgoPose& e) noexcept {
   return std::isfinite(e.x) && std::isfinite(e.y) && std::isfinite(e.yaw) && std::isfinite(e.v) && std::isfinite(e.a);
 }
@@ -126,6 +132,7 @@ void drivable_gate(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, doubl
   if (r->drivability.drivable()) {
     if (strategy_plan) {
       w.last = r->ego;
+      w.last_curve = w.plan_curve;
       w.have_last = true;
       w.last_time = now;
     }
@@ -199,6 +206,7 @@ void plan_alone(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Wo
   }
   w.have_warm = false;
   write_trajectory(g, 0, k, -1, -1, &r->ego);
+  w.plan_curve = ego_curve(g, k, ego);
   r->ego_strategy = k;
   r->status = PlanStatus::kEgoAlone;
   r->safety_gap = 1e300;
@@ -266,7 +274,8 @@ bool solve_game(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Wo
 
 // (6) The output: Ego's checked strategy and the opponent's prediction, kept as the warm start.
 void output(PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const GameRef& g, const Candidate& cand,
-            const WorldObject& opp, int k_ego, int k_checked, int k_opp, PlanStatus status, PlanResult* r) noexcept {
+            const WorldObject& opp, const AgentState& ego, int k_ego, int k_checked, int k_opp, PlanStatus status,
+            PlanResult* r) noexcept {
   if (k_checked != k_ego && status == PlanStatus::kEquilibrium) status = PlanStatus::kChecked;
   w.warm = Profile{};
   w.warm[0] = k_checked;
@@ -279,6 +288,7 @@ void output(PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const GameRef&
   r->opponent_strategy = k_opp;
   r->checked = k_checked != k_ego;
   write_trajectory(g, 0, k_checked, -1, -1, &r->ego);
+  w.plan_curve = ego_curve(g, k_checked, ego);
   if (!r->predictions.empty()) write_trajectory(g, 1, k_opp, opp.id, cand.route, &r->predictions[0]);
   publish(w, snap.time, r);
 }
@@ -316,8 +326,8 @@ struct Handover {
   EgoPose ego;             // the measured pose with the commanded speed and acceleration
   bool continued = false;  // speed and acceleration from the last plan
   bool jerk = false;       // ... and its jerk (the slope of its acceleration samples) [m/s^3]
-  bool heading = false;    // ... and its heading [rad] and curvature [1/m]
-  double j = 0.0, yaw = 0.0, kappa = 0.0;
+  bool heading = false;    // ... and its lateral offset's slope and curvature along the lane
+  double j = 0.0;
 };
 
 Handover handover(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const WorldSnapshot& snap) noexcept {
@@ -341,31 +351,37 @@ Handover handover(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, 
   if (!(span > 0.0)) return h;
   h.jerk = c.jerk;
   h.j = (b.a - a.a) / span;
-  h.yaw = a.yaw + f * wrap_angle(b.yaw - a.yaw);
-  h.kappa = a.kappa + f * (b.kappa - a.kappa);
-  h.heading = c.heading && std::fabs(wrap_angle(h.yaw - snap.ego.yaw)) <= c.yaw_tol;
+  h.heading = c.heading;
   return h;
 }
 
-// The ego's game state at (s, d) on its path; with the handed-over heading and curvature, the
-// offset slope and curvature that give them there (the inverse of the path table's
-// yaw = yaw_ref + atan2(d', A), kappa(d, d', d''), A = 1 - kappa_ref d), dropped when out of the
-// model's range (the lane's own heading then, as without continuity).
-AgentState ego_state(const PlannerModel::Impl& m, const Handover& h, double s, double d) noexcept {
+// The ego's game state at (s, d) on its path. With the heading handed over: the last plan's
+// offset, its slope d' and curvature d'' at s (its offset curve, so the lateral path continues
+// along the lane whatever the along-track error) and the knots it still had ahead. Dropped (the
+// measured offset and the lane's own heading, as without continuity) below heading_min_speed
+// (at a restart the lane's heading, whatever the car's; the steering catches up at any rate it
+// has there), when the measured offset is more than offset_tol or the yaw more than yaw_tol off
+// the commanded ones, or when out of the model's range.
+AgentState ego_state(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const Handover& h, double s,
+                     double d) noexcept {
   AgentState st{s, d, h.ego.v, h.ego.a};
   st.has_jerk = h.jerk;
   st.j = h.jerk ? h.j : 0.0;
-  if (!h.heading) return st;
+  if (!h.heading || h.ego.v < m.spec.continuity.heading_min_speed) return st;
+  double d_cmd, d1, d2;
+  w.last_curve.eval(s, &d_cmd, &d1, &d2);
+  if (std::fabs(d_cmd - d) > m.spec.continuity.offset_tol) return st;  // re-anchor: off the commanded offset
   const PathPoint r = m.ego_path.at(s);
-  const double A = 1.0 - r.kappa * d;
+  const double A = 1.0 - r.kappa * d_cmd;
   if (!(A > 0.2)) return st;
-  const double d1 = A * std::tan(wrap_angle(h.yaw - r.yaw));
-  const double g = std::sqrt(A * A + d1 * d1);
-  const double d2 = (h.kappa * g * g * g + d1 * (-r.dkappa * d - 2.0 * r.kappa * d1)) / A - r.kappa * A;
+  const double yaw_cmd = r.yaw + std::atan2(d1, A);
+  if (std::fabs(wrap_angle(yaw_cmd - h.ego.yaw)) > m.spec.continuity.yaw_tol) return st;
   if (std::fabs(d1) <= 0.5 && std::fabs(d2) <= 1.0) {
     st.has_heading = true;
+    st.d = d_cmd;
     st.d1 = d1;
     st.d2 = d2;
+    st.first_knot = w.last_curve.first_knot();
   }
   return st;
 }
@@ -414,7 +430,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
     const PlannerRoute& route = m.routes[static_cast<std::size_t>(w.candidates[static_cast<std::size_t>(c)].route)];
     w.first_stop_limit = std::min(w.first_stop_limit, route.ego_stop_limit);
   }
-  const AgentState ego = ego_state(m, hand, r->ego_s, r->ego_d);
+  const AgentState ego = ego_state(m, w, hand, r->ego_s, r->ego_d);
 
   // (2) Game states and hypotheses (the game's candidate last: its game keeps its states).
   if (gc >= 0) r->num_predictions = r->predictions.empty() ? 0 : 1;  // slot 0: the game's opponent
@@ -441,7 +457,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
     fail(m, w, &g, snap.time, snap.ego, true, PlanReason::kUnsafe, r);
     return done();
   }
-  output(w, snap, g, cand, opp, k_ego, k_checked, k_opp, status, r);
+  output(w, snap, g, cand, opp, ego, k_ego, k_checked, k_opp, status, r);
   done();
 }
 

@@ -323,12 +323,13 @@ struct HandoverSteps {
 
 // A closed loop with perfect tracking: each 0.1 s the ego is where the last plan put it, the
 // human drives its route at constant speed; the steps of the command at each continued handover.
-HandoverSteps perfect_tracking(PaperCase which, bool rates) {
+HandoverSteps perfect_tracking(PaperCase which, bool rates, double heading_min_speed = 0.0) {
   const ScenarioSpec sc = paper_scenario(which, kValidatedGrid, kValidatedGrid);
   PlannerSpec spec = planner_spec(sc).value();
   spec.ego.grid = planner_grid(kValidatedGrid);
   spec.human.grid = planner_grid(kValidatedGrid);
   spec.continuity.jerk = spec.continuity.heading = rates;  // (off by default: docs/planner.md)
+  spec.continuity.heading_min_speed = heading_min_speed;
   const PlannerModel m = PlannerModel::create(spec).value();
   auto ws = m.create_workspace(3).value();
   PlanResult r = m.create_result();
@@ -380,14 +381,25 @@ TEST_CASE("continuity: a plan starts with the last plan's speed, acceleration, j
     REQUIRE(with.continued >= 40);
     CHECK(with.v < 1e-9);
     CHECK(with.a < 1e-9);
-    CHECK(with.yaw < 1e-6);
-    CHECK(with.kappa < 1e-4);
+    // The heading and curvature along the lane: the last plan's offset curve at the measured s
+    // (its samples are linear between 0.1 m path-table points, hence not to the bit).
+    CHECK(with.yaw < 1e-4);
+    CHECK(with.kappa < 1e-3);
     // The acceleration's rate: the new plan's first 0.1 s segment against the last plan's at the
-    // handover (they differ by the jerk's change over one segment: AgentSpec::jerk_blend, 1 s) —
-    // without the jerk it jumps to each profile's own.
+    // handover. Each plan starts with the last plan's jerk and hands it back to its own within
+    // jerk_blend / 12 (0.25 s), about 35 % of the gap within the first 0.1 s; without the jerk the
+    // segment's slope jumps to the profile's own.
     CHECK(with.slope < 1.0);
-    CHECK(with.slope < 0.4 * without.slope);
+    CHECK(with.slope < 0.5 * without.slope);
     CHECK(without.yaw + without.kappa > with.yaw + with.kappa);
+    // Below heading_min_speed (the default 1.5 m/s) the heading re-anchors to the lane's: the
+    // early-crossing case's ego slows below it, and its heading then steps as without.
+    const HandoverSteps slow = perfect_tracking(which, true, 1.5);
+    CAPTURE(slow.yaw, slow.kappa);
+    CHECK(slow.v < 1e-9);
+    CHECK(slow.a < 1e-9);
+    if (which == PaperCase::kEarlyCrossing) CHECK(slow.yaw > 100.0 * with.yaw);
+    else CHECK(slow.yaw == with.yaw);
   }
 }
 

@@ -57,10 +57,11 @@ struct FallbackOptions {
 // acceleration the last published plan commands at this snapshot's time, not from the measured
 // ones, while they agree within these tolerances (else from the measurement: re-anchoring). The
 // position stays the measured one (map matching): a tracking error moves the plan's start but
-// does not kink its speed or acceleration. Optionally also its jerk and its heading and
-// curvature (AgentState::has_jerk, has_heading; the heading alone re-anchors to the lane's own
-// beyond yaw_tol): off by default, because gnep-sim's Monte Carlo measured both worse with the
-// validated grids (docs/planner.md: the grid then often has no drivable strategy).
+// does not kink its speed or acceleration. Optionally also its jerk (handed back to each
+// profile's own) and, along the lane, its lateral offset, heading and curvature and the knots it
+// had ahead (AgentState::has_jerk, has_heading, first_knot; these re-anchor to the measured
+// offset and the lane's heading beyond offset_tol / yaw_tol and below heading_min_speed): off by
+// default, because gnep-sim's Monte Carlo measured them worse in paper case 1 (docs/planner.md).
 struct ContinuityOptions {
   bool enabled = true;
   bool jerk = false;        // also the jerk (AgentState::has_jerk; blended into each profile's own: AgentSpec::jerk_blend)
@@ -68,6 +69,8 @@ struct ContinuityOptions {
   double speed_tol = 0.5;   // |v measured - v commanded| above which the plan re-anchors [m/s]
   double accel_tol = 0.8;   // |a measured - a commanded| above which the plan re-anchors [m/s^2]
   double yaw_tol = 0.15;    // |yaw measured - yaw commanded| above which the heading re-anchors [rad]
+  double offset_tol = 0.3;  // |d measured - d commanded| above which the lateral offset re-anchors [m]
+  double heading_min_speed = 1.5;  // below it the heading re-anchors (the lane's) [m/s]
   double max_age = 0.5;     // a last plan older than this is not continued [s]
 };
 
