@@ -54,6 +54,7 @@ void write_json_file(const std::string& path, const nlohmann::json& j) {
 
 struct Args {
   std::string scenarios = "paper-case1", planners = "gnep", out_dir, solver_name = "pso", grid_name, record_path;
+  std::string continuity = "default";
   int runs = 1, workers = 2, max_traces = 0;
   std::uint64_t seed = 1;
   gnep::cli::JsonTarget json_out;
@@ -80,6 +81,11 @@ void add_options(CLI::App& app, Args* a) {
   app.add_option("--solver", a->solver_name, "gnep's game solver: pso (the library's) or exhaustive")
       ->capture_default_str()
       ->check(CLI::IsMember({"pso", "exhaustive"}));
+  app.add_option("--continuity", a->continuity,
+                 "what each gnep plan carries over from the last (docs/planner.md): default (the library's), "
+                 "va (speed and acceleration), jerk (+ jerk), heading (+ offset slope and curvature), full (all)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"default", "va", "jerk", "heading", "full"}));
   app.add_option("--grid-preset", a->grid_name,
                  "strategy grid of a built-in scenario: paper (default for one run) or monte-carlo (default for "
                  "N runs); a file sets \"grid\" itself")
@@ -238,6 +244,12 @@ int main(int argc, char** argv) {
   if (!parse_planners(a.planners, &kinds, &error)) return fail(app, kExitUsage, error);
   RunOptions ro;
   ro.solver = a.solver_name == "exhaustive" ? GameSolverKind::kExhaustive : GameSolverKind::kPso;
+  gnep::ContinuityOptions continuity;
+  if (a.continuity != "default") {
+    continuity.jerk = a.continuity == "jerk" || a.continuity == "full";
+    continuity.heading = a.continuity == "heading" || a.continuity == "full";
+    ro.continuity = &continuity;
+  }
   const GridSize grid = a.grid_name.empty() ? (a.runs > 1 ? GridSize::kMonteCarlo : GridSize::kPaper)
                                             : (a.grid_name == "paper" ? GridSize::kPaper : GridSize::kMonteCarlo);
   if (!a.out_dir.empty() && !prepare_output_dir(a.out_dir, &error)) return fail(app, kExitIo, "--out " + error);

@@ -139,6 +139,7 @@ bad 2 "--max-traces" "$sim" --max-traces -1
 bad 2 "--max-traces" "$sim" --max-traces 3
 bad 2 "--grid-preset" "$sim" --grid-preset huge
 bad 2 "--grid-preset" "$sim" --grid-preset paper --scenario "$work/m0.json"
+bad 2 "--continuity" "$sim" --continuity curvature
 bad 2 "--solver" "$sim" --solver ibr
 bad 1 "/etc/passwd" "$sim" --out /etc/passwd --planner constant-speed
 bad 1 "$work/nonexistent/x/y" "$sim" --out "$work/nonexistent/x/y" --planner constant-speed

@@ -25,7 +25,7 @@ std::unique_ptr<Planner> make_planner(PlannerKind kind, const SimScenario& sc, c
   rp.dt = sc.game.horizon.dt;
   rp.steps = static_cast<int>(std::lround(sc.game.horizon.duration / rp.dt)) + 1;
   switch (kind) {
-    case PlannerKind::kGnep: return std::make_unique<GnepPlanner>(sc, opt.solver, seed);
+    case PlannerKind::kGnep: return std::make_unique<GnepPlanner>(sc, opt.solver, seed, opt.continuity);
     case PlannerKind::kConstantSpeed:
       return std::make_unique<RulePlanner>(RuleKind::kConstantSpeed, rp, ego_path, ve, vo, zone);
     case PlannerKind::kAlwaysYield:

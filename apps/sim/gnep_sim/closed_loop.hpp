@@ -38,6 +38,7 @@ struct RunOptions {
   bool keep_trace = false;  // rows and plans (for traces and figures)
   bool keep_snapshots = false;  // every cycle's WorldSnapshot (gnep-sim --record-snapshots)
   GameSolverKind solver = default_game_solver();
+  const gnep::ContinuityOptions* continuity = nullptr;  // the gnep planner's; null: the library's default
   // A planner of the caller's for Ego (e.g. gnep-lcmd behind LCM); the PlannerKind then only names it.
   Planner* planner = nullptr;
 };

@@ -13,7 +13,7 @@ namespace gnep_sim {
 
 GameSolverKind default_game_solver() noexcept { return GameSolverKind::kPso; }
 
-gnep::PlannerSpec planner_spec(const SimScenario& sc, GameSolverKind kind) {
+gnep::PlannerSpec planner_spec(const SimScenario& sc, GameSolverKind kind, const gnep::ContinuityOptions* continuity) {
   auto planned = gnep::planner_spec(sc.game);  // agent 1 through the library's human model (as the scenario's)
   if (!planned) throw std::runtime_error(planned.error().message);
   gnep::PlannerSpec spec = planned.value();
@@ -22,13 +22,15 @@ gnep::PlannerSpec planner_spec(const SimScenario& sc, GameSolverKind kind) {
   spec.solver.kind = kind == GameSolverKind::kPso ? gnep::SolverKind::kPso : gnep::SolverKind::kExhaustive;
   spec.solver.threads = 1;
   spec.max_objects = 4;
+  if (continuity != nullptr) spec.continuity = *continuity;
   return spec;
 }
 
 GnepPlanner::~GnepPlanner() = default;
 
-GnepPlanner::GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64_t seed)
-    : model_(cached_planner_model(planner_spec(sc, kind))), deadline_ms_(sc.sim.deadline_ms) {
+GnepPlanner::GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64_t seed,
+                         const gnep::ContinuityOptions* continuity)
+    : model_(cached_planner_model(planner_spec(sc, kind, continuity))), deadline_ms_(sc.sim.deadline_ms) {
   auto ws = model_->create_workspace(seed);
   if (!ws) throw std::runtime_error("planner workspace: " + ws.error().message);
   workspace_ = std::move(ws.value());

@@ -21,13 +21,16 @@ namespace gnep_sim {
 enum class GameSolverKind { kPso, kExhaustive };
 GameSolverKind default_game_solver() noexcept;
 
-// The planner's spec for a scenario: its map, horizon, Ego (agent 0) and human model (agent 1).
-gnep::PlannerSpec planner_spec(const SimScenario& sc, GameSolverKind kind);
+// The planner's spec for a scenario: its map, horizon, Ego (agent 0) and human model (agent 1);
+// continuity: the library's default when null (gnep-sim --continuity).
+gnep::PlannerSpec planner_spec(const SimScenario& sc, GameSolverKind kind,
+                               const gnep::ContinuityOptions* continuity = nullptr);
 
 class GnepPlanner final : public Planner {
  public:
   // Throws std::runtime_error when the scenario's planner cannot be built (a setup error).
-  GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64_t seed);
+  GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64_t seed,
+              const gnep::ContinuityOptions* continuity = nullptr);
   ~GnepPlanner() override;
   const char* name() const noexcept override { return "gnep"; }
   PlanResult plan(const PlannerInput& in, Plan* plan) override;

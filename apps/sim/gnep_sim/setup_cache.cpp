@@ -65,6 +65,9 @@ std::string planner_key(const gnep::PlannerSpec& p) {
   const gnep::FallbackOptions& b = p.fallback;
   put(o, b.decel); put(o, b.jerk); put(o, b.jerk_max); put(o, b.lat_accel_max); put(o, b.zone_margin);
   put(o, p.max_objects); put(o, p.plan_margin); put(o, p.drivable_slack);
+  const gnep::ContinuityOptions& c = p.continuity;
+  put(o, c.enabled); put(o, c.jerk); put(o, c.heading); put(o, c.speed_tol); put(o, c.accel_tol); put(o, c.yaw_tol); put(o, c.offset_tol); put(o, c.heading_min_speed);
+  put(o, c.max_age);
   return o.str();
 }
 
