@@ -12,6 +12,7 @@ const char* to_string(Errc code) noexcept {
     case Errc::kEmptyGrid: return "empty-grid";
     case Errc::kOffRoad: return "off-road";
     case Errc::kInvalidArgument: return "invalid-argument";
+    case Errc::kNotPermitted: return "not-permitted";
   }
   return "?";
 }

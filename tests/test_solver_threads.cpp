@@ -10,6 +10,10 @@
 
 #include <catch2/catch.hpp>
 
+#if defined(__linux__)
+#include <sched.h>
+#endif
+
 #include <atomic>
 #include <chrono>
 #include <cstring>
@@ -191,40 +195,73 @@ TEST_CASE("a worker stalled in a chunk: the caller takes over, every chunk exact
   CHECK(by_worker > 0);
 }
 
-TEST_CASE("after a stall the caller runs the next solves_alone_after_stall solves alone, then the worker again", "[solver][threads][stall]") {
+// Parallel tasks until the worker stalls in one (its first chunk after the countdown): the
+// stall counted, the caller alone. Solves in between (the worker claimed nothing) are parked.
+void stall_once(detail::Worker& w) {
+  g_stalls_before = w.stalls();
+  g_fired = g_seen = false;
+  g_countdown = 0;  // the worker's next chunk stalls
+  for (int task = 0; task < 400 && !g_fired; ++task) {  // until the worker claims one
+    ChunkLog log(97);
+    w.run(&slow_chunk_task, &log, 97);
+    if (!g_fired) w.park();  // a solve without a stall, the worker ran nothing: nothing changes
+    REQUIRE(w.stalls() == g_stalls_before + (g_fired ? 1 : 0));
+  }
+  REQUIRE(g_fired.load());
+  REQUIRE(g_seen.load());
+  REQUIRE(w.disabled());
+  g_countdown = -1000000;
+}
+
+// The stalled solve's park, then `alone` solves on the caller alone, then the worker again.
+void require_alone_for(detail::Worker& w, int alone) {
+  for (int solve = 0; solve <= alone; ++solve) {
+    w.park();
+    CAPTURE(alone, solve);
+    REQUIRE(w.disabled() == (solve < alone));
+    if (solve < alone) {
+      ChunkLog log(97);
+      w.run(&slow_chunk_task, &log, 97);
+      for (int c = 0; c < 97; ++c) {
+        REQUIRE(log.runs[static_cast<std::size_t>(c)].load() == 1);
+        REQUIRE(log.thread[static_cast<std::size_t>(c)] == 0);
+      }
+    }
+  }
+}
+
+TEST_CASE("after a stall the caller runs solves alone: the base count, doubled while the worker stalls again on rejoining, "
+          "back to the base after a solve it ran chunks in without stalling", "[solver][threads][stall]") {
   constexpr int kAlone = 3;
   detail::Worker w(true, kAlone);
   g_worker = &w;
   HookGuard guard(&stall_until_seen);
-  for (int round = 0; round < 3; ++round) {
-    CAPTURE(round);
-    g_stalls_before = w.stalls();
-    g_fired = g_seen = false;
-    g_countdown = 0;  // the worker's next chunk stalls
-    for (int task = 0; task < 200 && !g_fired; ++task) {  // until the worker claims one
-      ChunkLog log(97);
-      w.run(&slow_chunk_task, &log, 97);
-      if (!g_fired) w.park();  // a solve without a stall: nothing changes
-      REQUIRE(w.stalls() == g_stalls_before + (g_fired ? 1 : 0));
-    }
-    REQUIRE(g_fired.load());
-    REQUIRE(g_seen.load());
-    REQUIRE(w.disabled());
-    g_countdown = -1000000;
-    for (int solve = 0; solve <= kAlone; ++solve) {  // the stalled solve's park, then kAlone solves alone
-      w.park();
-      CAPTURE(solve);
-      REQUIRE(w.disabled() == (solve < kAlone));
-      if (solve < kAlone) {
-        ChunkLog log(97);
-        w.run(&slow_chunk_task, &log, 97);
-        for (int c = 0; c < 97; ++c) {
-          REQUIRE(log.runs[static_cast<std::size_t>(c)].load() == 1);
-          REQUIRE(log.thread[static_cast<std::size_t>(c)] == 0);
-        }
-      }
-    }
+  const std::int64_t alone_before = w.solves_alone();
+  stall_once(w);
+  require_alone_for(w, kAlone);
+  REQUIRE(w.next_alone() == 2 * kAlone);
+  stall_once(w);  // stalls again in the first solves it rejoins
+  require_alone_for(w, 2 * kAlone);
+  REQUIRE(w.next_alone() == 4 * kAlone);
+  REQUIRE(w.solves_alone() - alone_before == 3 * kAlone);
+  // A solve in which the worker ran chunks and did not stall: the base again.
+  std::int64_t chunks = w.worker_chunks();
+  for (int task = 0; task < 400 && w.worker_chunks() == chunks; ++task) {
+    ChunkLog log(97);
+    w.run(&slow_chunk_task, &log, 97);
+    if (w.worker_chunks() == chunks) w.park();
   }
+  REQUIRE(w.worker_chunks() > chunks);
+  w.park();
+  REQUIRE(w.next_alone() == kAlone);
+  stall_once(w);
+  require_alone_for(w, kAlone);
+  // The doubling's cap.
+  detail::Worker big(true, detail::Worker::kMaxSolvesAlone - 1);
+  g_worker = &big;
+  stall_once(big);
+  REQUIRE(big.next_alone() == detail::Worker::kMaxSolvesAlone);
+  g_worker = nullptr;
 }
 
 TEST_CASE("1 and 2 threads bit-identical with a worker that stalls in its chunks", "[solver][threads][stall][determinism]") {
@@ -307,3 +344,131 @@ TEST_CASE("two threads reading a cycle's rows at once (the pair costs) see the f
     REQUIRE(std::memcmp(a.x, b.x, sizeof(double) * static_cast<std::size_t>(a.steps)) == 0);
   }
 }
+
+#if defined(__linux__)
+namespace {
+struct CpuLog {  // per chunk: who ran it, on which CPU, and whether its mask allowed CPU `watched`
+  std::vector<int> thread, cpu;
+  std::vector<char> allows_watched;
+  int watched = -1;
+  explicit CpuLog(int n, int w) : thread(static_cast<std::size_t>(n), -1), cpu(static_cast<std::size_t>(n), -1),
+                                  allows_watched(static_cast<std::size_t>(n), 0), watched(w) {}
+};
+void cpu_task(void* ctx, int c, int thread) noexcept {
+  auto* log = static_cast<CpuLog*>(ctx);
+  const auto i = static_cast<std::size_t>(c);
+  log->thread[i] = thread;
+  log->cpu[i] = sched_getcpu();
+  cpu_set_t m;
+  log->allows_watched[i] = sched_getaffinity(0, sizeof m, &m) == 0 && CPU_ISSET(log->watched, &m);
+  volatile double x = c;
+  for (int k = 0; k < 3000; ++k) x = x * 1.0000001 + 0.5;
+}
+struct MaskGuard {  // the test thread's mask, restored even when a REQUIRE throws
+  cpu_set_t own;
+  MaskGuard() { sched_getaffinity(0, sizeof own, &own); }
+  ~MaskGuard() { sched_setaffinity(0, sizeof own, &own); }
+};
+bool pin_self(int cpu) {
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(cpu, &one);
+  return sched_setaffinity(0, sizeof one, &one) == 0;
+}
+}  // namespace
+
+TEST_CASE("the worker keeps off the caller's CPU; a caller whose mask has one CPU runs alone", "[solver][threads]") {
+  MaskGuard guard;
+  std::vector<int> cpus;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &guard.own)) cpus.push_back(c);
+  if (cpus.size() < 2) {
+    WARN("one CPU in this process's mask: the keep-off half not run");
+  } else {
+    detail::Worker w(true);  // created with both CPUs
+    for (int caller : {cpus[0], cpus[1]}) {  // the caller pinned; then moved to the other CPU
+      CAPTURE(caller);
+      REQUIRE(pin_self(caller));
+      int by_worker = 0;
+      for (int task = 0; task < 2000 && by_worker < 20; ++task) {
+        CpuLog log(64, caller);
+        w.run(&cpu_task, &log, 64);
+        for (int c = 0; c < 64; ++c) {
+          if (log.thread[static_cast<std::size_t>(c)] != 1) continue;
+          ++by_worker;
+          REQUIRE(log.cpu[static_cast<std::size_t>(c)] != caller);
+          REQUIRE(log.allows_watched[static_cast<std::size_t>(c)] == 0);
+        }
+        if (task % 32 == 31) w.park();
+      }
+      CHECK(by_worker >= 20);
+      w.park();
+    }
+  }
+  // A solver made on one CPU (its worker inherits that mask): two threads there cannot be faster.
+  REQUIRE(pin_self(cpus[0]));
+  detail::Worker one(true);
+  for (int task = 0; task < 100; ++task) {
+    CpuLog log(64, cpus[0]);
+    one.run(&cpu_task, &log, 64);
+    for (int c = 0; c < 64; ++c) REQUIRE(log.thread[static_cast<std::size_t>(c)] == 0);
+  }
+  REQUIRE(one.worker_chunks() == 0);
+}
+
+namespace {
+void policy_task(void* ctx, int c, int thread) noexcept {
+  if (thread == 1) static_cast<std::atomic<int>*>(ctx)->store(sched_getscheduler(0));
+  volatile double x = c;
+  for (int k = 0; k < 3000; ++k) x = x * 1.0000001 + 0.5;
+}
+}  // namespace
+
+TEST_CASE("options.worker_priority: the worker at SCHED_FIFO where permitted, a clear error where not, the same answers", "[solver][threads]") {
+  auto g = gnep_testing::make_game(paper_scenario(PaperCase::kEarlyCrossing, 60, 60));
+  REQUIRE(g.ok());
+  SolverOptions o;
+  for (int bad : {-1, 100}) {
+    o.worker_priority = bad;
+    auto s = Solver::create(g->model, o);
+    REQUIRE_FALSE(s.ok());
+    CHECK(s.error().code == Errc::kOutOfRange);
+    CHECK(s.error().message.find("options.worker_priority") != std::string::npos);
+  }
+  o.worker_priority = 5;
+  o.threads = 1;
+  auto one = Solver::create(g->model, o);
+  REQUIRE_FALSE(one.ok());
+  CHECK(one.error().code == Errc::kInvalidArgument);
+  CHECK(one.error().message.find("options.worker_priority") != std::string::npos);
+  o.threads = 2;
+  auto rt = Solver::create(g->model, o);
+  if (!rt.ok()) {  // unprivileged: refused, and said so
+    CHECK(rt.error().code == Errc::kNotPermitted);
+    CHECK(rt.error().message.find("options.worker_priority") != std::string::npos);
+    WARN("SCHED_FIFO not permitted here: " << rt.error().message);
+    return;
+  }
+  SolverOptions plain;
+  plain.threads = 1;
+  auto ref = Solver::create(g->model, plain);
+  REQUIRE(ref.ok());
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    SolveRequest req;
+    req.seed = seed;
+    const SolveResult a = ref->solve(g->model, g->data, req), b = rt->solve(g->model, g->data, req);
+    CAPTURE(seed);
+    REQUIRE(a.status == b.status);
+    REQUIRE(a.profile == b.profile);
+    REQUIRE(std::memcmp(&a.j_exact, &b.j_exact, sizeof(double)) == 0);
+    REQUIRE(a.evaluations == b.evaluations);
+  }
+  // The worker thread itself runs at SCHED_FIFO.
+  detail::Worker w(true);
+  REQUIRE(w.set_fifo(5) == 0);
+  std::atomic<int> policy{-1};
+  for (int task = 0; task < 400 && policy.load() < 0; ++task) w.run(&policy_task, &policy, 64);
+  REQUIRE(policy.load() == SCHED_FIFO);
+  w.park();
+}
+#endif

@@ -37,6 +37,7 @@ enum class Errc : std::uint8_t {
   kEmptyGrid,         // a strategy grid with no strategy
   kOffRoad,           // a start or path off the drivable area
   kInvalidArgument,   // anything else that is malformed
+  kNotPermitted,      // the system refused a request (e.g. a real-time priority without the privilege)
 };
 
 const char* to_string(Errc code) noexcept;

@@ -1,5 +1,7 @@
 #include "gnep/solver/detail/worker.hpp"
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 
 #if defined(__linux__)
@@ -57,8 +59,42 @@ std::int64_t cpu_time_ns(std::thread& t) noexcept {
 
 std::atomic<void (*)(int)> Worker::test_stall_hook{nullptr};
 
-Worker::Worker(bool enabled, int solves_alone_after_stall) : solves_alone_(solves_alone_after_stall) {
+Worker::Worker(bool enabled, int solves_alone_after_stall)
+    : solves_alone_(solves_alone_after_stall), next_alone_(solves_alone_after_stall) {
+#if defined(__linux__)
+  cpu_set_t own;  // the creator's mask, which the worker inherits
+  if (sched_getaffinity(0, sizeof own, &own) == 0 && CPU_COUNT(&own) == 1)
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+      if (CPU_ISSET(c, &own)) only_cpu_ = c;
+#endif
   if (enabled) thread_ = std::thread([this] { loop(); });
+}
+
+int Worker::set_fifo(int priority) noexcept {
+#if defined(__linux__)
+  if (!thread_.joinable()) return ENOSYS;
+  sched_param p{};
+  p.sched_priority = priority;
+  return pthread_setschedparam(thread_.native_handle(), SCHED_FIFO, &p);
+#else
+  (void)priority;
+  return ENOSYS;
+#endif
+}
+
+// End of a solve. After a stall, counts the solves run alone down; a solve in which the worker
+// ran chunks without stalling resets the next stall's solves alone to the base.
+void Worker::park() noexcept {
+  park_.store(true, std::memory_order_relaxed);
+  const std::int64_t chunks = worker_chunks_.load(std::memory_order_relaxed);
+  if (disabled_) {
+    if (!stalled_now_) ++solves_alone_count_;
+    if (off_solves_-- <= 0) disabled_ = false;
+  } else if (chunks != chunks_mark_) {
+    next_alone_ = solves_alone_;
+  }
+  chunks_mark_ = chunks;
+  stalled_now_ = false;
 }
 
 Worker::~Worker() {
@@ -90,9 +126,10 @@ void Worker::claim_loop(std::uint32_t epoch, int thread) noexcept {
       if (auto* hook = test_stall_hook.load(std::memory_order_relaxed)) hook(chunk);
     }
     fn_(ctx_, chunk, thread);
+    if (thread != 0) worker_chunks_.store(worker_chunks_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
     done_.fetch_add(1);  // seq_cst: ordered before the caller_blocked_ load
     if (thread != 0 && caller_blocked_.load()) {
-      std::lock_guard<std::mutex> lock(mutex_);
+      { std::lock_guard<std::mutex> lock(mutex_); }
       done_cv_.notify_one();
     }
   }
@@ -104,6 +141,14 @@ void Worker::run(Task fn, void* ctx, int chunks) noexcept {
     for (int c = 0; c < chunks; ++c) fn(ctx, c, 0);
     return;
   }
+  // The worker keeps off the caller's CPU (it applies that itself, when the CPU changed); a
+  // caller on the only CPU the worker may use runs alone: two threads there cannot be faster.
+  const int here = current_cpu();
+  if (here >= 0 && here != keep_off_cpu_.load(std::memory_order_relaxed)) keep_off_cpu_.store(here, std::memory_order_relaxed);
+  if (here >= 0 && here == only_cpu_) {
+    for (int c = 0; c < chunks; ++c) fn(ctx, c, 0);
+    return;
+  }
   fn_ = fn;
   ctx_ = ctx;
   park_.store(false, std::memory_order_relaxed);
@@ -112,7 +157,10 @@ void Worker::run(Task fn, void* ctx, int chunks) noexcept {
   claim_.store((static_cast<std::uint64_t>(epoch) << 32) | (static_cast<std::uint64_t>(chunks & 0xffff) << 16));
   posted_.store(epoch);  // seq_cst: ordered before the sleeping_ load below
   if (sleeping_.load()) {
-    std::lock_guard<std::mutex> lock(mutex_);
+    // Through the mutex (a worker between its predicate check and its wait sees posted_ or gets
+    // the notify), notified after unlocking: the woken worker does not block on the mutex again,
+    // which would cost the caller a second wake-up.
+    { std::lock_guard<std::mutex> lock(mutex_); }
     wake_.notify_one();
   }
   claim_loop(epoch, 0);
@@ -122,7 +170,7 @@ void Worker::run(Task fn, void* ctx, int chunks) noexcept {
 // The worker holds a chunk. While its CPU clock shows it running, the caller pauses (on another
 // core) or yields (on this one: a yield would hand this core to any other process for a time
 // slice). Stalled, the worker is moved onto this core and given it (the caller yields), and the
-// caller runs the rest of this solve and the next solves_alone_ ones alone.
+// caller runs the rest of this solve and the next next_alone_ ones alone (doubled for the next stall).
 void Worker::wait_for_worker(int chunks) noexcept {
   using Clock = std::chrono::steady_clock;
   for (int spins = 0; spins < kPausesBeforeYield; ++spins) {
@@ -143,7 +191,9 @@ void Worker::wait_for_worker(int chunks) noexcept {
       if (stalled) {
         stalls_.fetch_add(1, std::memory_order_relaxed);
         disabled_ = true;
-        off_solves_ = solves_alone_;
+        stalled_now_ = true;
+        off_solves_ = next_alone_;
+        next_alone_ = std::min(std::max(2 * next_alone_, solves_alone_), std::max(kMaxSolvesAlone, solves_alone_));
         park_.store(true, std::memory_order_relaxed);  // it sleeps after its chunk
         if (here < 0 || worker_cpu_.load(std::memory_order_relaxed) != here) move_worker_here(here);
       }
@@ -190,8 +240,17 @@ void Worker::loop() noexcept {
 #if defined(__linux__)
   cpu_set_t own;  // the mask this thread was created with (its creator's)
   const bool have_own = sched_getaffinity(0, sizeof own, &own) == 0;
+  int applied_off = -1;  // the caller's CPU this thread's mask excludes
+  // Its own mask without the caller's CPU (where that leaves one): woken there, it would preempt
+  // the caller. After a stall move, back to that mask.
   const auto restore_mask = [&] {
-    if (moved_.load(std::memory_order_relaxed) && moved_.exchange(false) && have_own) sched_setaffinity(0, sizeof own, &own);
+    const int off = keep_off_cpu_.load(std::memory_order_relaxed);
+    const bool moved = moved_.load(std::memory_order_relaxed) && moved_.exchange(false);
+    if (!have_own || (!moved && off == applied_off)) return;
+    cpu_set_t m = own;
+    if (off >= 0 && off < CPU_SETSIZE && CPU_ISSET(off, &m) && CPU_COUNT(&m) > 1) CPU_CLR(off, &m);
+    sched_setaffinity(0, sizeof m, &m);
+    applied_off = off;
   };
 #else
   const auto restore_mask = [] {};
@@ -223,6 +282,7 @@ void Worker::loop() noexcept {
     }
     if (stop_.load()) return;
     seen = posted_.load(std::memory_order_acquire);
+    restore_mask();  // the caller's CPU of this task (stored before posted_)
     claim_loop(seen, 1);
   }
 }

@@ -45,6 +45,11 @@ enum class SelectionRule : std::uint8_t {
 struct SolverOptions {
   SolverKind kind = SolverKind::kPso;
   int threads = 2;           // 1 or 2 (the caller's thread + one persistent worker)
+  // threads = 2: the worker's scheduling. 0: its creator's policy and priority (inherited);
+  // 1..99: SCHED_FIFO at that priority (Linux; needs CAP_SYS_NICE or RLIMIT_RTPRIO >= it), so
+  // that no normal process can hold the worker's core; create() fails (kNotPermitted, naming
+  // this option) where the system refuses. Answers do not depend on it.
+  int worker_priority = 0;
   int particles = 16;
   int max_iterations = 100;
   int sample_size = 12;      // |S_hat_i|: deviations sampled per agent per evaluation
@@ -143,6 +148,12 @@ class BasicSolver {
   int num_equilibria() const noexcept;
   const Profile& equilibrium(int e) const noexcept;
   std::size_t workspace_bytes() const noexcept;
+  // The two-thread solver's worker since create() (zeros with threads = 1): chunks it ran, stalls
+  // the caller detected (a worker preempted inside a chunk), solves the caller then ran alone.
+  struct WorkerStats {
+    std::int64_t worker_chunks = 0, stalls = 0, solves_alone = 0;
+  };
+  WorkerStats worker_stats() const noexcept;
 
   struct Impl;
 

@@ -14,6 +14,8 @@
 #include "gnep/solver/solver.hpp"
 
 #include <cmath>
+#include <cstring>
+#include <string>
 #include <vector>
 
 namespace gnep {
@@ -71,6 +73,10 @@ Expected<BasicSolver<Model>> BasicSolver<Model>::create(const Model& model, cons
   if (n < 2 || n > kMaxAgents)
     return make_error(Errc::kOutOfRange, "game: the solvers take 2.." + std::to_string(kMaxAgents) + " agents");
   if (o.threads < 1 || o.threads > 2) return make_error(Errc::kOutOfRange, "options.threads: must be 1 or 2");
+  if (o.worker_priority < 0 || o.worker_priority > 99)
+    return make_error(Errc::kOutOfRange, "options.worker_priority: must be 0 (inherit) or a SCHED_FIFO priority 1..99");
+  if (o.worker_priority > 0 && o.threads != 2)
+    return make_error(Errc::kInvalidArgument, "options.worker_priority: needs threads = 2 (there is no worker)");
   if (o.particles < 1 || o.particles > 4096) return make_error(Errc::kOutOfRange, "options.particles: must be 1..4096");
   if (o.max_iterations < 1 || o.max_iterations > 1000000)
     return make_error(Errc::kOutOfRange, "options.max_iterations: must be 1..1e6");
@@ -88,6 +94,12 @@ Expected<BasicSolver<Model>> BasicSolver<Model>::create(const Model& model, cons
   BasicSolver s;
   s.impl_ = std::make_unique<Impl>(o.threads == 2);
   Impl& m = *s.impl_;
+  if (o.worker_priority > 0) {
+    if (const int e = m.core.worker.set_fifo(o.worker_priority); e != 0)
+      return make_error(Errc::kNotPermitted, "options.worker_priority: SCHED_FIFO priority " + std::to_string(o.worker_priority) +
+                                                 " refused: " + std::strerror(e) +
+                                                 " (needs CAP_SYS_NICE or RLIMIT_RTPRIO >= it; 0 keeps the creator's scheduling)");
+  }
   m.core.opt = o;
   m.core.n = n;
   for (int i = 0; i < n; ++i) {
@@ -164,6 +176,16 @@ template <class Model>
 std::size_t BasicSolver<Model>::workspace_bytes() const noexcept {
   const Impl& m = *impl_;
   return sizeof(Impl) + m.core.crit.bytes() + m.swarm.bytes() + m.core.record.bytes() + m.enumeration.bytes();
+}
+
+template <class Model>
+typename BasicSolver<Model>::WorkerStats BasicSolver<Model>::worker_stats() const noexcept {
+  const detail::Worker& w = impl_->core.worker;
+  WorkerStats s;
+  s.worker_chunks = w.worker_chunks();
+  s.stalls = w.stalls();
+  s.solves_alone = w.solves_alone();
+  return s;
 }
 
 template <class Model>

@@ -9,7 +9,13 @@
 // made no progress for 10 µs, the caller moves it onto its own core (and yields it that core),
 // then runs the rest of the solve, and the next `solves_alone_after_stall` solves, alone (a core
 // once contended is likely to be again). At most one such wait per stall, bounded by the rest of
-// the chunk plus a migration when the caller's core has nothing else to run.
+// the chunk plus a migration when the caller's core has nothing else to run. A worker that
+// stalls again in the first solve it rejoins doubles the solves run alone (up to
+// kMaxSolvesAlone); a solve in which it ran chunks and did not stall resets them: under a
+// stress that lasts, stalled solves are O(log) of the solves, far below the 1 % a p99 sees.
+//
+// Scheduling: by default the worker has its creator's policy and priority; set_fifo(p) makes it
+// SCHED_FIFO at priority p (then no SCHED_OTHER process can take its core while it works).
 #pragma once
 
 #include <atomic>
@@ -25,24 +31,31 @@ class Worker {
   using Task = void (*)(void* ctx, int chunk, int thread);
 
   static constexpr int kSolvesAloneAfterStall = 64;
+  static constexpr int kMaxSolvesAlone = 4096;  // the doubling's cap
   explicit Worker(bool enabled, int solves_alone_after_stall = kSolvesAloneAfterStall);
   ~Worker();
   Worker(const Worker&) = delete;
   Worker& operator=(const Worker&) = delete;
 
   bool parallel() const noexcept { return thread_.joinable(); }
+  // Setup: the worker thread to SCHED_FIFO at `priority` (1..99). Returns 0 or the errno
+  // (EPERM without CAP_SYS_NICE or an RLIMIT_RTPRIO >= priority; ENOSYS off Linux or without a
+  // worker), the thread's scheduling then unchanged.
+  int set_fifo(int priority) noexcept;
   void run(Task fn, void* ctx, int chunks) noexcept;  // chunks <= 65535
   // End of a solve: lets the worker sleep at once instead of spinning for the next task, so that
   // an idle solver never takes a core from anyone else; after a stall, counts down the solves
   // run alone. The next run() wakes it.
-  void park() noexcept {
-    park_.store(true, std::memory_order_relaxed);
-    if (disabled_ && off_solves_-- <= 0) disabled_ = false;
-  }
+  void park() noexcept;
   // Caller's side, for tests and diagnostics: stalls seen since construction, and whether the
   // caller runs alone (the rest of this solve, or a following one).
   int stalls() const noexcept { return stalls_.load(std::memory_order_relaxed); }
   bool disabled() const noexcept { return disabled_; }
+  // Chunks the worker thread ran since construction (read between tasks), and solves the
+  // caller ran alone after a stall; the solves a next stall would run alone.
+  std::int64_t worker_chunks() const noexcept { return worker_chunks_.load(std::memory_order_relaxed); }
+  std::int64_t solves_alone() const noexcept { return solves_alone_count_; }
+  int next_alone() const noexcept { return next_alone_; }
 
   // Test hook: when set, the worker thread calls it before every chunk it runs (a sleep there
   // stalls the worker as a preemption would). Not for production code; nullptr by default.
@@ -70,10 +83,17 @@ class Worker {
   std::atomic<bool> moved_{false};  // the caller pinned the worker to its core; the worker undoes it
   std::atomic<int> stalls_{0};      // written by the caller; atomic so that a test hook may poll it
   std::atomic<int> worker_cpu_{-1};  // the CPU the worker last claimed a chunk on
+  std::atomic<int> keep_off_cpu_{-1};  // the caller's CPU at its last run(); the worker's mask excludes it
+  int only_cpu_ = -1;  // the one CPU of the creator's mask, -1 if several (or unknown)
+  std::atomic<std::int64_t> worker_chunks_{0};  // written by the worker only
   std::uint32_t epoch_ = 0;  // caller's side
   bool disabled_ = false;    // caller's side: the worker stalled in this solve or a recent one
   int off_solves_ = 0;       // caller's side: solves still to run alone after this one
-  int solves_alone_;
+  int solves_alone_;          // after a stall, after a solve the worker did well in
+  int next_alone_;            // caller's side: solves alone after the next stall (doubling)
+  bool stalled_now_ = false;  // caller's side: a stall in this solve
+  std::int64_t chunks_mark_ = 0;         // caller's side: worker_chunks_ at the end of the last solve
+  std::int64_t solves_alone_count_ = 0;  // caller's side
   Task fn_ = nullptr;        // written by the caller between tasks, read after a successful claim
   void* ctx_ = nullptr;
 };
