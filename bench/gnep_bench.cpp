@@ -173,6 +173,11 @@ void add_options(CLI::App& app, Args* a) {
       ->capture_default_str()->check(integer_in(0, 1023));
   app.add_option("--stress-cpu", a->load.stress_cpu, "--under-load: pin the stress loop to this CPU")
       ->capture_default_str()->check(integer_in(0, 1023));
+  app.add_option("--rounds", a->load.rounds, "--under-load: rounds of every row (the rows' p99 ratio per round)")
+      ->capture_default_str()->check(integer_in(1, 1000));
+  app.add_option("--rt", a->load.rt_priority, "--under-load: the solving thread and the two-thread solver's worker at "
+                 "SCHED_FIFO this priority (SolverOptions::worker_priority); the stress loop stays SCHED_OTHER; 0: normal")
+      ->capture_default_str()->check(integer_in(0, 99));
 }
 
 // Every *.jsonl of bench/data, sorted.

@@ -4,6 +4,9 @@
 // after its phase (and with the bench, PR_SET_PDEATHSIG); the solving thread is pinned to
 // --solver-cpu after the solvers are created, so the two-thread solver's worker keeps the
 // process's mask (a thread inherits its creator's). Answers of the two solvers must be identical (same seed); allocations must be 0.
+// One- and two-thread solves alternate (ABAB..., which goes first alternating), so drift within
+// a phase reaches both alike; --rounds repeats every row; --rt runs the solving thread and the
+// worker at SCHED_FIFO (the stress loop stays SCHED_OTHER).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -19,6 +22,8 @@ struct UnderLoadOptions {
   std::vector<int> cases{1, 2};          // paper cases
   int runs = 1000;                       // solves per (case, grid, phase, thread count)
   int solver_cpu = 0, stress_cpu = 1;    // where the solving thread and the stress loop run
+  int rounds = 1;                        // every (case, grid) measured this many times
+  int rt_priority = 0;                   // > 0: solving thread and worker SCHED_FIFO at it
 };
 
 // Prints a table on text and appends one JSON row per (case, grid, phase, threads) to rows.
