@@ -175,6 +175,8 @@ void add_options(CLI::App& app, Args* a) {
       ->capture_default_str()->check(integer_in(0, 1023));
   app.add_option("--rounds", a->load.rounds, "--under-load: rounds of every row (the rows' p99 ratio per round)")
       ->capture_default_str()->check(integer_in(1, 1000));
+  app.add_flag("!--worker-always", a->load.worker_adaptive, "--under-load: the two-thread solver uses its worker in every "
+               "solve (SolverOptions::worker_adaptive = false)");
   app.add_option("--rt", a->load.rt_priority, "--under-load: the solving thread and the two-thread solver's worker at "
                  "SCHED_FIFO this priority (SolverOptions::worker_priority); the stress loop stays SCHED_OTHER; 0: normal")
       ->capture_default_str()->check(integer_in(0, 99));

@@ -86,12 +86,13 @@ std::string run_under_load_bench(const UnderLoadOptions& o, std::FILE* text, jso
   cpu_set_t own;
   CPU_ZERO(&own);
   if (sched_getaffinity(0, sizeof own, &own) != 0) return std::string("sched_getaffinity: ") + std::strerror(errno);
-  const std::string sched = o.rt_priority > 0 ? "SCHED_FIFO " + std::to_string(o.rt_priority) : std::string("SCHED_OTHER");
+  const std::string sched = (o.rt_priority > 0 ? "SCHED_FIFO " + std::to_string(o.rt_priority) : std::string("SCHED_OTHER")) +
+                            (o.worker_adaptive ? ", worker adaptive" : ", worker in every solve");
   std::fprintf(text, "gnep-bench --under-load: %d solves per row, %d round(s); solving thread on CPU %d, stress loop (forked busy "
                "loop, SCHED_OTHER) on CPU %d; solving thread and worker %s; %s, %d cores\n\n",
                o.runs, o.rounds, o.solver_cpu, o.stress_cpu, sched.c_str(), cpu_model().c_str(), cores());
-  std::fprintf(text, "%-4s %-9s %-6s %5s %7s %8s %8s %8s %6s %9s %7s %12s %6s %6s\n", "case", "grid", "stress", "round", "threads",
-               "p50 ms", "p99 ms", "max ms", "allocs", "identical", "p99 2/1", "worker chunk", "stalls", "alone");
+  std::fprintf(text, "%-4s %-9s %-6s %5s %7s %8s %8s %8s %6s %9s %7s %12s %6s %6s %6s\n", "case", "grid", "stress", "round", "threads",
+               "p50 ms", "p99 ms", "max ms", "allocs", "identical", "p99 2/1", "worker chunk", "stalls", "alone", "chosen");
   std::vector<RowTally> tallies;
   for (int c : o.cases) {
     const auto which = c == 1 ? gnep::PaperCase::kSimultaneousCrossing : gnep::PaperCase::kEarlyCrossing;
@@ -107,7 +108,10 @@ std::string run_under_load_bench(const UnderLoadOptions& o, std::FILE* text, jso
       for (int t : {1, 2}) {
         gnep::SolverOptions opt = gnep::SolverOptions::of(gnep::SolverKind::kPso);
         opt.threads = t;
-        if (t == 2) opt.worker_priority = o.rt_priority;
+        if (t == 2) {
+          opt.worker_priority = o.rt_priority;
+          opt.worker_adaptive = o.worker_adaptive;
+        }
         auto s = gnep::Solver::create(*game, opt);
         if (!s) return "--rt " + std::to_string(o.rt_priority) + ": " + s.error().message;
         solvers.push_back(std::move(s.value()));
@@ -144,6 +148,7 @@ std::string run_under_load_bench(const UnderLoadOptions& o, std::FILE* text, jso
           const gnep::Solver::WorkerStats w1 = solvers[1].worker_stats();
           const double chunks = static_cast<double>(w1.worker_chunks - w0.worker_chunks) / o.runs;
           const long stalls = static_cast<long>(w1.stalls - w0.stalls), alone = static_cast<long>(w1.solves_alone - w0.solves_alone);
+          const long chosen = static_cast<long>(w1.solves_alone_by_choice - w0.solves_alone_by_choice);
           const Summary s1 = summarize(times[0]), s2 = summarize(times[1]);
           const double ratio = s2.p99 / s1.p99;
           auto tally = std::find_if(tallies.begin(), tallies.end(), [&](const RowTally& t) { return t.c == c && t.g == g && t.stress == stress; });
@@ -156,9 +161,9 @@ std::string run_under_load_bench(const UnderLoadOptions& o, std::FILE* text, jso
               std::fprintf(text, "%-4d %-9s %-6s %5d %7d %8.3f %8.3f %8.3f %6ld %5d/%-4d\n", c, grid.c_str(), stress ? "yes" : "no", round, 1,
                            s.p50, s.p99, s.max, allocs[k], identical, o.runs);
             else
-              std::fprintf(text, "%-4d %-9s %-6s %5d %7d %8.3f %8.3f %8.3f %6ld %5d/%-4d %7.3f %12.3f %6ld %6ld\n", c, grid.c_str(),
+              std::fprintf(text, "%-4d %-9s %-6s %5d %7d %8.3f %8.3f %8.3f %6ld %5d/%-4d %7.3f %12.3f %6ld %6ld %6ld\n", c, grid.c_str(),
                            stress ? "yes" : "no", round, 2, s.p50, s.p99, s.max, allocs[k], identical, o.runs, ratio, chunks, stalls,
-                           alone);
+                           alone, chosen);
             json row = {{"kind", "under-load"}, {"case", c}, {"grid", {g, g}}, {"agents", 2}, {"solver", "pso"},
                         {"stress", stress}, {"threads", k + 1}, {"round", round}, {"runs", o.runs}, {"time_ms", summary_json(s)},
                         {"allocations", allocs[k]}, {"identical_answers", identical}, {"scheduling", sched},
@@ -168,6 +173,8 @@ std::string run_under_load_bench(const UnderLoadOptions& o, std::FILE* text, jso
               row["worker_chunks_per_solve"] = chunks;
               row["stalls"] = stalls;
               row["solves_alone"] = alone;
+              row["solves_alone_by_choice"] = chosen;
+              row["worker_adaptive"] = o.worker_adaptive;
             }
             rows->push_back(row);
             if (allocs[k] != 0) *failed = true;

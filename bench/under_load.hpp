@@ -24,6 +24,7 @@ struct UnderLoadOptions {
   int solver_cpu = 0, stress_cpu = 1;    // where the solving thread and the stress loop run
   int rounds = 1;                        // every (case, grid) measured this many times
   int rt_priority = 0;                   // > 0: solving thread and worker SCHED_FIFO at it
+  bool worker_adaptive = true;           // SolverOptions::worker_adaptive of the two-thread solver
 };
 
 // Prints a table on text and appends one JSON row per (case, grid, phase, threads) to rows.

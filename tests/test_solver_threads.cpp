@@ -472,3 +472,44 @@ TEST_CASE("options.worker_priority: the worker at SCHED_FIFO where permitted, a 
   w.park();
 }
 #endif
+
+namespace {
+void busy_2ms(int) {  // the worker runs, but slowly: no stall (its CPU clock advances)
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(2);
+  while (std::chrono::steady_clock::now() < until) {
+  }
+}
+}  // namespace
+
+TEST_CASE("adaptive: solves with a worker that costs more than it brings run alone, the other way probed every kProbeEvery-th", "[solver][threads]") {
+  HookGuard guard(&busy_2ms);
+  detail::Worker w(true, detail::Worker::kSolvesAloneAfterStall, true);
+  int solves = 0;
+  for (; solves < 400 && !w.alone_by_choice(); ++solves) {  // both ways measured, then the faster
+    ChunkLog log(32);
+    w.run(&slow_chunk_task, &log, 32);
+    w.park();
+  }
+  REQUIRE(w.alone_by_choice());
+  CHECK(w.ns_per_chunk(false) < w.ns_per_chunk(true));
+  int with_worker = 0, after_stall = 0;  // a stall (the worker preempted on a loaded machine) runs solves alone too
+  const std::int64_t chosen = w.solves_by_choice();
+  for (int s = 0; s < 2 * detail::Worker::kProbeEvery; ++s) {
+    with_worker += !w.alone_by_choice() && !w.disabled();
+    after_stall += !w.alone_by_choice() && w.disabled();
+    ChunkLog log(32);
+    w.run(&slow_chunk_task, &log, 32);
+    for (int c = 0; c < 32; ++c) REQUIRE(log.runs[static_cast<std::size_t>(c)].load() == 1);
+    w.park();
+  }
+  CHECK(with_worker <= 2);  // the probes (a probe that found the worker faster again would add a few)
+  CHECK(w.solves_by_choice() - chosen + after_stall >= 2 * detail::Worker::kProbeEvery - 2);
+  // Not adaptive: the worker in every solve.
+  detail::Worker always(true);
+  for (int s = 0; s < 20; ++s) {
+    REQUIRE_FALSE(always.alone_by_choice());
+    ChunkLog log(8);
+    always.run(&slow_chunk_task, &log, 8);
+    always.park();
+  }
+}

@@ -59,8 +59,8 @@ std::int64_t cpu_time_ns(std::thread& t) noexcept {
 
 std::atomic<void (*)(int)> Worker::test_stall_hook{nullptr};
 
-Worker::Worker(bool enabled, int solves_alone_after_stall)
-    : solves_alone_(solves_alone_after_stall), next_alone_(solves_alone_after_stall) {
+Worker::Worker(bool enabled, int solves_alone_after_stall, bool adaptive)
+    : solves_alone_(solves_alone_after_stall), next_alone_(solves_alone_after_stall), adaptive_(adaptive && enabled) {
 #if defined(__linux__)
   cpu_set_t own;  // the creator's mask, which the worker inherits
   if (sched_getaffinity(0, sizeof own, &own) == 0 && CPU_COUNT(&own) == 1)
@@ -87,6 +87,27 @@ int Worker::set_fifo(int priority) noexcept {
 void Worker::park() noexcept {
   park_.store(true, std::memory_order_relaxed);
   const std::int64_t chunks = worker_chunks_.load(std::memory_order_relaxed);
+  if (adaptive_ && in_solve_ && solve_chunks_ > 0) {  // a stalled solve counts as one with the worker
+    const int way = alone_by_choice_ || (disabled_ && !stalled_now_) ? 0 : 1;
+    const double x = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - solve_start_).count() /
+                     static_cast<double>(solve_chunks_);
+    ns_[way] = measured_[way] == 0 ? x : ns_[way] + (x - ns_[way]) / 8.0;
+    ++measured_[way];
+  }
+  if (alone_by_choice_ && in_solve_) ++solves_by_choice_;
+  in_solve_ = false;
+  solve_chunks_ = 0;
+  if (adaptive_) {  // the next solve's way: measure both first, then the faster, probing the other
+    if (measured_[1] < kWarmSolves) {
+      alone_by_choice_ = false;
+    } else if (measured_[0] < kWarmSolves) {
+      alone_by_choice_ = true;
+    } else {
+      const bool alone_faster = ns_[0] <= ns_[1];
+      alone_by_choice_ = ++since_probe_ >= kProbeEvery ? !alone_faster : alone_faster;
+      if (since_probe_ >= kProbeEvery) since_probe_ = 0;
+    }
+  }
   if (disabled_) {
     if (!stalled_now_) ++solves_alone_count_;
     if (off_solves_-- <= 0) disabled_ = false;
@@ -137,7 +158,14 @@ void Worker::claim_loop(std::uint32_t epoch, int thread) noexcept {
 
 void Worker::run(Task fn, void* ctx, int chunks) noexcept {
   if (chunks <= 0) return;
-  if (!thread_.joinable() || disabled_) {
+  if (adaptive_) {
+    if (!in_solve_) {
+      in_solve_ = true;
+      solve_start_ = std::chrono::steady_clock::now();
+    }
+    solve_chunks_ += chunks;
+  }
+  if (!thread_.joinable() || disabled_ || alone_by_choice_) {
     for (int c = 0; c < chunks; ++c) fn(ctx, c, 0);
     return;
   }

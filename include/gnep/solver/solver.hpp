@@ -50,6 +50,9 @@ struct SolverOptions {
   // that no normal process can hold the worker's core; create() fails (kNotPermitted, naming
   // this option) where the system refuses. Answers do not depend on it.
   int worker_priority = 0;
+  // threads = 2: measure each solve's time per chunk with the worker and alone, and run the
+  // solves the faster way (probing the other every 128th solve); false: the worker in every solve.
+  bool worker_adaptive = true;
   int particles = 16;
   int max_iterations = 100;
   int sample_size = 12;      // |S_hat_i|: deviations sampled per agent per evaluation
@@ -152,6 +155,7 @@ class BasicSolver {
   // the caller detected (a worker preempted inside a chunk), solves the caller then ran alone.
   struct WorkerStats {
     std::int64_t worker_chunks = 0, stalls = 0, solves_alone = 0;
+    std::int64_t solves_alone_by_choice = 0;  // worker_adaptive: alone because that measured faster
   };
   WorkerStats worker_stats() const noexcept;
 

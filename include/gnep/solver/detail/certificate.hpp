@@ -68,7 +68,7 @@ struct SolverCore {
   Worker worker;
   EquilibriumRecord record;
 
-  explicit SolverCore(bool two_threads) : worker(two_threads) {}
+  SolverCore(bool two_threads, bool adaptive) : worker(two_threads, Worker::kSolvesAloneAfterStall, adaptive) {}
 
   // J(s) into *j (+inf if s is infeasible) and each agent's exact best response (br) and gain
   // (gains), on both threads. Returns false if the solve was stopped before J was computed to the

@@ -27,7 +27,7 @@ struct BasicSolver<Model>::Impl {
   detail::Swarm<Game> swarm;
   detail::Enumeration enumeration;
 
-  explicit Impl(bool two_threads) : core(two_threads) {}
+  Impl(bool two_threads, bool adaptive) : core(two_threads, adaptive) {}
   void finish(SolveResult& res, Clock::time_point start) noexcept;
 };
 
@@ -92,7 +92,7 @@ Expected<BasicSolver<Model>> BasicSolver<Model>::create(const Model& model, cons
   if (o.ego < 0 || o.ego >= n) return make_error(Errc::kOutOfRange, "options.ego: must name an agent");
   if (o.max_ibr_rounds < 1) return make_error(Errc::kOutOfRange, "options.max_ibr_rounds: must be >= 1");
   BasicSolver s;
-  s.impl_ = std::make_unique<Impl>(o.threads == 2);
+  s.impl_ = std::make_unique<Impl>(o.threads == 2, o.worker_adaptive);
   Impl& m = *s.impl_;
   if (o.worker_priority > 0) {
     if (const int e = m.core.worker.set_fifo(o.worker_priority); e != 0)
@@ -185,6 +185,7 @@ typename BasicSolver<Model>::WorkerStats BasicSolver<Model>::worker_stats() cons
   s.worker_chunks = w.worker_chunks();
   s.stalls = w.stalls();
   s.solves_alone = w.solves_alone();
+  s.solves_alone_by_choice = w.solves_by_choice();
   return s;
 }
 

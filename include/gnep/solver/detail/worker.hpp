@@ -14,11 +14,18 @@
 // kMaxSolvesAlone); a solve in which it ran chunks and did not stall resets them: under a
 // stress that lasts, stalled solves are O(log) of the solves, far below the 1 % a p99 sees.
 //
+// Adaptive (the solvers' default): the caller measures each solve's time per chunk, with the
+// worker and alone (an exponential average of each), runs the next solves the faster way, and
+// every kProbeEvery-th solve the other way (to see a change): where waking the worker costs more
+// than it brings (short solves, a busy second core), the two-thread solve is the one-thread
+// solve but in < 1 % of solves.
+//
 // Scheduling: by default the worker has its creator's policy and priority; set_fifo(p) makes it
 // SCHED_FIFO at priority p (then no SCHED_OTHER process can take its core while it works).
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
@@ -32,7 +39,9 @@ class Worker {
 
   static constexpr int kSolvesAloneAfterStall = 64;
   static constexpr int kMaxSolvesAlone = 4096;  // the doubling's cap
-  explicit Worker(bool enabled, int solves_alone_after_stall = kSolvesAloneAfterStall);
+  static constexpr int kProbeEvery = 128;  // adaptive: a solve the other way, this often
+  static constexpr int kWarmSolves = 8;    // adaptive: solves of each way before choosing
+  explicit Worker(bool enabled, int solves_alone_after_stall = kSolvesAloneAfterStall, bool adaptive = false);
   ~Worker();
   Worker(const Worker&) = delete;
   Worker& operator=(const Worker&) = delete;
@@ -56,6 +65,10 @@ class Worker {
   std::int64_t worker_chunks() const noexcept { return worker_chunks_.load(std::memory_order_relaxed); }
   std::int64_t solves_alone() const noexcept { return solves_alone_count_; }
   int next_alone() const noexcept { return next_alone_; }
+  // Adaptive: the next solve runs alone because that measured faster; the averages [ns/chunk].
+  bool alone_by_choice() const noexcept { return alone_by_choice_; }
+  double ns_per_chunk(bool with_worker) const noexcept { return ns_[with_worker ? 1 : 0]; }
+  std::int64_t solves_by_choice() const noexcept { return solves_by_choice_; }
 
   // Test hook: when set, the worker thread calls it before every chunk it runs (a sleep there
   // stalls the worker as a preemption would). Not for production code; nullptr by default.
@@ -94,6 +107,16 @@ class Worker {
   bool stalled_now_ = false;  // caller's side: a stall in this solve
   std::int64_t chunks_mark_ = 0;         // caller's side: worker_chunks_ at the end of the last solve
   std::int64_t solves_alone_count_ = 0;  // caller's side
+  // Adaptive, caller's side: this solve's start and chunks, the averages, the choice.
+  bool adaptive_;
+  bool in_solve_ = false;
+  bool alone_by_choice_ = false;
+  std::chrono::steady_clock::time_point solve_start_{};
+  std::int64_t solve_chunks_ = 0;
+  double ns_[2] = {0.0, 0.0};  // [0] alone, [1] with the worker
+  int measured_[2] = {0, 0};
+  int since_probe_ = 0;
+  std::int64_t solves_by_choice_ = 0;
   Task fn_ = nullptr;        // written by the caller between tasks, read after a successful claim
   void* ctx_ = nullptr;
 };
