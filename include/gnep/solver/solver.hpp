@@ -51,7 +51,7 @@ struct SolverOptions {
   // this option) where the system refuses. Answers do not depend on it.
   int worker_priority = 0;
   // threads = 2: measure each solve's time per chunk with the worker and alone, and run the
-  // solves the faster way (probing the other every 128th solve); false: the worker in every solve.
+  // solves the faster way (probing the other every 512th solve); false: the worker in every solve.
   bool worker_adaptive = true;
   int particles = 16;
   int max_iterations = 100;

@@ -39,7 +39,7 @@ class Worker {
 
   static constexpr int kSolvesAloneAfterStall = 64;
   static constexpr int kMaxSolvesAlone = 4096;  // the doubling's cap
-  static constexpr int kProbeEvery = 128;  // adaptive: a solve the other way, this often
+  static constexpr int kProbeEvery = 512;  // adaptive: a solve the other way, this often (0.2 %)
   static constexpr int kWarmSolves = 8;    // adaptive: solves of each way before choosing
   explicit Worker(bool enabled, int solves_alone_after_stall = kSolvesAloneAfterStall, bool adaptive = false);
   ~Worker();
