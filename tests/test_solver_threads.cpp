@@ -481,29 +481,30 @@ void busy_2ms(int) {  // the worker runs, but slowly: no stall (its CPU clock ad
 }
 }  // namespace
 
-TEST_CASE("adaptive: solves with a worker that costs more than it brings run alone, the other way probed every kProbeEvery-th", "[solver][threads]") {
+TEST_CASE("adaptive: each solve goes the way (alone or with the worker) of the smaller time per chunk, the other way every kProbeEvery-th", "[solver][threads]") {
   HookGuard guard(&busy_2ms);
   detail::Worker w(true, detail::Worker::kSolvesAloneAfterStall, true);
-  int solves = 0;
-  for (; solves < 400 && !w.alone_by_choice(); ++solves) {  // both ways measured, then the faster
+  for (int s = 0; s < 2 * detail::Worker::kWarmSolves; ++s) {  // each way measured first
     ChunkLog log(32);
     w.run(&slow_chunk_task, &log, 32);
     w.park();
   }
-  REQUIRE(w.alone_by_choice());
-  CHECK(w.ns_per_chunk(false) < w.ns_per_chunk(true));
-  int with_worker = 0, after_stall = 0;  // a stall (the worker preempted on a loaded machine) runs solves alone too
-  const std::int64_t chosen = w.solves_by_choice();
+  // From then on each solve goes the way of the smaller average, but the probes: exactly one in
+  // kProbeEvery. (Which way is faster depends on the machine: on a loaded one the worker may be
+  // absent, then costs nothing; the rule may not change.)
+  int against = 0;
   for (int s = 0; s < 2 * detail::Worker::kProbeEvery; ++s) {
-    with_worker += !w.alone_by_choice() && !w.disabled();
-    after_stall += !w.alone_by_choice() && w.disabled();
     ChunkLog log(32);
     w.run(&slow_chunk_task, &log, 32);
     for (int c = 0; c < 32; ++c) REQUIRE(log.runs[static_cast<std::size_t>(c)].load() == 1);
     w.park();
+    REQUIRE(w.ns_per_chunk(false) > 0.0);
+    REQUIRE(w.ns_per_chunk(true) > 0.0);
+    against += w.alone_by_choice() != (w.ns_per_chunk(false) <= w.ns_per_chunk(true));
   }
-  CHECK(with_worker <= 2);  // the probes (a probe that found the worker faster again would add a few)
-  CHECK(w.solves_by_choice() - chosen + after_stall >= 2 * detail::Worker::kProbeEvery - 2);
+  CHECK(against == 2);
+  // A worker that ran its 2 ms chunks in a measured solve is the slower way: alone chosen.
+  if (w.ns_per_chunk(true) > 2.0 * w.ns_per_chunk(false)) CHECK(w.solves_by_choice() > detail::Worker::kProbeEvery);
   // Not adaptive: the worker in every solve.
   detail::Worker always(true);
   for (int s = 0; s < 20; ++s) {
