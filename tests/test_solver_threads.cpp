@@ -153,7 +153,7 @@ TEST_CASE("a worker stalled in a chunk: the caller takes over, every chunk exact
   detail::Worker w(true, 0);  // back on at the next solve
   g_worker = &w;
   HookGuard guard(&stall_until_seen);
-  int stalled_solves = 0;
+  int stalled_solves = 0, unhooked_stalls = 0, unhooked_solves = 0;
   for (int solve = 0; solve < 200; ++solve) {  // a solve: a few tasks, then park()
     g_stalls_before = w.stalls();
     g_fired = g_seen = false;
@@ -179,10 +179,18 @@ TEST_CASE("a worker stalled in a chunk: the caller takes over, every chunk exact
         ++stalled_solves;
       }
     }
-    if (!g_fired) REQUIRE(w.stalls() == g_stalls_before);  // no false stall on a running worker
+    // Without the hook, a stall is the machine preempting the worker (a real one: it happens on a
+    // loaded machine, with the worker on the other core); a detector that took a running worker
+    // for stalled would count one in most solves.
+    if (!g_fired) {
+      unhooked_stalls += w.stalls() - g_stalls_before;
+      ++unhooked_solves;
+    }
     w.park();
     REQUIRE_FALSE(w.disabled());
   }
+  CAPTURE(unhooked_stalls, unhooked_solves);
+  CHECK(unhooked_stalls * 10 <= unhooked_solves);
   CHECK(stalled_solves >= 30);  // the worker claimed enough chunks for the hook to fire often
   // Turned back on: the worker takes chunks again.
   detail::Worker::test_stall_hook = nullptr;
