@@ -385,7 +385,7 @@ bool pin_self(int cpu) {
 }
 }  // namespace
 
-TEST_CASE("the worker keeps off the caller's CPU; a caller whose mask has one CPU runs alone", "[solver][threads]") {
+TEST_CASE("the worker keeps off the caller's CPU, and a caller whose mask has one CPU runs alone", "[solver][threads]") {
   MaskGuard guard;
   std::vector<int> cpus;
   for (int c = 0; c < CPU_SETSIZE; ++c)
