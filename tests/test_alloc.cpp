@@ -102,6 +102,7 @@ TEST_CASE("solve() allocates nothing when the worker stalls and the caller takes
   SolverOptions o;
   o.threads = 2;
   o.collect_equilibria = true;  // every iteration: long enough for the worker to join
+  o.worker_adaptive = false;    // the worker in every solve (the adaptive choice would leave a stalling one out)
   auto solver = Solver::create(game->model, o);
   REQUIRE(solver.ok());
   SolveRequest req;
@@ -111,7 +112,9 @@ TEST_CASE("solve() allocates nothing when the worker stalls and the caller takes
   long allocations = 0;
   {
     AllocationScope a;
-    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    // 20 solves, more until the worker slept in a chunk (on a loaded machine the worker, kept off
+    // the caller's CPU, may not be scheduled in a solve; then the caller runs it all).
+    for (std::uint64_t seed = 1; seed <= 20 || (seed <= 400 && g_worker_chunks.load() < 3); ++seed) {
       req.seed = seed;
       (void)solver->solve(game->model, game->data, req);
     }
