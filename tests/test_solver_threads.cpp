@@ -492,11 +492,14 @@ void busy_2ms(int) {  // the worker runs, but slowly: no stall (its CPU clock ad
 TEST_CASE("adaptive: each solve goes the way (alone or with the worker) of the smaller time per chunk, the other way every kProbeEvery-th", "[solver][threads]") {
   HookGuard guard(&busy_2ms);
   detail::Worker w(true, detail::Worker::kSolvesAloneAfterStall, true);
-  for (int s = 0; s < 2 * detail::Worker::kWarmSolves; ++s) {  // each way measured first
+  // Each way measured first (a stall on a loaded machine counts with-worker solves as alone).
+  for (int s = 0; s < 400 && (w.measured(false) < detail::Worker::kWarmSolves || w.measured(true) < detail::Worker::kWarmSolves); ++s) {
     ChunkLog log(32);
     w.run(&slow_chunk_task, &log, 32);
     w.park();
   }
+  REQUIRE(w.measured(false) >= detail::Worker::kWarmSolves);
+  REQUIRE(w.measured(true) >= detail::Worker::kWarmSolves);
   // From then on each solve goes the way of the smaller average, but the probes: exactly one in
   // kProbeEvery. (Which way is faster depends on the machine: on a loaded one the worker may be
   // absent, then costs nothing; the rule may not change.)

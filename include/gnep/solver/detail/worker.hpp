@@ -68,6 +68,7 @@ class Worker {
   // Adaptive: the next solve runs alone because that measured faster; the averages [ns/chunk].
   bool alone_by_choice() const noexcept { return alone_by_choice_; }
   double ns_per_chunk(bool with_worker) const noexcept { return ns_[with_worker ? 1 : 0]; }
+  int measured(bool with_worker) const noexcept { return measured_[with_worker ? 1 : 0]; }
   std::int64_t solves_by_choice() const noexcept { return solves_by_choice_; }
 
   // Test hook: when set, the worker thread calls it before every chunk it runs (a sleep there
