@@ -56,7 +56,7 @@ std::string planner_key(const gnep::PlannerSpec& p) {
   put(o, static_cast<int>(s.kind)); put(o, s.threads); put(o, s.particles); put(o, s.max_iterations);
   put(o, s.sample_size); put(o, s.elite_size); put(o, s.omega); put(o, s.c1); put(o, s.c2); put(o, s.c_dev);
   put(o, s.tolerance); put(o, s.max_equilibria); put(o, s.collect_equilibria); put(o, static_cast<int>(s.selection));
-  put(o, s.ego); put(o, s.max_ibr_rounds);
+  put(o, s.ego); put(o, s.max_ibr_rounds); put(o, s.worker_priority); put(o, s.worker_adaptive);
   const gnep::MatchOptions& m = p.match;
   put(o, m.max_lateral); put(o, m.max_heading); put(o, m.min_speed_ttc); put(o, m.max_ttc);
   const gnep::SafetyOptions& f = p.safety;
