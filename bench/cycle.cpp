@@ -11,6 +11,7 @@
 
 #include <sched.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstring>
@@ -84,8 +85,18 @@ json summary_json(const std::vector<double>& v) {
   return j;
 }
 
+// One timed cycle's plan() by step, and where it came from (for the worst cycles' breakdown).
+struct CycleSteps {
+  gnep::PlanStepTimes ms;
+  double total_ms = 0.0;
+  long n = 0;                  // the cycle's number in the timed loop (warm-up included)
+  std::size_t run = 0, at = 0; // the recording's run and cycle
+  gnep::PlanStatus status = gnep::PlanStatus::kEstop;
+};
+
 struct Times {
   std::vector<double> cycle, set_states, solve, full_sampling, solve_by_threads[2];
+  std::vector<CycleSteps> steps;
   long thread_mismatches = 0;
   std::array<long, 8> statuses{};
   long mismatches = 0, checked = 0, no_plan = 0;
@@ -101,6 +112,7 @@ void replay(std::vector<Replay>& replays, long warmup, long timed, bool check, T
   t->set_states.reserve(static_cast<std::size_t>(timed));
   t->solve.reserve(static_cast<std::size_t>(timed));
   t->full_sampling.reserve(static_cast<std::size_t>(timed));
+  t->steps.reserve(static_cast<std::size_t>(timed));
   for (auto& v : t->solve_by_threads) v.reserve(static_cast<std::size_t>(timed));
   std::size_t ri = 0, ci = 0;
   for (long n = 0; n < warmup + timed; ++n) {
@@ -149,6 +161,7 @@ void replay(std::vector<Replay>& replays, long warmup, long timed, bool check, T
     }
     if (n >= warmup) {
       t->cycle.push_back(ms(t0, t1));
+      t->steps.push_back(CycleSteps{res.step_ms, ms(t0, t1), n, ri, ci, res.status});
       ++t->statuses[static_cast<std::size_t>(res.status) & 7u];
       t->no_plan += !res.has_ego_plan;
     }
@@ -162,6 +175,43 @@ void replay(std::vector<Replay>& replays, long warmup, long timed, bool check, T
     }
   }
   *allocations = gnep_testing::disarm_allocation_counter();
+}
+
+// plan()'s steps, named as in PlanStepTimes.
+constexpr const char* kStepNames[] = {"matching", "hypotheses", "game_states", "solve", "safety", "output"};
+std::array<double, 6> step_values(const gnep::PlanStepTimes& s) {
+  return {s.matching, s.hypotheses, s.game_states, s.solve, s.safety, s.output};
+}
+
+// Each step's p50/p99/max over the run, and the worst `count` cycles by step (after the run: the
+// timed loop only appends to reserved vectors).
+json steps_json(const std::vector<CycleSteps>& steps, const std::vector<Replay>& replays, int count, std::FILE* text) {
+  json out;
+  std::vector<double> v(steps.size());
+  for (std::size_t q = 0; q < 6; ++q) {
+    for (std::size_t c = 0; c < steps.size(); ++c) v[c] = step_values(steps[c].ms)[q];
+    out["steps_ms"][kStepNames[q]] = summary_json(v);
+  }
+  std::vector<std::size_t> order(steps.size());
+  for (std::size_t c = 0; c < order.size(); ++c) order[c] = c;
+  const std::size_t n = std::min(order.size(), static_cast<std::size_t>(std::max(count, 0)));
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n), order.end(),
+                    [&](std::size_t a, std::size_t b) { return steps[a].total_ms > steps[b].total_ms; });
+  out["worst_cycles"] = json::array();
+  if (n > 0)
+    std::fprintf(text, "    worst cycles [ms]: plan() = matching + hypotheses + game states + solve + safety + output\n");
+  for (std::size_t q = 0; q < n; ++q) {
+    const CycleSteps& c = steps[order[q]];
+    const std::array<double, 6> sv = step_values(c.ms);
+    json row = {{"cycle", c.n}, {"run", replays[c.run].run->run}, {"recorded_cycle", c.at},
+                {"status", gnep::to_string(c.status)}, {"time_ms", c.total_ms}};
+    for (std::size_t k = 0; k < 6; ++k) row["steps_ms"][kStepNames[k]] = sv[k];
+    out["worst_cycles"].push_back(row);
+    std::fprintf(text, "      %7.3f = %6.3f + %6.3f + %6.3f + %6.3f + %6.3f + %6.3f  (run %s, recorded cycle %zu, %s)\n",
+                 c.total_ms, sv[0], sv[1], sv[2], sv[3], sv[4], sv[5], replays[c.run].run->run.c_str(), c.at,
+                 gnep::to_string(c.status));
+  }
+  return out;
 }
 
 int case_of(const gnep_sim::SnapshotRun& run) { return run.scenario.value("base", std::string()) == "paper-case2" ? 2 : 1; }
@@ -230,6 +280,20 @@ std::string run_cycle_bench(const CycleOptions& o, std::FILE* text, json* rows, 
                   {"full_sampling_ms", summary_json(t.full_sampling)}, {"allocations", allocations},
                   {"counting_allocator", gnep_testing::counting_available()}, {"statuses", statuses},
                   {"cycles_without_plan", t.no_plan}};
+      {
+        auto p = [](const std::vector<double>& v, double q) { return v.empty() ? 0.0 : gnep_stats::percentile(v, q); };
+        std::vector<double> v(t.steps.size());
+        std::fprintf(text, "    plan() by step, p50 / p99 / max [ms]:");
+        for (std::size_t q = 0; q < 6; ++q) {
+          for (std::size_t c = 0; c < t.steps.size(); ++c) v[c] = step_values(t.steps[c].ms)[q];
+          std::fprintf(text, "%s %s %.3f / %.3f / %.3f", q == 0 ? "" : ";", kStepNames[q], p(v, 50), p(v, 99),
+                       gnep_stats::max_of(v));
+        }
+        std::fprintf(text, "\n");
+        const json st = steps_json(t.steps, replays, o.worst_cycles, text);
+        row["steps_ms"] = st["steps_ms"];
+        row["worst_cycles"] = st["worst_cycles"];
+      }
       if (check) {
         row["recorded_checked"] = t.checked;
         row["recorded_mismatches"] = t.mismatches;

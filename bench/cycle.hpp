@@ -2,7 +2,8 @@
 // gnep-sim --record-snapshots): each snapshot through the library planner (gnep::plan, built from
 // the recording's scenario), beside the set_states and the solve of the played game alone for the
 // same cycles (the solve samples the rows it reads), and the previous design's full sampling
-// (set_states and every row); allocations counted over the timed loop; steady_clock.
+// (set_states and every row); allocations counted over the timed loop; steady_clock. plan()'s steps
+// (PlanResult::step_ms) per cycle: their percentiles and the slowest cycles made of them.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -23,6 +24,7 @@ struct CycleOptions {
   bool check_recorded = false;      // first pass at the recording's own grid: Ego's strategies must match
   bool compare_threads = false;     // solve each played game with 1 and 2 threads too (same seed):
                                     // both times, and the two answers must be identical
+  int worst_cycles = 5;             // the slowest cycles' plan() by step (PlanResult::step_ms) in the output
 };
 
 // Runs every (file, grid); prints a table on text and appends one JSON row per (file, grid) to rows.

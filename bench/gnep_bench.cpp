@@ -152,6 +152,9 @@ void add_options(CLI::App& app, Args* a) {
       ->check(CLI::Range(0L, 100000000L));
   app.add_option("--pin", a->cyc.pin_cpu, "--cycle: pin the planning thread to this CPU (sched_setaffinity)")
       ->check(integer_in(0, 1023));
+  app.add_option("--worst-cycles", a->cyc.worst_cycles, "--cycle: the slowest cycles shown by step (plan()'s PlanResult::step_ms)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
   app.add_flag("--check-recorded", a->cyc.check_recorded,
                "--cycle: at the recording's own grid, the first pass must give Ego's recorded strategies (exit 5 if not)");
   app.add_flag("--compare-threads", a->cyc.compare_threads,

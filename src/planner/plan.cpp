@@ -31,6 +31,17 @@ void write_trajectory(const GameRef& g, int agent, int k, std::int64_t id, int r
 
 namespace {
 
+// The time between successive reads of the monotonic clock [ms] (PlanResult::step_ms).
+struct Laps {
+  Clock::time_point last;
+  double lap() noexcept {
+    const Clock::time_point now = Clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - last).count();
+    last = now;
+    return ms;
+  }
+};
+
 bool finite_ego(const EgoPose& e) noexcept {
   return std::isfinite(e.x) && std::isfinite(e.y) && std::isfinite(e.yaw) && std::isfinite(e.v) && std::isfinite(e.a);
 }
@@ -84,6 +95,7 @@ void reset(PlanResult* r) noexcept {
   r->opponent_route = -1;
   r->ego_strategy = r->opponent_strategy = -1;
   r->safety_gap = 0.0;
+  r->step_ms = PlanStepTimes{};
   r->checked = false;
   r->has_ego_plan = false;
   r->continued = false;
@@ -286,11 +298,13 @@ void output(PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const GameRef&
 // (2) The game's states: Ego and the played road user on its route; false (fallback done) if the
 // model refuses them.
 bool game_states(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const GameRef& g,
-                 const Candidate& cand, const WorldObject& opp, const AgentState& ego, int gc, PlanResult* r) noexcept {
+                 const Candidate& cand, const WorldObject& opp, const AgentState& ego, int gc, Laps& laps,
+                 PlanResult* r) noexcept {
   r->opponent_id = opp.id;
   r->opponent_route = cand.route;
   const AgentState st[2] = {ego, AgentState{cand.s, cand.d, opp.v, opp.a}};
   r->state_error = g.set_states(st, 2);
+  r->step_ms.game_states += laps.lap();
   if (r->state_error != Errc::kOk) {
     if (r->num_predictions > 0) {  // slot 0 stays empty: shift the others down
       for (int q = 1; q < r->num_predictions; ++q) r->predictions[static_cast<std::size_t>(q - 1)] = r->predictions[static_cast<std::size_t>(q)];
@@ -301,6 +315,7 @@ bool game_states(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const W
   }
   add_hypotheses(m, w, g, gc, opp, ego.s, ego.v);
   r->hypotheses = w.num_hypotheses;
+  r->step_ms.hypotheses += laps.lap();
   return true;
 }
 
@@ -377,6 +392,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
           Clock::time_point deadline, PlanResult* r) noexcept {
   using namespace planner_detail;
   const auto t0 = Clock::now();
+  Laps laps{t0};
   const PlannerModel::Impl& m = model.impl();
   PlannerWorkspace::Impl& w = *workspace.impl;
   reset(r);
@@ -392,7 +408,8 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   const std::uint64_t seed = w.seed * 1000003ULL + w.cycle++;
   auto done = [&] {
     drivable_gate(m, w, snap.time, snap.ego, r);
-    r->time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    r->step_ms.output += laps.lap();
+    r->time_ms = std::chrono::duration<double, std::milli>(laps.last - t0).count();
   };
 
   // (1) Map matching, from the state the last plan hands over (continuity).
@@ -415,18 +432,21 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
     w.first_stop_limit = std::min(w.first_stop_limit, route.ego_stop_limit);
   }
   const AgentState ego = ego_state(m, hand, r->ego_s, r->ego_d);
+  r->step_ms.matching += laps.lap();
 
   // (2) Game states and hypotheses (the game's candidate last: its game keeps its states).
   if (gc >= 0) r->num_predictions = r->predictions.empty() ? 0 : 1;  // slot 0: the game's opponent
   candidate_hypotheses(m, w, snap, ego, gc, r);
+  r->step_ms.hypotheses += laps.lap();
   if (gc < 0) {
     plan_alone(m, w, snap, ego, r);
+    r->step_ms.game_states += laps.lap();
     return done();
   }
   const Candidate& cand = w.candidates[static_cast<std::size_t>(gc)];
   const WorldObject& opp = snap.objects[cand.object];
   const GameRef g{&m.duels[static_cast<std::size_t>(cand.route)], &w.duels[static_cast<std::size_t>(cand.route)]};
-  if (!game_states(m, w, snap, g, cand, opp, ego, gc, r)) return done();
+  if (!game_states(m, w, snap, g, cand, opp, ego, gc, laps, r)) return done();
 
   // (3) The solve, (4) the safety layer, (5) the fallback where either finds nothing, (6) the output.
   int k_ego = -1, k_opp = -1;
@@ -435,8 +455,11 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
     fail(m, w, &g, snap.time, snap.ego, true, PlanReason::kNoEgoStrategy, r);
     return done();
   }
-  if (!solve_game(m, w, snap, g, cand, opp, seed, deadline, &k_ego, &k_opp, &status, r)) return done();
+  const bool solved = solve_game(m, w, snap, g, cand, opp, seed, deadline, &k_ego, &k_opp, &status, r);
+  r->step_ms.solve += laps.lap();
+  if (!solved) return done();
   const int k_checked = safety_check(m, w, g, k_ego, k_opp, ego.s, &r->safety_gap);
+  r->step_ms.safety += laps.lap();
   if (k_checked < 0) {
     fail(m, w, &g, snap.time, snap.ego, true, PlanReason::kUnsafe, r);
     return done();

@@ -105,6 +105,17 @@ enum class PlanReason : std::uint8_t {
 };
 const char* to_string(PlanReason r) noexcept;
 
+// One plan() call's time by step [ms] (monotonic clock; a step that did not run: 0). They add up to
+// PlanResult::time_ms but for the few reads of the clock between them.
+struct PlanStepTimes {
+  double matching = 0.0;    // (1) the handover and map matching of Ego and the objects
+  double hypotheses = 0.0;  // (2) every candidate's hypotheses (and their games' on-demand states)
+  double game_states = 0.0; // (2) set_states of the played game (or Ego's alone)
+  double solve = 0.0;       // (3) the solve (and the evasion where every pair collides)
+  double safety = 0.0;      // (4) the safety layer
+  double output = 0.0;      // (5)+(6) the fallback or the output, and the drivable gate
+};
+
 struct PlanResult {
   PlanStatus status = PlanStatus::kEstop;
   PlanReason reason = PlanReason::kNoEgoState;
@@ -114,6 +125,7 @@ struct PlanResult {
   double j_exact = 0.0;
   std::int64_t evaluations = 0;
   double time_ms = 0.0;               // the whole plan() call [ms]
+  PlanStepTimes step_ms;              // ... by step
   // Map matching.
   bool ego_matched = false;
   double ego_s = 0.0, ego_d = 0.0;    // on the ego's route [m]
