@@ -12,6 +12,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <thread>
@@ -305,5 +306,69 @@ TEST_CASE("two threads reading a cycle's rows at once (the pair costs) see the f
     }
     const TrajectoryView a = shared.trajectory(0, cycle % K0), b = full.trajectory(0, cycle % K0);
     REQUIRE(std::memcmp(a.x, b.x, sizeof(double) * static_cast<std::size_t>(a.steps)) == 0);
+  }
+}
+
+namespace {
+// A runner that always runs the last chunk on a thread of its own (thread index 1) while the
+// caller runs the others: set_states' agents really side by side, whatever the machine's load.
+void run_split(void*, ChunkRunner::Task task, void* ctx, int chunks) noexcept {
+  std::thread other([&] { task(ctx, chunks - 1, 1); });
+  for (int c = 0; c + 1 < chunks; ++c) task(ctx, c, 0);
+  other.join();
+}
+}  // namespace
+
+TEST_CASE("set_states on two threads (a solver's chunk runner, or a forced split): one thread's values, bit for bit",
+          "[solver][threads][lazy]") {
+  // 40 seeded cycles; each agent's unary values and rows (and the pair costs of random pairs)
+  // against a workspace set on one thread. The played game of the planner is set this way.
+  const GameModel model = GameModel::create(paper_scenario(PaperCase::kEarlyCrossing, 40, 36)).value();
+  SolverOptions so;
+  so.threads = 2;
+  Solver solver = Solver::create(model, so).value();
+  const ChunkRunner from_solver = solver.chunk_runner();
+  REQUIRE(from_solver.run != nullptr);
+  SolverOptions one;
+  one.threads = 1;
+  CHECK(Solver::create(model, one).value().chunk_runner().run == nullptr);  // one thread: no runner
+  const ChunkRunner split{&run_split, nullptr};
+  GameData two = model.create_data(), ref = model.create_data();
+  std::mt19937_64 rng(1419);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (int cycle = 0; cycle < 40; ++cycle) {
+    AgentState st[2] = {model.agent(0).initial, model.agent(1).initial};
+    for (AgentState& x : st) {
+      x.s += 25.0 * U(rng) - 5.0;
+      x.v = 9.0 * U(rng);
+      x.a = -2.5 + 4.0 * U(rng);
+      x.d = 0.4 * (U(rng) - 0.5);
+    }
+    const ChunkRunner& runner = cycle % 2 == 0 ? split : from_solver;
+    REQUIRE(set_states(model, two, st, 2, nullptr, &runner) == Errc::kOk);
+    REQUIRE(set_states(model, ref, st, 2) == Errc::kOk);
+    for (int i = 0; i < 2; ++i)
+      for (int k = 0; k < model.num_strategies(i); ++k) {
+        const UnaryTerms &x = two.unary_terms(i, k), &y = ref.unary_terms(i, k);
+        const UnaryConstraints &p = two.unary_constraints(i, k), &q = ref.unary_constraints(i, k);
+        const double u = two.unary_cost(i, k), v = ref.unary_cost(i, k);
+        REQUIRE((std::memcmp(&x, &y, sizeof x) == 0 && std::memcmp(&p, &q, sizeof p) == 0 &&
+                 std::memcmp(&u, &v, sizeof u) == 0 && two.unary_feasible(i, k) == ref.unary_feasible(i, k)));
+        const TrajectoryView a = two.trajectory(i, k), b = ref.trajectory(i, k);
+        REQUIRE(std::memcmp(a.x, b.x, sizeof(double) * static_cast<std::size_t>(a.steps)) == 0);
+        REQUIRE(std::memcmp(a.v, b.v, sizeof(double) * static_cast<std::size_t>(a.steps)) == 0);
+      }
+    for (int n = 0; n < 20; ++n) {
+      const int k0 = static_cast<int>(rng() % model.num_strategies(0)), k1 = static_cast<int>(rng() % model.num_strategies(1));
+      double c0, c1, r0, r1;
+      const bool ok = pair_costs(model, two, 0, 1, k0, k1, &c0, &c1);
+      REQUIRE(ok == pair_costs(model, ref, 0, 1, k0, k1, &r0, &r1));
+      if (ok) REQUIRE((std::memcmp(&c0, &r0, sizeof c0) == 0 && std::memcmp(&c1, &r1, sizeof c1) == 0));
+    }
+    // A bad state is refused before any agent is touched, as on one thread.
+    AgentState bad[2] = {st[0], st[1]};
+    bad[1].v = std::nan("");
+    CHECK(set_states(model, two, bad, 2, nullptr, &runner) == Errc::kNonFinite);
+    CHECK(two.state(1).s == st[1].s);
   }
 }

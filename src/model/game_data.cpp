@@ -8,6 +8,12 @@
 
 namespace gnep {
 
+// Internal (friends of GameData): one agent's part of set_states, and one strategy's unary values
+// with thread's scratch.
+void set_agent_state(const GameModel& model, GameData& data, int i, const AgentState& st, Sampling level,
+                     int thread) noexcept;
+void sample_unary_on(const GameModel& model, GameData& data, int i, int k, int thread) noexcept;
+
 namespace {
 
 // Every perspective group's safety ellipse of the car along row k of its bank.
@@ -94,51 +100,76 @@ Errc set_states(const GameModel& model, GameData& data, const AgentState* states
 
 Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count,
                 const Sampling* levels) noexcept {
+  return set_states(model, data, states, count, levels, nullptr);
+}
+
+namespace {
+
+struct SetStatesTask {
+  const GameModel* model;
+  GameData* data;
+  const AgentState* states;
+  const Sampling* levels;
+};
+
+}  // namespace
+
+// Agent i's part of set_states (its own tables, bank and flags only: agents may run side by side).
+void set_agent_state(const GameModel& model, GameData& data, int i, const AgentState& st, Sampling level,
+                     int thread) noexcept {
+  const int T = model.num_steps();
+  data.states_[i] = st;
+  auto& paths = data.path_tables_[i];
+  auto& speeds = data.speed_tables_[i];
+  const AgentSpec& a = model.agent(i);
+  const double goal_s = model.path(i).turn_end_s + a.completion_margin;
+  double need_sigma = 0.0;  // the farthest any speed profile drives [m]
+  for (int q = 0; q < static_cast<int>(speeds.size()); ++q) {
+    detail::build_speed_table(model, i, q, st, &speeds[q]);
+    need_sigma = std::max(need_sigma, speeds[q].progress[T - 1]);
+  }
+  data.need_sigma_[i] = need_sigma;
+  data.need_ds_[i] = goal_s - st.s;
+  const StrategyGrid& grid = model.grid(i);
+  detail::TrajectoryBank& b = data.banks_[i];
+  b.car = a.vehicle;
+  std::copy(grid.path_index.begin(), grid.path_index.end(), b.path_index.begin());
+  std::copy(grid.speed_index.begin(), grid.speed_index.end(), b.speed_index.begin());
+  b.sampled.next_cycle();  // every row's samples are now stale: written on first read
+  std::fill(data.path_ready_[i].begin(), data.path_ready_[i].end(), 0);
+  std::fill(data.unary_ready_[i].begin(), data.unary_ready_[i].end(), 0);
+  if (level == Sampling::kOnDemand) return;
+  for (int p = 0; p < static_cast<int>(paths.size()); ++p) {
+    detail::build_path_table(model, i, p, st, need_sigma, goal_s - st.s, &paths[p]);
+    data.path_ready_[i][static_cast<std::size_t>(p)] = 1;
+  }
+  for (int k = 0; k < b.strategies; ++k) sample_unary_on(model, data, i, k, thread);
+}
+
+Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count, const Sampling* levels,
+                const ChunkRunner* runner) noexcept {
   if (states == nullptr || count != model.num_agents() || !data.fits(model)) return Errc::kInvalidArgument;
   for (int i = 0; i < count; ++i) {
     const Errc e = model.check_state(i, states[i]);
     if (e != Errc::kOk) return e;
   }
-  const int T = model.num_steps();
   std::copy_n(&model.group_zone(0), model.num_groups(), data.group_zone_.begin());
   data.windows_ = model.num_windows();
-  for (int i = 0; i < count; ++i) {
-    const Sampling level = levels != nullptr ? levels[i] : Sampling::kFull;
-    if (level == Sampling::kNone) continue;
-    const AgentState& st = states[i];
-    data.states_[i] = st;
-    auto& paths = data.path_tables_[i];
-    auto& speeds = data.speed_tables_[i];
-    const AgentSpec& a = model.agent(i);
-    const double goal_s = model.path(i).turn_end_s + a.completion_margin;
-    double need_sigma = 0.0;  // the farthest any speed profile drives [m]
-    for (int q = 0; q < static_cast<int>(speeds.size()); ++q) {
-      detail::build_speed_table(model, i, q, st, &speeds[q]);
-      need_sigma = std::max(need_sigma, speeds[q].progress[T - 1]);
-    }
-    data.need_sigma_[i] = need_sigma;
-    data.need_ds_[i] = goal_s - st.s;
-    const StrategyGrid& grid = model.grid(i);
-    detail::TrajectoryBank& b = data.banks_[i];
-    b.car = a.vehicle;
-    std::copy(grid.path_index.begin(), grid.path_index.end(), b.path_index.begin());
-    std::copy(grid.speed_index.begin(), grid.speed_index.end(), b.speed_index.begin());
-    b.sampled.next_cycle();  // every row's samples are now stale: written on first read
-    const bool now = level != Sampling::kOnDemand;
-    std::fill(data.path_ready_[i].begin(), data.path_ready_[i].end(), 0);
-    std::fill(data.unary_ready_[i].begin(), data.unary_ready_[i].end(), 0);
-    if (now) {
-      for (int p = 0; p < static_cast<int>(paths.size()); ++p) {
-        detail::build_path_table(model, i, p, st, need_sigma, goal_s - st.s, &paths[p]);
-        data.path_ready_[i][static_cast<std::size_t>(p)] = 1;
-      }
-      for (int k = 0; k < b.strategies; ++k) sample_unary(model, data, i, k);
-    }
+  SetStatesTask task{&model, &data, states, levels};
+  auto agent = [](void* ctx, int i, int thread) noexcept {
+    const SetStatesTask& t = *static_cast<const SetStatesTask*>(ctx);
+    const Sampling level = t.levels != nullptr ? t.levels[i] : Sampling::kFull;
+    if (level != Sampling::kNone) set_agent_state(*t.model, *t.data, i, t.states[i], level, thread);
+  };
+  if (runner != nullptr && runner->run != nullptr && count > 1) {
+    runner->run(runner->self, agent, &task, count);
+  } else {
+    for (int i = 0; i < count; ++i) agent(&task, i, 0);
   }
   return Errc::kOk;
 }
 
-void sample_unary(const GameModel& model, GameData& data, int i, int k) noexcept {
+void sample_unary_on(const GameModel& model, GameData& data, int i, int k, int thread) noexcept {
   unsigned char& ready = data.unary_ready_[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)];
   if (ready != 0) return;
   const StrategyGrid& grid = model.grid(i);
@@ -152,9 +183,12 @@ void sample_unary(const GameModel& model, GameData& data, int i, int k) noexcept
   }
   const double goal = detail::driven_distance(tb, data.need_ds_[static_cast<std::size_t>(i)], model.table_step());
   unary_row(model, i, k, tb, data.speed_tables_[static_cast<std::size_t>(i)][static_cast<std::size_t>(grid.speed_index[k])],
-            goal, data.scratch_.data(), &data.banks_[static_cast<std::size_t>(i)]);
+            goal, data.scratch_.data() + static_cast<std::size_t>(thread) * 3 * model.num_steps(),
+            &data.banks_[static_cast<std::size_t>(i)]);
   ready = 1;
 }
+
+void sample_unary(const GameModel& model, GameData& data, int i, int k) noexcept { sample_unary_on(model, data, i, k, 0); }
 
 void GameData::fill_row(int i, int k) const noexcept {
   detail::TrajectoryBank& b = banks_[i];

@@ -146,7 +146,7 @@ GameData GameModel::create_data() const {
   d.states_.resize(n);
   d.windows_ = windows_;
   d.group_zone_ = group_zone_;
-  d.scratch_.assign(3 * static_cast<std::size_t>(T), 0.0);
+  d.scratch_.assign(2 * 3 * static_cast<std::size_t>(T), 0.0);  // per thread of set_states
   d.banks_.resize(n);
   d.path_tables_.resize(n);
   d.path_ready_.resize(n);

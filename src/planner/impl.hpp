@@ -45,6 +45,10 @@ struct GameRef {
     return *data;
   }
   Errc set_states(const AgentState* states, int count) const noexcept { return gnep::set_states(*model, *data, states, count); }
+  // Every agent sampled in full, side by side on runner's two threads (the played game).
+  Errc set_states(const AgentState* states, int count, const ChunkRunner& runner) const noexcept {
+    return gnep::set_states(*model, *data, states, count, nullptr, &runner);
+  }
   // Only the road user (agent 1), each strategy sampled when first read: what a hypothesis game
   // reads (its feasibility, progress and a few trajectories).
   Errc set_road_user_states(const AgentState* states, int count) const noexcept {

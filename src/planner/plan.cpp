@@ -303,7 +303,7 @@ bool game_states(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const W
   r->opponent_id = opp.id;
   r->opponent_route = cand.route;
   const AgentState st[2] = {ego, AgentState{cand.s, cand.d, opp.v, opp.a}};
-  r->state_error = g.set_states(st, 2);
+  r->state_error = g.set_states(st, 2, w.solver->chunk_runner());  // both agents at once on two threads
   r->step_ms.game_states += laps.lap();
   if (r->state_error != Errc::kOk) {
     if (r->num_predictions > 0) {  // slot 0 stays empty: shift the others down

@@ -31,6 +31,18 @@ enum class Sampling : std::uint8_t { kNone = 0, kTrajectories = 1, kFull = 2, kO
 // the road user's trajectories and feasibility. Every state is checked, sampled or not.
 Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count,
                 const Sampling* levels) noexcept;
+// A second thread for set_states (a solver's: Solver::chunk_runner()): run(self, task, ctx, n)
+// calls task(ctx, c, thread) once for every c in [0, n) on the calling thread (thread 0) and the
+// other one (thread 1), returning when all are done. run == nullptr: one thread.
+struct ChunkRunner {
+  using Task = void (*)(void* ctx, int chunk, int thread);
+  void (*run)(void* self, Task task, void* ctx, int chunks) noexcept = nullptr;
+  void* self = nullptr;
+};
+// The same, the agents sampled side by side on runner's two threads (each agent's values are
+// those of one thread, bit for bit). runner null or without run: one thread.
+Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count, const Sampling* levels,
+                const ChunkRunner* runner) noexcept;
 
 // Strategy k of agent i, sampled kOnDemand this cycle: its path table (if not yet) and its unary
 // cost, terms, constraints and feasibility, the values kFull gives. A no-op once done or when

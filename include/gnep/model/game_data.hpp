@@ -19,6 +19,8 @@ namespace gnep {
 
 class GameModel;
 enum class Sampling : std::uint8_t;
+struct ChunkRunner;
+struct AgentState;
 
 class GameData {
  public:
@@ -54,8 +56,10 @@ class GameData {
  private:
   friend class GameModel;
   friend Errc set_states(const GameModel& model, GameData& data, const AgentState* states, int count,
-                         const Sampling* levels) noexcept;
-  friend void sample_unary(const GameModel& model, GameData& data, int i, int k) noexcept;
+                         const Sampling* levels, const ChunkRunner* runner) noexcept;
+  friend void set_agent_state(const GameModel& model, GameData& data, int i, const AgentState& st, Sampling level,
+                              int thread) noexcept;
+  friend void sample_unary_on(const GameModel& model, GameData& data, int i, int k, int thread) noexcept;
 
   void fill_row(int i, int k) const noexcept;
 
@@ -70,7 +74,7 @@ class GameData {
   // cycle's (1) and the tables' reach (the farthest driven distance, the goal's arc length) [m].
   std::vector<std::vector<unsigned char>> path_ready_, unary_ready_;
   std::vector<double> need_sigma_, need_ds_;
-  std::vector<double> scratch_;  // one strategy's a, a_lat, kappa per step (set_states' scratch)
+  std::vector<double> scratch_;  // one strategy's a, a_lat, kappa per step, per thread of set_states
 };
 
 }  // namespace gnep

@@ -131,6 +131,9 @@ class BasicSolver {
   }
 
   const SolverOptions& options() const noexcept;
+  // The solver's second thread for other work between solves (set_states' agents side by side):
+  // without run when the solver has one thread. Valid while the solver lives; not during a solve.
+  ChunkRunner chunk_runner() noexcept;
   // Convergence profile of the last solve, per iteration (after its certificate step): global best
   // J_hat and swarm mean J_hat (pso, pso-paper).
   int history_size() const noexcept;

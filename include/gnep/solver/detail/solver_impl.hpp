@@ -147,6 +147,16 @@ BasicSolver<Model>::~BasicSolver() = default;
 template <class Model>
 const SolverOptions& BasicSolver<Model>::options() const noexcept { return impl_->core.opt; }
 template <class Model>
+ChunkRunner BasicSolver<Model>::chunk_runner() noexcept {
+  ChunkRunner r;
+  if (!impl_ || !impl_->core.worker.parallel()) return r;
+  r.self = &impl_->core.worker;
+  r.run = [](void* self, ChunkRunner::Task task, void* ctx, int chunks) noexcept {
+    static_cast<detail::Worker*>(self)->run(task, ctx, chunks);
+  };
+  return r;
+}
+template <class Model>
 int BasicSolver<Model>::history_size() const noexcept { return impl_->swarm.hist_n; }
 template <class Model>
 const double* BasicSolver<Model>::history_best() const noexcept { return impl_->swarm.hist_best.data(); }
