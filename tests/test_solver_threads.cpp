@@ -524,7 +524,6 @@ TEST_CASE("adaptive: each solve goes the way (alone or with the worker) of the s
     ChunkLog log(8);
     always.run(&slow_chunk_task, &log, 8);
     always.park();
-    }
   }
 }
 
