@@ -394,12 +394,16 @@ TEST_CASE("the worker keeps off the caller's CPU, and a caller whose mask has on
   if (cpus.size() < 2) {
     WARN("one CPU in this process's mask: the keep-off half not run");
   } else {
-    detail::Worker w(true);  // created with both CPUs
+    // Created with both CPUs; back after any stall at once (no solves alone): on a loaded machine
+    // (TSan beside another test) the worker stalls often, and the stall back-off would keep it
+    // out of this test, which is about where it runs.
+    detail::Worker w(true, 0);
     for (int caller : {cpus[0], cpus[1]}) {  // the caller pinned; then moved to the other CPU
       CAPTURE(caller);
       REQUIRE(pin_self(caller));
       int by_worker = 0;
-      for (int task = 0; task < 2000 && by_worker < 20; ++task) {
+      const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+      for (int task = 0; by_worker < 20 && std::chrono::steady_clock::now() < give_up; ++task) {
         CpuLog log(64, caller);
         w.run(&cpu_task, &log, 64);
         for (int c = 0; c < 64; ++c) {
