@@ -86,6 +86,30 @@ int game_candidate(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w)
   return best;
 }
 
+// Time [s] at which a trajectory's driven distance first reaches `distance` [m] (+inf: not within it).
+double time_to_reach(const TrajectoryView& tv, double distance) noexcept {
+  if (distance <= 0.0) return tv.t[0];
+  for (int q = 1; q < tv.steps; ++q)
+    if (tv.progress[q] >= distance) {
+      const double p0 = tv.progress[q - 1], p1 = tv.progress[q];
+      return tv.t[q - 1] + (tv.t[q] - tv.t[q - 1]) * (distance - p0) / std::max(p1 - p0, 1e-12);
+    }
+  return 1e300;
+}
+
+// The order of passage (PlayedRoadUser::ego_first): the ego's strategy k_ego in game g (agent 0,
+// from arc length ego_s) leaves the zone of route `route` before the road user's strategy k (agent
+// `agent`, from arc length s) enters it.
+bool ego_passes_first(const PlannerModel::Impl& m, const GameRef& g, int agent, int route, double ego_s, int k_ego,
+                      double s, int k) noexcept {
+  const PlannerRoute& pr = m.routes[static_cast<std::size_t>(route)];
+  const double t_ego_out = time_to_reach(g.trajectory(0, k_ego), pr.ego_zone_end - ego_s);
+  if (!(t_ego_out < 1e299)) return false;
+  const double front = 0.5 * g.model->agent(agent).vehicle.length;
+  const double t_in = time_to_reach(g.trajectory(agent, k), pr.zone.b_enter - front - s);
+  return t_ego_out <= t_in;
+}
+
 void reset(PlanResult* r) noexcept {
   r->status = PlanStatus::kEstop;
   r->reason = PlanReason::kNone;
@@ -99,6 +123,8 @@ void reset(PlanResult* r) noexcept {
   r->objects_matched = r->objects_ignored = r->objects_bad = r->objects_over_capacity = r->hypotheses = 0;
   r->opponent_id = -1;
   r->opponent_route = -1;
+  r->num_players = 0;
+  r->players = {};
   r->ego_strategy = r->opponent_strategy = -1;
   r->safety_gap = 0.0;
   r->step_ms = PlanStepTimes{};
@@ -285,7 +311,7 @@ bool solve_game(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Wo
 }
 
 // (6) The output: Ego's checked strategy and the opponent's prediction, kept as the warm start.
-void output(PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const GameRef& g, const Candidate& cand,
+void output(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const GameRef& g, const Candidate& cand,
             const WorldObject& opp, const AgentState& ego, int k_ego, int k_checked, int k_opp, PlanStatus status,
             PlanResult* r) noexcept {
   if (k_checked != k_ego && status == PlanStatus::kEquilibrium) status = PlanStatus::kChecked;
@@ -298,6 +324,9 @@ void output(PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const GameRef&
   r->status = status;
   r->ego_strategy = k_checked;
   r->opponent_strategy = k_opp;
+  r->num_players = 1;
+  r->players[0] = PlayedRoadUser{opp.id, cand.route, k_opp,
+                                 ego_passes_first(m, g, 1, cand.route, ego.s, k_checked, cand.s, k_opp)};
   r->checked = k_checked != k_ego;
   write_trajectory(g, 0, k_checked, -1, -1, &r->ego);
   w.plan_curve = ego_curve(g, k_checked, ego);
@@ -480,7 +509,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
     fail(m, w, &g, snap.time, snap.ego, true, PlanReason::kUnsafe, r);
     return done();
   }
-  output(w, snap, g, cand, opp, ego, k_ego, k_checked, k_opp, status, r);
+  output(m, w, snap, g, cand, opp, ego, k_ego, k_checked, k_opp, status, r);
   done();
 }
 

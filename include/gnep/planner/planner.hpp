@@ -85,6 +85,10 @@ struct PlannerSpec {
   FallbackOptions fallback;
   ContinuityOptions continuity;
   int max_objects = 64;         // objects looked at per snapshot (more: counted, not looked at)
+  // Agents of the played game: the ego and up to max_players - 1 road users, the most urgent
+  // distinct ones (docs/planner.md); 2 is the paper's duel. The others are still respected by the
+  // safety layer's hypotheses. In [2, kMaxPlayers].
+  int max_players = kMaxPlayers;
   double drivable_slack = 0.01; // relative slack of the drivability check (1 %: integrated profiles)
   // The share of the ego's jerk and steering-rate limits its strategies may use (the rest is the
   // tracking controller's: its corrections add to the plan's jerk); the published check keeps the

@@ -116,6 +116,20 @@ struct PlanStepTimes {
   double output = 0.0;      // (5)+(6) the fallback or the output, and the drivable gate
 };
 
+// The game's players: the ego (agent 0) and up to kMaxPlayers - 1 road users, most urgent first.
+inline constexpr int kMaxPlayers = 4;
+
+// A road user played in the game (agent 1 + its index in PlanResult::players).
+struct PlayedRoadUser {
+  std::int64_t id = -1;
+  int route = -1;      // index into PlannerModel::routes()
+  int strategy = -1;   // its equilibrium strategy (its prediction: PlanResult::predictions[its index])
+  // The order of passage the plan chose against it: the ego's plan has left their conflict zone
+  // (rear past the zone's exit) before this road user's prediction enters it (front at the zone's
+  // entry). False: the road user goes first, or the plan does not get through within the horizon.
+  bool ego_first = false;
+};
+
 struct PlanResult {
   PlanStatus status = PlanStatus::kEstop;
   PlanReason reason = PlanReason::kNoEgoState;
@@ -135,15 +149,18 @@ struct PlanResult {
   int objects_bad = 0;                // non-finite pose or speed
   int objects_over_capacity = 0;      // beyond PlannerSpec::max_objects (not looked at)
   int hypotheses = 0;                 // checked by the safety layer
-  std::int64_t opponent_id = -1;      // the road user played in the game (-1: none)
+  std::int64_t opponent_id = -1;      // the most urgent road user played in the game (players[0]; -1: none)
   int opponent_route = -1;
   int ego_strategy = -1, opponent_strategy = -1;
+  int num_players = 0;                // road users played in the game (PlannerSpec::max_players - 1 at most)
+  std::array<PlayedRoadUser, kMaxPlayers - 1> players{};
   bool checked = false;               // the safety layer replaced Ego's solved strategy
   double safety_gap = 0.0;            // smallest footprint gap of the plan to every hypothesis [m]
   bool has_ego_plan = false;
   Drivability drivability;            // of the plan this cycle made (check_drivable)
   PlannedTrajectory ego;
-  int num_predictions = 0;            // one per matched object, most relevant first
+  int num_predictions = 0;            // one per matched object: the players first (their equilibrium
+                                      // strategies, in players' order), then the others, most relevant first
   std::vector<PlannedTrajectory> predictions;  // sized by PlannerModel::create_result()
 };
 
