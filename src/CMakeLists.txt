@@ -4,6 +4,7 @@ set(gnep_sources
   geometry/ellipse.cpp
   geometry/intersection.cpp
   geometry/reference_path.cpp
+  model/composite_game.cpp
   model/cost.cpp
   model/game_data.cpp
   model/game_model.cpp

@@ -16,7 +16,7 @@ gnep_test(test_geometry test_geometry.cpp)
 gnep_test(test_model test_model.cpp test_expected.cpp)
 gnep_test(test_solver test_solver.cpp test_solver_random.cpp test_solver_deadline.cpp
           test_solver_preconditions.cpp test_solver_threads.cpp
-          test_solver_crowded.cpp)
+          test_solver_crowded.cpp test_composite_game.cpp)
 gnep_test(test_alloc test_alloc.cpp)
 target_link_libraries(test_alloc PRIVATE gnep_counting_allocator)
 gnep_test(test_io test_io.cpp)

@@ -42,26 +42,29 @@ inline void zone_step(double dx, double dy, double d2, const EllipseShape& A, co
   *overlap += wt * overlap_term(mu);
 }
 
-// The pair kernel: agents i < j on strategies ki, kj, step by step, the footprints' separating
+// The pair kernel: agents a (i) and b (j) on strategies ki, kj, each from its game (the same game,
+// or two games of one horizon and one set of perspective groups: a composite game), step by step, the footprints' separating
 // axis gap (the shared constraint) and each perspective's zone terms. kCull (the hot path):
 // windows whose boxes are apart are skipped, the footprint test only runs where the footprints'
 // circles meet, mu only where it can be below mu_cut, and the first collision ends the pair
 // (false). Without kCull every step is evaluated (min_separation, min_scale reported). kCount
 // counts what the broad phase let through. One loop for both, so the two cannot drift apart.
 template <bool kCull, bool kCount>
-bool pair_kernel(const GameModel& m, const GameData& data, int i, int j, int ki, int kj, PairTerms* out,
+bool pair_kernel(const AgentRef& a, const AgentRef& b, int ki, int kj, PairTerms* out,
                  BroadPhaseCounts* counts) noexcept {
-  data.sample_row(i, ki);
-  data.sample_row(j, kj);
-  const detail::TrajectoryBank& A = data.bank(i);
-  const detail::TrajectoryBank& B = data.bank(j);
+  const GameModel& m = *a.model;  // the horizon, windows and perspective groups (b's are the same)
+  const int i = a.agent, j = b.agent;
+  a.data->sample_row(i, ki);
+  b.data->sample_row(j, kj);
+  const detail::TrajectoryBank& A = a.data->bank(i);
+  const detail::TrajectoryBank& B = b.data->bank(j);
   const int T = m.num_steps(), W = m.num_windows(), KW = GameModel::kWindow;
-  const int gi = m.group(i), gj = m.group(j);
+  const int gi = m.group(i), gj = b.model->group(j);
   const bool same = gi == gj;
   const double mci = m.group_zone(gi).mu_cut, mcj = m.group_zone(gj).mu_cut;
   const double dt = m.dt();
   const Vehicle& vi = m.agent(i).vehicle;
-  const Vehicle& vj = m.agent(j).vehicle;
+  const Vehicle& vj = b.model->agent(j).vehicle;
   const double hli = 0.5 * vi.length, hwi = 0.5 * vi.width, hlj = 0.5 * vj.length, hwj = 0.5 * vj.width;
   const double rfp = vi.half_diagonal() + vj.half_diagonal(), rfp2 = rfp * rfp;
   const std::size_t ai = static_cast<std::size_t>(ki) * T, bj = static_cast<std::size_t>(kj) * T;
@@ -110,12 +113,12 @@ bool pair_kernel(const GameModel& m, const GameData& data, int i, int j, int ki,
 }
 
 template <bool kCount>
-bool weighted_pair_costs(const GameModel& m, const GameData& data, int i, int j, int ki, int kj, double* cost_i,
-                         double* cost_j, BroadPhaseCounts* counts) noexcept {
+bool weighted_pair_costs(const AgentRef& a, const AgentRef& b, int ki, int kj, double* cost_i, double* cost_j,
+                         BroadPhaseCounts* counts) noexcept {
   PairTerms pt;
-  if (!pair_kernel<true, kCount>(m, data, i, j, ki, kj, &pt, counts)) return false;
-  const CostWeights& wi = m.agent(i).weights;
-  const CostWeights& wj = m.agent(j).weights;
+  if (!pair_kernel<true, kCount>(a, b, ki, kj, &pt, counts)) return false;
+  const CostWeights& wi = a.model->agent(a.agent).weights;
+  const CostWeights& wj = b.model->agent(b.agent).weights;
   *cost_i = wi.proximity * pt.proximity_i + wi.overlap * pt.overlap_i;
   *cost_j = wj.proximity * pt.proximity_j + wj.overlap * pt.overlap_j;
   return true;
@@ -125,17 +128,27 @@ bool weighted_pair_costs(const GameModel& m, const GameData& data, int i, int j,
 
 bool pair_costs(const GameModel& m, const GameData& data, int i, int j, int ki, int kj, double* cost_i,
                 double* cost_j) noexcept {
-  return weighted_pair_costs<false>(m, data, i, j, ki, kj, cost_i, cost_j, nullptr);
+  return weighted_pair_costs<false>(AgentRef{&m, &data, i}, AgentRef{&m, &data, j}, ki, kj, cost_i, cost_j, nullptr);
+}
+
+bool pair_costs(const AgentRef& a, const AgentRef& b, int ka, int kb, double* cost_a, double* cost_b) noexcept {
+  return weighted_pair_costs<false>(a, b, ka, kb, cost_a, cost_b, nullptr);
 }
 
 bool pair_costs_counted(const GameModel& m, const GameData& data, int i, int j, int ki, int kj, double* cost_i,
                         double* cost_j, BroadPhaseCounts* counts) noexcept {
-  return weighted_pair_costs<true>(m, data, i, j, ki, kj, cost_i, cost_j, counts);
+  return weighted_pair_costs<true>(AgentRef{&m, &data, i}, AgentRef{&m, &data, j}, ki, kj, cost_i, cost_j, counts);
 }
 
 PairTerms pair_terms(const GameModel& m, const GameData& data, int i, int j, int ki, int kj) noexcept {
   PairTerms out;
-  pair_kernel<false, false>(m, data, i, j, ki, kj, &out, nullptr);
+  pair_kernel<false, false>(AgentRef{&m, &data, i}, AgentRef{&m, &data, j}, ki, kj, &out, nullptr);
+  return out;
+}
+
+PairTerms pair_terms(const AgentRef& a, const AgentRef& b, int ka, int kb) noexcept {
+  PairTerms out;
+  pair_kernel<false, false>(a, b, ka, kb, &out, nullptr);
   return out;
 }
 

@@ -1,5 +1,6 @@
 #include "gnep/solver/detail/solver_impl.hpp"
 
+#include "gnep/model/composite_game.hpp"
 #include "gnep/model/game.hpp"
 #include "gnep/model/table_game.hpp"
 
@@ -57,7 +58,9 @@ SolverOptions SolverOptions::paper() {
 
 template class BasicSolver<GameModel>;
 template class BasicSolver<TableGame>;
+template class BasicSolver<CompositeGame>;
 template double exact_criterion<GameModel>(const GameModel&, const GameData&, const Profile&) noexcept;
+template double exact_criterion<CompositeGame>(const CompositeGame&, const CompositeGame::Data&, const Profile&) noexcept;
 template double exact_criterion<TableGame>(const TableGame&, const TableData&, const Profile&) noexcept;
 
 }  // namespace gnep

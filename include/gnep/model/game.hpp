@@ -57,6 +57,18 @@ bool pair_costs(const GameModel& model, const GameData& data, int i, int j, int 
 // The same pair with its raw terms, every step evaluated (no culling): for reports and tests.
 PairTerms pair_terms(const GameModel& model, const GameData& data, int i, int j, int ki, int kj) noexcept;
 
+// An agent of a game: agent `agent` of (model, data). Two agents of different games (a composite
+// game: gnep/model/composite_game.hpp) interact as agents of one game do when both games have the
+// same horizon and perspective groups (games built from the same vehicles, zones and grids, e.g.
+// one per route of the same road users); the same game's agents give pair_costs' values exactly.
+struct AgentRef {
+  const GameModel* model = nullptr;
+  const GameData* data = nullptr;
+  int agent = 0;
+};
+bool pair_costs(const AgentRef& a, const AgentRef& b, int ka, int kb, double* cost_a, double* cost_b) noexcept;
+PairTerms pair_terms(const AgentRef& a, const AgentRef& b, int ka, int kb) noexcept;
+
 // The solvers' view of the unary part (see gnep/solver/solver.hpp for the model concept).
 inline double unary_cost(const GameModel&, const GameData& data, int i, int k) noexcept { return data.unary_cost(i, k); }
 inline bool unary_feasible(const GameModel&, const GameData& data, int i, int k) noexcept {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "gnep/common.hpp"
+#include "gnep/model/composite_game.hpp"
 #include "gnep/model/game.hpp"
 #include "gnep/model/table_game.hpp"
 
@@ -170,10 +171,12 @@ class BasicSolver {
 };
 
 using Solver = BasicSolver<GameModel>;
+using CompositeSolver = BasicSolver<CompositeGame>;  // the planner's N-player games
 
 }  // namespace gnep
 
 namespace gnep {
 extern template class BasicSolver<GameModel>;
 extern template class BasicSolver<TableGame>;
+extern template class BasicSolver<CompositeGame>;
 }  // namespace gnep
