@@ -123,9 +123,9 @@ void replay(std::vector<Replay>& replays, long warmup, long timed, bool check, T
     gnep::plan(*r.model, r.workspace, snap, gnep::Clock::time_point::max(), &r.result);
     const auto t1 = Clock::now();
     const gnep::PlanResult& res = r.result;
-    if (res.solved && res.opponent_route >= 0) {  // the played game's parts alone, from its states
+    if (res.solved && res.opponent_route >= 0 && res.num_players == 1) {  // the played game's parts alone, from its states
       const int route = res.opponent_route;
-      const gnep::GameData& played = r.workspace.route_data(route);
+      const gnep::GameData& played = r.workspace.played_data(0);
       const gnep::AgentState st[2] = {played.state(0), played.state(1)};
       const gnep::GameModel& game = r.model->route_game(route);
       gnep::GameData& mine = r.alone[static_cast<std::size_t>(route)];

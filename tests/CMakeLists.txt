@@ -25,7 +25,7 @@ gnep_test(test_embedded embedded/test_embedded.cpp)
 target_link_libraries(test_embedded PRIVATE gnep_counting_allocator)
 gnep_test(test_statistics test_statistics.cpp)
 target_link_libraries(test_statistics PRIVATE gnep_stats)
-gnep_test(test_planner planner/test_planner.cpp)
+gnep_test(test_planner planner/test_planner.cpp planner/test_planner_players.cpp)
 target_link_libraries(test_planner PRIVATE gnep_counting_allocator)
 
 # The README's example, compiled, run, and compared with the README's text.

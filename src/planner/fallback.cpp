@@ -168,8 +168,7 @@ void minimum_risk(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const 
   for (int k = 0; k < g->num_strategies(0); ++k) {
     const bool feasible = emergency_feasible(m, *g, k);
     const bool rests = rests_in_zone(m, w, *g, k, ego_s);
-    double gap = hypotheses_gap(m, w, *g, k);
-    if (result->opponent_strategy >= 0) gap = std::min(gap, pair_gap(*g, k, result->opponent_strategy, m.check_steps));
+    const double gap = hypotheses_gap(m, w, *g, k);  // every road user's hypotheses (no equilibrium: the solve failed)
     const bool better = best < 0 || (best_rests && !rests) ||
                         (best_rests == rests && ((!best_feasible && feasible) || (best_feasible == feasible && gap > best_gap)));
     if (better) {

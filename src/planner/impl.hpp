@@ -2,8 +2,10 @@
 // (each in its own file: matching.cpp, safety.cpp, fallback.cpp; plan.cpp runs them in order).
 #pragma once
 
+#include "gnep/model/composite_game.hpp"
 #include "gnep/planner/planner.hpp"
 
+#include <array>
 #include <vector>
 
 namespace gnep::planner_detail {
@@ -57,6 +59,17 @@ struct GameRef {
   }
 };
 
+// The played game of a cycle: the ego (agent 0) and n road users (agents 1..n), most urgent first.
+// Road user p is agent 1 of game[p], whose data is the workspace's player slot p (so that two road
+// users on one route each have their own); the ego's samples are game[0]'s agent 0.
+struct Played {
+  int n = 0;
+  std::array<int, kMaxPlayers - 1> candidate{};
+  std::array<GameRef, kMaxPlayers - 1> game{};
+  CompositeGame composite;  // the game the solver plays (GameRef's games' agents)
+  const GameRef& ego() const noexcept { return game[0]; }
+};
+
 }  // namespace gnep::planner_detail
 
 namespace gnep {
@@ -74,9 +87,12 @@ struct PlannerModel::Impl {
 };
 
 struct PlannerWorkspace::Impl {
-  std::vector<GameData> duels;  // per-cycle states and samples of each route's game
+  std::vector<GameData> duels;  // per-cycle states and samples of each route's game (hypotheses)
   GameData solo;
-  std::unique_ptr<Solver> solver;
+  std::vector<GameData> players;  // the played road users' games' data (PlannerSpec::max_players - 1 slots)
+  // The played game's solver by its number of agents (2..max_players; one sized for each).
+  std::array<std::unique_ptr<CompositeSolver>, kMaxPlayers + 1> solvers;
+  planner_detail::Played played;
   std::vector<planner_detail::Candidate> candidates;
   int num_candidates = 0;
   std::vector<planner_detail::Hypothesis> hypotheses;
@@ -85,11 +101,12 @@ struct PlannerWorkspace::Impl {
   // Ego centre arc length from which it can no longer stop before every zone ahead: the first
   // candidate zone's stop limit [m] (the goes hypothesis holds only before it).
   double first_stop_limit = 1e300;
-  // Warm start: the last equilibrium, for the same road user on the same route.
+  // Warm start: the last equilibrium, for the same road users on the same routes (in any order).
   Profile warm{};
   bool have_warm = false;
-  std::int64_t warm_id = -1;
-  int warm_route = -1;
+  int warm_n = 0;
+  std::array<std::int64_t, kMaxPlayers - 1> warm_id{};
+  std::array<int, kMaxPlayers - 1> warm_route{};
   // The last published strategy plan (re-published for up to reuse_for on a failed cycle).
   PlannedTrajectory last;
   bool have_last = false;
@@ -117,15 +134,20 @@ void add_hypotheses(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, cons
 // Smallest footprint gap [m] of Ego's strategy k (in game g) to every hypothesis.
 double hypotheses_gap(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const GameRef& g,
                       int k) noexcept;
-double pair_gap(const GameRef& g, int k_ego, int k_opp, int check_steps) noexcept;
+// Smallest footprint gap [m] over check_steps of Ego's strategy k_ego (agent 0 of ego) and road
+// user strategy k_opp (agent 1 of opp).
+double pair_gap(const GameRef& ego, int k_ego, const GameRef& opp, int k_opp, int check_steps) noexcept;
+// ... and to every played road user's strategy k_players[p] (p < played.n; k < 0: skipped).
+double players_gap(const Played& played, int k_ego, const int* k_players, int check_steps) noexcept;
 // True when Ego's strategy comes to rest in (or at the edge of) the zone of a candidate's route.
 bool rests_in_zone(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const GameRef& g, int k,
                    double ego_s) noexcept;
 // The checked Ego strategy (the ego's feasible strategies are drivable: AgentSpec::drivable_only):
-// k_ego if it passes; else the cheapest that passes (against k_opp when
-// k_opp >= 0); else the one with the widest gap to every prediction; -1: no feasible strategy.
-int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const GameRef& g, int k_ego,
-                 int k_opp, double ego_s, double* gap) noexcept;
+// k_ego if it passes; else the cheapest that passes (feasible against every played road user's
+// strategy k_players[p], costed with the composite game); else the one with the widest gap to
+// every prediction; -1: no feasible strategy.
+int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const Played& played, int k_ego,
+                 const int* k_players, double ego_s, double* gap) noexcept;
 
 // The fallback (fallback.cpp): the minimum-risk manoeuvre.
 void minimum_risk(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const GameRef* g, double ego_s,

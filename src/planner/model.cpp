@@ -23,6 +23,9 @@ Error check_options(const PlannerSpec& s) {
   auto bad = [](const std::string& field, const std::string& why) { return Error{Errc::kInvalidArgument, field + ": " + why}; };
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (s.max_objects < 1 || s.max_objects > 4096) return bad("max_objects", "must be in 1..4096");
+  if (s.max_players < 2 || s.max_players > kMaxPlayers)
+    return bad("max_players", "must be in 2.." + std::to_string(kMaxPlayers) + " (the ego and up to " +
+                                  std::to_string(kMaxPlayers - 1) + " road users)");
   const ContinuityOptions& c = s.continuity;
   if (!positive(c.speed_tol) || !positive(c.accel_tol) || !std::isfinite(c.max_age) || c.max_age < 0.0)
     return bad("continuity", "speed_tol and accel_tol must be > 0, max_age >= 0");
@@ -127,9 +130,19 @@ Expected<PlannerWorkspace> PlannerModel::create_workspace(std::uint64_t seed) co
   for (const GameModel& g : m.duels) w.duels.push_back(g.create_data());
   w.solo = m.solo.create_data();
   if (!w.duels.empty()) {
-    Expected<Solver> solver = Solver::create(m.duels.front(), m.spec.solver);
-    if (!solver) return Error{solver.error().code, "solver: " + solver.error().message};
-    w.solver = std::make_unique<Solver>(std::move(solver.value()));
+    // One slot per playable road user, and a solver per size of the played game (2..max_players
+    // agents), each sized on a composite of the first route's game (every route's has its sizes).
+    for (int p = 0; p + 1 < m.spec.max_players; ++p) w.players.push_back(m.duels.front().create_data());
+    AgentRef sources[kMaxPlayers];
+    sources[0] = AgentRef{&m.duels.front(), &w.players.front(), 0};
+    for (int n = 2; n <= m.spec.max_players; ++n) {
+      sources[n - 1] = AgentRef{&m.duels.front(), &w.players[static_cast<std::size_t>(n - 2)], 1};
+      CompositeGame sizing;
+      if (sizing.assign(sources, n) != Errc::kOk) return Error{Errc::kInvalidArgument, "played game: the route games differ"};
+      Expected<CompositeSolver> solver = CompositeSolver::create(sizing, m.spec.solver);
+      if (!solver) return Error{solver.error().code, "solver: " + solver.error().message};
+      w.solvers[static_cast<std::size_t>(n)] = std::make_unique<CompositeSolver>(std::move(solver.value()));
+    }
   }
   const int routes = static_cast<int>(m.routes.size());
   w.candidates.resize(static_cast<std::size_t>(m.spec.max_objects * std::max(routes, 1)));
@@ -177,7 +190,9 @@ std::size_t PlannerWorkspace::memory_bytes() const noexcept {
   const Impl& w = *impl;
   std::size_t bytes = sizeof(Impl) + w.solo.memory_bytes();
   for (const GameData& d : w.duels) bytes += sizeof(GameData) + d.memory_bytes();
-  if (w.solver) bytes += sizeof(Solver) + w.solver->workspace_bytes();
+  for (const GameData& d : w.players) bytes += sizeof(GameData) + d.memory_bytes();
+  for (const auto& solver : w.solvers)
+    if (solver) bytes += sizeof(CompositeSolver) + solver->workspace_bytes();
   bytes += w.candidates.capacity() * sizeof(planner_detail::Candidate);
   bytes += w.hypotheses.capacity() * sizeof(planner_detail::Hypothesis);
   bytes += w.boxes.capacity() * sizeof(OrientedBox);
@@ -198,6 +213,8 @@ const PlannerRoute& PlannerModel::route(int r) const noexcept { return impl_->ro
 const ReferencePath& PlannerModel::route_path(int r) const noexcept { return impl_->paths[static_cast<std::size_t>(r)]; }
 const GameModel& PlannerModel::route_game(int r) const noexcept { return impl_->duels[static_cast<std::size_t>(r)]; }
 const GameData& PlannerWorkspace::route_data(int r) const noexcept { return impl->duels[static_cast<std::size_t>(r)]; }
+int PlannerWorkspace::num_played() const noexcept { return impl->played.n; }
+const GameData& PlannerWorkspace::played_data(int p) const noexcept { return impl->players[static_cast<std::size_t>(p)]; }
 
 const char* to_string(PlanStatus s) noexcept {
   switch (s) {

@@ -53,37 +53,50 @@ bool finite_ego(const EgoPose& e) noexcept {
 }
 
 // Agent i has a strategy within its own limits (the ego's: drivable too).
-bool has_feasible_strategy(const GameRef& g, int i) noexcept {
+bool has_feasible_strategy(const CompositeGame& g, int i) noexcept {
   for (int k = 0; k < g.num_strategies(i); ++k)
     if (g.unary_feasible(i, k)) return true;
   return false;
 }
 
 // Each agent has a strategy within its own limits: no feasible profile means every pair collides.
-bool interaction_infeasible(const GameRef& g) noexcept {
+bool interaction_infeasible(const CompositeGame& g) noexcept {
   for (int i = 0; i < g.num_agents(); ++i)
     if (!has_feasible_strategy(g, i)) return false;
   return true;
 }
 
-// The game's opponent: the road user earliest at a conflict zone (its smallest time to conflict
-// over its routes); its route in the game: of its routes, the one whose zone the ego reaches first
-// (the others are hypotheses of the safety layer).
-int game_candidate(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w) noexcept {
-  int first = -1;
-  for (int c = 0; c < w.num_candidates; ++c)
-    if (first < 0 || w.candidates[static_cast<std::size_t>(c)].ttc < w.candidates[static_cast<std::size_t>(first)].ttc)
-      first = c;
-  if (first < 0) return -1;
-  const int object = w.candidates[static_cast<std::size_t>(first)].object;
-  int best = first;
-  for (int c = 0; c < w.num_candidates; ++c) {
-    const Candidate& cand = w.candidates[static_cast<std::size_t>(c)];
-    if (cand.object != object) continue;
-    const double a = m.routes[static_cast<std::size_t>(cand.route)].zone.a_enter;
-    if (a < m.routes[static_cast<std::size_t>(w.candidates[static_cast<std::size_t>(best)].route)].zone.a_enter) best = c;
+// The game's road users (Played::candidate): the distinct road users earliest at a conflict zone
+// (each one's smallest time to conflict over its routes), up to PlannerSpec::max_players - 1, most
+// urgent first; each on, of its routes, the one whose zone the ego reaches first (its other routes
+// are hypotheses of the safety layer, as is every road user not played).
+int select_players(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, int* out) noexcept {
+  const int cap = std::min(m.spec.max_players, kMaxPlayers) - 1;
+  int n = 0;
+  auto chosen = [&](int object) {
+    for (int p = 0; p < n; ++p)
+      if (w.candidates[static_cast<std::size_t>(out[p])].object == object) return true;
+    return false;
+  };
+  while (n < cap) {
+    int first = -1;
+    for (int c = 0; c < w.num_candidates; ++c) {
+      const Candidate& cand = w.candidates[static_cast<std::size_t>(c)];
+      if (chosen(cand.object)) continue;
+      if (first < 0 || cand.ttc < w.candidates[static_cast<std::size_t>(first)].ttc) first = c;
+    }
+    if (first < 0) break;
+    const int object = w.candidates[static_cast<std::size_t>(first)].object;
+    int best = first;
+    for (int c = 0; c < w.num_candidates; ++c) {
+      const Candidate& cand = w.candidates[static_cast<std::size_t>(c)];
+      if (cand.object != object) continue;
+      const double a = m.routes[static_cast<std::size_t>(cand.route)].zone.a_enter;
+      if (a < m.routes[static_cast<std::size_t>(w.candidates[static_cast<std::size_t>(best)].route)].zone.a_enter) best = c;
+    }
+    out[n++] = best;
   }
-  return best;
+  return n;
 }
 
 // Time [s] at which a trajectory's driven distance first reaches `distance` [m] (+inf: not within it).
@@ -97,16 +110,16 @@ double time_to_reach(const TrajectoryView& tv, double distance) noexcept {
   return 1e300;
 }
 
-// The order of passage (PlayedRoadUser::ego_first): the ego's strategy k_ego in game g (agent 0,
-// from arc length ego_s) leaves the zone of route `route` before the road user's strategy k (agent
-// `agent`, from arc length s) enters it.
-bool ego_passes_first(const PlannerModel::Impl& m, const GameRef& g, int agent, int route, double ego_s, int k_ego,
-                      double s, int k) noexcept {
+// The order of passage (PlayedRoadUser::ego_first): the ego's strategy k_ego (agent 0 of ego, from
+// arc length ego_s) leaves the zone of route `route` before the road user's strategy k (agent 1 of
+// opp, from arc length s) enters it.
+bool ego_passes_first(const PlannerModel::Impl& m, const GameRef& ego, int k_ego, double ego_s, const GameRef& opp,
+                      int route, double s, int k) noexcept {
   const PlannerRoute& pr = m.routes[static_cast<std::size_t>(route)];
-  const double t_ego_out = time_to_reach(g.trajectory(0, k_ego), pr.ego_zone_end - ego_s);
+  const double t_ego_out = time_to_reach(ego.trajectory(0, k_ego), pr.ego_zone_end - ego_s);
   if (!(t_ego_out < 1e299)) return false;
-  const double front = 0.5 * g.model->agent(agent).vehicle.length;
-  const double t_in = time_to_reach(g.trajectory(agent, k), pr.zone.b_enter - front - s);
+  const double front = 0.5 * opp.model->agent(1).vehicle.length;
+  const double t_in = time_to_reach(opp.trajectory(1, k), pr.zone.b_enter - front - s);
   return t_ego_out <= t_in;
 }
 
@@ -201,20 +214,33 @@ void drivable_gate(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, doubl
 }  // namespace
 
 namespace {
-// Step 2 for every candidate but the game's: its route's game from (ego, object), its hypotheses,
-// and its prediction when the route is its most relevant one.
+bool is_played(const Played& pl, int c) noexcept {
+  for (int p = 0; p < pl.n; ++p)
+    if (pl.candidate[static_cast<std::size_t>(p)] == c) return true;
+  return false;
+}
+
+bool is_played_object(const PlannerWorkspace::Impl& w, const Played& pl, int object) noexcept {
+  for (int p = 0; p < pl.n; ++p)
+    if (w.candidates[static_cast<std::size_t>(pl.candidate[static_cast<std::size_t>(p)])].object == object) return true;
+  return false;
+}
+
+// Step 2 for every candidate but the played ones: its route's game from (ego, object), its
+// hypotheses, and its prediction when the route is its most relevant one (a played road user's
+// prediction is its equilibrium strategy).
 void candidate_hypotheses(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap,
-                          const AgentState& ego, int skip, PlanResult* r) noexcept {
+                          const AgentState& ego, const Played& pl, PlanResult* r) noexcept {
   for (int c = 0; c < w.num_candidates; ++c) {
-    if (c == skip) continue;
+    if (is_played(pl, c)) continue;
     const Candidate& cand = w.candidates[static_cast<std::size_t>(c)];
     const WorldObject& o = snap.objects[cand.object];
     const GameRef g{&m.duels[static_cast<std::size_t>(cand.route)], &w.duels[static_cast<std::size_t>(cand.route)]};
     const AgentState st[2] = {ego, AgentState{cand.s, cand.d, o.v, o.a}};
     if (g.set_road_user_states(st, 2) != Errc::kOk) continue;  // off the model's road: no hypothesis
     add_hypotheses(m, w, g, c, o, ego.s, ego.v);
-    const bool game_object = skip >= 0 && w.candidates[static_cast<std::size_t>(skip)].object == cand.object;
-    if (cand.best_of_object && !game_object && r->num_predictions < static_cast<int>(r->predictions.size()))
+    if (cand.best_of_object && !is_played_object(w, pl, cand.object) &&
+        r->num_predictions < static_cast<int>(r->predictions.size()))
       write_trajectory(g, 1, constant_speed_strategy(g, o.v), o.id, cand.route,
                        &r->predictions[static_cast<std::size_t>(r->num_predictions++)]);
   }
@@ -251,15 +277,21 @@ void plan_alone(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Wo
   publish(w, snap.time, r);
 }
 
-// Every pair collides in the model: the widest gap to the constant-speed hypothesis rather than a
-// brake (braking inside the zone is what the human hits). False if Ego has no strategy at all.
-bool evade(const PlannerModel::Impl& m, const GameRef& g, double opp_v, int* k_ego, int* k_opp) noexcept {
-  const int k_cv = constant_speed_strategy(g, opp_v);
+// Every pair collides in the model: the widest gap to every played road user's constant-speed
+// hypothesis rather than a brake (braking inside the zone is what the human hits). False if Ego
+// has no strategy at all.
+bool evade(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const Played& pl,
+           int* k_ego, int* k_players) noexcept {
+  for (int p = 0; p < pl.n; ++p) {
+    const Candidate& cand = w.candidates[static_cast<std::size_t>(pl.candidate[static_cast<std::size_t>(p)])];
+    k_players[p] = constant_speed_strategy(pl.game[static_cast<std::size_t>(p)], snap.objects[cand.object].v);
+  }
+  const GameRef& g = pl.ego();
   double widest = -1e300;
   int best = -1;
   for (int k = 0; k < g.num_strategies(0); ++k) {
     if (!g.unary_feasible(0, k)) continue;
-    const double gap = pair_gap(g, k, k_cv, m.check_steps);
+    const double gap = players_gap(pl, k, k_players, m.check_steps);
     if (gap > widest) {
       widest = gap;
       best = k;
@@ -267,22 +299,43 @@ bool evade(const PlannerModel::Impl& m, const GameRef& g, double opp_v, int* k_e
   }
   if (best < 0) return false;
   *k_ego = best;
-  *k_opp = k_cv;
   return true;
 }
 
-// (3) The solve, warm-started from the last equilibrium against the same road user and route;
-// an evasion where every pair collides. False (and the fallback done) when there is no profile.
-bool solve_game(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const GameRef& g,
-                const Candidate& cand, const WorldObject& opp, std::uint64_t seed, Clock::time_point deadline,
-                int* k_ego, int* k_opp, PlanStatus* status, PlanResult* r) noexcept {
+// The warm start: the last equilibrium when it was against the same road users on the same routes
+// (in any order: each one's strategy moves with it).
+bool warm_profile(const PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const Played& pl, Profile* warm) noexcept {
+  if (!w.have_warm || w.warm_n != pl.n) return false;
+  bool used[kMaxPlayers - 1] = {};
+  *warm = Profile{};
+  (*warm)[0] = w.warm[0];
+  for (int p = 0; p < pl.n; ++p) {
+    const Candidate& cand = w.candidates[static_cast<std::size_t>(pl.candidate[static_cast<std::size_t>(p)])];
+    const std::int64_t id = snap.objects[cand.object].id;
+    int q = 0;
+    while (q < w.warm_n && (used[q] || w.warm_id[static_cast<std::size_t>(q)] != id ||
+                            w.warm_route[static_cast<std::size_t>(q)] != cand.route))
+      ++q;
+    if (q == w.warm_n) return false;
+    used[q] = true;
+    (*warm)[static_cast<std::size_t>(p + 1)] = w.warm[static_cast<std::size_t>(q + 1)];
+  }
+  return true;
+}
+
+// (3) The solve, warm-started from the last equilibrium against the same road users on the same
+// routes; an evasion where every pair collides. False (and the fallback done) when there is no profile.
+bool solve_game(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const Played& pl,
+                std::uint64_t seed, Clock::time_point deadline, int* k_ego, int* k_players, PlanStatus* status,
+                PlanResult* r) noexcept {
   SolveRequest req;
   req.seed = seed;
   req.deadline = deadline;
-  const bool warm = w.have_warm && w.warm_id == opp.id && w.warm_route == cand.route &&
-                    m.spec.solver.kind != SolverKind::kExhaustive;
-  req.warm_start = warm ? &w.warm : nullptr;
-  const SolveResult s = w.solver->solve(*g.model, *g.data, req);
+  Profile warm;
+  const bool use_warm = m.spec.solver.kind != SolverKind::kExhaustive && warm_profile(w, snap, pl, &warm);
+  req.warm_start = use_warm ? &warm : nullptr;
+  const CompositeGame& game = pl.composite;
+  const SolveResult s = w.solvers[static_cast<std::size_t>(pl.n + 1)]->solve(game, CompositeGame::Data{}, req);
   r->solved = true;
   r->solve_status = s.status;
   r->j_exact = s.j_exact;
@@ -290,71 +343,137 @@ bool solve_game(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Wo
   bool ok = s.status == SolveStatus::kCertified || s.status == SolveStatus::kApproximate ||
             (s.status == SolveStatus::kDeadline && std::isfinite(s.j_exact));
   *k_ego = ok ? s.profile[0] : -1;
-  *k_opp = ok ? s.profile[1] : -1;
+  for (int p = 0; p < pl.n; ++p) k_players[p] = ok ? s.profile[static_cast<std::size_t>(p + 1)] : -1;
   *status = PlanStatus::kEquilibrium;
-  if (!ok && s.status == SolveStatus::kInfeasible && interaction_infeasible(g) && evade(m, g, opp.v, k_ego, k_opp)) {
+  if (!ok && s.status == SolveStatus::kInfeasible && interaction_infeasible(game) && evade(m, w, snap, pl, k_ego, k_players)) {
     ok = true;
     *status = PlanStatus::kEvade;
   }
   if (!ok) {
-    // Without a pair: the ego has no drivable strategy within its limits, or the opponent's
-    // model has none within its limits, or every pair collides.
-    const PlanReason why = s.status == SolveStatus::kDeadline ? PlanReason::kDeadline
-                           : !has_feasible_strategy(g, 0)    ? PlanReason::kNoEgoStrategy
-                           : !has_feasible_strategy(g, 1)    ? PlanReason::kNoOpponentStrategy
-                                                             : PlanReason::kNoFeasibleProfile;
+    // Without a profile: the ego has no drivable strategy within its limits, or a road user's
+    // model has none within its limits, or every profile collides.
+    bool players_feasible = true;
+    for (int i = 1; i < game.num_agents(); ++i) players_feasible = players_feasible && has_feasible_strategy(game, i);
+    const PlanReason why = s.status == SolveStatus::kDeadline   ? PlanReason::kDeadline
+                           : !has_feasible_strategy(game, 0)  ? PlanReason::kNoEgoStrategy
+                           : !players_feasible                 ? PlanReason::kNoOpponentStrategy
+                                                               : PlanReason::kNoFeasibleProfile;
     // A model failure or a deadline miss: the last plan was checked a cycle ago. Every pair
     // colliding (no evade found): no reuse.
-    fail(m, w, &g, snap.time, snap.ego, why != PlanReason::kNoFeasibleProfile, why, r);
+    fail(m, w, &pl.ego(), snap.time, snap.ego, why != PlanReason::kNoFeasibleProfile, why, r);
   }
   return ok;
 }
 
-// (6) The output: Ego's checked strategy and the opponent's prediction, kept as the warm start.
-void output(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const GameRef& g, const Candidate& cand,
-            const WorldObject& opp, const AgentState& ego, int k_ego, int k_checked, int k_opp, PlanStatus status,
+// (6) The output: Ego's checked strategy and the played road users' predictions (their
+// equilibrium strategies) and order of passage, kept as the warm start.
+void output(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const Played& pl,
+            const AgentState& ego, int k_ego, int k_checked, const int* k_players, PlanStatus status,
             PlanResult* r) noexcept {
   if (k_checked != k_ego && status == PlanStatus::kEquilibrium) status = PlanStatus::kChecked;
   w.warm = Profile{};
   w.warm[0] = k_checked;
-  w.warm[1] = k_opp;
+  w.warm_n = pl.n;
+  for (int p = 0; p < pl.n; ++p) {
+    const Candidate& cand = w.candidates[static_cast<std::size_t>(pl.candidate[static_cast<std::size_t>(p)])];
+    const WorldObject& o = snap.objects[cand.object];
+    const GameRef& g = pl.game[static_cast<std::size_t>(p)];
+    w.warm[static_cast<std::size_t>(p + 1)] = k_players[p];
+    w.warm_id[static_cast<std::size_t>(p)] = o.id;
+    w.warm_route[static_cast<std::size_t>(p)] = cand.route;
+    PlayedRoadUser& u = r->players[static_cast<std::size_t>(p)];
+    u.strategy = k_players[p];
+    u.ego_first = ego_passes_first(m, pl.ego(), k_checked, ego.s, g, cand.route, cand.s, k_players[p]);
+    if (p < static_cast<int>(r->predictions.size()))
+      write_trajectory(g, 1, k_players[p], o.id, cand.route, &r->predictions[static_cast<std::size_t>(p)]);
+  }
   w.have_warm = true;
-  w.warm_id = opp.id;
-  w.warm_route = cand.route;
   r->status = status;
   r->ego_strategy = k_checked;
-  r->opponent_strategy = k_opp;
-  r->num_players = 1;
-  r->players[0] = PlayedRoadUser{opp.id, cand.route, k_opp,
-                                 ego_passes_first(m, g, 1, cand.route, ego.s, k_checked, cand.s, k_opp)};
+  r->opponent_strategy = k_players[0];
   r->checked = k_checked != k_ego;
-  write_trajectory(g, 0, k_checked, -1, -1, &r->ego);
-  w.plan_curve = ego_curve(g, k_checked, ego);
-  if (!r->predictions.empty()) write_trajectory(g, 1, k_opp, opp.id, cand.route, &r->predictions[0]);
+  write_trajectory(pl.ego(), 0, k_checked, -1, -1, &r->ego);
+  w.plan_curve = ego_curve(pl.ego(), k_checked, ego);
   publish(w, snap.time, r);
 }
 
-// (2) The game's states: Ego and the played road user on its route; false (fallback done) if the
-// model refuses them.
-bool game_states(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const GameRef& g,
-                 const Candidate& cand, const WorldObject& opp, const AgentState& ego, int gc, Laps& laps,
-                 PlanResult* r) noexcept {
-  r->opponent_id = opp.id;
-  r->opponent_route = cand.route;
-  const AgentState st[2] = {ego, AgentState{cand.s, cand.d, opp.v, opp.a}};
-  r->state_error = g.set_states(st, 2, w.solver->chunk_runner());  // both agents at once on two threads
-  r->step_ms.game_states += laps.lap();
-  if (r->state_error != Errc::kOk) {
-    if (r->num_predictions > 0) {  // slot 0 stays empty: shift the others down
-      for (int q = 1; q < r->num_predictions; ++q) r->predictions[static_cast<std::size_t>(q - 1)] = r->predictions[static_cast<std::size_t>(q)];
-      --r->num_predictions;
+// Drops predictions slot `slot` (reserved for a played road user, not written yet): the later ones move down.
+void drop_prediction(int slot, PlanResult* r) noexcept {
+  if (slot >= r->num_predictions) return;
+  for (int q = slot + 1; q < r->num_predictions; ++q) r->predictions[static_cast<std::size_t>(q - 1)] = r->predictions[static_cast<std::size_t>(q)];
+  --r->num_predictions;
+}
+
+// Without an equilibrium (the solve or the safety layer failed after the played game's states):
+// each played road user's prediction is its constant-speed hypothesis.
+void predict_unsolved(const PlannerWorkspace::Impl& w, const WorldSnapshot& snap, PlanResult* r) noexcept {
+  const Played& pl = w.played;
+  for (int p = 0; p < r->num_players && p < pl.n && p < static_cast<int>(r->predictions.size()); ++p) {
+    const PlayedRoadUser& u = r->players[static_cast<std::size_t>(p)];
+    if (u.strategy >= 0) continue;  // its equilibrium strategy was written
+    const GameRef& g = pl.game[static_cast<std::size_t>(p)];
+    const Candidate& cand = w.candidates[static_cast<std::size_t>(pl.candidate[static_cast<std::size_t>(p)])];
+    write_trajectory(g, 1, constant_speed_strategy(g, snap.objects[cand.object].v), u.id, u.route,
+                     &r->predictions[static_cast<std::size_t>(p)]);
+  }
+}
+
+// (2) The played game's states: Ego and each played road user on its route, each road user in its
+// own player slot (the first with the ego, sampled on the solver's two threads), and the composite
+// game over them. A road user other than the first whose state the model refuses is not played
+// (nor predicted: no hypothesis either, as for any candidate the model refuses); false (fallback
+// done) if the model refuses the first.
+bool game_states(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap, Played& pl,
+                 const AgentState& ego, Laps& laps, PlanResult* r) noexcept {
+  const ChunkRunner runner = w.solvers[2]->chunk_runner();
+  const Sampling road_user_only[2] = {Sampling::kNone, Sampling::kFull};
+  int p = 0;
+  while (p < pl.n) {
+    const Candidate& cand = w.candidates[static_cast<std::size_t>(pl.candidate[static_cast<std::size_t>(p)])];
+    const WorldObject& o = snap.objects[cand.object];
+    GameRef& g = pl.game[static_cast<std::size_t>(p)];
+    g = GameRef{&m.duels[static_cast<std::size_t>(cand.route)], &w.players[static_cast<std::size_t>(p)]};
+    const AgentState st[2] = {ego, AgentState{cand.s, cand.d, o.v, o.a}};
+    // The first with the ego, both agents at once on two threads; the others without the ego.
+    const Errc e = set_states(*g.model, *g.data, st, 2, p == 0 ? nullptr : road_user_only, &runner);
+    if (e == Errc::kOk) {
+      ++p;
+      continue;
     }
+    if (p == 0) {
+      r->state_error = e;
+      r->step_ms.game_states += laps.lap();
+      r->opponent_id = o.id;
+      r->opponent_route = cand.route;
+      for (int q = pl.n - 1; q >= 0; --q) drop_prediction(q, r);
+      pl.n = 0;
+      fail(m, w, nullptr, snap.time, snap.ego, true, PlanReason::kModelRefused, r);
+      return false;
+    }
+    for (int q = p + 1; q < pl.n; ++q) pl.candidate[static_cast<std::size_t>(q - 1)] = pl.candidate[static_cast<std::size_t>(q)];
+    --pl.n;
+    drop_prediction(pl.n, r);  // one reserved slot fewer
+  }
+  r->step_ms.game_states += laps.lap();
+  AgentRef sources[kMaxPlayers];
+  sources[0] = AgentRef{pl.ego().model, pl.ego().data, 0};
+  r->num_players = pl.n;
+  for (int q = 0; q < pl.n; ++q) {
+    const Candidate& cand = w.candidates[static_cast<std::size_t>(pl.candidate[static_cast<std::size_t>(q)])];
+    const GameRef& g = pl.game[static_cast<std::size_t>(q)];
+    sources[q + 1] = AgentRef{g.model, g.data, 1};
+    r->players[static_cast<std::size_t>(q)] = PlayedRoadUser{snap.objects[cand.object].id, cand.route, -1, false};
+    add_hypotheses(m, w, g, pl.candidate[static_cast<std::size_t>(q)], snap.objects[cand.object], ego.s, ego.v);
+  }
+  r->opponent_id = r->players[0].id;
+  r->opponent_route = r->players[0].route;
+  r->hypotheses = w.num_hypotheses;
+  r->step_ms.hypotheses += laps.lap();
+  if (pl.composite.assign(sources, pl.n + 1) != Errc::kOk) {  // the duels share one horizon and zones: not expected
+    r->state_error = Errc::kInvalidArgument;
     fail(m, w, nullptr, snap.time, snap.ego, true, PlanReason::kModelRefused, r);
     return false;
   }
-  add_hypotheses(m, w, g, gc, opp, ego.s, ego.v);
-  r->hypotheses = w.num_hypotheses;
-  r->step_ms.hypotheses += laps.lap();
   return true;
 }
 
@@ -452,6 +571,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   w.num_hypotheses = 0;
   const std::uint64_t seed = w.seed * 1000003ULL + w.cycle++;
   auto done = [&] {
+    predict_unsolved(w, snap, r);
     drivable_gate(m, w, snap.time, snap.ego, r);
     r->step_ms.output += laps.lap();
     r->time_ms = std::chrono::duration<double, std::milli>(laps.last - t0).count();
@@ -470,7 +590,8 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
     return done();
   }
   match_objects(m, w, snap, r->ego_s, r);
-  const int gc = game_candidate(m, w);
+  Played& pl = w.played;
+  pl.n = select_players(m, w, pl.candidate.data());
   w.first_stop_limit = 1e300;
   for (int c = 0; c < w.num_candidates; ++c) {
     const PlannerRoute& route = m.routes[static_cast<std::size_t>(w.candidates[static_cast<std::size_t>(c)].route)];
@@ -479,37 +600,34 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   const AgentState ego = ego_state(m, w, hand, r->ego_s, r->ego_d);
   r->step_ms.matching += laps.lap();
 
-  // (2) Game states and hypotheses (the game's candidate last: its game keeps its states).
-  if (gc >= 0) r->num_predictions = r->predictions.empty() ? 0 : 1;  // slot 0: the game's opponent
-  candidate_hypotheses(m, w, snap, ego, gc, r);
+  // (2) Game states and hypotheses (slots 0..n-1 of the predictions: the played road users').
+  r->num_predictions = std::min(pl.n, static_cast<int>(r->predictions.size()));
+  candidate_hypotheses(m, w, snap, ego, pl, r);
   r->step_ms.hypotheses += laps.lap();
-  if (gc < 0) {
+  if (pl.n == 0) {
     plan_alone(m, w, snap, ego, r);
     r->step_ms.game_states += laps.lap();
     return done();
   }
-  const Candidate& cand = w.candidates[static_cast<std::size_t>(gc)];
-  const WorldObject& opp = snap.objects[cand.object];
-  const GameRef g{&m.duels[static_cast<std::size_t>(cand.route)], &w.duels[static_cast<std::size_t>(cand.route)]};
-  if (!game_states(m, w, snap, g, cand, opp, ego, gc, laps, r)) return done();
+  if (!game_states(m, w, snap, pl, ego, laps, r)) return done();
 
   // (3) The solve, (4) the safety layer, (5) the fallback where either finds nothing, (6) the output.
-  int k_ego = -1, k_opp = -1;
+  int k_ego = -1, k_players[kMaxPlayers - 1] = {-1, -1, -1};
   PlanStatus status = PlanStatus::kEquilibrium;
-  if (!has_feasible_strategy(g, 0)) {  // nothing drivable to play: no game (the last plan, else the fallback)
-    fail(m, w, &g, snap.time, snap.ego, true, PlanReason::kNoEgoStrategy, r);
+  if (!has_feasible_strategy(pl.composite, 0)) {  // nothing drivable to play: no game (the last plan, else the fallback)
+    fail(m, w, &pl.ego(), snap.time, snap.ego, true, PlanReason::kNoEgoStrategy, r);
     return done();
   }
-  const bool solved = solve_game(m, w, snap, g, cand, opp, seed, deadline, &k_ego, &k_opp, &status, r);
+  const bool solved = solve_game(m, w, snap, pl, seed, deadline, &k_ego, k_players, &status, r);
   r->step_ms.solve += laps.lap();
   if (!solved) return done();
-  const int k_checked = safety_check(m, w, g, k_ego, k_opp, ego.s, &r->safety_gap);
+  const int k_checked = safety_check(m, w, pl, k_ego, k_players, ego.s, &r->safety_gap);
   r->step_ms.safety += laps.lap();
   if (k_checked < 0) {
-    fail(m, w, &g, snap.time, snap.ego, true, PlanReason::kUnsafe, r);
+    fail(m, w, &pl.ego(), snap.time, snap.ego, true, PlanReason::kUnsafe, r);
     return done();
   }
-  output(m, w, snap, g, cand, opp, ego, k_ego, k_checked, k_opp, status, r);
+  output(m, w, snap, pl, ego, k_ego, k_checked, k_players, status, r);
   done();
 }
 

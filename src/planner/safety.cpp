@@ -109,9 +109,18 @@ void add_hypotheses(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, cons
   }
 }
 
-double pair_gap(const GameRef& g, int k_ego, int k_opp, int check_steps) noexcept {
+double pair_gap(const GameRef& ego, int k_ego, const GameRef& opp, int k_opp, int check_steps) noexcept {
   double gap = 1e9;
-  for (int t = 0; t < check_steps; ++t) gap = std::min(gap, box_separation(g.footprint(0, k_ego, t), g.footprint(1, k_opp, t)));
+  for (int t = 0; t < check_steps; ++t)
+    gap = std::min(gap, box_separation(ego.footprint(0, k_ego, t), opp.footprint(1, k_opp, t)));
+  return gap;
+}
+
+double players_gap(const Played& played, int k_ego, const int* k_players, int check_steps) noexcept {
+  double gap = 1e300;
+  for (int p = 0; p < played.n; ++p)
+    if (k_players[p] >= 0)
+      gap = std::min(gap, pair_gap(played.ego(), k_ego, played.game[static_cast<std::size_t>(p)], k_players[p], check_steps));
   return gap;
 }
 
@@ -143,9 +152,10 @@ bool rests_in_zone(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w,
   return false;
 }
 
-int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const GameRef& g, int k_ego,
-                 int k_opp, double ego_s, double* gap) noexcept {
+int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const Played& played, int k_ego,
+                 const int* k_players, double ego_s, double* gap) noexcept {
   const double margin = m.spec.safety.check_margin;
+  const GameRef& g = played.ego();
   if (k_ego >= 0) {
     const double hyp = hypotheses_gap(m, w, g, k_ego);
     if (hyp >= margin && !rests_in_zone(m, w, g, k_ego, ego_s)) {
@@ -158,19 +168,23 @@ int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, c
   for (int k = 0; k < g.num_strategies(0); ++k) {
     if (!g.unary_feasible(0, k)) continue;  // the ego's: drivable (AgentSpec::drivable_only)
     const double hyp = hypotheses_gap(m, w, g, k);
-    double c0 = 0.0, c1 = 0.0;
-    const bool with_eq = k_opp < 0 || g.pair_costs(0, 1, k, k_opp, &c0, &c1);
+    // Feasible against every played road user's strategy, and Ego's cost against them all.
+    double q = g.unary_cost(0, k);
+    bool with_eq = true;
+    for (int p = 0; p < played.n && with_eq; ++p) {
+      if (k_players[p] < 0) continue;
+      double c0 = 0.0, c1 = 0.0;
+      with_eq = played.composite.pair_costs(0, p + 1, k, k_players[p], &c0, &c1);
+      q += c0;
+    }
     const bool rests = rests_in_zone(m, w, g, k, ego_s);
-    if (with_eq && hyp >= margin && !rests) {
-      const double q = g.unary_cost(0, k) + c0;
-      if (q < best_cost) {
-        best_cost = q;
-        best = k;
-        best_gap = hyp;
-      }
+    if (with_eq && hyp >= margin && !rests && q < best_cost) {
+      best_cost = q;
+      best = k;
+      best_gap = hyp;
     }
     // The strategy keeping the widest gap to every prediction (when none passes).
-    const double wide = k_opp < 0 ? hyp : std::min(hyp, pair_gap(g, k, k_opp, m.check_steps));
+    const double wide = std::min(hyp, players_gap(played, k, k_players, m.check_steps));
     if (wide > widest_gap) {
       widest_gap = wide;
       widest = k;

@@ -144,8 +144,14 @@ struct PlannerWorkspace {
   // Heap bytes it holds: every route game's data, the solver's workspace, the candidates,
   // hypotheses and boxes (docs/embedded.md, "Footprint").
   std::size_t memory_bytes() const noexcept;
-  // Route r's game data as the last plan() left it (its states, samples), for diagnostics and benchmarks.
+  // Route r's game data as the last plan() left it (its states, samples), for diagnostics and
+  // benchmarks: the hypotheses of a road user not played.
   const GameData& route_data(int r) const noexcept;
+  // The last plan()'s played game: its road users (PlanResult::num_players, when it got that far)
+  // and the data of road user p < num_played() (agent 1; road user 0's also holds the ego's samples,
+  // agent 0), a game of model.route_game(PlanResult::players[p].route).
+  int num_played() const noexcept;
+  const GameData& played_data(int p) const noexcept;
   std::unique_ptr<Impl> impl;
 };
 
