@@ -56,6 +56,7 @@ nlohmann::json to_json(const DaemonConfig& c) {
       {"opp-strategies", c.planner.opp_strategies},
       {"solver", c.planner.solver},
       {"threads", c.planner.solver_threads},
+      {"max-players", c.planner.max_players},
       {"stop-decel", c.stop.decel},
       {"stop-jerk", c.stop.jerk},
       {"match-lateral", c.planner.match.max_lateral},
@@ -140,6 +141,10 @@ void add_options(CLI::App& app, DaemonConfig& out) {
   app.add_option("--threads,--solver-threads", out.planner.solver_threads, "solver threads (1 or 2)")
       ->capture_default_str()
       ->check(cli::integer_in(1, 2));
+  app.add_option("--max-players", out.planner.max_players,
+                 "agents of the planned game: the ego and up to this - 1 road users, the most urgent (2: one opponent)")
+      ->capture_default_str()
+      ->check(cli::integer_in(2, kMaxPlayers));
   app.add_option("--stop-decel", out.stop.decel, "fallback stop deceleration [m/s^2]")
       ->capture_default_str()
       ->check(cli::real_in(0.1, 20.0));

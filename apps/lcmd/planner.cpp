@@ -82,6 +82,11 @@ bool planner_spec(const PlannerOptions& o, PlannerSpec* spec, std::string* error
   s.solver = SolverOptions::of(kind);
   s.solver.threads = o.solver_threads;
   s.max_objects = kMaxObjectsHard;
+  if (o.max_players < 2 || o.max_players > kMaxPlayers) {
+    *error = "max-players: must be in 2.." + std::to_string(kMaxPlayers);
+    return false;
+  }
+  s.max_players = o.max_players;
   return true;
 }
 

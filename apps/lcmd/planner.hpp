@@ -28,6 +28,7 @@ struct PlannerOptions {
   HorizonSpec horizon;                           // 8 s at 0.1 s
   int solver_threads = 1;
   std::string solver = "pso";                    // pso | pso-paper | ibr | exhaustive
+  int max_players = kMaxPlayers;                 // the ego and up to max_players - 1 road users in the game
   MatchOptions match;
   FallbackOptions fallback;                      // the minimum-risk stop (the daemon sets it from --stop-*)
   Vehicle ego_vehicle;                           // the ego's size and limits (the Zoe; --wheelbase, --*-max)

@@ -129,6 +129,16 @@ nb::dict result_dict(const gnep::PlanResult& r) {
   out["opponent_route"] = r.opponent_route;
   out["ego_strategy"] = r.ego_strategy;
   out["opponent_strategy"] = r.opponent_strategy;
+  nb::list players;  // the road users played in the game, most urgent first
+  for (int q = 0; q < r.num_players; ++q) {
+    nb::dict u;
+    u["id"] = r.players[static_cast<std::size_t>(q)].id;
+    u["route"] = r.players[static_cast<std::size_t>(q)].route;
+    u["strategy"] = r.players[static_cast<std::size_t>(q)].strategy;
+    u["ego_first"] = r.players[static_cast<std::size_t>(q)].ego_first;
+    players.append(u);
+  }
+  out["players"] = players;
   out["checked"] = r.checked;
   out["safety_gap"] = r.safety_gap;
   out["has_ego_plan"] = r.has_ego_plan;
@@ -162,12 +172,13 @@ void bind_planner(nb::module_& m) {
                       "The library's planner for a two-agent scenario: agent 0 is the ego, agent 1 the model of "
                       "every other road user (docs/planner.md)")
       .def("__init__", [](Planner* self, const Scenario& sc, const std::string& solver, int threads, std::uint64_t seed,
-                          int max_objects) {
+                          int max_objects, int max_players) {
             auto planned = gnep::planner_spec(sc.spec);  // agent 1 through the library's human model
             if (!planned) raise_value_error(planned.error().message);
             gnep::PlannerSpec spec = planned.value();
             spec.solver = planner_solver(solver, threads);
             spec.max_objects = max_objects;
+            spec.max_players = max_players;
             auto model = gnep::PlannerModel::create(spec);
             if (!model) raise_value_error(model.error().message);
             auto ws = model->create_workspace(seed);
@@ -175,7 +186,7 @@ void bind_planner(nb::module_& m) {
             gnep::PlanResult result = model->create_result();
             new (self) Planner{std::move(model.value()), std::move(ws.value()), std::move(result), {}};
           }, nb::arg("scenario"), nb::arg("solver") = "pso", nb::arg("threads") = 1, nb::arg("seed") = 1,
-          nb::arg("max_objects") = 64)
+          nb::arg("max_objects") = 64, nb::arg("max_players") = gnep::kMaxPlayers)
       .def("plan", [](Planner& p, nb::dict snapshot, std::optional<double> deadline_ms) {
             const gnep::WorldSnapshot snap = snapshot_of(snapshot, &p.objects);
             gnep::Clock::time_point deadline = gnep::Clock::time_point::max();

@@ -196,6 +196,8 @@ if [[ -n "$lcmd" ]]; then
     '--solver|{"solver": "foo"}' \
     '--ego-manoeuvre|{"ego-manoeuvre": "u-turn"}' \
     '--threads|{"threads": 3}' \
+    '--max-players|{"max-players": 1}' \
+    '--max-players|{"max-players": 5}' \
     '--queue-slots|{"queue-slots": 0}' \
     '--stale-ms|{"stale-ms": -1}' \
     '--stop-decel|{"stop-decel": 0}' \

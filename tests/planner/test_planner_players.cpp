@@ -309,3 +309,35 @@ TEST_CASE("N players: seeded crowded snapshots by the hundred, deterministic and
   CHECK(three >= 50);
   CHECK(solved >= 150);
 }
+
+TEST_CASE("N players: a repeated cycle keeps its equilibrium (the warm start), whatever the order of the list",
+          "[planner][players]") {
+  const PlannerModel& m = model4();
+  auto ws = m.create_workspace(9).value();
+  PlanResult r = m.create_result();
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> U(-10.0, 10.0);
+  int kept = 0;
+  for (int run = 0; run < 80; ++run) {
+    const double ds[3] = {U(rng), U(rng), U(rng)};
+    std::vector<WorldObject> objs = crowd(m, ds);
+    const EgoPose ego = ego_at(m, kEgoS + 0.3 * U(rng), kEgoV);
+    const double t = 10.0 * run;  // a fresh start each run (no continuity from the run before)
+    plan(m, ws, snapshot(ego, objs, t), Clock::time_point::max(), &r);
+    if (r.status != PlanStatus::kEquilibrium || r.solve_status != SolveStatus::kCertified) continue;
+    const PlanResult first = r;
+    std::reverse(objs.begin(), objs.end());  // the same road users, listed the other way round
+    plan(m, ws, snapshot(ego, objs, t), Clock::time_point::max(), &r);
+    CAPTURE(run);
+    REQUIRE(r.status == PlanStatus::kEquilibrium);
+    REQUIRE(r.num_players == first.num_players);
+    CHECK(r.ego_strategy == first.ego_strategy);
+    for (int p = 0; p < r.num_players; ++p) {
+      CHECK(r.players[static_cast<std::size_t>(p)].id == first.players[static_cast<std::size_t>(p)].id);
+      CHECK(r.players[static_cast<std::size_t>(p)].strategy == first.players[static_cast<std::size_t>(p)].strategy);
+      CHECK(r.players[static_cast<std::size_t>(p)].ego_first == first.players[static_cast<std::size_t>(p)].ego_first);
+    }
+    ++kept;
+  }
+  CHECK(kept >= 40);
+}

@@ -36,6 +36,22 @@ def test_plan_shape_and_status(case1):
     if r["solved"]:
         assert r["opponent_id"] == 7 and len(r["predictions"]) >= 1
         assert r["predictions"][0]["object_id"] == 7 and r["predictions"][0]["points"].shape[1] == 8
+        assert [u["id"] for u in r["players"]] == [7]
+        assert isinstance(r["players"][0]["ego_first"], bool)
+
+
+def test_max_players_bounds_the_game(case1):
+    sc, (ego, opp) = case1
+    # The same road user twice (two ids, 15 m apart on its lane): both played, or one.
+    behind = dict(opp, x=opp["x"] - 15.0 * math.cos(opp["yaw"]), y=opp["y"] - 15.0 * math.sin(opp["yaw"]))
+    snap = {"time": 0.0, "ego": dict(ego, v=4.0), "objects": [dict(opp, id=1), dict(behind, id=2)]}
+    both = gnep.Planner(sc, max_players=3).plan(snap)
+    one = gnep.Planner(sc, max_players=2).plan(snap)
+    assert both["solved"] and one["solved"]
+    assert [u["id"] for u in both["players"]] == [1, 2] and [u["id"] for u in one["players"]] == [1]
+    for bad in (1, 5):
+        with pytest.raises(ValueError, match="max_players"):
+            gnep.Planner(sc, max_players=bad)
 
 
 def test_no_ego_state_is_estop(case1):
