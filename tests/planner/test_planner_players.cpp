@@ -276,6 +276,8 @@ TEST_CASE("N players: seeded crowded snapshots by the hundred, deterministic and
   }
 #ifndef GNEP_SANITIZED
   CHECK(allocations == 0);
+#else
+  (void)allocations;  // the sanitizers replace the allocator
 #endif
   plan(m, b, snapshot(egos[0], snaps[0]), Clock::time_point::max(), &rb);
   a = m.create_workspace(5).value();
