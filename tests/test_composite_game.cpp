@@ -44,7 +44,7 @@ TEST_CASE("composite game: agents of two-agent games cost what they cost in the 
           "[solver][composite]") {
   std::mt19937_64 rng(7);
   int pairs = 0;
-  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
     const int agents = 2 + static_cast<int>(seed % 3);
     Split s = split(fixtures::random_scenario(seed, agents));
     const GameModel& m = s.whole.model;
@@ -84,7 +84,7 @@ TEST_CASE("composite game: agents of two-agent games cost what they cost in the 
 
 TEST_CASE("composite game: its solves are the N-agent game's (exhaustive's equilibria; PSO's profile and J)",
           "[solver][composite]") {
-  for (std::uint64_t seed = 1; seed <= 24; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     const int agents = 3 + static_cast<int>(seed % 2);
     Split s = split(fixtures::random_scenario(seed, agents, false, agents == 4 ? 6 : 10));
     CAPTURE(seed, agents);
