@@ -17,6 +17,8 @@ add_library(gnep_sim STATIC
   gnep_sim/gnep_planner.cpp
   gnep_sim/scenario.cpp
   gnep_sim/setup_cache.cpp
+  gnep_sim/traffic.cpp
+  gnep_sim/traffic_metrics.cpp
   gnep_sim/scenario_json.cpp
   gnep_sim/closed_loop.cpp
   gnep_sim/summary.cpp

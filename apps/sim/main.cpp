@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -36,15 +37,27 @@ std::string counts_text(const std::map<std::string, int>& counts) {
   return out.empty() ? "-" : out;
 }
 
+// With more than two cars: every car's completion, colliding pairs, deadlocks, order flips.
+std::string crowd_text(const RunSummary& s) {
+  if (s.cars <= 2) return "";
+  std::string out = " completion_by_car=[";
+  for (std::size_t i = 0; i < s.completion_s.size(); ++i)
+    out += (i ? ", " : "") + (std::isnan(s.completion_s[i]) ? std::string("-") : std::to_string(s.completion_s[i]).substr(0, 5));
+  out += "]s collision_pairs=[";
+  for (std::size_t i = 0; i < s.collision_pairs.size(); ++i) out += (i ? ", " : "") + s.collision_pairs[i];
+  return out + "] deadlocks=" + std::to_string(s.deadlocks) + " order_flips=" + std::to_string(s.order_flips);
+}
+
 void print_text(const RunSummary& s) {
   auto f = [](double x) { return std::isnan(x) ? std::string("-") : std::to_string(x).substr(0, 6); };
   std::printf("%s / %s: collision=%s min_clearance=%sm order=%s ego_conflict=[%s, %s]s opp_conflict=[%s, %s]s "
-              "completion=%ss min_speed=%sm/s jerk_long=%s jerk_lat=%s solver_ms p50=%s p99=%s statuses={%s}\n",
+              "completion=%ss min_speed=%sm/s jerk_long=%s jerk_lat=%s solver_ms p50=%s p99=%s statuses={%s}%s\n",
               s.scenario.c_str(), s.planner.c_str(), s.collision ? "yes" : "no", f(s.min_clearance_m).c_str(),
               s.order.c_str(), f(s.ego_enter_conflict_s).c_str(), f(s.ego_exit_conflict_s).c_str(),
               f(s.opp_enter_conflict_s).c_str(), f(s.opp_exit_conflict_s).c_str(), f(s.ego_completion_s).c_str(),
               f(s.ego_min_speed).c_str(), f(s.ego_max_jerk_long).c_str(), f(s.ego_max_jerk_lat).c_str(),
-              f(s.solver_ms.p50).c_str(), f(s.solver_ms.p99).c_str(), counts_text(s.status_counts).c_str());
+              f(s.solver_ms.p50).c_str(), f(s.solver_ms.p99).c_str(), counts_text(s.status_counts).c_str(),
+              crowd_text(s).c_str());
 }
 
 void write_json_file(const std::string& path, const nlohmann::json& j) {
@@ -62,9 +75,11 @@ struct Args {
 
 void add_options(CLI::App& app, Args* a) {
   using namespace gnep::cli;
-  app.add_option("--scenario", a->scenarios, "paper-case1|paper-case2|FILE.json (comma-separated list allowed)")
+  app.add_option("--scenario", a->scenarios,
+                 "paper-case1|paper-case2|three-cars|four-cars|three-cars-case2|four-cars-case2|FILE.json "
+                 "(comma-separated list allowed)")
       ->capture_default_str();
-  app.add_option("--planner", a->planners, "gnep|constant-speed|always-yield|gap-acceptance, a comma list, or all")
+  app.add_option("--planner", a->planners, "gnep|constant-speed|always-yield|gap-acceptance|right-before-left, a comma list, or all")
       ->capture_default_str();
   app.add_option("--runs", a->runs, "1: the nominal scenario; N > 1: N seeded Monte Carlo draws")
       ->capture_default_str()
@@ -107,7 +122,8 @@ bool parse_planners(const std::string& list, std::vector<PlannerKind>* kinds, st
     }
     PlannerKind k;
     if (!parse_planner(p, &k)) {
-      *error = "--planner: unknown planner '" + p + "' (gnep, constant-speed, always-yield, gap-acceptance, all)";
+      *error = "--planner: unknown planner '" + p +
+               "' (gnep, constant-speed, always-yield, gap-acceptance, right-before-left, all)";
       return false;
     }
     kinds->push_back(k);
@@ -238,7 +254,8 @@ int main(int argc, char** argv) {
     return fail(app, kExitIo, "--record-snapshots " + error);
   if (!a.grid_name.empty())
     for (const std::string& name : split(a.scenarios))
-      if (name != "paper-case1" && name != "paper-case2")
+      if (std::find(std::begin(kBuiltinSimScenarios), std::end(kBuiltinSimScenarios), name) ==
+          std::end(kBuiltinSimScenarios))
         return fail(app, kExitUsage, "--grid-preset applies to the built-in scenarios; set \"grid\" in " + name);
   std::vector<PlannerKind> kinds;
   if (!parse_planners(a.planners, &kinds, &error)) return fail(app, kExitUsage, error);

@@ -80,8 +80,8 @@ class LcmPlanner final : public Planner {
     m.frame_id = "map";
     m.has_ego = 1;
     m.ego = car(0, in.ego);
-    m.objects.push_back(car(1, in.opp));
-    m.num_objects = 1;
+    for (int j = 0; j < in.num_others; ++j) m.objects.push_back(car(j + 1, in.others[static_cast<std::size_t>(j)]));
+    m.num_objects = in.num_others;
     // The sim's clock at the car's resolution, each draw 1000 s after the last: the daemon's last
     // plan ages in sim time (its reuse window), as in gnep-sim (the daemon runs with its time gate
     // open: run_mc_closed_loop.sh).

@@ -46,8 +46,8 @@ int replay(const gnep_sim::SimScenario& sc, std::uint64_t seed, const gnep_sim::
     m.seq = static_cast<std::int64_t>(c) + 1;
     m.frame_id = "map";
     m.has_ego = 1;
-    m.ego = car(0, row.ego);
-    m.objects.push_back(car(1, row.opp));
+    m.ego = car(0, row.cars[0]);
+    m.objects.push_back(car(1, row.cars[1]));
     m.num_objects = 1;
     const auto bytes = encode(m);
     decode_and_check(bytes.data(), static_cast<int>(bytes.size()), ws, *in);

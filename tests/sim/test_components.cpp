@@ -74,7 +74,7 @@ HumanRun drive_human(const SimScenario& sc, std::uint64_t seed, double other_s, 
   const Paths p = paths(sc);
   const gnep::Vehicle car = gnep::renault_zoe();
   const ConflictIntervals zone = conflict_intervals(p.x, p.opp, car, p.ego, car);
-  HumanDriver human(sc.human, p.opp, car, car, zone, seed);
+  HumanDriver human(sc.human(1), p.opp, car, car, zone, seed);
   KinematicCar opp(car, Actuators{});
   opp.reset(p.opp, sc.game.agents[1].initial.s, 0.0, sc.game.agents[1].initial.v);
   Frenet f = project_local(p.opp, opp.state().x, opp.state().y, opp.state().yaw, sc.game.agents[1].initial.s);
@@ -97,13 +97,13 @@ HumanRun drive_human(const SimScenario& sc, std::uint64_t seed, double other_s, 
 
 TEST_CASE("human driver: slows for the turn, wanders within bounds, and is reproducible by seed") {
   SimScenario sc = paper_case(2);
-  sc.human.attentive = false;
+  sc.human(1).attentive = false;
   const HumanRun a = drive_human(sc, 7, 0.0, 0.0), b = drive_human(sc, 7, 0.0, 0.0), c = drive_human(sc, 8, 0.0, 0.0);
   CHECK(a.min_turn_speed == b.min_turn_speed);  // same seed, same run
   CHECK(a.final_s == b.final_s);
   CHECK(a.final_s != c.final_s);                // another seed, another run
   // Curve speed for 2 m/s^2 on the 6.7 m apex radius is 3.7 m/s; it never stops.
-  CHECK(a.min_turn_speed < sc.human.desired_speed - 2.0);
+  CHECK(a.min_turn_speed < sc.human(1).desired_speed - 2.0);
   CHECK(a.min_turn_speed > 2.5);
   CHECK(a.min_speed > 2.5);
   CHECK(a.max_offset < 0.7);  // stays in its lane: (3.15 - 1.73) / 2 = 0.71 m of room
@@ -112,12 +112,12 @@ TEST_CASE("human driver: slows for the turn, wanders within bounds, and is repro
 
 TEST_CASE("human driver: a cautious human yields to a car that occupies the zone first") {
   SimScenario sc = paper_case(2);
-  sc.human.assertiveness = 0.0;
-  sc.human.critical_gap = 2.0;
+  sc.human(1).assertiveness = 0.0;
+  sc.human(1).critical_gap = 2.0;
   // The other car creeps through the zone for a long time: the human must wait for it.
   const HumanRun wait = drive_human(sc, 3, 94.0, 0.5);
   CHECK(wait.stopped_before_zone);
-  sc.human.attentive = false;
+  sc.human(1).attentive = false;
   const HumanRun ignore = drive_human(sc, 3, 94.0, 0.5);
   CHECK_FALSE(ignore.stopped_before_zone);
 }

@@ -17,10 +17,10 @@ TEST_CASE("perturbed draws stay within the stated ranges and depend on the seed 
     REQUIRE(a.game.agents[1].initial.s == b.game.agents[1].initial.s);
     REQUIRE(std::fabs(a.game.agents[0].initial.s - base.game.agents[0].initial.s) <= r.ego_s);
     REQUIRE(std::fabs(a.game.agents[1].initial.s - base.game.agents[1].initial.s) <= r.opp_s);
-    REQUIRE(std::fabs(a.human.reaction_time - base.human.reaction_time) <= r.reaction_time + 1e-12);
-    REQUIRE(std::fabs(a.human.desired_speed - base.human.desired_speed) <= r.desired_speed + 1e-12);
+    REQUIRE(std::fabs(a.human(1).reaction_time - base.human(1).reaction_time) <= r.reaction_time + 1e-12);
+    REQUIRE(std::fabs(a.human(1).desired_speed - base.human(1).desired_speed) <= r.desired_speed + 1e-12);
   }
-  CHECK(perturbed(base, 1).human.desired_speed != perturbed(base, 2).human.desired_speed);
+  CHECK(perturbed(base, 1).human(1).desired_speed != perturbed(base, 2).human(1).desired_speed);
 }
 
 TEST_CASE("Monte Carlo smoke: every planner, a few runs, reproducible on two threads") {
@@ -58,7 +58,7 @@ TEST_CASE("scenario JSON round trip keeps every setting") {
   j["base"] = "paper-case2";
   const SimScenario b = scenario_from_json(j);
   CHECK(b.game.agents[1].initial.s == a.game.agents[1].initial.s);
-  CHECK(b.human.reaction_time == a.human.reaction_time);
+  CHECK(b.human(1).reaction_time == a.human(1).reaction_time);
   CHECK(b.sim.duration == a.sim.duration);
   CHECK(b.ranges.opp_s == a.ranges.opp_s);
   CHECK_THROWS(scenario_from_json(nlohmann::json{{"bogus", 1}}));

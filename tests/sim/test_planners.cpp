@@ -25,14 +25,14 @@ TEST_CASE("baselines: constant-speed ignores Opp, always-yield waits for it, gap
   // Gap acceptance with the human ignoring Ego and starting far away: the gap is wide, Ego goes.
   SimScenario far = sc;
   far.game.agents[1].initial.s = 0.0;
-  far.human.attentive = false;
+  far.human(1).attentive = false;
   const RunSummary ga = run_closed_loop(far, PlannerKind::kGapAcceptance, 1, {}).summary;
   CHECK_FALSE(ga.ego_stopped);
   CHECK(ga.order == "ego-first");
   // ...and with the human ignoring Ego and arriving at the same time, it waits.
   SimScenario close = sc;
   close.game.agents[1].initial.s = 70.0;
-  close.human.attentive = false;
+  close.human(1).attentive = false;
   const RunSummary gw = run_closed_loop(close, PlannerKind::kGapAcceptance, 1, {}).summary;
   CHECK(gw.order == "opp-first");
   CHECK_FALSE(gw.collision);
@@ -48,8 +48,8 @@ TEST_CASE("every planner's run stays on its route and reports every summary fiel
     REQUIRE(rec.rows.size() == rec.plans.size());
     REQUIRE(rec.summary.cycles == static_cast<int>(rec.rows.size()));
     for (const TraceRow& r : rec.rows) {
-      REQUIRE(std::fabs(r.ego_f.d) < 1.0);
-      REQUIRE(std::fabs(r.opp_f.d) < 1.0);
+      REQUIRE(std::fabs(r.frenet[0].d) < 1.0);
+      REQUIRE(std::fabs(r.frenet[1].d) < 1.0);
     }
     CHECK(std::isfinite(rec.summary.min_clearance_m));
     CHECK(rec.summary.solver_ms.max >= rec.summary.solver_ms.p50);
@@ -82,7 +82,7 @@ TEST_CASE("gnep lets a car that starts from its stop line go first, and never sh
   for (int c : {1, 2}) {
     SimScenario sc = paper_case(c, GridSize::kMonteCarlo);
     sc.game.agents[1].initial = {92.0, 0.0, 0.0, 0.0};
-    sc.human.attentive = false;
+    sc.human(1).attentive = false;
     const RunSummary s = run_closed_loop(sc, PlannerKind::kGnep, 1, {}).summary;
     INFO("case " << c);
     CHECK_FALSE(s.collision);

@@ -1,6 +1,6 @@
 // The closed loop: every plan_period the planner re-plans from the current states, Ego's
-// controller tracks the plan with the kinematic car and the human model drives Opp, both
-// integrated at sim_dt; footprints are checked with FCL at every step.
+// controller tracks the plan with the kinematic car and one human model drives each other car,
+// all integrated at sim_dt; the footprints of every pair are checked with FCL at every step.
 #pragma once
 
 #include "gnep_sim/gnep_planner.hpp"
@@ -15,23 +15,24 @@
 
 namespace gnep_sim {
 
-enum class PlannerKind { kGnep, kConstantSpeed, kAlwaysYield, kGapAcceptance };
+enum class PlannerKind { kGnep, kConstantSpeed, kAlwaysYield, kGapAcceptance, kRightBeforeLeft };
 const char* to_string(PlannerKind k) noexcept;
 bool parse_planner(const std::string& name, PlannerKind* out) noexcept;
 inline constexpr PlannerKind kAllPlanners[] = {PlannerKind::kGnep, PlannerKind::kConstantSpeed,
-                                               PlannerKind::kAlwaysYield, PlannerKind::kGapAcceptance};
+                                               PlannerKind::kAlwaysYield, PlannerKind::kGapAcceptance,
+                                               PlannerKind::kRightBeforeLeft};
 
-// One row per planning cycle (the trace).
+// One row per planning cycle (the trace); every vector has one entry per car, in agent order
+// (0: Ego, 1: Opp, ...).
 struct TraceRow {
   double t = 0.0;
-  CarState ego, opp;
-  Frenet ego_f, opp_f;
-  double ego_zone_a = 0.0, ego_zone_b = 0.0;  // Ego's safety ellipse semi-axes (Ego's view) [m]
-  double opp_zone_a = 0.0, opp_zone_b = 0.0;  // Opp's, as Ego sizes it [m]
-  double clearance = 0.0;                      // footprint distance [m]
+  std::vector<CarState> cars;
+  std::vector<Frenet> frenet;          // each on its own reference path
+  std::vector<double> zone_a, zone_b;  // safety ellipse semi-axes, as Ego sizes them [m]
+  double clearance = 0.0;              // smallest footprint distance of Ego to another car [m]
   PlanResult result;
-  bool human_yielding = false;
-  double human_offset_target = 0.0;
+  std::vector<bool> human_yielding;        // false for Ego
+  std::vector<double> human_offset_target; // [m]; 0 for Ego
 };
 
 struct RunOptions {
@@ -43,11 +44,11 @@ struct RunOptions {
   Planner* planner = nullptr;
 };
 
-// The static picture of a run, for drawing: road boundary, both reference paths and the
-// conflict zone's entry/exit points on each path.
+// The static picture of a run, for drawing: road boundary, every car's reference path and the
+// entry/exit points of Ego's and Opp's conflict zone on each of their paths.
 struct RunMap {
   std::vector<double> boundary_x, boundary_y;
-  std::vector<double> ego_path_x, ego_path_y, opp_path_x, opp_path_y;
+  std::vector<std::vector<double>> path_x, path_y;  // per car
   double ego_zone[4] = {0, 0, 0, 0}, opp_zone[4] = {0, 0, 0, 0};  // entry x, y, exit x, y [m]
 };
 

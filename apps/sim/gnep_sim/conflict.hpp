@@ -44,6 +44,9 @@ inline ConflictIntervals conflict_intervals(const gnep::Intersection& x, const g
   return c;
 }
 
+// False for the intervals of two paths that never come close (conflict_intervals' 1e9 marks).
+inline bool has_conflict(const ConflictIntervals& c) noexcept { return c.self_enter < 1e8; }
+
 inline ConflictIntervals swapped(const ConflictIntervals& c) {
   return {c.other_enter, c.other_exit, c.self_enter, c.self_exit, c.other_point, c.self_point, c.other_stop, c.self_stop};
 }

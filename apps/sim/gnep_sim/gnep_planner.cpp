@@ -5,6 +5,7 @@
 #include "gnep_sim/setup_cache.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -14,14 +15,16 @@ namespace gnep_sim {
 GameSolverKind default_game_solver() noexcept { return GameSolverKind::kPso; }
 
 gnep::PlannerSpec planner_spec(const SimScenario& sc, GameSolverKind kind, const gnep::ContinuityOptions* continuity) {
-  auto planned = gnep::planner_spec(sc.game);  // agent 1 through the library's human model (as the scenario's)
+  gnep::ScenarioSpec duel = sc.game;  // Ego and the model of every human (agent 1)
+  duel.agents.resize(2);
+  auto planned = gnep::planner_spec(duel);  // agent 1 through the library's human model (as the scenario's)
   if (!planned) throw std::runtime_error(planned.error().message);
   gnep::PlannerSpec spec = planned.value();
   // The library's solvers: gnep's PSO, or exhaustive enumeration (every pure GNE of the grid, the
   // one of least total cost returned). One thread: Monte Carlo runs use the cores.
   spec.solver.kind = kind == GameSolverKind::kPso ? gnep::SolverKind::kPso : gnep::SolverKind::kExhaustive;
   spec.solver.threads = 1;
-  spec.max_objects = 4;
+  spec.max_objects = std::max(4, sc.cars() - 1);
   if (continuity != nullptr) spec.continuity = *continuity;
   return spec;
 }
@@ -37,13 +40,16 @@ GnepPlanner::GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64
   result_ = model_->create_result();
 }
 
-gnep::WorldSnapshot GnepPlanner::snapshot(const PlannerInput& in, gnep::WorldObject* opp) noexcept {
-  *opp = gnep::WorldObject{1, in.opp.x, in.opp.y, in.opp.yaw, in.opp.v, in.opp.a, gnep::Intent::kUnknown};
+gnep::WorldSnapshot GnepPlanner::snapshot(const PlannerInput& in, gnep::WorldObject* objects) noexcept {
+  for (int j = 0; j < in.num_others; ++j) {
+    const CarState& c = in.others[static_cast<std::size_t>(j)];
+    objects[j] = gnep::WorldObject{j + 1, c.x, c.y, c.yaw, c.v, c.a, gnep::Intent::kUnknown};
+  }
   gnep::WorldSnapshot snap;
   snap.time = static_cast<double>(std::llround(in.time * 1e6)) * 1e-6;  // the car's clock resolution: utime [us]
   snap.ego = gnep::EgoPose{true, in.ego.x, in.ego.y, in.ego.yaw, in.ego.v, in.ego.a};
-  snap.objects = opp;
-  snap.num_objects = 1;
+  snap.objects = objects;
+  snap.num_objects = in.num_others;
   return snap;
 }
 
@@ -69,8 +75,8 @@ std::string status_string(const gnep::PlanResult& r) {
 }  // namespace
 
 PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
-  gnep::WorldObject opp;
-  const gnep::WorldSnapshot snap = snapshot(in, &opp);
+  std::array<gnep::WorldObject, kMaxOtherCars> objects;
+  const gnep::WorldSnapshot snap = snapshot(in, objects.data());
   const gnep::Clock::time_point deadline =
       deadline_ms_ > 0.0 ? gnep::Clock::now() + std::chrono::microseconds(static_cast<long>(deadline_ms_ * 1000.0))
                          : gnep::Clock::time_point::max();
@@ -82,6 +88,10 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
   r.evaluations = result_.evaluations;
   r.ego_strategy = result_.ego_strategy;
   r.opp_strategy = result_.opponent_strategy;
+  r.num_players = std::min(result_.num_players, kMaxOtherCars);
+  for (int p = 0; p < r.num_players; ++p)
+    r.players[static_cast<std::size_t>(p)] = {result_.players[static_cast<std::size_t>(p)].id,
+                                              result_.players[static_cast<std::size_t>(p)].ego_first};
   plan->clear();
   // Every plan the library hands over, checked again against the ego's limits (tests count them).
   if (result_.has_ego_plan)

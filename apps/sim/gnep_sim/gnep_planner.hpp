@@ -1,6 +1,7 @@
 // The gnep planner of the simulator: the library's receding-horizon planner (gnep/planner,
 // docs/planner.md) — the same one gnep-lcmd runs on the car. This file only adapts: the sim's
-// states become a WorldSnapshot (Ego's pose and Opp as a tracked object of unknown intent), and
+// states become a WorldSnapshot (Ego's pose and every other car as a tracked object of unknown
+// intent, its id its agent index), and
 // the library's PlanResult becomes the sim's Plan (Ego's trajectory projected on its path, Opp's
 // prediction) and a status string: the solve status (e.g. "certified"), "+checked" when the
 // safety layer replaced Ego's strategy, "evade(...)", "reuse(...)", "fallback-stop(...)",
@@ -21,7 +22,8 @@ namespace gnep_sim {
 enum class GameSolverKind { kPso, kExhaustive };
 GameSolverKind default_game_solver() noexcept;
 
-// The planner's spec for a scenario: its map, horizon, Ego (agent 0) and human model (agent 1);
+// The planner's spec for a scenario: its map, horizon, Ego (agent 0) and human model (agent 1: the
+// model of every other car); room for every other car as an object;
 // continuity: the library's default when null (gnep-sim --continuity).
 gnep::PlannerSpec planner_spec(const SimScenario& sc, GameSolverKind kind,
                                const gnep::ContinuityOptions* continuity = nullptr);
@@ -36,8 +38,9 @@ class GnepPlanner final : public Planner {
   PlanResult plan(const PlannerInput& in, Plan* plan) override;
   const gnep::PlannerModel& model() const noexcept { return *model_; }
   const gnep::PlanResult& last_result() const noexcept { return result_; }
-  // The snapshot of a sim cycle (Opp is object id 1, of unknown intent).
-  static gnep::WorldSnapshot snapshot(const PlannerInput& in, gnep::WorldObject* opp) noexcept;
+  // The snapshot of a sim cycle: agent j + 1 is objects[j] (room for kMaxOtherCars), id j + 1, of
+  // unknown intent.
+  static gnep::WorldSnapshot snapshot(const PlannerInput& in, gnep::WorldObject* objects) noexcept;
 
  private:
   std::shared_ptr<const gnep::PlannerModel> model_;

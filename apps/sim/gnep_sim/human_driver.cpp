@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <utility>
 
 namespace gnep_sim {
 
@@ -11,78 +13,153 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kOffsetLimit = 0.45;  // largest lane offset it wanders to [m]
 constexpr double kNoiseTau = 1.0;      // correlation time of the acceleration disturbance [s]
 constexpr double kGoSpeed = 3.0;       // speed it assumes for itself when it decides to go [m/s]
+constexpr double kFollowMinGap = 2.0;  // bumper gap it keeps at rest behind a car (IDM s0) [m]
+constexpr double kFollowHeadway = 1.2; // time gap it keeps behind a car (IDM T) [s]
 }  // namespace
 
 HumanDriver::HumanDriver(const HumanParams& p, const gnep::ReferencePath& path, const gnep::Vehicle& self,
-                         const gnep::Vehicle& other, const ConflictIntervals& zone, std::uint64_t seed)
-    : p_(p), path_(&path), self_(self), other_(other), zone_(zone), rng_(seed) {
+                         std::vector<OtherCar> others, std::uint64_t seed)
+    : p_(p), path_(&path), self_(self), others_(std::move(others)), rng_(seed) {
+  if (others_.size() > static_cast<std::size_t>(kMaxOtherCars)) throw std::invalid_argument("HumanDriver: too many other cars");
   offset_ = std::clamp(p_.lateral_sigma * normal_(rng_), -kOffsetLimit, kOffsetLimit);
 }
 
-double HumanDriver::stop_s() const noexcept { return zone_.self_stop; }
+HumanDriver::HumanDriver(const HumanParams& p, const gnep::ReferencePath& path, const gnep::Vehicle& self,
+                         const gnep::Vehicle& other, const ConflictIntervals& zone, std::uint64_t seed)
+    : HumanDriver(p, path, self, std::vector<OtherCar>{OtherCar{other, zone, false, 0.0}}, seed) {}
 
-HumanDriver::Seen HumanDriver::perceived(double t) const noexcept {
+bool HumanDriver::yielding() const noexcept {
+  for (std::size_t j = 0; j < others_.size(); ++j)
+    if (yielding_[j]) return true;
+  return false;
+}
+
+bool HumanDriver::committed() const noexcept {
+  for (std::size_t j = 0; j < others_.size(); ++j)
+    if (has_conflict(others_[j].zone) && !committed_[j]) return false;
+  return true;
+}
+
+double HumanDriver::stop_s() const noexcept {
+  double line = kInf;
+  for (std::size_t j = 0; j < others_.size(); ++j)
+    if (yielding_[j]) line = std::min(line, others_[j].zone.self_stop);
+  if (std::isfinite(line)) return line;
+  for (std::size_t j = 0; j < others_.size(); ++j)  // not yielding: the nearest line ahead
+    if (has_conflict(others_[j].zone) && !committed_[j]) line = std::min(line, others_[j].zone.self_stop);
+  return line;
+}
+
+const HumanDriver::Seen& HumanDriver::perceived(double t) const noexcept {
   // The newest sample at least reaction_time old (or the oldest kept).
-  Seen out = history_[(head_ - count_ + kHistory) % kHistory];
   for (int n = 0; n < count_; ++n) {
     const Seen& h = history_[(head_ - 1 - n + 2 * kHistory) % kHistory];
     if (h.t <= t - p_.reaction_time + 1e-9) return h;
   }
-  return out;
+  return history_[(head_ - count_ + kHistory) % kHistory];
 }
 
 double HumanDriver::curve_speed_limit(double s) const noexcept {
   return gnep_sim::curve_speed_limit(*path_, s, p_.desired_speed, p_.lat_accel_comfort, p_.decel);
 }
 
-void HumanDriver::decide(const Frenet& self, double v, const Seen& other) noexcept {
-  if (!p_.attentive) {
-    yielding_ = false;
-    return;
+void HumanDriver::decide(const Frenet& self, double v, const Seen& seen) noexcept {
+  const int n = static_cast<int>(others_.size());
+  for (int j = 0; j < n; ++j) {
+    if (!p_.attentive || !has_conflict(others_[j].zone)) {
+      yielding_[j] = false;
+      continue;
+    }
+    decide_crossing(j, self, v, seen.s[j], seen.v[j]);
   }
-  const double my_begin = occupancy_begin(zone_.self_enter, self_), my_end = occupancy_end(zone_.self_exit, self_);
-  const double o_begin = occupancy_begin(zone_.other_enter, other_), o_end = occupancy_end(zone_.other_exit, other_);
+  // It does not stop inside a zone it occupies (to yield at a later zone): committed there too.
+  for (int j = 0; j < n; ++j) {
+    if (!yielding_[j]) continue;
+    for (int k = 0; k < n; ++k) {
+      const ConflictIntervals& z = others_[k].zone;
+      if (k == j || !has_conflict(z)) continue;
+      const bool occupies = self.s >= occupancy_begin(z.self_enter, self_) && self.s < occupancy_end(z.self_exit, self_);
+      if (occupies && others_[j].zone.self_stop < occupancy_end(z.self_exit, self_)) {
+        yielding_[j] = false;
+        committed_[j] = true;
+      }
+    }
+  }
+}
+
+void HumanDriver::decide_crossing(int j, const Frenet& self, double v, double other_s, double other_v) noexcept {
+  const ConflictIntervals& zone = others_[j].zone;
+  const gnep::Vehicle& other = others_[j].vehicle;
+  bool& yielding = yielding_[j];
+  bool& committed = committed_[j];
+  const double my_begin = occupancy_begin(zone.self_enter, self_), my_end = occupancy_end(zone.self_exit, self_);
+  const double o_begin = occupancy_begin(zone.other_enter, other), o_end = occupancy_end(zone.other_exit, other);
   if (self.s >= my_end) {  // past the zone: nothing left to decide
-    yielding_ = false;
-    committed_ = true;
+    yielding = false;
+    committed = true;
     return;
   }
   // Committed once inside, or when it could no longer stop before the line with hard braking
   // (between the line and the zone it can still stop).
-  const double to_line = stop_s() - self.s;
-  if (self.s >= my_begin || (!yielding_ && to_line > 0.0 && v * v > 2.0 * p_.max_decel * to_line)) committed_ = true;
-  if (committed_) {
-    yielding_ = false;
+  const double to_line = zone.self_stop - self.s;
+  if (self.s >= my_begin || (!yielding && to_line > 0.0 && v * v > 2.0 * p_.max_decel * to_line)) committed = true;
+  if (committed) {
+    yielding = false;
     return;
   }
-  if (other.s >= o_end) {  // the other car has left the zone
-    yielding_ = false;
+  if (other_s >= o_end) {  // the other car has left the zone
+    yielding = false;
     return;
   }
   // Its own times assume it drives at least kGoSpeed (it accelerates once it decides to go).
   const double my_in = std::max(my_begin - self.s, 0.0) / std::max(v, kGoSpeed);
   const double my_out = (my_end - self.s) / std::max(v, kGoSpeed);
-  const bool other_inside = other.s >= o_begin;
-  const double o_in = other_inside ? 0.0 : (other.v < 0.3 ? kInf : (o_begin - other.s) / other.v);
-  const double o_out = (o_end - other.s) / std::max(other.v, 0.5);
+  const bool other_inside = other_s >= o_begin;
+  const double o_in = other_inside ? 0.0 : (other_v < 0.3 ? kInf : (o_begin - other_s) / other_v);
+  const double o_out = (o_end - other_s) / std::max(other_v, 0.5);
   // Hysteresis: going needs the full gap, a decision to go is kept down to half the gap.
-  const double gap = yielding_ ? p_.critical_gap : 0.5 * p_.critical_gap;
+  const double gap = yielding ? p_.critical_gap : 0.5 * p_.critical_gap;
   const double my_claim = my_in + (1.0 - p_.assertiveness) * (my_out - my_in);
   const bool before_other = my_claim + gap < o_in;
   const bool after_other = !other_inside && o_out + gap < my_in;
-  yielding_ = !(before_other || after_other);
+  yielding = !(before_other || after_other);
 }
 
-DriverCommand HumanDriver::step(double t, const Frenet& self, double v, double other_s, double other_v, double dt) {
-  history_[head_] = Seen{t, other_s, other_v};
+double HumanDriver::follow_accel(const Frenet& self, double v, const Seen& seen) const noexcept {
+  // IDM's interaction term behind the nearest car ahead in its lane; +inf: none.
+  double best_gap = kInf, lead_v = 0.0;
+  for (std::size_t j = 0; j < others_.size(); ++j) {
+    const OtherCar& o = others_[j];
+    if (!o.same_lane || seen.s[j] <= self.s || seen.s[j] > o.shared_until) continue;
+    const double gap = seen.s[j] - self.s - 0.5 * (self_.length + o.vehicle.length);
+    if (gap < best_gap) {
+      best_gap = gap;
+      lead_v = seen.v[j];
+    }
+  }
+  if (!std::isfinite(best_gap)) return kInf;
+  const double wanted = kFollowMinGap + v * kFollowHeadway + v * (v - lead_v) / (2.0 * std::sqrt(p_.accel * p_.decel));
+  const double ratio = std::max(wanted, 0.0) / std::max(best_gap, 0.1);
+  return p_.accel * (1.0 - ratio * ratio);
+}
+
+DriverCommand HumanDriver::step(double t, const Frenet& self, double v, const double* others_s, const double* others_v,
+                                double dt) {
+  Seen& now = history_[head_];
+  now.t = t;
+  for (std::size_t j = 0; j < others_.size(); ++j) {
+    now.s[j] = others_s[j];
+    now.v[j] = others_v[j];
+  }
   head_ = (head_ + 1) % kHistory;
   count_ = std::min(count_ + 1, kHistory);
-  decide(self, v, perceived(t));
+  const Seen& seen = perceived(t);
+  decide(self, v, seen);
 
   // Longitudinal: speed law towards the reference, plus a correlated disturbance.
   v_ref_ = curve_speed_limit(self.s);
   double a = p_.speed_gain * (v_ref_ - v);
-  if (yielding_) {
+  if (yielding()) {
     const double dist = stop_s() - self.s;
     if (dist <= 0.05) {
       a = -p_.max_decel;
@@ -93,6 +170,7 @@ DriverCommand HumanDriver::step(double t, const Frenet& self, double v, double o
       if (b_req > 0.4 * p_.decel) a = std::min(a, -b_req);
     }
   }
+  if (p_.attentive) a = std::min(a, follow_accel(self, v, seen));
   accel_noise_ += -accel_noise_ / kNoiseTau * dt + p_.accel_noise * std::sqrt(2.0 * dt / kNoiseTau) * normal_(rng_);
   a = std::clamp(a, -p_.max_decel, p_.accel) + (v > 0.5 ? accel_noise_ : 0.0);
 

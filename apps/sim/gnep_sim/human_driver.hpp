@@ -1,6 +1,6 @@
-// The human driver of Opp (see HumanParams): not the planner's prediction of Opp but an
-// independent behaviour model with its own perception delay and seeded randomness. The one human
-// model of gnep-sim and gnep-sim-car (library gnep_sim_world).
+// The human driver of a car other than Ego (see HumanParams): not the planner's prediction but an
+// independent behaviour model with its own perception delay and seeded randomness, reacting to
+// every other car. The one human model of gnep-sim and gnep-sim-car (library gnep_sim_world).
 #pragma once
 
 #include "gnep_sim/conflict.hpp"
@@ -12,13 +12,16 @@
 #include <array>
 #include <cstdint>
 #include <random>
+#include <vector>
 
 namespace gnep_sim {
 
-// The human driver of Opp. Longitudinal: a speed law towards min(desired speed, curve speed,
-// stopping speed) with comfortable acceleration/braking, a reaction delay on every decision and a
-// noisy acceleration; lateral: an Ornstein-Uhlenbeck wander of the lane offset; interaction: a
-// gap-acceptance decision at the conflict zone on the (delayed) perception of the other car.
+// A human driver. Longitudinal: a speed law towards min(desired speed, curve speed, stopping
+// speed) with comfortable acceleration/braking, a reaction delay on every decision and a noisy
+// acceleration; lateral: an Ornstein-Uhlenbeck wander of the lane offset; interaction: a
+// gap-acceptance decision at each conflict zone on the (delayed) perception of the car whose path
+// crosses there (it yields when any of them says yield), and a car-following term (IDM's) behind
+// a car in its own lane.
 struct HumanParams {
   double desired_speed = 8.0;      // cruising speed [m/s]
   double lat_accel_comfort = 2.0;  // lateral acceleration it accepts in the turn [m/s^2]
@@ -30,12 +33,22 @@ struct HumanParams {
   double accel_noise = 0.15;       // std of a white acceleration disturbance [m/s^2]
   double lateral_sigma = 0.12;     // stationary std of the lane offset [m]
   double lateral_tau = 2.5;        // correlation time of the offset wander [s]
-  double critical_gap = 1.5;       // time margin it wants over the other car at the zone [s]
+  double critical_gap = 1.5;       // time margin it wants over a crossing car at the zone [s]
   // 0: goes first only if it can clear the zone before the other car arrives (cautious);
   // 1: goes first as soon as it arrives first (assertive); in between: interpolated.
   double assertiveness = 0.5;
-  bool attentive = true;           // false: ignores the other car entirely
+  bool attentive = true;           // false: ignores every other car (crossing ones and the one ahead)
 };
+
+// Another car as one driver sees it: a car whose path crosses its own (a conflict zone), or a car
+// in its own lane (same arm; followed, not gap-accepted), or neither.
+struct OtherCar {
+  gnep::Vehicle vehicle;
+  ConflictIntervals zone;   // self = this driver's path; none: has_conflict(zone) false
+  bool same_lane = false;   // arrives on the same arm: followed while both share the lane
+  double shared_until = 0.0;  // arc length up to which the lane is shared (both paths' s agree) [m]
+};
+inline constexpr int kMaxOtherCars = gnep::kMaxAgents - 1;
 
 struct DriverCommand {
   double accel = 0.0;   // [m/s^2]
@@ -44,40 +57,52 @@ struct DriverCommand {
 
 class HumanDriver {
  public:
-  // `zone` is seen from this driver: self = its own path's interval, other = the other car's.
+  // Every other car (at most kMaxOtherCars; std::invalid_argument otherwise), in the order step()
+  // receives their states.
+  HumanDriver(const HumanParams& p, const gnep::ReferencePath& path, const gnep::Vehicle& self,
+              std::vector<OtherCar> others, std::uint64_t seed);
+  // One other car crossing at `zone` (seen from this driver: self = its own path's interval).
   HumanDriver(const HumanParams& p, const gnep::ReferencePath& path, const gnep::Vehicle& self,
               const gnep::Vehicle& other, const ConflictIntervals& zone, std::uint64_t seed);
 
-  // One step of dt [s] at time t [s]: own map-matched pose and speed, the other car's arc length
-  // on its own path and speed as they are now (the driver sees them reaction_time late).
-  DriverCommand step(double t, const Frenet& self, double v, double other_s, double other_v, double dt);
+  // One step of dt [s] at time t [s]: own map-matched pose and speed, every other car's arc length
+  // on its own path and speed as they are now (others_s[j], others_v[j] for others[j]; the driver
+  // sees them reaction_time late).
+  DriverCommand step(double t, const Frenet& self, double v, const double* others_s, const double* others_v, double dt);
+  DriverCommand step(double t, const Frenet& self, double v, double other_s, double other_v, double dt) {
+    return step(t, self, v, &other_s, &other_v, dt);
+  }
 
-  bool yielding() const noexcept { return yielding_; }
-  bool committed() const noexcept { return committed_; }
+  bool yielding() const noexcept;   // to any crossing car
+  bool committed() const noexcept;  // to every conflict zone
+  bool yielding_to(int j) const noexcept { return yielding_[static_cast<std::size_t>(j)]; }
   double offset_target() const noexcept { return offset_; }
   double speed_reference() const noexcept { return v_ref_; }
-  // Centre arc length where it stops when it yields [m].
+  // Centre arc length where it stops when it yields: its nearest line of a zone it yields at [m].
   double stop_s() const noexcept;
 
  private:
   struct Seen {
-    double t = -1e9, s = 0.0, v = 0.0;
+    double t = -1e9;
+    std::array<double, kMaxOtherCars> s{}, v{};
   };
-  Seen perceived(double t) const noexcept;
-  void decide(const Frenet& self, double v, const Seen& other) noexcept;
+  const Seen& perceived(double t) const noexcept;
+  void decide(const Frenet& self, double v, const Seen& seen) noexcept;
+  void decide_crossing(int j, const Frenet& self, double v, double other_s, double other_v) noexcept;
+  double follow_accel(const Frenet& self, double v, const Seen& seen) const noexcept;
   double curve_speed_limit(double s) const noexcept;
 
   HumanParams p_;
   const gnep::ReferencePath* path_ = nullptr;
-  gnep::Vehicle self_, other_;
-  ConflictIntervals zone_;
+  gnep::Vehicle self_;
+  std::vector<OtherCar> others_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   static constexpr int kHistory = 256;  // 5.1 s of 0.02 s steps
   std::array<Seen, kHistory> history_{};
   int head_ = 0, count_ = 0;
   double offset_ = 0.0, accel_noise_ = 0.0, v_ref_ = 0.0;
-  bool yielding_ = false, committed_ = false;
+  std::array<bool, kMaxOtherCars> yielding_{}, committed_{};  // per other car (crossing ones)
 };
 
 }  // namespace gnep_sim

@@ -28,9 +28,20 @@ struct McRuns {
 // Throws std::runtime_error if a run cannot be set up.
 McRuns run_monte_carlo(const SimScenario& base, PlannerKind planner, const McOptions& opt);
 
+// Completion of one car over the runs [s] (completed runs only).
+struct CarCompletion {
+  double median = 0.0, p95 = 0.0;
+  int incomplete = 0;
+};
+
 struct McTable {
   std::string scenario, planner;
-  int runs = 0, collisions = 0, stops = 0, incomplete = 0;
+  int cars = 2;
+  int runs = 0, collisions = 0, stops = 0, incomplete = 0;  // collisions: runs where any pair collided
+  int ego_collisions = 0;                                   // runs where Ego collided
+  int deadlocks = 0, deadlock_runs = 0;                     // episodes (summary.hpp), runs with one
+  int order_flips = 0, order_flip_runs = 0;                 // flips over all runs, runs with one (gnep)
+  std::vector<CarCompletion> completion_by_car;             // agent order
   double collision_rate = 0.0;
   double clearance_p5 = 0.0, clearance_median = 0.0;    // [m]
   double completion_median = 0.0, completion_p95 = 0.0; // [s], over completed runs
@@ -44,6 +55,7 @@ struct McTable {
 
 McTable tabulate(const McRuns& runs);
 nlohmann::json to_json(const McTable& t);
+// The table; scenarios of more than two cars add a table of every car's completion.
 std::string markdown_table(const std::vector<McTable>& rows);
 
 }  // namespace gnep_sim

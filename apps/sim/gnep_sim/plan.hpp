@@ -9,6 +9,7 @@
 #include "gnep_sim/kinematic_car.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -49,11 +50,20 @@ void set_ego_samples(const Point* points, int n, const gnep::ReferencePath& path
   }
 }
 
-// Everything a planner may look at in one cycle (Opp as the sensors see it, now).
+// Everything a planner may look at in one cycle (the other cars as the sensors see them, now).
 struct PlannerInput {
   double time = 0.0;  // [s]
-  CarState ego, opp;
-  Frenet ego_f, opp_f;  // each on its own reference path
+  CarState ego;
+  Frenet ego_f;       // on Ego's reference path
+  int num_others = 0;  // agents 1..num_others: others[j] is agent j + 1 (others[0]: Opp)
+  std::array<CarState, kMaxOtherCars> others{};
+  std::array<Frenet, kMaxOtherCars> others_f{};  // each on its own reference path
+};
+
+// A road user the gnep planner played this cycle and the order of passage it chose against it.
+struct PlayedOrder {
+  std::int64_t id = -1;   // its object id: its agent index
+  bool ego_first = false; // gnep::PlayedRoadUser::ego_first
 };
 
 struct PlanResult {
@@ -63,6 +73,8 @@ struct PlanResult {
   std::int64_t evaluations = 0;
   int ego_strategy = -1, opp_strategy = -1;
   int drivable = -1;            // the library plan handed over passed (1) / failed (0) check_drivable; -1: none
+  int num_players = 0;          // road users played in the game (gnep only; rules: 0)
+  std::array<PlayedOrder, kMaxOtherCars> players{};
 };
 
 class Planner {

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <utility>
 
 namespace gnep_sim {
 
@@ -30,13 +32,16 @@ const char* to_string(RuleKind k) noexcept {
     case RuleKind::kConstantSpeed: return "constant-speed";
     case RuleKind::kAlwaysYield: return "always-yield";
     case RuleKind::kGapAcceptance: return "gap-acceptance";
+    case RuleKind::kRightBeforeLeft: return "right-before-left";
   }
   return "?";
 }
 
 RulePlanner::RulePlanner(RuleKind kind, const RuleParams& p, const gnep::ReferencePath& ego_path,
-                         const gnep::Vehicle& ego, const gnep::Vehicle& opp, const ConflictIntervals& zone)
-    : kind_(kind), p_(p), path_(&ego_path), ego_(ego), opp_(opp), zone_(zone) {}
+                         const gnep::Vehicle& ego, std::vector<RuleOther> others)
+    : kind_(kind), p_(p), path_(&ego_path), ego_(ego), others_(std::move(others)) {
+  if (others_.size() > static_cast<std::size_t>(kMaxOtherCars)) throw std::invalid_argument("RulePlanner: too many other cars");
+}
 
 const char* RulePlanner::name() const noexcept { return to_string(kind_); }
 
@@ -48,8 +53,8 @@ double RulePlanner::go_accel(double s, double v) const noexcept {
   return std::clamp(p_.speed_gain * (nominal_speed(s) - v), -p_.max_decel, p_.accel);
 }
 
-double RulePlanner::stop_accel(double s, double v) const noexcept {
-  const double dist = zone_.self_stop - s;
+double RulePlanner::stop_accel(double s, double v, double line) const noexcept {
+  const double dist = line - s;
   if (dist <= 0.05) return -p_.max_decel;
   const double v_ref = std::min(nominal_speed(s), std::sqrt(2.0 * p_.decel * dist));
   double a = p_.speed_gain * (v_ref - v);
@@ -58,22 +63,33 @@ double RulePlanner::stop_accel(double s, double v) const noexcept {
   return std::clamp(a, -p_.max_decel, p_.accel);
 }
 
-bool RulePlanner::opp_clear(const PlannerInput& in) const noexcept {
-  const double o_begin = occupancy_begin(zone_.other_enter, opp_), o_end = occupancy_end(zone_.other_exit, opp_);
-  if (in.opp_f.s >= o_end) return true;                  // Opp has left the zone
-  if (in.opp_f.s >= o_begin) return false;               // Opp is in it
-  if (in.opp.v < 0.3) return true;                       // Opp waits outside
-  return (o_begin - in.opp_f.s) / in.opp.v > p_.yield_horizon;
+bool RulePlanner::clear_of(const PlannerInput& in, int j) const noexcept {
+  const RuleOther& o = others_[static_cast<std::size_t>(j)];
+  const CarState& c = in.others[static_cast<std::size_t>(j)];
+  const Frenet& f = in.others_f[static_cast<std::size_t>(j)];
+  const double o_begin = occupancy_begin(o.zone.other_enter, o.vehicle), o_end = occupancy_end(o.zone.other_exit, o.vehicle);
+  if (f.s >= o_end) return true;                  // it has left the zone
+  if (f.s >= o_begin) return false;               // it is in it
+  if (c.v < 0.3) return true;                     // it waits outside
+  return (o_begin - f.s) / c.v > p_.yield_horizon;
 }
 
-bool RulePlanner::gap_ok(const PlannerInput& in, const Plan& go) const noexcept {
-  const double o_begin = occupancy_begin(zone_.other_enter, opp_), o_end = occupancy_end(zone_.other_exit, opp_);
-  const bool opp_inside = in.opp_f.s >= o_begin;
-  const double o_in = opp_inside ? 0.0 : (in.opp.v < 0.3 ? kInf : (o_begin - in.opp_f.s) / in.opp.v);
-  const double o_out = (o_end - in.opp_f.s) / std::max(in.opp.v, 0.5);
-  const double e_in = time_to_reach(go, occupancy_begin(zone_.self_enter, ego_));
-  const double e_out = time_to_reach(go, occupancy_end(zone_.self_exit, ego_));
-  return e_out + p_.gap < o_in || (!opp_inside && o_out + p_.gap < e_in) || (opp_inside && o_out + p_.gap < e_in);
+bool RulePlanner::gap_ok(const PlannerInput& in, int j, const Plan& go) const noexcept {
+  const RuleOther& o = others_[static_cast<std::size_t>(j)];
+  const CarState& c = in.others[static_cast<std::size_t>(j)];
+  const Frenet& f = in.others_f[static_cast<std::size_t>(j)];
+  const double o_begin = occupancy_begin(o.zone.other_enter, o.vehicle), o_end = occupancy_end(o.zone.other_exit, o.vehicle);
+  const bool inside = f.s >= o_begin;
+  const double o_in = inside ? 0.0 : (c.v < 0.3 ? kInf : (o_begin - f.s) / c.v);
+  const double o_out = (o_end - f.s) / std::max(c.v, 0.5);
+  const double e_in = time_to_reach(go, occupancy_begin(o.zone.self_enter, ego_));
+  const double e_out = time_to_reach(go, occupancy_end(o.zone.self_exit, ego_));
+  return e_out + p_.gap < o_in || (!inside && o_out + p_.gap < e_in) || (inside && o_out + p_.gap < e_in);
+}
+
+bool RulePlanner::accepts_gap(int j) const noexcept {
+  return kind_ == RuleKind::kGapAcceptance ||
+         (kind_ == RuleKind::kRightBeforeLeft && !others_[static_cast<std::size_t>(j)].from_right);
 }
 
 PlanResult RulePlanner::plan(const PlannerInput& in, Plan* out) {
@@ -82,21 +98,57 @@ PlanResult RulePlanner::plan(const PlannerInput& in, Plan* out) {
   PlanResult r;
   const double s0 = in.ego_f.s, v0 = in.ego.v;
   auto go = [this](double s, double v, double) { return go_accel(s, v); };
-  auto stop = [this](double s, double v, double) { return stop_accel(s, v); };
   speed_plan(*path_, s0, v0, p_.steps, p_.dt, go, out);
   if (kind_ == RuleKind::kConstantSpeed) {
     r.status = "go";
   } else {
-    const double line = zone_.self_stop;
-    // Committed while going once inside the zone or unable to stop before it (a yielding car that
-    // crept past its line stays stopped).
-    if (!committed_ && going_ &&
-        (s0 >= occupancy_begin(zone_.self_enter, ego_) || (s0 < line && v0 * v0 > 2.0 * p_.max_decel * (line - s0))))
-      committed_ = true;
-    const bool clear = committed_ || opp_clear(in) || s0 >= occupancy_end(zone_.self_exit, ego_);
-    going_ = clear || (kind_ == RuleKind::kGapAcceptance && gap_ok(in, *out));
-    if (!going_) speed_plan(*path_, s0, v0, p_.steps, p_.dt, stop, out);
-    r.status = going_ ? (committed_ ? "committed" : "go") : "yield";
+    const int n = std::min(static_cast<int>(others_.size()), in.num_others);
+    // Per crossing car: committed while going once inside its zone or unable to stop before its
+    // line (a yielding car that crept past its line stays stopped); clear; or a gap accepted.
+    std::array<bool, kMaxOtherCars> ok{};
+    for (int j = 0; j < n; ++j) {
+      const ConflictIntervals& z = others_[static_cast<std::size_t>(j)].zone;
+      bool& committed = committed_[static_cast<std::size_t>(j)];
+      if (!has_conflict(z)) {
+        ok[j] = true;
+        continue;
+      }
+      const double line = z.self_stop;
+      if (!committed && going_ &&
+          (s0 >= occupancy_begin(z.self_enter, ego_) || (s0 < line && v0 * v0 > 2.0 * p_.max_decel * (line - s0))))
+        committed = true;
+      const bool clear = committed || clear_of(in, j) || s0 >= occupancy_end(z.self_exit, ego_);
+      ok[j] = clear || (accepts_gap(j) && gap_ok(in, j, *out));
+    }
+    // The line it stops at: the nearest of a zone it does not go through, unless that is inside a
+    // zone Ego occupies (then it goes on).
+    double line = kInf;
+    for (int j = 0; j < n; ++j) {
+      if (ok[j]) continue;
+      const double stop = others_[static_cast<std::size_t>(j)].zone.self_stop;
+      bool inside_other = false;
+      for (int k = 0; k < n; ++k) {
+        const ConflictIntervals& z = others_[static_cast<std::size_t>(k)].zone;
+        if (k != j && has_conflict(z) && s0 >= occupancy_begin(z.self_enter, ego_) &&
+            s0 < occupancy_end(z.self_exit, ego_) && stop < occupancy_end(z.self_exit, ego_))
+          inside_other = true;
+      }
+      if (inside_other) committed_[static_cast<std::size_t>(j)] = true;
+      else line = std::min(line, stop);
+    }
+    going_ = !std::isfinite(line);
+    if (!going_) {
+      auto stop = [this, line](double s, double v, double) { return stop_accel(s, v, line); };
+      speed_plan(*path_, s0, v0, p_.steps, p_.dt, stop, out);
+    }
+    bool any = false, all_committed = true;  // to every zone it crosses
+    for (int j = 0; j < n; ++j)
+      if (has_conflict(others_[static_cast<std::size_t>(j)].zone)) {
+        any = true;
+        all_committed = all_committed && committed_[static_cast<std::size_t>(j)];
+      }
+    all_committed = any && all_committed;
+    r.status = going_ ? (all_committed ? "committed" : "go") : "yield";
   }
   r.solver_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;

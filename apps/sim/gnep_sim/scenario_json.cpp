@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <initializer_list>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace gnep_sim {
@@ -48,7 +49,7 @@ void read_weights(JsonReader& f, const char* key, gnep::CostWeights* c, gnep::Er
 void read_human(JsonReader& f, HumanParams* h, gnep::Error* err) {
   const json* j = f.object("human");
   if (j == nullptr) return;
-  JsonReader r(*j, "human", err);
+  JsonReader r(*j, f.at("human"), err);
   for (const auto& [key, field] : {std::pair{"desired_speed", &h->desired_speed}, {"lat_accel_comfort", &h->lat_accel_comfort},
                                    {"accel", &h->accel}, {"decel", &h->decel}, {"max_decel", &h->max_decel},
                                    {"speed_gain", &h->speed_gain}, {"reaction_time", &h->reaction_time},
@@ -58,6 +59,24 @@ void read_human(JsonReader& f, HumanParams* h, gnep::Error* err) {
     r.number(key, field);
   r.boolean("attentive", &h->attentive);
   r.finish();
+}
+// "cars": agents 2.. (entry k: agent k + 2), each {"initial": {s, d, v, a}, "human": {...}}.
+void read_cars(JsonReader& f, SimScenario* sc, gnep::Error* err) {
+  const json* list = f.get("cars");
+  if (list == nullptr) return;
+  const int extra = sc->cars() - 2;
+  if (!list->is_array()) return f.fail(f.at("cars"), std::string("expected an array, got ") + list->type_name());
+  if (static_cast<int>(list->size()) > extra)
+    return f.fail(f.at("cars"), "has " + std::to_string(list->size()) + " entries; base " + sc->base + " has " +
+                              std::to_string(extra) + " cars besides Ego and Opp");
+  for (std::size_t k = 0; k < list->size() && f.ok(); ++k) {
+    const std::string where = f.at("cars") + "[" + std::to_string(k) + "]";
+    if (!(*list)[k].is_object()) return f.fail(where, "expected an object");
+    JsonReader c((*list)[k], where, err);
+    read_state(c, "initial", &sc->game.agents[k + 2].initial, err);
+    read_human(c, &sc->human(static_cast<int>(k) + 2), err);
+    c.finish();
+  }
 }
 void read_sim(JsonReader& f, SimSettings* s, gnep::Error* err) {
   const json* j = f.object("sim");
@@ -100,20 +119,24 @@ void check_range(double x, double lo, double hi, const std::string& field) {
   }
 }
 
+void validate_human(const HumanParams& h, const std::string& at) {
+  check_range(h.desired_speed, 0.1, 30.0, at + ".desired_speed");
+  check_range(h.lat_accel_comfort, 0.1, 10.0, at + ".lat_accel_comfort");
+  check_range(h.accel, 0.01, 10.0, at + ".accel");
+  check_range(h.decel, 0.01, 10.0, at + ".decel");
+  check_range(h.max_decel, h.decel, 15.0, at + ".max_decel");
+  check_range(h.speed_gain, 0.01, 100.0, at + ".speed_gain");
+  check_range(h.reaction_time, 0.0, 5.0, at + ".reaction_time");
+  check_range(h.accel_noise, 0.0, 5.0, at + ".accel_noise");
+  check_range(h.lateral_sigma, 0.0, 2.0, at + ".lateral_sigma");
+  check_range(h.lateral_tau, 0.01, 100.0, at + ".lateral_tau");
+  check_range(h.critical_gap, 0.0, 20.0, at + ".critical_gap");
+  check_range(h.assertiveness, 0.0, 1.0, at + ".assertiveness");
+}
+
 void validate(const SimScenario& sc) {
-  const HumanParams& h = sc.human;
-  check_range(h.desired_speed, 0.1, 30.0, "human.desired_speed");
-  check_range(h.lat_accel_comfort, 0.1, 10.0, "human.lat_accel_comfort");
-  check_range(h.accel, 0.01, 10.0, "human.accel");
-  check_range(h.decel, 0.01, 10.0, "human.decel");
-  check_range(h.max_decel, h.decel, 15.0, "human.max_decel");
-  check_range(h.speed_gain, 0.01, 100.0, "human.speed_gain");
-  check_range(h.reaction_time, 0.0, 5.0, "human.reaction_time");
-  check_range(h.accel_noise, 0.0, 5.0, "human.accel_noise");
-  check_range(h.lateral_sigma, 0.0, 2.0, "human.lateral_sigma");
-  check_range(h.lateral_tau, 0.01, 100.0, "human.lateral_tau");
-  check_range(h.critical_gap, 0.0, 20.0, "human.critical_gap");
-  check_range(h.assertiveness, 0.0, 1.0, "human.assertiveness");
+  validate_human(sc.human(1), "human");
+  for (int i = 2; i < sc.cars(); ++i) validate_human(sc.human(i), "cars[" + std::to_string(i - 2) + "].human");
   const SimSettings& m = sc.sim;
   check_range(m.sim_dt, 0.001, 1.0, "sim.sim_dt");
   check_range(m.plan_period, m.sim_dt, 10.0, "sim.plan_period");
@@ -138,6 +161,10 @@ void validate(const SimScenario& sc) {
     for (const auto& [from, to] : {std::pair<std::string, std::string>{"agents[0].initial", "ego"}, {"agents[1].initial", "opp"},
                                    {"agents[0].weights", "ego_weights"}, {"agents[1].weights", "opp_weights"}})
       if (msg.rfind(from, 0) == 0) msg = to + msg.substr(from.size());
+    for (int i = 2; i < sc.cars(); ++i) {  // agents 2..: the "cars" entries
+      const std::string from = "agents[" + std::to_string(i) + "].initial";
+      if (msg.rfind(from, 0) == 0) msg = "cars[" + std::to_string(i - 2) + "].initial" + msg.substr(from.size());
+    }
     throw std::runtime_error(msg);
   }
 }
@@ -147,6 +174,13 @@ json weights_json(const gnep::CostWeights& c) {
           {"time", c.time}, {"jerk_limit", c.jerk_limit}, {"offset", c.offset}};
 }
 json state_json(const gnep::AgentState& s) { return {{"s", s.s}, {"d", s.d}, {"v", s.v}, {"a", s.a}}; }
+json human_json(const HumanParams& h) {
+  return {{"desired_speed", h.desired_speed}, {"lat_accel_comfort", h.lat_accel_comfort}, {"accel", h.accel},
+          {"decel", h.decel}, {"max_decel", h.max_decel}, {"speed_gain", h.speed_gain},
+          {"reaction_time", h.reaction_time}, {"accel_noise", h.accel_noise}, {"lateral_sigma", h.lateral_sigma},
+          {"lateral_tau", h.lateral_tau}, {"critical_gap", h.critical_gap}, {"assertiveness", h.assertiveness},
+          {"attentive", h.attentive}};
+}
 
 }  // namespace
 
@@ -159,15 +193,17 @@ SimScenario scenario_from_json(const json& j) {
   f.text("name", &name);
   if (!f.ok()) throw std::runtime_error(err.message);
   if (grid != "paper" && grid != "monte-carlo") throw std::runtime_error("grid: 'paper' or 'monte-carlo', got '" + grid + "'");
-  if (base != "paper-case1" && base != "paper-case2")
-    throw std::runtime_error("base: 'paper-case1' or 'paper-case2', got '" + base + "'");
-  SimScenario sc = paper_case(base == "paper-case1" ? 1 : 2, grid == "paper" ? GridSize::kPaper : GridSize::kMonteCarlo);
+  SimScenario sc;
+  if (!builtin_scenario(base, grid == "paper" ? GridSize::kPaper : GridSize::kMonteCarlo, &sc))
+    throw std::runtime_error("base: 'paper-case1', 'paper-case2', 'three-cars', 'four-cars', 'three-cars-case2' or "
+                             "'four-cars-case2', got '" + base + "'");
   if (!name.empty()) sc.name = sc.game.name = name;
   read_state(f, "ego", &sc.game.agents[0].initial, &err);
   read_state(f, "opp", &sc.game.agents[1].initial, &err);
   read_weights(f, "ego_weights", &sc.game.agents[0].weights, &err);
   read_weights(f, "opp_weights", &sc.game.agents[1].weights, &err);
-  read_human(f, &sc.human, &err);
+  read_human(f, &sc.human(1), &err);
+  read_cars(f, &sc, &err);
   read_sim(f, &sc.sim, &err);
   read_ranges(f, &sc.ranges, &err);
   read_horizon(f, &sc.game.horizon, &err);
@@ -192,22 +228,18 @@ SimScenario load_scenario_file(const std::string& path) {
 }
 
 json scenario_to_json(const SimScenario& sc) {
-  const HumanParams& h = sc.human;
   const SimSettings& s = sc.sim;
   const ScenarioRanges& r = sc.ranges;
-  return {{"name", sc.name},
+  json grids = json::array();
+  for (const gnep::AgentSpec& a : sc.game.agents) grids.push_back(a.grid.size());
+  json out = {{"name", sc.name},
           {"ego", state_json(sc.game.agents[0].initial)},
           {"opp", state_json(sc.game.agents[1].initial)},
           {"ego_weights", weights_json(sc.game.agents[0].weights)},
           {"opp_weights", weights_json(sc.game.agents[1].weights)},
-          {"grid_sizes", {sc.game.agents[0].grid.size(), sc.game.agents[1].grid.size()}},
+          {"grid_sizes", grids},
           {"horizon", {{"dt", sc.game.horizon.dt}, {"duration", sc.game.horizon.duration}}},
-          {"human",
-           {{"desired_speed", h.desired_speed}, {"lat_accel_comfort", h.lat_accel_comfort}, {"accel", h.accel},
-            {"decel", h.decel}, {"max_decel", h.max_decel}, {"speed_gain", h.speed_gain},
-            {"reaction_time", h.reaction_time}, {"accel_noise", h.accel_noise}, {"lateral_sigma", h.lateral_sigma},
-            {"lateral_tau", h.lateral_tau}, {"critical_gap", h.critical_gap}, {"assertiveness", h.assertiveness},
-            {"attentive", h.attentive}}},
+          {"human", human_json(sc.human(1))},
           {"sim",
            {{"plan_period", s.plan_period}, {"sim_dt", s.sim_dt}, {"duration", s.duration},
             {"completion_margin", s.completion_margin}, {"stop_speed", s.stop_speed}, {"deadline_ms", s.deadline_ms}}},
@@ -216,11 +248,19 @@ json scenario_to_json(const SimScenario& sc) {
             {"desired_speed", r.desired_speed}, {"lat_accel_comfort", r.lat_accel_comfort}, {"accel", r.accel},
             {"decel", r.decel}, {"reaction_time", r.reaction_time}, {"lateral_sigma", r.lateral_sigma},
             {"critical_gap", r.critical_gap}, {"assertiveness", r.assertiveness}}}};
+  if (sc.cars() > 2) {  // agents 2..; two-car scenarios write what they wrote before N cars
+    json cars = json::array();
+    for (int i = 2; i < sc.cars(); ++i)
+      cars.push_back({{"initial", state_json(sc.game.agents[static_cast<std::size_t>(i)].initial)},
+                      {"human", human_json(sc.human(i))}});
+    out["cars"] = cars;
+  }
+  return out;
 }
 
 SimScenario resolve_scenario(const std::string& name, GridSize grid) {
-  if (name == "paper-case1") return paper_case(1, grid);
-  if (name == "paper-case2") return paper_case(2, grid);
+  SimScenario sc;
+  if (builtin_scenario(name, grid, &sc)) return sc;
   return load_scenario_file(name);
 }
 

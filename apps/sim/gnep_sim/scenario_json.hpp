@@ -1,7 +1,9 @@
 // Scenario files (JSON): a built-in case as the base, then any overrides. Every key is optional:
-//   {"base": "paper-case1" | "paper-case2", "grid": "paper" | "monte-carlo", "name": "...",
+//   {"base": "paper-case1" | "paper-case2" | "three-cars" | "four-cars" | "three-cars-case2" |
+//            "four-cars-case2", "grid": "paper" | "monte-carlo", "name": "...",
 //    "ego": {"s","d","v","a"}, "opp": {...}, "ego_weights": {CostWeights}, "opp_weights": {...},
-//    "human": {HumanParams}, "sim": {SimSettings}, "ranges": {ScenarioRanges},
+//    "human": {HumanParams} (Opp's), "cars": [{"initial": {"s","d","v","a"}, "human": {...}}, ...]
+//    (agents 2.. of a crowded base, in order), "sim": {SimSettings}, "ranges": {ScenarioRanges},
 //    "horizon": {"dt", "duration"}}
 // Unknown keys are refused (a typo must not silently run the default).
 #pragma once
@@ -19,7 +21,7 @@ SimScenario scenario_from_json(const nlohmann::json& j);
 SimScenario load_scenario_file(const std::string& path);
 // The resolved scenario (every key), e.g. to record what a run used.
 nlohmann::json scenario_to_json(const SimScenario& sc);
-// "paper-case1", "paper-case2" or a file path.
+// A built-in name (kBuiltinSimScenarios) or a file path.
 SimScenario resolve_scenario(const std::string& name_or_path, GridSize grid);
 
 }  // namespace gnep_sim

@@ -47,6 +47,14 @@ nlohmann::json to_json(const RunSummary& s) {
   j["status_counts"] = s.status_counts;
   j["cycles"] = s.cycles;
   j["duration_s"] = s.duration_s;
+  j["cars"] = s.cars;
+  j["collision_pairs"] = s.collision_pairs;
+  nlohmann::json done = nlohmann::json::array();
+  for (double c : s.completion_s) done.push_back(num(c));
+  j["completion_s"] = done;
+  j["deadlocks"] = s.deadlocks;
+  j["longest_standstill_s"] = num(s.longest_standstill_s);
+  j["order_flips"] = s.order_flips;
   return j;
 }
 
@@ -87,6 +95,14 @@ RunSummary summary_from_json(const nlohmann::json& j) {
     s.status_counts = j.at("status_counts").get<std::map<std::string, int>>();
     s.cycles = j.at("cycles").get<int>();
     s.duration_s = j.at("duration_s").get<double>();
+    if (j.contains("cars")) s.cars = j.at("cars").get<int>();
+    if (j.contains("collision_pairs")) s.collision_pairs = j.at("collision_pairs").get<std::vector<std::string>>();
+    if (j.contains("completion_s"))
+      for (const nlohmann::json& c : j.at("completion_s"))
+        s.completion_s.push_back(c.is_null() ? std::numeric_limits<double>::quiet_NaN() : c.get<double>());
+    if (j.contains("deadlocks")) s.deadlocks = j.at("deadlocks").get<int>();
+    if (j.contains("longest_standstill_s")) s.longest_standstill_s = num("longest_standstill_s");
+    if (j.contains("order_flips")) s.order_flips = j.at("order_flips").get<int>();
     return s;
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(e.what());

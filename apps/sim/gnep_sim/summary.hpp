@@ -17,11 +17,24 @@ struct Percentiles {
 // by the one definition of apps/common/statistics.hpp; NaN when nothing is left.
 double percentile(std::vector<double> xs, double q);
 
+// The ego_* / opp_* conflict fields concern Ego and Opp (agent 1) and their zone; with N cars the
+// collision, clearance and per-car fields cover every car.
 struct RunSummary {
   std::string scenario, planner, solver;
   std::uint64_t seed = 0;
-  bool collision = false;          // footprints overlapped at some step (FCL boxes)
-  double min_clearance_m = 0.0;    // smallest footprint distance (0 when colliding) [m]
+  int cars = 2;
+  bool collision = false;          // footprints of some pair overlapped at some step (FCL boxes)
+  std::vector<std::string> collision_pairs;  // every pair that collided, "i-j" (agent indices, i < j)
+  double min_clearance_m = 0.0;    // smallest footprint distance of any pair (0 when colliding) [m]
+  // Per car (agent order): passes its turn's end (+ completion margin) [s]; NaN: never.
+  std::vector<double> completion_s;
+  // Deadlocks: episodes of more than kDeadlockTime in which no car that has not completed moves
+  // above the stop speed (while some car has not completed).
+  int deadlocks = 0;
+  double longest_standstill_s = 0.0;  // the longest such standstill, deadlock or not [s]
+  // Order flips (gnep only; rules: 0): cycles in which a road user played this cycle and in the
+  // previous cycle it was played has a different ego_first.
+  int order_flips = 0;
   // Times the car's footprint first enters / finally leaves the conflict zone [s]; NaN: never.
   double ego_enter_conflict_s = 0.0, ego_exit_conflict_s = 0.0;
   double opp_enter_conflict_s = 0.0, opp_exit_conflict_s = 0.0;
@@ -45,8 +58,11 @@ struct RunSummary {
   double duration_s = 0.0;
 };
 
+inline constexpr double kDeadlockTime = 5.0;  // [s]
+
 nlohmann::json to_json(const RunSummary& s);
-// Its inverse (null: NaN; solver_ms is not read); std::invalid_argument naming the key otherwise.
+// Its inverse (null: NaN; solver_ms is not read; the N-car keys optional: a file of before N cars
+// reads as two cars); std::invalid_argument naming the key otherwise.
 RunSummary summary_from_json(const nlohmann::json& j);
 
 }  // namespace gnep_sim

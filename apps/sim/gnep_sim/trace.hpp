@@ -1,7 +1,8 @@
-// Trace files of one run: <stem>_trace.csv (one row per planning cycle: both cars' states, safety
-// ellipses, clearance, planner status and solver figures) and <stem>_plans.csv (Ego's plan and
+// Trace files of one run: <stem>_trace.csv (one row per planning cycle: Ego's and Opp's states,
+// safety ellipses, clearance, planner status and solver figures; with more cars, columns car<i>_*
+// for agents 2..) and <stem>_plans.csv (Ego's plan and
 // the planner's prediction of Opp at every cycle, one row per sample) and <stem>_map.csv (road
-// boundary, reference paths, conflict-zone ends: layer,k,x,y).
+// boundary, reference paths (ego_path, opp_path, car<i>_path), conflict-zone ends: layer,k,x,y).
 #pragma once
 
 #include "gnep_sim/closed_loop.hpp"

@@ -1,0 +1,64 @@
+#include "gnep_sim/traffic.hpp"
+
+#include "gnep_sim/setup_cache.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace gnep_sim {
+
+Traffic make_traffic(const SimScenario& sc) {
+  Traffic w;
+  w.model = cached_model(sc.game);
+  w.inter = &w.model->intersection();
+  const int n = sc.cars();
+  for (int i = 0; i < n; ++i) {
+    auto p = w.inter->reference_path(sc.game.agents[static_cast<std::size_t>(i)].route);
+    if (!p) throw std::runtime_error("scenario " + sc.name + ": bad route of agent " + std::to_string(i));
+    w.paths.push_back(std::move(p.value()));
+  }
+  ConflictIntervals none;
+  none.self_enter = none.self_exit = none.other_enter = none.other_exit = none.self_point = none.other_point = 1e9;
+  none.self_stop = none.other_stop = 1e9;
+  w.zone.assign(static_cast<std::size_t>(n), std::vector<ConflictIntervals>(static_cast<std::size_t>(n), none));
+  w.same_lane.assign(static_cast<std::size_t>(n), std::vector<bool>(static_cast<std::size_t>(n), false));
+  w.shared_until.assign(static_cast<std::size_t>(n), std::vector<double>(static_cast<std::size_t>(n), 0.0));
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const gnep::AgentSpec& ai = sc.game.agents[static_cast<std::size_t>(i)];
+      const gnep::AgentSpec& aj = sc.game.agents[static_cast<std::size_t>(j)];
+      const gnep::ReferencePath& pi = w.paths[static_cast<std::size_t>(i)];
+      const gnep::ReferencePath& pj = w.paths[static_cast<std::size_t>(j)];
+      if (ai.route.from_arm == aj.route.from_arm) {
+        // Both arc lengths count from the same arm's end: they agree up to where the paths part.
+        const bool same_route = ai.route.manoeuvre == aj.route.manoeuvre;
+        const double until = same_route ? std::min(pi.length(), pj.length()) : std::min(pi.turn_begin_s, pj.turn_begin_s);
+        w.same_lane[i][j] = w.same_lane[j][i] = true;
+        w.shared_until[i][j] = w.shared_until[j][i] = until;
+        continue;
+      }
+      w.zone[i][j] = conflict_intervals(*w.inter, pi, ai.vehicle, pj, aj.vehicle);
+      w.zone[j][i] = swapped(w.zone[i][j]);
+    }
+  return w;
+}
+
+std::vector<OtherCar> Traffic::others_of(int i, const SimScenario& sc) const {
+  std::vector<OtherCar> out;
+  for (int j = 0; j < cars(); ++j)
+    if (j != i)
+      out.push_back(OtherCar{sc.game.agents[static_cast<std::size_t>(j)].vehicle, zone[i][j], same_lane[i][j],
+                             shared_until[i][j]});
+  return out;
+}
+
+bool Traffic::from_right(int i, int j) const noexcept {
+  constexpr double kPi = 3.14159265358979323846;
+  double diff = paths[static_cast<std::size_t>(j)].at(0.0).yaw - paths[static_cast<std::size_t>(i)].at(0.0).yaw;
+  diff = std::remainder(diff, 2.0 * kPi);
+  return std::fabs(diff - 0.5 * kPi) < 0.25 * kPi;
+}
+
+}  // namespace gnep_sim
