@@ -10,6 +10,7 @@
 namespace gnep_sim {
 
 inline constexpr double kConflictLatMargin = 0.3;  // added to each car's half width [m]
+inline constexpr double kWideLeadMax = 4.0;        // the wide zone's entry at most this before the zone's [m]
 
 struct ConflictIntervals {
   double self_enter = 0.0, self_exit = 0.0;    // on the own path [m]
@@ -39,8 +40,10 @@ inline ConflictIntervals conflict_intervals(const gnep::Intersection& x, const g
   c.self_point = self.project(z.point).s;
   c.other_point = other.project(z.point).s;
   const gnep::ConflictZone wide = x.conflict_zone(self, vs.half_diagonal(), other, vo.half_diagonal());
-  c.self_stop = std::min(wide.a_enter, z.a_enter) - 0.5 * vs.length - 0.5;
-  c.other_stop = std::min(wide.b_enter, z.b_enter) - 0.5 * vo.length - 0.5;
+  // The wide zone's entry, but not more than kWideLeadMax before the zone's (lanes side by side,
+  // e.g. a turn's exit beside the other's approach, are closer than the half diagonals all along).
+  c.self_stop = std::max(std::min(wide.a_enter, z.a_enter), z.a_enter - kWideLeadMax) - 0.5 * vs.length - 0.5;
+  c.other_stop = std::max(std::min(wide.b_enter, z.b_enter), z.b_enter - kWideLeadMax) - 0.5 * vo.length - 0.5;
   return c;
 }
 

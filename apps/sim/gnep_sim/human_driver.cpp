@@ -26,7 +26,7 @@ HumanDriver::HumanDriver(const HumanParams& p, const gnep::ReferencePath& path, 
 
 HumanDriver::HumanDriver(const HumanParams& p, const gnep::ReferencePath& path, const gnep::Vehicle& self,
                          const gnep::Vehicle& other, const ConflictIntervals& zone, std::uint64_t seed)
-    : HumanDriver(p, path, self, std::vector<OtherCar>{OtherCar{other, zone, false, 0.0}}, seed) {}
+    : HumanDriver(p, path, self, std::vector<OtherCar>{OtherCar{other, zone, SharedLane{}}}, seed) {}
 
 bool HumanDriver::yielding() const noexcept {
   for (std::size_t j = 0; j < others_.size(); ++j)
@@ -129,9 +129,11 @@ double HumanDriver::follow_accel(const Frenet& self, double v, const Seen& seen)
   // IDM's interaction term behind the nearest car ahead in its lane; +inf: none.
   double best_gap = kInf, lead_v = 0.0;
   for (std::size_t j = 0; j < others_.size(); ++j) {
-    const OtherCar& o = others_[j];
-    if (!o.same_lane || seen.s[j] <= self.s || seen.s[j] > o.shared_until) continue;
-    const double gap = seen.s[j] - self.s - 0.5 * (self_.length + o.vehicle.length);
+    const SharedLane& lane = others_[j].lane;
+    const double at = seen.s[j] + lane.offset;  // on this driver's path
+    if (!lane.shared || self.s < lane.from || self.s > lane.until || at < lane.from || at > lane.until || at <= self.s)
+      continue;
+    const double gap = at - self.s - 0.5 * (self_.length + others_[j].vehicle.length);
     if (gap < best_gap) {
       best_gap = gap;
       lead_v = seen.v[j];

@@ -40,13 +40,19 @@ struct HumanParams {
   bool attentive = true;           // false: ignores every other car (crossing ones and the one ahead)
 };
 
-// Another car as one driver sees it: a car whose path crosses its own (a conflict zone), or a car
-// in its own lane (same arm; followed, not gap-accepted), or neither.
+// Where two cars' paths share a lane (the same arm in, or the same arm out): its arc length plus
+// `offset` is on this driver's path while both are within [from, until] of this path.
+struct SharedLane {
+  bool shared = false;
+  double offset = 0.0, from = 0.0, until = 0.0;  // [m]
+};
+
+// Another car as one driver sees it: a car whose path crosses or merges into its own (a conflict
+// zone), a car in a shared lane (followed), both (a merge), or neither.
 struct OtherCar {
   gnep::Vehicle vehicle;
-  ConflictIntervals zone;   // self = this driver's path; none: has_conflict(zone) false
-  bool same_lane = false;   // arrives on the same arm: followed while both share the lane
-  double shared_until = 0.0;  // arc length up to which the lane is shared (both paths' s agree) [m]
+  ConflictIntervals zone;  // self = this driver's path; none: has_conflict(zone) false
+  SharedLane lane;
 };
 inline constexpr int kMaxOtherCars = gnep::kMaxAgents - 1;
 

@@ -23,24 +23,31 @@ Traffic make_traffic(const SimScenario& sc) {
   none.self_enter = none.self_exit = none.other_enter = none.other_exit = none.self_point = none.other_point = 1e9;
   none.self_stop = none.other_stop = 1e9;
   w.zone.assign(static_cast<std::size_t>(n), std::vector<ConflictIntervals>(static_cast<std::size_t>(n), none));
-  w.same_lane.assign(static_cast<std::size_t>(n), std::vector<bool>(static_cast<std::size_t>(n), false));
-  w.shared_until.assign(static_cast<std::size_t>(n), std::vector<double>(static_cast<std::size_t>(n), 0.0));
+  w.lane.assign(static_cast<std::size_t>(n), std::vector<SharedLane>(static_cast<std::size_t>(n)));
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) {
       const gnep::AgentSpec& ai = sc.game.agents[static_cast<std::size_t>(i)];
       const gnep::AgentSpec& aj = sc.game.agents[static_cast<std::size_t>(j)];
       const gnep::ReferencePath& pi = w.paths[static_cast<std::size_t>(i)];
       const gnep::ReferencePath& pj = w.paths[static_cast<std::size_t>(j)];
-      if (ai.route.from_arm == aj.route.from_arm) {
+      const bool same_in = ai.route.from_arm == aj.route.from_arm;
+      const bool same_out = w.inter->exit_arm(ai.route) == w.inter->exit_arm(aj.route);
+      if (same_in) {
         // Both arc lengths count from the same arm's end: they agree up to where the paths part.
-        const bool same_route = ai.route.manoeuvre == aj.route.manoeuvre;
-        const double until = same_route ? std::min(pi.length(), pj.length()) : std::min(pi.turn_begin_s, pj.turn_begin_s);
-        w.same_lane[i][j] = w.same_lane[j][i] = true;
-        w.shared_until[i][j] = w.shared_until[j][i] = until;
+        const double until = same_out ? std::min(pi.length(), pj.length()) : std::min(pi.turn_begin_s, pj.turn_begin_s);
+        w.lane[i][j] = w.lane[j][i] = SharedLane{true, 0.0, 0.0, until};
         continue;
       }
-      w.zone[i][j] = conflict_intervals(*w.inter, pi, ai.vehicle, pj, aj.vehicle);
-      w.zone[j][i] = swapped(w.zone[i][j]);
+      ConflictIntervals z = conflict_intervals(*w.inter, pi, ai.vehicle, pj, aj.vehicle);
+      if (same_out) {
+        // A merge: the zone ends with the turns; then both arc lengths count to the same arm's end.
+        z.self_exit = std::max(z.self_enter, std::min(z.self_exit, pi.turn_end_s));
+        z.other_exit = std::max(z.other_enter, std::min(z.other_exit, pj.turn_end_s));
+        w.lane[i][j] = SharedLane{true, pi.length() - pj.length(), pi.turn_end_s, pi.length()};
+        w.lane[j][i] = SharedLane{true, pj.length() - pi.length(), pj.turn_end_s, pj.length()};
+      }
+      w.zone[i][j] = z;
+      w.zone[j][i] = swapped(z);
     }
   return w;
 }
@@ -49,8 +56,7 @@ std::vector<OtherCar> Traffic::others_of(int i, const SimScenario& sc) const {
   std::vector<OtherCar> out;
   for (int j = 0; j < cars(); ++j)
     if (j != i)
-      out.push_back(OtherCar{sc.game.agents[static_cast<std::size_t>(j)].vehicle, zone[i][j], same_lane[i][j],
-                             shared_until[i][j]});
+      out.push_back(OtherCar{sc.game.agents[static_cast<std::size_t>(j)].vehicle, zone[i][j], lane[i][j]});
   return out;
 }
 

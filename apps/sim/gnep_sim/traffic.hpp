@@ -1,6 +1,7 @@
 // The cars of a run and how their paths meet: every car's reference path, the conflict zone of
-// every crossing pair (conflict.hpp) and which cars share a lane (same arm: followed, not
-// gap-accepted), as each car sees them.
+// every crossing or merging pair (conflict.hpp; a merge's zone ends at the end of the turn, after
+// which the cars share the exit lane) and where cars share a lane (the same arm in or out:
+// followed), as each car sees them.
 #pragma once
 
 #include "gnep_sim/conflict.hpp"
@@ -21,10 +22,9 @@ struct Traffic {
   const gnep::Intersection* inter = nullptr;
   std::vector<gnep::ReferencePath> paths;        // per agent
   // zone[i][j]: where car i's path meets car j's, seen from i (self = i); none (has_conflict
-  // false) for i == j, paths that never come close, and cars in the same lane.
+  // false) for i == j, paths that never come close, and cars arriving on the same arm.
   std::vector<std::vector<ConflictIntervals>> zone;
-  std::vector<std::vector<bool>> same_lane;      // i and j arrive on the same arm
-  std::vector<std::vector<double>> shared_until; // arc length up to which i's lane is j's too [m]
+  std::vector<std::vector<SharedLane>> lane;     // lane[i][j]: j's lane shared with i's, on i's path
 
   int cars() const noexcept { return static_cast<int>(paths.size()); }
   // Every car but i as car i's driver sees them, in agent order.
