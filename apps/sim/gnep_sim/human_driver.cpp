@@ -26,7 +26,7 @@ HumanDriver::HumanDriver(const HumanParams& p, const gnep::ReferencePath& path, 
 
 HumanDriver::HumanDriver(const HumanParams& p, const gnep::ReferencePath& path, const gnep::Vehicle& self,
                          const gnep::Vehicle& other, const ConflictIntervals& zone, std::uint64_t seed)
-    : HumanDriver(p, path, self, std::vector<OtherCar>{OtherCar{other, zone, SharedLane{}}}, seed) {}
+    : HumanDriver(p, path, self, std::vector<OtherCar>{OtherCar{other, zone, SharedLane{}, false}}, seed) {}
 
 bool HumanDriver::yielding() const noexcept {
   for (std::size_t j = 0; j < others_.size(); ++j)
@@ -115,7 +115,12 @@ void HumanDriver::decide_crossing(int j, const Frenet& self, double v, double ot
   const double my_in = std::max(my_begin - self.s, 0.0) / std::max(v, kGoSpeed);
   const double my_out = (my_end - self.s) / std::max(v, kGoSpeed);
   const bool other_inside = other_s >= o_begin;
-  const double o_in = other_inside ? 0.0 : (other_v < 0.3 ? kInf : (o_begin - other_s) / other_v);
+  // A car waiting outside never arrives, unless it has the right of way: then it is about to go
+  // and expected as fast as this driver expects itself (kGoSpeed at least).
+  const double o_in = other_inside                ? 0.0
+                      : others_[j].priority       ? (o_begin - other_s) / std::max(other_v, kGoSpeed)
+                      : other_v < 0.3             ? kInf
+                                                  : (o_begin - other_s) / other_v;
   const double o_out = (o_end - other_s) / std::max(other_v, 0.5);
   // Hysteresis: going needs the full gap, a decision to go is kept down to half the gap.
   const double gap = yielding ? p_.critical_gap : 0.5 * p_.critical_gap;

@@ -53,6 +53,9 @@ struct OtherCar {
   gnep::Vehicle vehicle;
   ConflictIntervals zone;  // self = this driver's path; none: has_conflict(zone) false
   SharedLane lane;
+  // It has the right of way when it waits at its line (a human from this driver's right: humans
+  // settle a standstill between them by the right-hand rule; never set towards Ego).
+  bool priority = false;
 };
 inline constexpr int kMaxOtherCars = gnep::kMaxAgents - 1;
 

@@ -56,7 +56,8 @@ std::vector<OtherCar> Traffic::others_of(int i, const SimScenario& sc) const {
   std::vector<OtherCar> out;
   for (int j = 0; j < cars(); ++j)
     if (j != i)
-      out.push_back(OtherCar{sc.game.agents[static_cast<std::size_t>(j)].vehicle, zone[i][j], lane[i][j]});
+      out.push_back(OtherCar{sc.game.agents[static_cast<std::size_t>(j)].vehicle, zone[i][j], lane[i][j],
+                             j != 0 && from_right(i, j)});
   return out;
 }
 

@@ -27,7 +27,8 @@ struct Traffic {
   std::vector<std::vector<SharedLane>> lane;     // lane[i][j]: j's lane shared with i's, on i's path
 
   int cars() const noexcept { return static_cast<int>(paths.size()); }
-  // Every car but i as car i's driver sees them, in agent order.
+  // Every car but i as car i's driver sees them, in agent order (a human from i's right has the
+  // right of way at a standstill; Ego never).
   std::vector<OtherCar> others_of(int i, const SimScenario& sc) const;
   // Car j arrives from the arm on car i's right (its approach heading is i's turned left by 90
   // degrees, within 45).
