@@ -31,6 +31,22 @@ if "$SIM" --scenario "$OUT/bad.json" --planner gnep 2> "$OUT/err.txt"; then fail
 grep -q "bad.json: opp.speed: unknown key" "$OUT/err.txt" || fail "error must name the file and the key"
 if "$SIM" --planner nope 2> /dev/null; then fail "unknown planner accepted"; fi
 
+# N cars: the built-in names, right-before-left, every car in the trace, a bad cars list refused.
+crowd=$("$SIM" --scenario three-cars,four-cars --planner right-before-left --json)
+[ "$(printf '%s\n' "$crowd" | wc -l)" -eq 2 ] || fail "two crowded scenarios must print two JSON lines"
+printf '%s' "$crowd" | grep -q '"scenario":"four-cars"' || fail "four-cars"
+printf '%s' "$crowd" | grep -q '"deadlocks"' || fail "summary lacks deadlocks"
+printf '%s' "$crowd" | grep -q '"completion_s":\[' || fail "summary lacks completion_s"
+"$SIM" --scenario four-cars --planner constant-speed --out "$OUT/crowd" > /dev/null
+head -1 "$OUT/crowd/four-cars_constant-speed_trace.csv" | grep -q 'car3_x' || fail "trace lacks car3"
+grep -q '^car2_path,' "$OUT/crowd/four-cars_constant-speed_map.csv" || fail "map lacks car2_path"
+printf '{"base": "three-cars", "cars": [{}, {}]}\n' > "$OUT/bad-cars.json"
+if "$SIM" --scenario "$OUT/bad-cars.json" --planner gnep 2> "$OUT/err.txt"; then fail "two extra cars on three-cars accepted"; fi
+grep -q "bad-cars.json: cars: has 2 entries" "$OUT/err.txt" || fail "error must name cars"
+"$SIM" --scenario three-cars --planner gap-acceptance --runs 2 --out "$OUT/crowd-mc" > /dev/null
+grep -q '"order_flips"' "$OUT/crowd-mc/mc_table.json" || fail "mc_table.json lacks order_flips"
+grep -q '"deadlocks"' "$OUT/crowd-mc/mc_table.json" || fail "mc_table.json lacks deadlocks"
+
 agg=$("$SIM" --scenario paper-case2 --planner constant-speed --runs 3 --seed 5 --json --out "$OUT/mc")
 printf '%s' "$agg" | grep -q '"table"' || fail "aggregate lacks the table"
 printf '%s' "$agg" | grep -q '"summaries"' || fail "aggregate lacks the summaries"
