@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Figures of gnep-sim runs (the paper's Fig. "interaction_case1/2"): top views at four instants,
-Ego and Opp speed over time, and the planner's time per cycle, drawn from the trace files that
-`gnep-sim --out DIR` writes (<stem>_trace.csv, <stem>_plans.csv, <stem>_map.csv).
+every car's speed over time, and the planner's time per cycle, drawn from the trace files that
+`gnep-sim --out DIR` writes (<stem>_trace.csv, <stem>_plans.csv, <stem>_map.csv); with more than
+two cars (three-cars, four-cars) every car is drawn (trace columns car<i>_*).
 
 usage: plot_sim.py --traces DIR --out DIR [--stem paper-case1_gnep ...]
 """
@@ -19,6 +20,7 @@ from matplotlib.patches import Ellipse, Polygon  # noqa: E402
 from figure_stamp import stamp  # noqa: E402  (tools/ is on sys.path: the scripts run by path)
 
 EGO, OPP = "#c0392b", "#2e5fa8"  # the paper's colours: Ego red, Opp blue
+OTHERS = ["#27ae60", "#8e44ad", "#d68910", "#16a085", "#7f8c8d", "#a04000"]  # agents 2, 3, ...
 LENGTH, WIDTH = 4.09, 1.73  # Renault Zoe footprint [m]
 
 
@@ -42,6 +44,16 @@ def load(traces, stem):
     summary_path = os.path.join(traces, stem + "_summary.json")
     summary = json.load(open(summary_path)) if os.path.exists(summary_path) else {}
     return trace, plans, layers, summary
+
+
+def cars(trace):
+    """(column prefix, colour, name) of every car in the trace: Ego, Opp, then car2, car3, ..."""
+    out = [("ego", EGO, "Ego"), ("opp", OPP, "Opp")]
+    i = 2
+    while trace and f"car{i}_x" in trace[0]:
+        out.append((f"car{i}", OTHERS[(i - 2) % len(OTHERS)], f"car {i}"))
+        i += 1
+    return out
 
 
 def footprint(ax, x, y, yaw, color):
@@ -86,8 +98,9 @@ HALF_VIEW_M = 22.0   # smallest half width of a top view [m]
 def view_window(trace, idx, layers):
     """A square window holding both cars (with margin) and the conflict zone."""
     row = trace[idx]
-    xs = [num(row, "ego_x"), num(row, "opp_x")] + [p[0] for p in layers["ego_zone"] + layers["opp_zone"]]
-    ys = [num(row, "ego_y"), num(row, "opp_y")] + [p[1] for p in layers["ego_zone"] + layers["opp_zone"]]
+    near = [w for w, _, _ in cars(trace) if math.hypot(num(row, w + "_x"), num(row, w + "_y")) < 45.0 or w in ("ego", "opp")]
+    xs = [num(row, w + "_x") for w in near] + [p[0] for p in layers["ego_zone"] + layers["opp_zone"]]
+    ys = [num(row, w + "_y") for w in near] + [p[1] for p in layers["ego_zone"] + layers["opp_zone"]]
     cx, cy = (min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2
     half = max(HALF_VIEW_M, (max(xs) - min(xs)) / 2 + 7.0, (max(ys) - min(ys)) / 2 + 7.0)
     return cx - half, cx + half, cy - half, cy + half
@@ -101,10 +114,12 @@ def arrow(ax, x, y, yaw, color):
                 arrowprops=dict(arrowstyle="-|>", color=color, lw=1.8, mutation_scale=14))
 
 
-def legend_handles():
+def legend_handles(others=()):
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
     h = []
+    for _, color, name in others:  # the cars beyond Ego and Opp (human drivers)
+        h += [Patch(facecolor=color, edgecolor="black", label=f"{name} (a human): footprint, path, ellipse")]
     for who, color in (("Ego", EGO), ("Opp", OPP)):
         h += [Patch(facecolor=color, edgecolor="black", label=f"{who}: footprint (arrow: direction of travel)"),
               Line2D([], [], color=color, lw=2.0, label=f"{who}: path driven so far"),
@@ -124,13 +139,15 @@ def top_views(trace, plans, layers, summary, title, path):
     for ax, idx, name in zip(axes.flat, instants(trace, summary), names):
         row = trace[idx]
         ax.add_patch(Polygon(layers["boundary"], closed=True, facecolor="#d9d9d9", edgecolor="#555555", lw=1.0))
-        for key, color in (("ego_path", EGO), ("opp_path", OPP)):
-            xs, ys = zip(*layers[key])
+        for who, color, _ in cars(trace):
+            if who + "_path" not in layers:
+                continue
+            xs, ys = zip(*layers[who + "_path"])
             ax.plot(xs, ys, ls="--", lw=0.8, color=color, alpha=0.6)
         for key, color in (("ego_zone", EGO), ("opp_zone", OPP)):
             xs, ys = zip(*layers[key])
             ax.plot(xs, ys, "x", color=color, ms=7, mew=2)
-        for who, color in (("ego", EGO), ("opp", OPP)):
+        for who, color, _ in cars(trace):
             past = trace[: idx + 1]
             ax.plot([num(r, who + "_x") for r in past], [num(r, who + "_y") for r in past], color=color, lw=2.0)
             x, y, yaw = num(row, who + "_x"), num(row, who + "_y"), num(row, who + "_yaw")
@@ -150,8 +167,9 @@ def top_views(trace, plans, layers, summary, title, path):
         ax.set_xlim(x0, x1)
         ax.set_ylim(y0, y1)
         ax.set_aspect("equal")
-        ax.set_title(f"{name}, t = {num(row, 't'):.1f} s\nEgo {num(row, 'ego_v'):.1f} m/s, "
-                     f"Opp {num(row, 'opp_v'):.1f} m/s, footprint gap {num(row, 'clearance'):.1f} m", fontsize=9)
+        speeds_text = ", ".join(f"{n} {num(row, w + '_v'):.1f}" for w, _, n in cars(trace))
+        ax.set_title(f"{name}, t = {num(row, 't'):.1f} s\n{speeds_text} m/s, "
+                     f"Ego's footprint gap {num(row, 'clearance'):.1f} m", fontsize=9)
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
     verdict = ""
@@ -159,7 +177,7 @@ def top_views(trace, plans, layers, summary, title, path):
         verdict = (" - collision (footprints overlapped)" if summary["collision"] else
                    f" - no collision (min footprint gap {summary.get('min_clearance_m', float('nan')):.2f} m)")
     fig.suptitle(f"{title}: top views{verdict}", fontsize=11)
-    fig.legend(handles=legend_handles(), loc="lower center", bbox_to_anchor=(0.5, 0.012), ncol=3, fontsize=7.5, frameon=False)
+    fig.legend(handles=legend_handles(cars(trace)[2:]), loc="lower center", bbox_to_anchor=(0.5, 0.012), ncol=3, fontsize=7.5, frameon=False)
     fig.tight_layout(rect=(0, 0.1, 1, 0.97), h_pad=3.0)
     fig.text(0.995, 0.003, stamp(), ha="right", va="bottom", fontsize=6, color="#777777")
     fig.savefig(path, dpi=110)
@@ -167,14 +185,16 @@ def top_views(trace, plans, layers, summary, title, path):
 
 
 def speeds(trace, summary, title, path):
-    """Both cars' speeds on one axis (from 0), each car's conflict-zone occupancy shaded in its colour."""
+    """Every car's speed on one axis (from 0), Ego's and Opp's conflict-zone occupancy shaded in their colours."""
     t = [num(r, "t") for r in trace]
     fig, ax = plt.subplots(figsize=(11, 4.2))
     top = 0.0
-    for who, color, name in (("ego", EGO, "Ego"), ("opp", OPP, "Opp")):
+    for who, color, name in cars(trace):
         v = [num(r, who + "_v") for r in trace]
         top = max(top, max(v))
         ax.plot(t, v, color=color, lw=2, label=f"{name} speed")
+        if who not in ("ego", "opp"):
+            continue
         enter, leave = summary.get(who + "_enter_conflict_s"), summary.get(who + "_exit_conflict_s")
         if enter is not None:
             end = leave if leave is not None else t[-1]

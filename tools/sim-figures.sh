@@ -1,6 +1,7 @@
 #!/bin/bash
-# Runs both paper cases in closed loop with the gnep planner, prints their JSON summaries and
-# draws the figures (top views, speeds, solver time) with matplotlib in a venv this script makes.
+# Runs both paper cases and four-cars in closed loop with the gnep planner, prints their JSON
+# summaries and draws the figures (top views, speeds, solver time) with matplotlib in a venv this
+# script makes.
 #   tools/sim-figures.sh [BUILD_DIR] [OUT_DIR]
 # BUILD_DIR (default: build) is configured and gnep-sim built there if missing; OUT_DIR
 # (default: docs/figures) receives the PNG files; traces go to BUILD_DIR/sim-traces.
@@ -22,5 +23,6 @@ fi
 
 TRACES=$BUILD/sim-traces
 mkdir -p "$TRACES" "$OUT"
-"$SIM" --scenario paper-case1,paper-case2 --planner gnep --seed 1 --json --out "$TRACES"
-"$VENV/bin/python" "$ROOT/tools/plot_sim.py" --traces "$TRACES" --out "$OUT"
+"$SIM" --scenario paper-case1,paper-case2,four-cars --planner gnep --seed 1 --json --out "$TRACES"
+"$VENV/bin/python" "$ROOT/tools/plot_sim.py" --traces "$TRACES" --out "$OUT" \
+  --stem paper-case1_gnep --stem paper-case2_gnep --stem four-cars_gnep

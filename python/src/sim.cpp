@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <stdexcept>
 
 namespace gnep_py {
@@ -33,7 +34,7 @@ gnep_sim::SimScenario sim_scenario(nb::handle scenario, const std::string& grid_
 gnep_sim::PlannerKind planner_of(const std::string& name) {
   gnep_sim::PlannerKind k;
   if (!gnep_sim::parse_planner(name, &k))
-    raise_value_error("planner: unknown planner '" + name + "' (gnep, constant-speed, always-yield, gap-acceptance)");
+    raise_value_error("planner: unknown planner '" + name + "' (gnep, constant-speed, always-yield, gap-acceptance, right-before-left)");
   return k;
 }
 
@@ -47,23 +48,37 @@ nb::dict trace_of(const gnep_sim::RunRecord& rec) {
   const std::size_t n = rec.rows.size();
   const char* names[] = {"t",     "ego_x", "ego_y", "ego_yaw", "ego_v", "ego_a", "ego_s", "ego_d",  "opp_x",
                          "opp_y", "opp_yaw", "opp_v", "opp_a", "opp_s", "opp_d", "clearance", "j_exact", "solver_ms"};
+  const std::size_t cars = n > 0 ? rec.rows.front().cars.size() : 2;
+  const char* car_fields[] = {"x", "y", "yaw", "v", "a", "s", "d"};  // car<i>_* for agents 2..
   std::vector<std::vector<double>> cols(std::size(names), std::vector<double>(n));
+  std::vector<std::vector<double>> extra((cars > 2 ? cars - 2 : 0) * std::size(car_fields), std::vector<double>(n));
   std::vector<int> ego_k(n), opp_k(n);
   std::vector<std::uint8_t> yielding(n);
   nb::list status;
   for (std::size_t q = 0; q < n; ++q) {
     const gnep_sim::TraceRow& r = rec.rows[q];
-    const double v[] = {r.t,     r.ego.x,   r.ego.y, r.ego.yaw, r.ego.v,   r.ego.a,     r.ego_f.s,         r.ego_f.d,
-                        r.opp.x, r.opp.y,   r.opp.yaw, r.opp.v, r.opp.a,   r.opp_f.s,   r.opp_f.d,         r.clearance,
-                        r.result.j_exact, r.result.solver_ms};
+    const gnep_sim::CarState &e = r.cars[0], &o = r.cars[1];
+    const gnep_sim::Frenet &ef = r.frenet[0], &of = r.frenet[1];
+    const double v[] = {r.t, e.x, e.y, e.yaw, e.v, e.a, ef.s, ef.d, o.x, o.y, o.yaw, o.v, o.a, of.s, of.d,
+                        r.clearance, r.result.j_exact, r.result.solver_ms};
     for (std::size_t c = 0; c < std::size(names); ++c) cols[c][q] = v[c];
+    for (std::size_t i = 2; i < cars && i < r.cars.size(); ++i) {
+      const gnep_sim::CarState& c = r.cars[i];
+      const double w[] = {c.x, c.y, c.yaw, c.v, c.a, r.frenet[i].s, r.frenet[i].d};
+      for (std::size_t f = 0; f < std::size(car_fields); ++f) extra[(i - 2) * std::size(car_fields) + f][q] = w[f];
+    }
     ego_k[q] = r.result.ego_strategy;
     opp_k[q] = r.result.opp_strategy;
-    yielding[q] = r.human_yielding ? 1 : 0;
+    yielding[q] = r.human_yielding[1] ? 1 : 0;
     status.append(r.result.status);
   }
   nb::dict out;
   for (std::size_t c = 0; c < std::size(names); ++c) out[names[c]] = to_numpy(std::move(cols[c]));
+  for (std::size_t i = 2; i < cars; ++i)
+    for (std::size_t f = 0; f < std::size(car_fields); ++f) {
+      const std::string key = "car" + std::to_string(i) + "_" + car_fields[f];
+      out[key.c_str()] = to_numpy(std::move(extra[(i - 2) * std::size(car_fields) + f]));
+    }
   out["ego_strategy"] = to_numpy(std::move(ego_k));
   out["opp_strategy"] = to_numpy(std::move(opp_k));
   out["human_yielding"] = to_numpy(std::move(yielding)).attr("astype")("bool");
@@ -88,7 +103,7 @@ void bind_sim(nb::module_& m) {
         return from_json(gnep_sim::scenario_to_json(sim_scenario(scenario, grid)));
       }, nb::arg("scenario"), nb::arg("grid") = "paper",
       "The resolved closed-loop scenario (every key, a record: gnep-sim's reader takes a base and overrides) of a "
-      "name (paper-case1, paper-case2), a file path or a dict (docs/sim.md).");
+      "name (paper-case1, paper-case2, three-cars, four-cars, three-cars-case2, four-cars-case2), a file path or a dict (docs/sim.md).");
   m.def("sim_run", [](nb::handle scenario, const std::string& planner, std::uint64_t seed, const std::string& solver,
                       const std::string& grid, bool draw, bool trace) {
         gnep_sim::SimScenario sc = sim_scenario(scenario, grid);
