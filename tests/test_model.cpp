@@ -182,6 +182,91 @@ TEST_CASE("a speed profile with an initial jerk starts with it, hands it back an
   }
 }
 
+TEST_CASE("a speed profile built from (v, a, j) starts with them and reaches its target at its reach time", "[model]") {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 400; ++trial) {
+    const SpeedShape shape = trial % 2 ? SpeedShape::kQuartic : SpeedShape::kQuintic;
+    const SpeedParams p{9.0 * u(rng), 1.5 + 3.0 * u(rng), shape};
+    const double v0 = 0.5 + 8.0 * u(rng), a0 = -2.0 + 3.5 * u(rng), j0 = -3.0 + 6.0 * u(rng);
+    CAPTURE(trial, to_string(shape), p.v_target, p.t_reach, v0, a0, j0);
+    const SpeedSample s0 = speed_from(p, v0, a0, j0, 0.0);
+    CHECK(s0.v == Approx(v0).epsilon(1e-12));
+    CHECK(s0.a == Approx(a0).margin(1e-12));
+    CHECK(s0.j == Approx(j0).margin(1e-12));
+    // At t_reach the target, with a = j = 0 continuous there (unless it stopped on the way).
+    const SpeedSample before = speed_from(p, v0, a0, j0, p.t_reach - 1e-7);
+    CHECK(speed_from(p, v0, a0, j0, p.t_reach).v == p.v_target);
+    CHECK(speed_from(p, v0, a0, j0, p.t_reach + 1.0).v == p.v_target);
+    if (before.v > 0.0) {
+      CHECK(before.v == Approx(p.v_target).margin(1e-6));
+      CHECK(before.a == Approx(0.0).margin(1e-5));
+      CHECK(before.j == Approx(0.0).margin(1e-4));
+    }
+    // a and j are the derivatives of v and a.
+    for (double t = 0.05; t < p.t_reach - 1e-3; t += 0.1) {
+      const SpeedSample m = speed_from(p, v0, a0, j0, t - 1e-5), c = speed_from(p, v0, a0, j0, t),
+                        q = speed_from(p, v0, a0, j0, t + 1e-5);
+      if (m.v <= 0.0 || q.v <= 0.0) continue;
+      CHECK((q.v - m.v) / 2e-5 == Approx(c.a).margin(1e-5));
+      CHECK((q.a - m.a) / 2e-5 == Approx(c.j).margin(1e-4));
+    }
+    // With the shape's own initial jerk it is the shape's profile.
+    const double own = speed_at(p, v0, a0, 0.0).j;
+    for (double t = 0.0; t < p.t_reach + 0.5; t += 0.1) {
+      const SpeedSample f = speed_at(p, v0, a0, t), w = speed_from(p, v0, a0, own, t);
+      CHECK(w.v == Approx(f.v).margin(1e-9));
+      CHECK(w.a == Approx(f.a).margin(1e-9));
+      CHECK(w.j == Approx(f.j).margin(1e-9));
+    }
+  }
+}
+
+TEST_CASE("a speed profile ramping its jerk from the handed-over one keeps it continuous and reaches its target", "[model]") {
+  std::mt19937_64 rng(37);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 400; ++trial) {
+    const SpeedShape shape = trial % 2 ? SpeedShape::kQuartic : SpeedShape::kQuintic;
+    const SpeedParams p{9.0 * u(rng), 0.4 + 4.0 * u(rng), shape};
+    const double v0 = 0.5 + 8.0 * u(rng), a0 = -2.0 + 3.5 * u(rng), j0 = -3.0 + 6.0 * u(rng);
+    const double ramp = 0.05 + 0.6 * u(rng), eps = std::min(ramp, 0.5 * p.t_reach);
+    CAPTURE(trial, to_string(shape), p.v_target, p.t_reach, v0, a0, j0, ramp);
+    const SpeedSample s0 = speed_ramped(p, v0, a0, j0, ramp, 0.0);
+    CHECK(s0.v == Approx(v0).epsilon(1e-12));
+    CHECK(s0.a == Approx(a0).margin(1e-12));
+    CHECK(s0.j == Approx(j0).margin(1e-12));
+    CHECK(speed_ramped(p, v0, a0, j0, ramp, p.t_reach).v == p.v_target);
+    // From the ramp's end on it is the shape's own profile from the state there, reach t_reach - eps.
+    const SpeedSample e = speed_ramped(p, v0, a0, j0, ramp, eps), eb = speed_ramped(p, v0, a0, j0, ramp, eps - 1e-9);
+    if (eb.v > 0.0 && e.v > 0.0) {
+      CHECK(eb.j == Approx(e.j).margin(1e-6));  // the jerk does not step at the ramp's end
+      CHECK(eb.a == Approx(e.a).margin(1e-8));
+      const SpeedParams rest{p.v_target, p.t_reach - eps, shape};
+      for (double t = eps; t < p.t_reach + 0.5; t += 0.1) {
+        const SpeedSample w = speed_ramped(p, v0, a0, j0, ramp, t), f = speed_at(rest, e.v, e.a, t - eps);
+        CHECK(w.v == Approx(f.v).margin(1e-9));
+        CHECK(w.a == Approx(f.a).margin(1e-9));
+        CHECK(w.j == Approx(f.j).margin(1e-9));
+      }
+      // On the ramp the jerk is between j0 and the profile's own, linearly.
+      for (double t = 0.0; t < eps; t += eps / 7.0) {
+        const SpeedSample w = speed_ramped(p, v0, a0, j0, ramp, t);
+        if (w.v <= 0.0) break;
+        CHECK(w.j >= std::min(j0, e.j) - 1e-9);
+        CHECK(w.j <= std::max(j0, e.j) + 1e-9);
+      }
+    }
+    // a and j are the derivatives of v and a.
+    for (double t = 0.013; t < p.t_reach - 1e-3; t += 0.05) {
+      const SpeedSample m = speed_ramped(p, v0, a0, j0, ramp, t - 1e-5), c = speed_ramped(p, v0, a0, j0, ramp, t),
+                        q = speed_ramped(p, v0, a0, j0, ramp, t + 1e-5);
+      if (m.v <= 0.0 || q.v <= 0.0 || std::fabs(t - eps) < 2e-5) continue;
+      CHECK((q.v - m.v) / 2e-5 == Approx(c.a).margin(1e-5));
+      CHECK((q.a - m.a) / 2e-5 == Approx(c.j).margin(1e-4));
+    }
+  }
+}
+
 TEST_CASE("an offset curve may start with a slope and a curvature; d stays C3 at the knots", "[model]") {
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> u(0.0, 1.0);

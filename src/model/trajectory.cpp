@@ -82,6 +82,52 @@ SpeedSample speed_profile(const SpeedParams& p, double v0, double a0, bool with_
   return out;
 }
 
+// The quintic from (v0, a0, j0) to (v_target, 0, 0) at t_reach (a jerk-continuous start: the grid
+// built from the handed-over state). With j0 the quartic's (or the smootherstep's) own initial
+// jerk it is that profile: the quintic through six conditions is unique.
+SpeedSample speed_quintic(const SpeedParams& p, double v0, double a0, double j0, double t) noexcept {
+  SpeedSample out;
+  const double T = p.t_reach;
+  if (t >= T) {
+    out.v = std::max(p.v_target, 0.0);
+  } else {
+    const double tt = std::max(t, 0.0), u = tt / T;
+    // v = v0 + a0 t + j0 t^2 / 2 + x3 u^3 + x4 u^4 + x5 u^5, x_n from the three end conditions.
+    const double D = p.v_target - v0 - a0 * T - 0.5 * j0 * T * T;  // speed still to gain [m/s]
+    const double AT = -(a0 + j0 * T) * T, BT2 = -j0 * T * T;
+    const double x3 = 10.0 * D - 4.0 * AT + 0.5 * BT2, x4 = -15.0 * D + 7.0 * AT - BT2, x5 = 6.0 * D - 3.0 * AT + 0.5 * BT2;
+    out.v = v0 + a0 * tt + 0.5 * j0 * tt * tt + u * u * u * (x3 + u * (x4 + u * x5));
+    out.a = a0 + j0 * tt + u * u * (3.0 * x3 + u * (4.0 * x4 + u * 5.0 * x5)) / T;
+    out.j = j0 + u * (6.0 * x3 + u * (12.0 * x4 + u * 20.0 * x5)) / (T * T);
+  }
+  if (out.v <= 0.0) out = SpeedSample{};
+  return out;
+}
+
+// A jerk ramp from j0 to j1 over [0, eps), then the shape's own profile from the state there with
+// reach time t_reach - eps, j1 chosen as that profile's own initial jerk (linear in j1: solved), so
+// the jerk is continuous (the snap steps) and stays within max(|j0|, |j1|) until the shape's.
+SpeedSample speed_ramp(const SpeedParams& p, double v0, double a0, double j0, double ramp, double t) noexcept {
+  const double T = p.t_reach;
+  const double eps = std::min(ramp, 0.5 * T);
+  if (!(eps > 0.0)) return speed_profile(p, v0, a0, false, 0.0, 0.0, t);
+  const double T2 = T - eps;
+  const double alpha = p.shape == SpeedShape::kQuartic ? 12.0 / (T2 * T2) : 0.0, beta = 6.0 / T2;
+  const double V0 = v0 + a0 * eps + j0 * eps * eps / 3.0, A0 = a0 + 0.5 * j0 * eps;  // v, a at eps for j1 = 0
+  const double j1 = (alpha * (p.v_target - V0) - beta * A0) / (1.0 + alpha * eps * eps / 6.0 + 0.5 * beta * eps);
+  if (t >= eps) {
+    const SpeedParams rest{p.v_target, T2, p.shape};
+    return speed_profile(rest, V0 + eps * eps * j1 / 6.0, A0 + 0.5 * eps * j1, false, 0.0, 0.0, t - eps);
+  }
+  SpeedSample out;
+  const double tt = std::max(t, 0.0), k = (j1 - j0) / eps;  // snap [m/s^4]
+  out.j = j0 + k * tt;
+  out.a = a0 + j0 * tt + 0.5 * k * tt * tt;
+  out.v = v0 + a0 * tt + 0.5 * j0 * tt * tt + k * tt * tt * tt / 6.0;
+  if (out.v <= 0.0) out = SpeedSample{};
+  return out;
+}
+
 }  // namespace
 
 SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double t) noexcept {
@@ -90,6 +136,14 @@ SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double t) noexc
 
 SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double j0, double blend, double t) noexcept {
   return speed_profile(p, v0, a0, true, j0, blend, t);
+}
+
+SpeedSample speed_from(const SpeedParams& p, double v0, double a0, double j0, double t) noexcept {
+  return speed_quintic(p, v0, a0, j0, t);
+}
+
+SpeedSample speed_ramped(const SpeedParams& p, double v0, double a0, double j0, double ramp, double t) noexcept {
+  return speed_ramp(p, v0, a0, j0, ramp, t);
 }
 
 void OffsetCurve::eval(double x, double* d0, double* d1, double* d2) const noexcept {
@@ -221,13 +275,23 @@ void build_speed_table(const GameModel& model, int i, int q, const AgentState& s
   SpeedTable& tb = *table;
   const double dt = model.dt();
   const double* t_ = model.times();
-  const double blend = model.agent(i).jerk_blend;
+  const AgentSpec& ag = model.agent(i);
+  const double blend = ag.jerk_blend;
+  auto at = [&](double t) {
+    if (!st.has_jerk) return speed_at(sp, st.v, st.a, t);
+    switch (ag.jerk_start) {
+      case JerkStart::kQuintic: return speed_from(sp, st.v, st.a, st.j, t);
+      case JerkStart::kRamp: return speed_ramped(sp, st.v, st.a, st.j, ag.jerk_ramp, t);
+      case JerkStart::kHandback: break;
+    }
+    return speed_at(sp, st.v, st.a, st.j, blend, t);
+  };
   double sigma = 0.0;
   for (int t = 0; t < model.num_steps(); ++t) {
-    const SpeedSample s = st.has_jerk ? speed_at(sp, st.v, st.a, st.j, blend, t_[t]) : speed_at(sp, st.v, st.a, t_[t]);
+    const SpeedSample s = at(t_[t]);
     if (t > 0) {  // Simpson's rule over [t-1, t]
       const double th = t_[t] - 0.5 * dt;
-      const double vm = st.has_jerk ? speed_at(sp, st.v, st.a, st.j, blend, th).v : speed_at(sp, st.v, st.a, th).v;
+      const double vm = at(th).v;
       sigma += dt * (tb.v[t - 1] + 4.0 * vm + s.v) / 6.0;
     }
     tb.v[t] = s.v;

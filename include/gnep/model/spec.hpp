@@ -33,6 +33,8 @@ struct AgentState {
 };
 inline constexpr double kKnotMinGap = 0.5;  // [m]
 
+enum class JerkStart : unsigned char { kHandback, kQuintic, kRamp };
+
 struct AgentSpec {
   std::string name = "agent";
   Route route;
@@ -49,6 +51,11 @@ struct AgentSpec {
   // jerk_blend / 12 and the speed and acceleration that adds are taken back by jerk_blend [s]
   // (speed_at; may exceed the reach time).
   double jerk_blend = 3.0;
+  // How a given initial jerk starts each profile: kHandback (above), or kQuintic, each profile the
+  // quintic from (v, a, j) to its target at its reach time (speed_from).
+  // kRamp: the jerk ramps from the given one to the profile's own over jerk_ramp [s] (speed_ramped).
+  JerkStart jerk_start = JerkStart::kRamp;
+  double jerk_ramp = 0.3;
   // The vehicle's jerk and steering limits are hard constraints of this agent's strategies (a
   // strategy breaking one is infeasible), not only penalised as in the paper: the planner's ego,
   // whose every published plan must be drivable (gnep/planner/drivability.hpp).

@@ -22,6 +22,14 @@ SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double t) noexc
 // that adds are taken back by blend [s] (its jerk then stays within 0.136 |j0 - j_own| of the
 // profile's); v0, a0 and everything from blend on are kept.
 SpeedSample speed_at(const SpeedParams& p, double v0, double a0, double j0, double blend, double t) noexcept;
+// The profile built from the handed-over state (v0, a0, j0) (AgentSpec::jerk_start = kQuintic):
+// the quintic reaching v_target with a = j = 0 at t_reach; with j0 the shape's own initial jerk
+// it is speed_at(p, v0, a0, t).
+SpeedSample speed_from(const SpeedParams& p, double v0, double a0, double j0, double t) noexcept;
+// Or (kRamp): the jerk ramps linearly from j0 over ramp [s] (at most t_reach / 2) to the initial
+// jerk of the shape's own profile from the state there, with reach time t_reach - ramp, which it
+// then is: j continuous, v_target reached at t_reach, |j| <= max(|j0|, |j1|) on the ramp.
+SpeedSample speed_ramped(const SpeedParams& p, double v0, double a0, double j0, double ramp, double t) noexcept;
 
 // The path half: lateral offset d(s) [m] through knots (s_q, d_q), joined by septic smoothstep
 // blends so that d is C3 and the driven curvature and its slope stay continuous. Constant before
