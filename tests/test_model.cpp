@@ -317,7 +317,8 @@ TEST_CASE("an offset curve may start with a slope and a curvature; d stays C3 at
 
 TEST_CASE("offset curves: the knots beyond max(5 m, 1 s) ahead; continued, the ones the last had", "[model]") {
   gnep_testing::ModelData g = make(paper_scenario(PaperCase::kSimultaneousCrossing, 40, 40));
-  const AgentSpec& a = g.model.agent(0);
+  AgentSpec a = g.model.agent(0);
+  a.blend_kappa = 0.0;  // the knots where they are (the sized first blend: the next test)
   const PathParams pp{{0.3, 0.6, 0.3}};
   const auto knots = [](const OffsetCurve& oc) { return oc.n - 2; };  // between the start and the return to 0
   int seen[kPathKnots + 1] = {};
@@ -348,6 +349,56 @@ TEST_CASE("offset curves: the knots beyond max(5 m, 1 s) ahead; continued, the o
   for (int c = 0; c <= kPathKnots; ++c) CHECK(seen[c] > 0);  // every count of knots was met
   AgentState none{a.knot_s[2] + 1.0, 0.0, 3.0, 0.0};
   CHECK(std::isinf(offset_curve(a, pp, none).first_knot()));
+}
+
+TEST_CASE("offset curves continued with a sized first blend: long enough for its offset change, the knot kept", "[model]") {
+  gnep_testing::ModelData g = make(paper_scenario(PaperCase::kSimultaneousCrossing, 40, 40));
+  AgentSpec a = g.model.agent(0);
+  a.blend_kappa = 0.05;
+  a.blend_time = 1.0;
+  a.knot_s = {a.knot_s[0], a.knot_s[0] + 6.0, a.knot_s[0] + 12.0};  // close enough to give way
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int moved = 0, gave_way = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const PathParams pp{{-0.6 + 1.2 * u(rng), -0.6 + 1.2 * u(rng), -0.6 + 1.2 * u(rng)}};
+    AgentState st{a.knot_s[0] - 10.0 + (a.knot_s[2] - a.knot_s[0] + 12.0) * u(rng), -0.3 + 0.6 * u(rng), 8.0 * u(rng), 0.0};
+    st.has_heading = true;
+    st.d1 = -0.2 + 0.4 * u(rng);
+    st.d2 = -0.1 + 0.2 * u(rng);
+    st.first_knot = a.knot_s[static_cast<std::size_t>(trial % kPathKnots)];
+    CAPTURE(trial, st.s, st.d, st.v, st.first_knot);
+    const OffsetCurve oc = offset_curve(a, pp, st);
+    // The knots used: those at or beyond first_knot and more than the gap ahead, the first one
+    // possibly moved ahead (or given way to the next): never one before first_knot.
+    if (oc.n == 2) {  // none left: back to 0 over knot_relax
+      CHECK(std::isinf(oc.first_knot()));
+      continue;
+    }
+    int q0 = -1;
+    for (int q = 0; q < kPathKnots; ++q)
+      if (a.knot_s[q] == oc.first_knot()) q0 = q;
+    REQUIRE(q0 >= 0);
+    CHECK(oc.first_knot() >= st.first_knot);
+    CHECK(oc.first_knot() > st.s + kKnotMinGap);
+    CHECK(oc.d[1] == pp.offsets[static_cast<std::size_t>(q0)]);
+    // The first blend is as long as its offset change needs at blend_kappa and blend_time of travel.
+    const double h = oc.s[1] - oc.s[0];
+    CHECK(h >= std::sqrt(7.51 * std::fabs(oc.d[1] - st.d) / a.blend_kappa) - 1e-9);
+    CHECK(h >= st.v * a.blend_time - 1e-9);
+    CHECK(oc.s[1] >= oc.first_knot());
+    if (oc.s[1] > oc.first_knot()) ++moved;
+    if (q0 > 0 && a.knot_s[static_cast<std::size_t>(q0 - 1)] >= st.first_knot && a.knot_s[static_cast<std::size_t>(q0 - 1)] > st.s + kKnotMinGap) ++gave_way;
+    // It starts as handed over and the knots stay in order.
+    double d0, d1, d2;
+    oc.eval(st.s, &d0, &d1, &d2);
+    CHECK(d0 == Approx(st.d).margin(1e-12));
+    CHECK(d1 == Approx(st.d1).margin(1e-12));
+    CHECK(d2 == Approx(st.d2).margin(1e-12));
+    for (int q = 1; q < oc.n; ++q) CHECK(oc.s[q] > oc.s[q - 1] + kKnotMinGap - 1e-9);
+  }
+  CHECK(moved > 50);
+  CHECK(gave_way > 5);
 }
 
 TEST_CASE("set_states with a jerk and a heading: every strategy starts with the given jerk, heading and curvature", "[model]") {

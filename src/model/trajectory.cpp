@@ -168,7 +168,7 @@ void OffsetCurve::eval(double x, double* d0, double* d1, double* d2) const noexc
   *d0 = d[n - 1]; *d1 = 0.0; *d2 = 0.0;
 }
 
-double OffsetCurve::first_knot() const noexcept { return n > 2 ? s[1] : std::numeric_limits<double>::infinity(); }
+double OffsetCurve::first_knot() const noexcept { return n > 2 ? knot0 : std::numeric_limits<double>::infinity(); }
 
 // Knots too close ahead would force a sharp blend from the lane's heading (every strategy breaking
 // the lateral acceleration limit), so without a handed-over heading only knots at least max(5 m,
@@ -185,14 +185,24 @@ OffsetCurve offset_curve(const AgentSpec& a, const PathParams& pp, const AgentSt
     oc.d2_start = st.d2;
   }
   const double knot_lead = std::max(5.0, st.v * 1.0);
+  const bool sized = st.has_heading && a.blend_kappa > 0.0;
   for (int q = 0; q < kPathKnots; ++q) {
-    const double k = a.knot_s[q];
+    double k = a.knot_s[q];
     const bool use = st.has_heading ? k >= st.first_knot && k > st.s + kKnotMinGap : k > st.s + knot_lead;
-    if (use) {
-      oc.s[oc.n] = k;
-      oc.d[oc.n] = pp.offsets[q];
-      ++oc.n;
+    if (!use) continue;
+    if (sized && oc.n == 1) {
+      // The first blend no shorter than its offset change needs at blend_kappa (the septic step's
+      // peak d'' is 7.51 dd / h^2) and blend_time of travel: the knot moves ahead, and a knot so
+      // moved past the next one's place gives way to it.
+      const double need = std::max({std::sqrt(7.51 * std::fabs(pp.offsets[q] - st.d) / a.blend_kappa),
+                                    st.v * a.blend_time, kKnotMinGap});
+      k = std::max(k, st.s + need);
+      if (q + 1 < kPathKnots && a.knot_s[q + 1] <= k + kKnotMinGap) continue;
     }
+    if (oc.n == 1) oc.knot0 = a.knot_s[q];
+    oc.s[oc.n] = k;
+    oc.d[oc.n] = pp.offsets[q];
+    ++oc.n;
   }
   oc.s[oc.n] = oc.s[oc.n - 1] + a.knot_relax;
   oc.d[oc.n] = 0.0;

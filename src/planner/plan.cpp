@@ -393,8 +393,11 @@ Handover handover(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, 
   h.ego.a = acc;
   h.continued = true;
   if (!(span > 0.0)) return h;
-  h.jerk = c.jerk;
-  h.j = (b.a - a.a) / span;
+  // The jerk of a grid strategy's plan, within what a strategy may use (a fallback's emergency
+  // jerk or a sampling overshoot would leave no strategy of the grid drivable from the start).
+  const double j_bound = m.spec.plan_margin * m.spec.ego.vehicle.limits.j_lon_max;
+  h.jerk = c.jerk && p.strategy >= 0;
+  h.j = std::clamp((b.a - a.a) / span, -j_bound, j_bound);
   h.heading = c.heading;
   return h;
 }

@@ -47,6 +47,11 @@ struct AgentSpec {
   // Arc lengths of the path knots [m]; all 0: turn begin - 4 m, path centre, turn end + 4 m.
   std::array<double, kPathKnots> knot_s{{0.0, 0.0, 0.0}};
   double knot_relax = 10.0;  // distance after the last knot over which the offset returns to 0 [m]
+  // Continuing a handed-over heading (AgentState::has_heading), the first offset blend is at least
+  // as long as an offset curvature of blend_kappa [1/m] and blend_time [s] of travel need (the
+  // knot moves ahead of the car); blend_kappa 0: the knots where they are.
+  double blend_kappa = 0.05;
+  double blend_time = 1.0;
   // A given initial jerk (AgentState::has_jerk) is handed back to each profile's own within
   // jerk_blend / 12 and the speed and acceleration that adds are taken back by jerk_blend [s]
   // (speed_at; may exceed the reach time).
@@ -55,7 +60,7 @@ struct AgentSpec {
   // quintic from (v, a, j) to its target at its reach time (speed_from).
   // kRamp: the jerk ramps from the given one to the profile's own over jerk_ramp [s] (speed_ramped).
   JerkStart jerk_start = JerkStart::kRamp;
-  double jerk_ramp = 0.3;
+  double jerk_ramp = 0.1;
   // The vehicle's jerk and steering limits are hard constraints of this agent's strategies (a
   // strategy breaking one is infeasible), not only penalised as in the paper: the planner's ego,
   // whose every published plan must be drivable (gnep/planner/drivability.hpp).

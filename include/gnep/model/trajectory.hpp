@@ -7,6 +7,7 @@
 #include "gnep/model/strategy.hpp"
 
 #include <array>
+#include <limits>
 
 namespace gnep {
 
@@ -39,6 +40,7 @@ struct OffsetCurve {
   std::array<double, kPathKnots + 2> s{}, d{};  // knots [m]
   int n = 0;
   double d1_start = 0.0, d2_start = 0.0;        // d' and d'' at s[0]
+  double knot0 = std::numeric_limits<double>::infinity();  // the first path knot's own place [m] (s[1] or before)
   // d, d' = dd/ds and d'' at arc length x [m].
   void eval(double x, double* d0, double* d1, double* d2) const noexcept;
   // The first path knot it goes through [m] (+inf: none; AgentState::first_knot).
