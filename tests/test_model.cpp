@@ -637,6 +637,12 @@ TEST_CASE("bad input is rejected at setup with a message naming the field", "[mo
   s.intersection.lane_width = 0.0;
   expect(s, Errc::kNonPositive, "lane_width");
   s = base;
+  s.agents[0].jerk_ramp = std::nan("");
+  expect(s, Errc::kNonFinite, "agents[0]: jerk_blend, jerk_ramp");
+  s = base;
+  s.agents[1].blend_kappa = -0.1;
+  expect(s, Errc::kOutOfRange, "agents[1]: jerk_blend, jerk_ramp, blend_kappa");
+  s = base;
   s.agents[0].grid.target_speeds.clear();
   expect(s, Errc::kEmptyGrid, "agents[0].grid");
   s = base;

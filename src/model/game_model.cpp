@@ -80,6 +80,10 @@ Error GameModel::add_agent(int i, const GameCapacity& cap) {
   if (!all_finite(a.completion_margin, a.knot_relax, a.knot_s[0], a.knot_s[1], a.knot_s[2]))
     return make_error(Errc::kNonFinite, f + ": completion_margin, knot_relax and knot_s must be finite");
   if (a.knot_relax <= 0.5) return make_error(Errc::kOutOfRange, f + ".knot_relax: must be > 0.5 m");
+  if (!all_finite(a.jerk_blend, a.jerk_ramp, a.blend_kappa, a.blend_time))
+    return make_error(Errc::kNonFinite, f + ": jerk_blend, jerk_ramp, blend_kappa and blend_time must be finite");
+  if (a.jerk_blend < 0.0 || a.jerk_ramp < 0.0 || a.blend_kappa < 0.0 || a.blend_time < 0.0)
+    return make_error(Errc::kOutOfRange, f + ": jerk_blend, jerk_ramp, blend_kappa and blend_time must be >= 0");
   auto path = intersection_.reference_path(a.route);
   if (!path) return make_error(path.error().code, f + "." + path.error().message);
   if (a.knot_s[0] == 0.0 && a.knot_s[1] == 0.0 && a.knot_s[2] == 0.0) {

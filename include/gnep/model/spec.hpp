@@ -50,16 +50,17 @@ struct AgentSpec {
   // Continuing a handed-over heading (AgentState::has_heading), the first offset blend is at least
   // as long as an offset curvature of blend_kappa [1/m] and blend_time [s] of travel need (the
   // knot moves ahead of the car); blend_kappa 0: the knots where they are.
-  double blend_kappa = 0.05;
+  double blend_kappa = 0.0;
   double blend_time = 1.0;
   // A given initial jerk (AgentState::has_jerk) is handed back to each profile's own within
   // jerk_blend / 12 and the speed and acceleration that adds are taken back by jerk_blend [s]
   // (speed_at; may exceed the reach time).
   double jerk_blend = 3.0;
-  // How a given initial jerk starts each profile: kHandback (above), or kQuintic, each profile the
-  // quintic from (v, a, j) to its target at its reach time (speed_from).
-  // kRamp: the jerk ramps from the given one to the profile's own over jerk_ramp [s] (speed_ramped).
-  JerkStart jerk_start = JerkStart::kRamp;
+  // How a given initial jerk starts each profile: kHandback (above); kQuintic, the quintic from
+  // (v, a, j) to its target at its reach time (speed_from); kRamp, the jerk ramps from the given
+  // one to the profile's own over jerk_ramp [s] (speed_ramped). Measured in closed loop:
+  // docs/planner.md (kRamp 0.1 s the best of them, none better than no jerk at all).
+  JerkStart jerk_start = JerkStart::kHandback;
   double jerk_ramp = 0.1;
   // The vehicle's jerk and steering limits are hard constraints of this agent's strategies (a
   // strategy breaking one is infeasible), not only penalised as in the paper: the planner's ego,
