@@ -64,7 +64,7 @@ struct FallbackOptions {
 // default, because gnep-sim's Monte Carlo measured them worse in paper case 1 (docs/planner.md).
 struct ContinuityOptions {
   bool enabled = true;
-  bool jerk = false;        // also the jerk (AgentState::has_jerk; blended into each profile's own: AgentSpec::jerk_blend)
+  bool jerk = false;        // also the jerk (AgentState::has_jerk; how each profile takes it: AgentSpec::jerk_start)
   bool heading = false;     // also the heading and curvature (AgentState::has_heading)
   double speed_tol = 0.5;   // |v measured - v commanded| above which the plan re-anchors [m/s]
   double accel_tol = 0.8;   // |a measured - a commanded| above which the plan re-anchors [m/s^2]
