@@ -182,6 +182,91 @@ TEST_CASE("a speed profile with an initial jerk starts with it, hands it back an
   }
 }
 
+TEST_CASE("a speed profile built from (v, a, j) starts with them and reaches its target at its reach time", "[model]") {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 400; ++trial) {
+    const SpeedShape shape = trial % 2 ? SpeedShape::kQuartic : SpeedShape::kQuintic;
+    const SpeedParams p{9.0 * u(rng), 1.5 + 3.0 * u(rng), shape};
+    const double v0 = 0.5 + 8.0 * u(rng), a0 = -2.0 + 3.5 * u(rng), j0 = -3.0 + 6.0 * u(rng);
+    CAPTURE(trial, to_string(shape), p.v_target, p.t_reach, v0, a0, j0);
+    const SpeedSample s0 = speed_from(p, v0, a0, j0, 0.0);
+    CHECK(s0.v == Approx(v0).epsilon(1e-12));
+    CHECK(s0.a == Approx(a0).margin(1e-12));
+    CHECK(s0.j == Approx(j0).margin(1e-12));
+    // At t_reach the target, with a = j = 0 continuous there (unless it stopped on the way).
+    const SpeedSample before = speed_from(p, v0, a0, j0, p.t_reach - 1e-7);
+    CHECK(speed_from(p, v0, a0, j0, p.t_reach).v == p.v_target);
+    CHECK(speed_from(p, v0, a0, j0, p.t_reach + 1.0).v == p.v_target);
+    if (before.v > 0.0) {
+      CHECK(before.v == Approx(p.v_target).margin(1e-6));
+      CHECK(before.a == Approx(0.0).margin(1e-5));
+      CHECK(before.j == Approx(0.0).margin(1e-4));
+    }
+    // a and j are the derivatives of v and a.
+    for (double t = 0.05; t < p.t_reach - 1e-3; t += 0.1) {
+      const SpeedSample m = speed_from(p, v0, a0, j0, t - 1e-5), c = speed_from(p, v0, a0, j0, t),
+                        q = speed_from(p, v0, a0, j0, t + 1e-5);
+      if (m.v <= 0.0 || q.v <= 0.0) continue;
+      CHECK((q.v - m.v) / 2e-5 == Approx(c.a).margin(1e-5));
+      CHECK((q.a - m.a) / 2e-5 == Approx(c.j).margin(1e-4));
+    }
+    // With the shape's own initial jerk it is the shape's profile.
+    const double own = speed_at(p, v0, a0, 0.0).j;
+    for (double t = 0.0; t < p.t_reach + 0.5; t += 0.1) {
+      const SpeedSample f = speed_at(p, v0, a0, t), w = speed_from(p, v0, a0, own, t);
+      CHECK(w.v == Approx(f.v).margin(1e-9));
+      CHECK(w.a == Approx(f.a).margin(1e-9));
+      CHECK(w.j == Approx(f.j).margin(1e-9));
+    }
+  }
+}
+
+TEST_CASE("a speed profile ramping its jerk from the handed-over one keeps it continuous and reaches its target", "[model]") {
+  std::mt19937_64 rng(37);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 400; ++trial) {
+    const SpeedShape shape = trial % 2 ? SpeedShape::kQuartic : SpeedShape::kQuintic;
+    const SpeedParams p{9.0 * u(rng), 0.4 + 4.0 * u(rng), shape};
+    const double v0 = 0.5 + 8.0 * u(rng), a0 = -2.0 + 3.5 * u(rng), j0 = -3.0 + 6.0 * u(rng);
+    const double ramp = 0.05 + 0.6 * u(rng), eps = std::min(ramp, 0.5 * p.t_reach);
+    CAPTURE(trial, to_string(shape), p.v_target, p.t_reach, v0, a0, j0, ramp);
+    const SpeedSample s0 = speed_ramped(p, v0, a0, j0, ramp, 0.0);
+    CHECK(s0.v == Approx(v0).epsilon(1e-12));
+    CHECK(s0.a == Approx(a0).margin(1e-12));
+    CHECK(s0.j == Approx(j0).margin(1e-12));
+    CHECK(speed_ramped(p, v0, a0, j0, ramp, p.t_reach).v == p.v_target);
+    // From the ramp's end on it is the shape's own profile from the state there, reach t_reach - eps.
+    const SpeedSample e = speed_ramped(p, v0, a0, j0, ramp, eps), eb = speed_ramped(p, v0, a0, j0, ramp, eps - 1e-9);
+    if (eb.v > 0.0 && e.v > 0.0) {
+      CHECK(eb.j == Approx(e.j).margin(1e-6));  // the jerk does not step at the ramp's end
+      CHECK(eb.a == Approx(e.a).margin(1e-8));
+      const SpeedParams rest{p.v_target, p.t_reach - eps, shape};
+      for (double t = eps; t < p.t_reach + 0.5; t += 0.1) {
+        const SpeedSample w = speed_ramped(p, v0, a0, j0, ramp, t), f = speed_at(rest, e.v, e.a, t - eps);
+        CHECK(w.v == Approx(f.v).margin(1e-9));
+        CHECK(w.a == Approx(f.a).margin(1e-9));
+        CHECK(w.j == Approx(f.j).margin(1e-9));
+      }
+      // On the ramp the jerk is between j0 and the profile's own, linearly.
+      for (double t = 0.0; t < eps; t += eps / 7.0) {
+        const SpeedSample w = speed_ramped(p, v0, a0, j0, ramp, t);
+        if (w.v <= 0.0) break;
+        CHECK(w.j >= std::min(j0, e.j) - 1e-9);
+        CHECK(w.j <= std::max(j0, e.j) + 1e-9);
+      }
+    }
+    // a and j are the derivatives of v and a.
+    for (double t = 0.013; t < p.t_reach - 1e-3; t += 0.05) {
+      const SpeedSample m = speed_ramped(p, v0, a0, j0, ramp, t - 1e-5), c = speed_ramped(p, v0, a0, j0, ramp, t),
+                        q = speed_ramped(p, v0, a0, j0, ramp, t + 1e-5);
+      if (m.v <= 0.0 || q.v <= 0.0 || std::fabs(t - eps) < 2e-5) continue;
+      CHECK((q.v - m.v) / 2e-5 == Approx(c.a).margin(1e-5));
+      CHECK((q.a - m.a) / 2e-5 == Approx(c.j).margin(1e-4));
+    }
+  }
+}
+
 TEST_CASE("an offset curve may start with a slope and a curvature; d stays C3 at the knots", "[model]") {
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -232,7 +317,8 @@ TEST_CASE("an offset curve may start with a slope and a curvature; d stays C3 at
 
 TEST_CASE("offset curves: the knots beyond max(5 m, 1 s) ahead; continued, the ones the last had", "[model]") {
   gnep_testing::ModelData g = make(paper_scenario(PaperCase::kSimultaneousCrossing, 40, 40));
-  const AgentSpec& a = g.model.agent(0);
+  AgentSpec a = g.model.agent(0);
+  a.blend_kappa = 0.0;  // the knots where they are (the sized first blend: the next test)
   const PathParams pp{{0.3, 0.6, 0.3}};
   const auto knots = [](const OffsetCurve& oc) { return oc.n - 2; };  // between the start and the return to 0
   int seen[kPathKnots + 1] = {};
@@ -263,6 +349,56 @@ TEST_CASE("offset curves: the knots beyond max(5 m, 1 s) ahead; continued, the o
   for (int c = 0; c <= kPathKnots; ++c) CHECK(seen[c] > 0);  // every count of knots was met
   AgentState none{a.knot_s[2] + 1.0, 0.0, 3.0, 0.0};
   CHECK(std::isinf(offset_curve(a, pp, none).first_knot()));
+}
+
+TEST_CASE("offset curves continued with a sized first blend: long enough for its offset change, the knot kept", "[model]") {
+  gnep_testing::ModelData g = make(paper_scenario(PaperCase::kSimultaneousCrossing, 40, 40));
+  AgentSpec a = g.model.agent(0);
+  a.blend_kappa = 0.05;
+  a.blend_time = 1.0;
+  a.knot_s = {a.knot_s[0], a.knot_s[0] + 6.0, a.knot_s[0] + 12.0};  // close enough to give way
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int moved = 0, gave_way = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const PathParams pp{{-0.6 + 1.2 * u(rng), -0.6 + 1.2 * u(rng), -0.6 + 1.2 * u(rng)}};
+    AgentState st{a.knot_s[0] - 10.0 + (a.knot_s[2] - a.knot_s[0] + 12.0) * u(rng), -0.3 + 0.6 * u(rng), 8.0 * u(rng), 0.0};
+    st.has_heading = true;
+    st.d1 = -0.2 + 0.4 * u(rng);
+    st.d2 = -0.1 + 0.2 * u(rng);
+    st.first_knot = a.knot_s[static_cast<std::size_t>(trial % kPathKnots)];
+    CAPTURE(trial, st.s, st.d, st.v, st.first_knot);
+    const OffsetCurve oc = offset_curve(a, pp, st);
+    // The knots used: those at or beyond first_knot and more than the gap ahead, the first one
+    // possibly moved ahead (or given way to the next): never one before first_knot.
+    if (oc.n == 2) {  // none left: back to 0 over knot_relax
+      CHECK(std::isinf(oc.first_knot()));
+      continue;
+    }
+    int q0 = -1;
+    for (int q = 0; q < kPathKnots; ++q)
+      if (a.knot_s[q] == oc.first_knot()) q0 = q;
+    REQUIRE(q0 >= 0);
+    CHECK(oc.first_knot() >= st.first_knot);
+    CHECK(oc.first_knot() > st.s + kKnotMinGap);
+    CHECK(oc.d[1] == pp.offsets[static_cast<std::size_t>(q0)]);
+    // The first blend is as long as its offset change needs at blend_kappa and blend_time of travel.
+    const double h = oc.s[1] - oc.s[0];
+    CHECK(h >= std::sqrt(7.51 * std::fabs(oc.d[1] - st.d) / a.blend_kappa) - 1e-9);
+    CHECK(h >= st.v * a.blend_time - 1e-9);
+    CHECK(oc.s[1] >= oc.first_knot());
+    if (oc.s[1] > oc.first_knot()) ++moved;
+    if (q0 > 0 && a.knot_s[static_cast<std::size_t>(q0 - 1)] >= st.first_knot && a.knot_s[static_cast<std::size_t>(q0 - 1)] > st.s + kKnotMinGap) ++gave_way;
+    // It starts as handed over and the knots stay in order.
+    double d0, d1, d2;
+    oc.eval(st.s, &d0, &d1, &d2);
+    CHECK(d0 == Approx(st.d).margin(1e-12));
+    CHECK(d1 == Approx(st.d1).margin(1e-12));
+    CHECK(d2 == Approx(st.d2).margin(1e-12));
+    for (int q = 1; q < oc.n; ++q) CHECK(oc.s[q] > oc.s[q - 1] + kKnotMinGap - 1e-9);
+  }
+  CHECK(moved > 50);
+  CHECK(gave_way > 5);
 }
 
 TEST_CASE("set_states with a jerk and a heading: every strategy starts with the given jerk, heading and curvature", "[model]") {
@@ -500,6 +636,12 @@ TEST_CASE("bad input is rejected at setup with a message naming the field", "[mo
   s = base;
   s.intersection.lane_width = 0.0;
   expect(s, Errc::kNonPositive, "lane_width");
+  s = base;
+  s.agents[0].jerk_ramp = std::nan("");
+  expect(s, Errc::kNonFinite, "agents[0]: jerk_blend, jerk_ramp");
+  s = base;
+  s.agents[1].blend_kappa = -0.1;
+  expect(s, Errc::kOutOfRange, "agents[1]: jerk_blend, jerk_ramp, blend_kappa");
   s = base;
   s.agents[0].grid.target_speeds.clear();
   expect(s, Errc::kEmptyGrid, "agents[0].grid");

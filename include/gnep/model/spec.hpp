@@ -33,6 +33,8 @@ struct AgentState {
 };
 inline constexpr double kKnotMinGap = 0.5;  // [m]
 
+enum class JerkStart : unsigned char { kHandback, kQuintic, kRamp };
+
 struct AgentSpec {
   std::string name = "agent";
   Route route;
@@ -45,10 +47,21 @@ struct AgentSpec {
   // Arc lengths of the path knots [m]; all 0: turn begin - 4 m, path centre, turn end + 4 m.
   std::array<double, kPathKnots> knot_s{{0.0, 0.0, 0.0}};
   double knot_relax = 10.0;  // distance after the last knot over which the offset returns to 0 [m]
+  // Continuing a handed-over heading (AgentState::has_heading), the first offset blend is at least
+  // as long as an offset curvature of blend_kappa [1/m] and blend_time [s] of travel need (the
+  // knot moves ahead of the car); blend_kappa 0: the knots where they are.
+  double blend_kappa = 0.0;
+  double blend_time = 1.0;
   // A given initial jerk (AgentState::has_jerk) is handed back to each profile's own within
   // jerk_blend / 12 and the speed and acceleration that adds are taken back by jerk_blend [s]
   // (speed_at; may exceed the reach time).
   double jerk_blend = 3.0;
+  // How a given initial jerk starts each profile: kHandback (above); kQuintic, the quintic from
+  // (v, a, j) to its target at its reach time (speed_from); kRamp, the jerk ramps from the given
+  // one to the profile's own over jerk_ramp [s] (speed_ramped). Measured in closed loop:
+  // docs/planner.md (kRamp 0.1 s the best of them, none better than no jerk at all).
+  JerkStart jerk_start = JerkStart::kHandback;
+  double jerk_ramp = 0.1;
   // The vehicle's jerk and steering limits are hard constraints of this agent's strategies (a
   // strategy breaking one is infeasible), not only penalised as in the paper: the planner's ego,
   // whose every published plan must be drivable (gnep/planner/drivability.hpp).
