@@ -63,7 +63,8 @@ struct GameRef {
 // Road user p is agent 1 of game[p], whose data is the workspace's player slot p (so that two road
 // users on one route each have their own); the ego's samples are game[0]'s agent 0.
 struct Played {
-  int n = 0;
+  int n = 0;       // road users in the game
+  int seated = 0;  // road users whose slots hold this cycle's states (>= n: some left the game)
   std::array<int, kMaxPlayers - 1> candidate{};
   std::array<GameRef, kMaxPlayers - 1> game{};
   CompositeGame composite;  // the game the solver plays (GameRef's games' agents)

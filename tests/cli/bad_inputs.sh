@@ -114,7 +114,7 @@ for doc in \
   'sim.duration|{"base": "paper-case2", "sim": {"duration": 1e9}}' \
   'ranges.ego_s|{"base": "paper-case2", "ranges": {"ego_s": -1}}' \
   "grid: 'paper' or 'monte-carlo'|{\"base\": \"paper-case2\", \"grid\": \"huge\"}" \
-  "base: 'paper-case1' or 'paper-case2'|{\"base\": \"paper-case7\"}" \
+  "base: 'paper-case1', 'paper-case2', 'three-cars'|{\"base\": \"paper-case7\"}" \
   'not valid JSON|{"base": "paper-case2", "opp": {"s": 1e999}}' \
   'not valid JSON|{nope' \
   'ego_weights.time|{"base": "paper-case2", "ego_weights": {"time": "slow"}}' \

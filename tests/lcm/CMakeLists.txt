@@ -61,6 +61,12 @@ add_test(NAME "lcm: udpm gnep-sim Monte Carlo through the daemon, 3 draws per ca
                  $<TARGET_FILE:gnep_lcm_mc_client> ${gnep_lcm_work}/mc 3 1)
 set_tests_properties("lcm: udpm gnep-sim Monte Carlo through the daemon, 3 draws per case" PROPERTIES
                      LABELS "lcm;udpm" TIMEOUT 300 SKIP_RETURN_CODE 77)
+# Every car of three-cars and four-cars in the list: the daemon plays up to three road users at once.
+add_test(NAME "lcm: udpm gnep-sim Monte Carlo through the daemon, 3 draws of three-cars and four-cars"
+         COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_mc_closed_loop.sh ${gnep_lcm_bin}
+                 $<TARGET_FILE:gnep_lcm_mc_client> ${gnep_lcm_work}/mc-crowded 3 1 "three-cars four-cars")
+set_tests_properties("lcm: udpm gnep-sim Monte Carlo through the daemon, 3 draws of three-cars and four-cars"
+                     PROPERTIES LABELS "lcm;udpm" TIMEOUT 300 SKIP_RETURN_CODE 77)
 # Case 2 with a human who ignores the ego (gnep-sim-car --inattentive-human).
 add_test(NAME "lcm: udpm closed loop, one paper-case2 scenario, inattentive human"
          COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_closed_loop.sh ${gnep_lcm_bin} ${gnep_lcm_work}

@@ -5,7 +5,10 @@
 // the latency (list published -> trajectory received), every received plan checked against the
 // ego's limits (gnep::check_drivable: the vehicle's for a normal plan, the emergency limits for a
 // FALLBACK) and the executed motion (p95 over draws of each draw's largest jerk, steering rate).
-// Fails on a collision, a missing answer, an undrivable plan or an executed-jerk p95 over the limit.
+// Fails on a collision of Ego, a missing answer, an undrivable plan, more than 10 % of the lists
+// answered with a FALLBACK, or (paper cases) an executed-jerk p95 over the limit.
+// CASE: 1 or 2 (the paper cases), or a built-in of gnep-sim (three-cars, four-cars, ...: every car
+// in the list; the executed-jerk bound is then reported, not asserted: it is the paper cases' claim).
 //   gnep_lcm_mc_client CASE DRAWS SEED   (LCM_DEFAULT_URL: the udpm provider)
 #include "lcm_test_support.hpp"
 #include "snapshot.hpp"
@@ -166,10 +169,18 @@ class LcmPlanner final : public Planner {
 
 int main(int argc, char** argv) {
   if (argc != 4) {
-    std::fprintf(stderr, "usage: %s CASE DRAWS SEED\n", argv[0]);
+    std::fprintf(stderr, "usage: %s CASE DRAWS SEED (CASE: 1, 2 or a gnep-sim built-in, e.g. four-cars)\n", argv[0]);
     return 2;
   }
-  const int which = std::atoi(argv[1]);
+  const std::string name = argv[1];
+  const bool paper = name == "1" || name == "2";
+  const int which = paper ? std::atoi(argv[1]) : 2;  // the built-ins' clock: after case 2's (offset below)
+  SimScenario base;
+  if (paper) base = paper_case(which, GridSize::kMonteCarlo);
+  else if (!builtin_scenario(name, GridSize::kMonteCarlo, &base)) {
+    std::fprintf(stderr, "unknown scenario '%s'\n", name.c_str());
+    return 2;
+  }
   const int draws = std::atoi(argv[2]);
   const std::uint64_t seed0 = std::strtoull(argv[3], nullptr, 10);
   lcm_t* lcm = lcm_create(nullptr);
@@ -177,22 +188,29 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "lcm_create failed (udpm needs a multicast route)\n");
     return 3;
   }
-  const SimScenario base = paper_case(which, GridSize::kMonteCarlo);
   const gnep::Intersection map = gnep::Intersection::create(base.game.intersection).value();
   const gnep::ReferencePath ego_path = map.reference_path(base.game.agents[0].route).value();
   // The daemon's spec as gnep-sim validates it (gnep-lcmd's defaults: the same vehicle and limits).
-  const gnep::PlannerSpec spec = gnep::planner_spec(base.game).value();
+  gnep::ScenarioSpec duel = base.game;  // the ego and the model of every other road user (agent 1's)
+  duel.agents.resize(2);
+  const gnep::PlannerSpec spec = gnep::planner_spec(duel).value();
   LcmPlanner planner(lcm, ego_path, spec);
   RunOptions opt;
   opt.planner = &planner;
-  int collisions = 0, stops = 0, incomplete = 0;
+  int collisions = 0, human_collisions = 0, stops = 0, incomplete = 0;
   std::vector<double> clearance, jerk_lon, jerk_lat, steer, steer_rate;
   for (int d = 0; d < draws; ++d) {
     const std::uint64_t seed = seed0 + static_cast<std::uint64_t>(d);
     const SimScenario sc = draws == 1 && seed == 1 ? base : perturbed(base, seed);
-    planner.time_base_us = (static_cast<std::int64_t>(which) * 1000000 + d + 1) * 1000000000LL;
+    // Each scenario its own span of the clock (within --stale-ms of the wall clock: a built-in after case 2's).
+    const std::int64_t offset = paper ? 0 : 100000 + 1000 * static_cast<std::int64_t>(name.size());
+    planner.time_base_us = (static_cast<std::int64_t>(which) * 1000000 + offset + d + 1) * 1000000000LL;
     const RunSummary s = run_closed_loop(sc, PlannerKind::kGnep, seed, opt).summary;
-    collisions += s.collision;
+    // Ego's collisions fail the run; two humans colliding is the human model's (reported).
+    bool ego_hit = false;
+    for (const std::string& pair : s.collision_pairs) ego_hit = ego_hit || pair.rfind("0-", 0) == 0;
+    collisions += ego_hit;
+    human_collisions += s.collision && !ego_hit;
     stops += s.ego_stopped;
     incomplete += !std::isfinite(s.ego_completion_s);
     clearance.push_back(s.min_clearance_m);
@@ -200,11 +218,12 @@ int main(int argc, char** argv) {
     jerk_lat.push_back(s.ego_max_jerk_lat);
     steer.push_back(s.ego_max_steer);
     steer_rate.push_back(s.ego_max_steer_rate);
-    if (s.collision) std::printf("collision: draw seed %llu\n", static_cast<unsigned long long>(seed));
+    if (s.collision) std::printf("collision (%s): draw seed %llu\n", ego_hit ? "Ego" : "two humans",
+                                 static_cast<unsigned long long>(seed));
   }
-  std::printf("paper-case%d through gnep-lcmd: %d draws (seeds %llu..), collisions %d, stops %d, incomplete %d, "
-              "clearance p5 %.2f / median %.2f m\n", which, draws, static_cast<unsigned long long>(seed0), collisions,
-              stops, incomplete, percentile(clearance, 5.0), percentile(clearance, 50.0));
+  std::printf("%s through gnep-lcmd: %d cars, %d draws (seeds %llu..), Ego collisions %d (humans alone %d), stops %d, incomplete %d, "
+              "clearance p5 %.2f / median %.2f m\n", base.name.c_str(), static_cast<int>(base.game.agents.size()), draws, static_cast<unsigned long long>(seed0), collisions,
+              human_collisions, stops, incomplete, percentile(clearance, 5.0), percentile(clearance, 50.0));
   std::printf("lists %ld, missing answers %ld, FALLBACK trajectories %ld; status codes (code: lists):", planner.lists,
               planner.missing, planner.fallbacks);
   for (const auto& [code, n] : planner.codes) std::printf(" %d: %ld", code, n);
@@ -225,7 +244,10 @@ int main(int argc, char** argv) {
               planner.plans_undrivable);
   for (const std::string& n : planner.undrivable_notes) std::printf("UNDRIVABLE: %s\n", n.c_str());
   lcm_destroy(lcm);
-  const bool motion_ok = p95_lon <= car.j_lon_max && p95_lat <= car.j_lat_max;
+  const bool motion_ok = !paper || (p95_lon <= car.j_lon_max && p95_lat <= car.j_lat_max);
   if (!motion_ok) std::printf("FAILED: executed jerk p95 over the vehicle's limit\n");
-  return collisions == 0 && planner.missing == 0 && planner.plans_undrivable == 0 && motion_ok ? 0 : 1;
+  // Most lists answered with a plan of the game (a FALLBACK is the exception, not the answer).
+  const bool planned = planner.fallbacks * 10 <= planner.lists;
+  if (!planned) std::printf("FAILED: more than 10 %% of the lists answered with a FALLBACK\n");
+  return collisions == 0 && planner.missing == 0 && planner.plans_undrivable == 0 && motion_ok && planned ? 0 : 1;
 }

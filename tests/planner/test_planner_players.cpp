@@ -343,3 +343,49 @@ TEST_CASE("N players: a repeated cycle keeps its equilibrium (the warm start), w
   }
   CHECK(kept >= 40);
 }
+
+TEST_CASE("N players: a road user who leaves the others no profile leaves the game, and stays a hypothesis",
+          "[planner][players]") {
+  const PlannerModel& m = model4();
+  const PlannerModel m2 = PlannerModel::create(players_spec(2)).value();
+  const int sw = route_index(m, kCrowd[0].route), nw = route_index(m, kCrowd[1].route);
+  int profile_cases = 0, strategy_cases = 0;
+  for (double s1 : {50.0, 52.0, 54.0})
+    for (double s2 : {50.0, 52.0, 54.0}) {
+      // Two fast humans close to their turn (SW) and to the merge (NW), the ego far behind.
+      const std::vector<WorldObject> objs = {object_on(m, sw, s1, 9.0, 1, Intent::kLeft),
+                                             object_on(m, nw, s2, 9.0, 2, Intent::kStraight)};
+      auto ws = m.create_workspace(1).value();
+      PlanResult r = m.create_result();
+      plan(m, ws, snapshot(ego_at(m, 20.0, 5.0), objs), Clock::time_point::max(), &r);
+      CAPTURE(s1, s2, to_string(r.status), to_string(r.reason));
+      REQUIRE(r.players_left_out == 1);
+      REQUIRE(r.num_players == 1);
+      CHECK(r.status == PlanStatus::kEquilibrium);
+      CHECK(r.solve_status == SolveStatus::kCertified);
+      REQUIRE(r.num_predictions == 2);  // the one left out is still predicted ...
+      const std::int64_t out = r.predictions[1].object_id;
+      CHECK(out != r.players[0].id);
+      CHECK((out == 1 || out == 2));
+      CHECK(r.predictions[1].strategy >= 0);
+      CHECK(r.hypotheses >= 2);  // ... and checked
+      // The SW human at 52 m or more has no strategy within its model's limits: it is the one left
+      // out; otherwise every profile collides and the least urgent leaves, which is the game of
+      // max_players = 2.
+      const bool no_strategy = s1 >= 52.0;
+      if (no_strategy) {
+        CHECK(out == 1);
+        ++strategy_cases;
+      } else {
+        auto ws2 = m2.create_workspace(1).value();
+        PlanResult r2 = m2.create_result();
+        plan(m2, ws2, snapshot(ego_at(m2, 20.0, 5.0), objs), Clock::time_point::max(), &r2);
+        CHECK(r2.players[0].id == r.players[0].id);
+        CHECK(r2.ego_strategy == r.ego_strategy);
+        CHECK(r2.players[0].strategy == r.players[0].strategy);
+        ++profile_cases;
+      }
+    }
+  CHECK(profile_cases == 3);
+  CHECK(strategy_cases == 6);
+}
