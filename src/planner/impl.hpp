@@ -68,7 +68,10 @@ struct Played {
   std::array<int, kMaxPlayers - 1> candidate{};
   std::array<GameRef, kMaxPlayers - 1> game{};
   CompositeGame composite;  // the game the solver plays (GameRef's games' agents)
-  const GameRef& ego() const noexcept { return game[0]; }
+  // The ego's samples (agent 0): the first seated road user's game, sampled with the ego in full
+  // (it stays the ego's when that road user leaves the game).
+  GameRef ego_game;
+  const GameRef& ego() const noexcept { return ego_game; }
 };
 
 }  // namespace gnep::planner_detail

@@ -486,6 +486,7 @@ bool game_states(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const W
   }
   r->step_ms.game_states += laps.lap();
   pl.seated = pl.n;
+  pl.ego_game = pl.game[0];  // sampled with the ego in full
   // A road user whose model has no strategy within its limits (e.g. arriving at its turn faster
   // than the model can slow down for it) leaves the game while another one stays in it (it would
   // leave the others without any profile): moved behind the players, still seated (a hypothesis,

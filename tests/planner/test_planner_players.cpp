@@ -369,6 +369,13 @@ TEST_CASE("N players: a road user who leaves the others no profile leaves the ga
       CHECK((out == 1 || out == 2));
       CHECK(r.predictions[1].strategy >= 0);
       CHECK(r.hypotheses >= 2);  // ... and checked
+      // The ego's plan is sampled from this cycle's state whoever left (the first seated road
+      // user's game holds the ego's samples): it starts at the ego, drivable.
+      const EgoPose ego = ego_at(m, 20.0, 5.0);
+      REQUIRE(r.has_ego_plan);
+      CHECK(std::hypot(r.ego.points[0].x - ego.x, r.ego.points[0].y - ego.y) < 0.1);
+      CHECK(r.ego.points[0].v == Approx(5.0).margin(1e-6));
+      CHECK(check_published(m, r).drivable());
       // The SW human at 52 m or more has no strategy within its model's limits: it is the one left
       // out; otherwise every profile collides and the least urgent leaves, which is the game of
       // max_players = 2.
