@@ -139,7 +139,6 @@ nb::dict result_dict(const gnep::PlanResult& r) {
     players.append(u);
   }
   out["players"] = players;
-  out["players_left_out"] = r.players_left_out;
   out["checked"] = r.checked;
   out["safety_gap"] = r.safety_gap;
   out["has_ego_plan"] = r.has_ego_plan;

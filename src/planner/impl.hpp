@@ -63,15 +63,11 @@ struct GameRef {
 // Road user p is agent 1 of game[p], whose data is the workspace's player slot p (so that two road
 // users on one route each have their own); the ego's samples are game[0]'s agent 0.
 struct Played {
-  int n = 0;       // road users in the game
-  int seated = 0;  // road users whose slots hold this cycle's states (>= n: some left the game)
+  int n = 0;
   std::array<int, kMaxPlayers - 1> candidate{};
   std::array<GameRef, kMaxPlayers - 1> game{};
   CompositeGame composite;  // the game the solver plays (GameRef's games' agents)
-  // The ego's samples (agent 0): the first seated road user's game, sampled with the ego in full
-  // (it stays the ego's when that road user leaves the game).
-  GameRef ego_game;
-  const GameRef& ego() const noexcept { return ego_game; }
+  const GameRef& ego() const noexcept { return game[0]; }
 };
 
 }  // namespace gnep::planner_detail

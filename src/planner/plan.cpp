@@ -59,12 +59,6 @@ bool has_feasible_strategy(const CompositeGame& g, int i) noexcept {
   return false;
 }
 
-bool has_feasible_strategy(const GameRef& g, int i) noexcept {
-  for (int k = 0; k < g.num_strategies(i); ++k)
-    if (g.unary_feasible(i, k)) return true;
-  return false;
-}
-
 // Each agent has a strategy within its own limits: no feasible profile means every pair collides.
 bool interaction_infeasible(const CompositeGame& g) noexcept {
   for (int i = 0; i < g.num_agents(); ++i)
@@ -143,7 +137,6 @@ void reset(PlanResult* r) noexcept {
   r->opponent_id = -1;
   r->opponent_route = -1;
   r->num_players = 0;
-  r->players_left_out = 0;
   r->players = {};
   r->ego_strategy = r->opponent_strategy = -1;
   r->safety_gap = 0.0;
@@ -309,15 +302,6 @@ bool evade(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const W
   return true;
 }
 
-// The composite game of the ego and the first pl.n road users (false: the games differ).
-bool seat(Played& pl) noexcept {
-  AgentRef sources[kMaxPlayers];
-  sources[0] = AgentRef{pl.ego().model, pl.ego().data, 0};
-  for (int q = 0; q < pl.n; ++q)
-    sources[q + 1] = AgentRef{pl.game[static_cast<std::size_t>(q)].model, pl.game[static_cast<std::size_t>(q)].data, 1};
-  return pl.composite.assign(sources, pl.n + 1) == Errc::kOk;
-}
-
 // The warm start: the last equilibrium when it was against the same road users on the same routes
 // (in any order: each one's strategy moves with it).
 bool warm_profile(const PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const Played& pl, Profile* warm) noexcept {
@@ -341,36 +325,21 @@ bool warm_profile(const PlannerWorkspace::Impl& w, const WorldSnapshot& snap, co
 
 // (3) The solve, warm-started from the last equilibrium against the same road users on the same
 // routes; an evasion where every pair collides. False (and the fallback done) when there is no profile.
-// A profile that collides whatever the agents do can come from two road users alone (two humans
-// who meet in the model whatever either does: they will sort it out between them, the ego cannot):
-// then the least urgent road user leaves the game, one at a time, and the rest is solved again
-// (PlanResult::players_left_out; it stays a hypothesis of the safety layer).
-bool solve_game(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap, Played& pl,
+bool solve_game(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const Played& pl,
                 std::uint64_t seed, Clock::time_point deadline, int* k_ego, int* k_players, PlanStatus* status,
                 PlanResult* r) noexcept {
   SolveRequest req;
   req.seed = seed;
   req.deadline = deadline;
+  Profile warm;
+  const bool use_warm = m.spec.solver.kind != SolverKind::kExhaustive && warm_profile(w, snap, pl, &warm);
+  req.warm_start = use_warm ? &warm : nullptr;
   const CompositeGame& game = pl.composite;
-  SolveResult s;
-  std::int64_t evaluations = 0;
-  for (;;) {
-    Profile warm;
-    const bool use_warm = m.spec.solver.kind != SolverKind::kExhaustive && warm_profile(w, snap, pl, &warm);
-    req.warm_start = use_warm ? &warm : nullptr;
-    s = w.solvers[static_cast<std::size_t>(pl.n + 1)]->solve(game, CompositeGame::Data{}, req);
-    evaluations += s.evaluations;
-    if (s.status != SolveStatus::kInfeasible || pl.n < 2 || !interaction_infeasible(game)) break;
-    --pl.n;  // the least urgent road user leaves the game
-    r->players[static_cast<std::size_t>(pl.n)] = PlayedRoadUser{};
-    r->num_players = pl.n;
-    ++r->players_left_out;
-    if (!seat(pl)) break;
-  }
+  const SolveResult s = w.solvers[static_cast<std::size_t>(pl.n + 1)]->solve(game, CompositeGame::Data{}, req);
   r->solved = true;
   r->solve_status = s.status;
   r->j_exact = s.j_exact;
-  r->evaluations = evaluations;
+  r->evaluations = s.evaluations;
   bool ok = s.status == SolveStatus::kCertified || s.status == SolveStatus::kApproximate ||
             (s.status == SolveStatus::kDeadline && std::isfinite(s.j_exact));
   *k_ego = ok ? s.profile[0] : -1;
@@ -439,12 +408,13 @@ void drop_prediction(int slot, PlanResult* r) noexcept {
 // each played road user's prediction is its constant-speed hypothesis.
 void predict_unsolved(const PlannerWorkspace::Impl& w, const WorldSnapshot& snap, PlanResult* r) noexcept {
   const Played& pl = w.played;
-  for (int p = 0; p < pl.seated && p < static_cast<int>(r->predictions.size()); ++p) {
-    if (p < r->num_players && r->players[static_cast<std::size_t>(p)].strategy >= 0) continue;  // its equilibrium strategy
+  for (int p = 0; p < r->num_players && p < pl.n && p < static_cast<int>(r->predictions.size()); ++p) {
+    const PlayedRoadUser& u = r->players[static_cast<std::size_t>(p)];
+    if (u.strategy >= 0) continue;  // its equilibrium strategy was written
     const GameRef& g = pl.game[static_cast<std::size_t>(p)];
     const Candidate& cand = w.candidates[static_cast<std::size_t>(pl.candidate[static_cast<std::size_t>(p)])];
-    const WorldObject& o = snap.objects[cand.object];
-    write_trajectory(g, 1, constant_speed_strategy(g, o.v), o.id, cand.route, &r->predictions[static_cast<std::size_t>(p)]);
+    write_trajectory(g, 1, constant_speed_strategy(g, snap.objects[cand.object].v), u.id, u.route,
+                     &r->predictions[static_cast<std::size_t>(p)]);
   }
 }
 
@@ -485,37 +455,21 @@ bool game_states(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const W
     drop_prediction(pl.n, r);  // one reserved slot fewer
   }
   r->step_ms.game_states += laps.lap();
-  pl.seated = pl.n;
-  pl.ego_game = pl.game[0];  // sampled with the ego in full
-  // A road user whose model has no strategy within its limits (e.g. arriving at its turn faster
-  // than the model can slow down for it) leaves the game while another one stays in it (it would
-  // leave the others without any profile): moved behind the players, still seated (a hypothesis,
-  // predicted at constant speed). The last one stays: the cycle's reason names it.
-  for (int u = pl.n - 1; u >= 0 && pl.n > 1; --u) {
-    if (has_feasible_strategy(pl.game[static_cast<std::size_t>(u)], 1)) continue;
-    const int c = pl.candidate[static_cast<std::size_t>(u)];
-    const GameRef g = pl.game[static_cast<std::size_t>(u)];
-    for (int q = u + 1; q < pl.n; ++q) {
-      pl.candidate[static_cast<std::size_t>(q - 1)] = pl.candidate[static_cast<std::size_t>(q)];
-      pl.game[static_cast<std::size_t>(q - 1)] = pl.game[static_cast<std::size_t>(q)];
-    }
-    --pl.n;
-    pl.candidate[static_cast<std::size_t>(pl.n)] = c;
-    pl.game[static_cast<std::size_t>(pl.n)] = g;
-    ++r->players_left_out;
-  }
+  AgentRef sources[kMaxPlayers];
+  sources[0] = AgentRef{pl.ego().model, pl.ego().data, 0};
   r->num_players = pl.n;
-  for (int q = 0; q < pl.seated; ++q) {
+  for (int q = 0; q < pl.n; ++q) {
     const Candidate& cand = w.candidates[static_cast<std::size_t>(pl.candidate[static_cast<std::size_t>(q)])];
     const GameRef& g = pl.game[static_cast<std::size_t>(q)];
-    if (q < pl.n) r->players[static_cast<std::size_t>(q)] = PlayedRoadUser{snap.objects[cand.object].id, cand.route, -1, false};
+    sources[q + 1] = AgentRef{g.model, g.data, 1};
+    r->players[static_cast<std::size_t>(q)] = PlayedRoadUser{snap.objects[cand.object].id, cand.route, -1, false};
     add_hypotheses(m, w, g, pl.candidate[static_cast<std::size_t>(q)], snap.objects[cand.object], ego.s, ego.v);
   }
   r->opponent_id = r->players[0].id;
   r->opponent_route = r->players[0].route;
   r->hypotheses = w.num_hypotheses;
   r->step_ms.hypotheses += laps.lap();
-  if (!seat(pl)) {  // the duels share one horizon and zones: not expected
+  if (pl.composite.assign(sources, pl.n + 1) != Errc::kOk) {  // the duels share one horizon and zones: not expected
     r->state_error = Errc::kInvalidArgument;
     fail(m, w, nullptr, snap.time, snap.ego, true, PlanReason::kModelRefused, r);
     return false;
@@ -618,7 +572,6 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   }
   w.num_candidates = 0;
   w.num_hypotheses = 0;
-  w.played.n = w.played.seated = 0;
   const std::uint64_t seed = w.seed * 1000003ULL + w.cycle++;
   auto done = [&] {
     predict_unsolved(w, snap, r);

@@ -153,10 +153,6 @@ struct PlanResult {
   int opponent_route = -1;
   int ego_strategy = -1, opponent_strategy = -1;
   int num_players = 0;                // road users played in the game (PlannerSpec::max_players - 1 at most)
-  // Road users taken out of the game this cycle, the least urgent first, because with them no
-  // profile was feasible (e.g. two humans who collide in the model whatever either does); they
-  // stay hypotheses of the safety layer and are predicted at constant speed.
-  int players_left_out = 0;
   std::array<PlayedRoadUser, kMaxPlayers - 1> players{};
   bool checked = false;               // the safety layer replaced Ego's solved strategy
   double safety_gap = 0.0;            // smallest footprint gap of the plan to every hypothesis [m]
