@@ -12,6 +12,7 @@ set(gnep_sources
   model/strategy.cpp
   model/table_game.cpp
   model/trajectory.cpp
+  planner/continuity.cpp
   planner/drivability.cpp
   planner/fallback.cpp
   planner/matching.cpp

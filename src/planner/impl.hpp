@@ -1,5 +1,5 @@
 // The planner's internals: the model's and the workspace's storage, and the steps of one cycle
-// (each in its own file: matching.cpp, safety.cpp, fallback.cpp; plan.cpp runs them in order).
+// (each in its own file: continuity.cpp, matching.cpp, safety.cpp, fallback.cpp; plan.cpp runs them in order).
 #pragma once
 
 #include "gnep/model/composite_game.hpp"
@@ -118,6 +118,20 @@ struct PlannerWorkspace::Impl {
 };
 
 namespace planner_detail {
+
+// What a plan starts from (ContinuityOptions): the last published plan's command at this
+// snapshot's time when it agrees with the measurement, else the measurement (re-anchoring).
+struct Handover {
+  EgoPose ego;             // the measured pose with the commanded speed and acceleration
+  bool continued = false;  // speed and acceleration from the last plan
+  bool jerk = false;       // ... and its jerk (the slope of its acceleration samples) [m/s^3]
+  bool heading = false;    // ... and its lateral offset's slope and curvature along the lane
+  double j = 0.0;
+};
+Handover handover(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const WorldSnapshot& snap) noexcept;
+// The ego's game state at (s, d) on its path from the handover (continuity.cpp gives the rules).
+AgentState ego_state(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const Handover& h, double s,
+                     double d) noexcept;
 
 // Map matching: the ego on its route (false: off its lane), and every object on every route its
 // lane and heading allow (counts in result).

@@ -5,6 +5,7 @@
 #include <gnep/planner/planner.hpp>
 
 #include "counting_allocator.hpp"
+#include "planner/planner_fixtures.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -48,14 +49,7 @@ WorldObject object_on(int route, double s, double v, std::int64_t id = 7, double
   return WorldObject{id, p.x - d * std::sin(p.yaw), p.y + d * std::cos(p.yaw), p.yaw, v, 0.0, Intent::kUnknown};
 }
 
-WorldSnapshot snapshot(const EgoPose& ego, const std::vector<WorldObject>& objects, double t = 0.0) {
-  WorldSnapshot s;
-  s.time = t;
-  s.ego = ego;
-  s.objects = objects.data();
-  s.num_objects = static_cast<int>(objects.size());
-  return s;
-}
+using planner_fixtures::snapshot;
 
 bool finite_trajectory(const PlannedTrajectory& p) {
   for (int q = 0; q < p.num_points; ++q) {

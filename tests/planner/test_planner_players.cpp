@@ -7,6 +7,7 @@
 #include <gnep/planner/planner.hpp>
 
 #include "counting_allocator.hpp"
+#include "planner/planner_fixtures.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -56,14 +57,7 @@ EgoPose ego_at(const PlannerModel& m, double s, double v) {
   return EgoPose{true, p.x, p.y, p.yaw, v, 0.0};
 }
 
-WorldSnapshot snapshot(const EgoPose& ego, const std::vector<WorldObject>& objects, double t = 0.0) {
-  WorldSnapshot s;
-  s.time = t;
-  s.ego = ego;
-  s.objects = objects.data();
-  s.num_objects = static_cast<int>(objects.size());
-  return s;
-}
+using planner_fixtures::snapshot;
 
 // Three road users on routes that meet the ego's left turn (ids 11, 12, 13), near-simultaneous
 // arrivals as in four-cars (whose fourth car, the south-east right-turner, never meets the ego's
