@@ -44,6 +44,8 @@ void chunk_task(void* ctx, int c, int thread) noexcept {
 
 // The stall hook's state. The worker stalls in the chunk where the countdown reaches 0, sleeping
 // until the caller has counted a stall (or 2 s: then the caller missed it and the test fails).
+// It looks every 1 ms: a preempted thread gets no CPU, and each wake-up costs some (on a VM, a
+// timer's exits are the thread's system time), which a finer poll would make look like progress.
 std::atomic<const detail::Worker*> g_worker{nullptr};
 std::atomic<int> g_countdown{-1};
 std::atomic<int> g_stalls_before{0};
@@ -55,7 +57,7 @@ void stall_until_seen(int) {
   const detail::Worker* w = g_worker.load();
   const int before = g_stalls_before.load();
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-  while (w->stalls() == before && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::microseconds(100));
+  while (w->stalls() == before && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   g_seen = w->stalls() != before;
 }
 

@@ -209,13 +209,20 @@ void Worker::wait_for_worker(int chunks) noexcept {
   const auto since = Clock::now();
   auto mark = since;
   std::int64_t cpu_mark = cpu_time_ns(thread_);
+  const std::int64_t cpu_since = cpu_mark;
   bool stalled = false;
   while (done_.load(std::memory_order_acquire) != chunks) {
     const auto now = Clock::now();
-    if (!stalled && now - mark >= kStallCheck) {
+    const bool to_block = now - since >= kYieldBeforeBlock;
+    // Checked every kStallCheck, and always before blocking: a stall is less than a quarter of
+    // progress over the last interval or over the whole wait (a worker woken now and then while
+    // descheduled shows progress in a short interval, never over the wait).
+    if (!stalled && (now - mark >= kStallCheck || to_block)) {
       const std::int64_t cpu = cpu_time_ns(thread_);
       const std::int64_t wall = std::chrono::duration_cast<std::chrono::nanoseconds>(now - mark).count();
-      stalled = cpu < 0 || cpu_mark < 0 ? now - since >= kStallWithoutClock : cpu - cpu_mark < wall / 4;
+      const std::int64_t wall_since = std::chrono::duration_cast<std::chrono::nanoseconds>(now - since).count();
+      stalled = cpu < 0 || cpu_mark < 0 ? now - since >= kStallWithoutClock
+                                        : cpu - cpu_mark < wall / 4 || cpu - cpu_since < wall_since / 4;
       if (stalled) {
         stalls_.fetch_add(1, std::memory_order_relaxed);
         disabled_ = true;
@@ -228,7 +235,7 @@ void Worker::wait_for_worker(int chunks) noexcept {
       cpu_mark = cpu;
       mark = now;
     }
-    if (now - since >= kYieldBeforeBlock) {  // a long chunk: sleep until it is done
+    if (to_block) {  // a long chunk: sleep until it is done
       block_until_done(chunks);
       return;
     }
