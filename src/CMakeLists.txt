@@ -17,6 +17,7 @@ set(gnep_sources
   planner/fallback.cpp
   planner/matching.cpp
   planner/model.cpp
+  planner/passage.cpp
   planner/plan.cpp
   planner/safety.cpp
   solver/pair_memo.cpp

@@ -68,6 +68,7 @@ void write_json_file(const std::string& path, const nlohmann::json& j) {
 struct Args {
   std::string scenarios = "paper-case1", planners = "gnep", out_dir, solver_name = "pso", grid_name, record_path;
   std::string continuity = "default";
+  bool keep_order = true;
   int runs = 1, workers = 2, max_traces = 0;
   std::uint64_t seed = 1;
   gnep::cli::JsonTarget json_out;
@@ -101,6 +102,10 @@ void add_options(CLI::App& app, Args* a) {
                  "va (speed and acceleration), jerk (+ jerk), heading (+ offset slope and curvature), full (all)")
       ->capture_default_str()
       ->check(CLI::IsMember({"default", "va", "jerk", "heading", "full"}));
+  app.add_option("--keep-order", a->keep_order,
+                 "gnep: where the solver's equilibrium changes the last order of passage, look for one that keeps it "
+                 "(docs/planner.md, SelectionOptions::keep_order): true (the library's default) or false")
+      ->capture_default_str();
   app.add_option("--grid-preset", a->grid_name,
                  "strategy grid of a built-in scenario: paper (default for one run) or monte-carlo (default for "
                  "N runs); a file sets \"grid\" itself")
@@ -261,6 +266,7 @@ int main(int argc, char** argv) {
   if (!parse_planners(a.planners, &kinds, &error)) return fail(app, kExitUsage, error);
   RunOptions ro;
   ro.solver = a.solver_name == "exhaustive" ? GameSolverKind::kExhaustive : GameSolverKind::kPso;
+  ro.keep_order = a.keep_order;
   gnep::ContinuityOptions continuity;
   if (a.continuity != "default") {
     continuity.jerk = a.continuity == "jerk" || a.continuity == "full";

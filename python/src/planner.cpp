@@ -135,7 +135,7 @@ nb::dict result_dict(const gnep::PlanResult& r) {
     u["id"] = r.players[static_cast<std::size_t>(q)].id;
     u["route"] = r.players[static_cast<std::size_t>(q)].route;
     u["strategy"] = r.players[static_cast<std::size_t>(q)].strategy;
-    u["ego_first"] = r.players[static_cast<std::size_t>(q)].ego_first;
+    u["order"] = to_string(r.players[static_cast<std::size_t>(q)].order);
     players.append(u);
   }
   out["players"] = players;

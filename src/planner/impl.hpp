@@ -1,5 +1,6 @@
 // The planner's internals: the model's and the workspace's storage, and the steps of one cycle
-// (each in its own file: continuity.cpp, matching.cpp, safety.cpp, fallback.cpp; plan.cpp runs them in order).
+// (each in its own file: continuity.cpp, matching.cpp, safety.cpp, passage.cpp, fallback.cpp; plan.cpp runs
+// them in order).
 #pragma once
 
 #include "gnep/model/composite_game.hpp"
@@ -70,6 +71,19 @@ struct Played {
   const GameRef& ego() const noexcept { return game[0]; }
 };
 
+// The orders of passage of the last cycle that chose strategies (PlayedRoadUser::order), by
+// road user id: what the next cycles keep where they can (passage.cpp).
+struct PassageMemory {
+  int n = 0;
+  std::array<std::int64_t, kMaxPlayers - 1> id{};
+  std::array<PassageOrder, kMaxPlayers - 1> order{};
+  PassageOrder of(std::int64_t road_user) const noexcept {
+    for (int p = 0; p < n; ++p)
+      if (id[static_cast<std::size_t>(p)] == road_user) return order[static_cast<std::size_t>(p)];
+    return PassageOrder::kUndecided;
+  }
+};
+
 }  // namespace gnep::planner_detail
 
 namespace gnep {
@@ -92,6 +106,9 @@ struct PlannerWorkspace::Impl {
   std::vector<GameData> players;  // the played road users' games' data (PlannerSpec::max_players - 1 slots)
   // The played game's solver by its number of agents (2..max_players; one sized for each).
   std::array<std::unique_ptr<CompositeSolver>, kMaxPlayers + 1> solvers;
+  // ... and the best-response solvers that look for an equilibrium keeping the orders of passage
+  // (SelectionOptions::keep_order; null when off).
+  std::array<std::unique_ptr<CompositeSolver>, kMaxPlayers + 1> order_keepers;
   planner_detail::Played played;
   std::vector<planner_detail::Candidate> candidates;
   int num_candidates = 0;
@@ -107,6 +124,7 @@ struct PlannerWorkspace::Impl {
   int warm_n = 0;
   std::array<std::int64_t, kMaxPlayers - 1> warm_id{};
   std::array<int, kMaxPlayers - 1> warm_route{};
+  planner_detail::PassageMemory orders;  // the last decided cycle's orders of passage
   // The last published strategy plan (re-published for up to reuse_for on a failed cycle).
   PlannedTrajectory last;
   bool have_last = false;
@@ -162,6 +180,15 @@ bool rests_in_zone(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w,
 // every prediction; -1: no feasible strategy.
 int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const Played& played, int k_ego,
                  const int* k_players, double ego_s, double* gap) noexcept;
+
+// The order of passage (passage.cpp) of the ego's strategy k_ego (agent 0 of ego, from arc length
+// ego_s) and the road user's strategy k (agent 1 of opp, from arc length s on route `route`).
+PassageOrder passage_order(const PlannerModel::Impl& m, const GameRef& ego, int k_ego, double ego_s, const GameRef& opp,
+                           int route, double s, int k) noexcept;
+// Played road users (k_players[p] >= 0) whose order against Ego's strategy k_ego is decided and
+// differs from the one PassageMemory remembers for them (decided).
+int order_changes(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const WorldSnapshot& snap,
+                  const Played& played, int k_ego, const int* k_players, double ego_s) noexcept;
 
 // The fallback (fallback.cpp): the minimum-risk manoeuvre.
 void minimum_risk(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const GameRef* g, double ego_s,

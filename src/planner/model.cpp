@@ -26,6 +26,7 @@ Error check_options(const PlannerSpec& s) {
   if (s.max_players < 2 || s.max_players > kMaxPlayers)
     return bad("max_players", "must be in 2.." + std::to_string(kMaxPlayers) + " (the ego and up to " +
                                   std::to_string(kMaxPlayers - 1) + " road users)");
+  if (s.selection.rounds < 1 || s.selection.rounds > 1000) return bad("selection.rounds", "must be in 1..1000");
   const ContinuityOptions& c = s.continuity;
   if (!positive(c.speed_tol) || !positive(c.accel_tol) || !std::isfinite(c.max_age) || c.max_age < 0.0)
     return bad("continuity", "speed_tol and accel_tol must be > 0, max_age >= 0");
@@ -142,6 +143,14 @@ Expected<PlannerWorkspace> PlannerModel::create_workspace(std::uint64_t seed) co
       Expected<CompositeSolver> solver = CompositeSolver::create(sizing, m.spec.solver);
       if (!solver) return Error{solver.error().code, "solver: " + solver.error().message};
       w.solvers[static_cast<std::size_t>(n)] = std::make_unique<CompositeSolver>(std::move(solver.value()));
+      if (!m.spec.selection.keep_order) continue;
+      SolverOptions keep = SolverOptions::of(SolverKind::kIbr);  // one thread: a few best responses
+      keep.threads = 1;
+      keep.tolerance = m.spec.solver.tolerance;
+      keep.max_ibr_rounds = m.spec.selection.rounds;
+      Expected<CompositeSolver> keeper = CompositeSolver::create(sizing, keep);
+      if (!keeper) return Error{keeper.error().code, "order keeper: " + keeper.error().message};
+      w.order_keepers[static_cast<std::size_t>(n)] = std::make_unique<CompositeSolver>(std::move(keeper.value()));
     }
   }
   const int routes = static_cast<int>(m.routes.size());
@@ -226,6 +235,15 @@ const char* to_string(PlanStatus s) noexcept {
     case PlanStatus::kFallbackStop: return "fallback-stop";
     case PlanStatus::kFallbackClear: return "fallback-clear";
     case PlanStatus::kEstop: return "estop";
+  }
+  return "?";
+}
+
+const char* to_string(PassageOrder o) noexcept {
+  switch (o) {
+    case PassageOrder::kUndecided: return "undecided";
+    case PassageOrder::kEgoFirst: return "ego-first";
+    case PassageOrder::kRoadUserFirst: return "road-user-first";
   }
   return "?";
 }

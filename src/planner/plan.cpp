@@ -99,35 +99,12 @@ int select_players(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w,
   return n;
 }
 
-// Time [s] at which a trajectory's driven distance first reaches `distance` [m] (+inf: not within it).
-double time_to_reach(const TrajectoryView& tv, double distance) noexcept {
-  if (distance <= 0.0) return tv.t[0];
-  for (int q = 1; q < tv.steps; ++q)
-    if (tv.progress[q] >= distance) {
-      const double p0 = tv.progress[q - 1], p1 = tv.progress[q];
-      return tv.t[q - 1] + (tv.t[q] - tv.t[q - 1]) * (distance - p0) / std::max(p1 - p0, 1e-12);
-    }
-  return 1e300;
-}
-
-// The order of passage (PlayedRoadUser::ego_first): the ego's strategy k_ego (agent 0 of ego, from
-// arc length ego_s) leaves the zone of route `route` before the road user's strategy k (agent 1 of
-// opp, from arc length s) enters it.
-bool ego_passes_first(const PlannerModel::Impl& m, const GameRef& ego, int k_ego, double ego_s, const GameRef& opp,
-                      int route, double s, int k) noexcept {
-  const PlannerRoute& pr = m.routes[static_cast<std::size_t>(route)];
-  const double t_ego_out = time_to_reach(ego.trajectory(0, k_ego), pr.ego_zone_end - ego_s);
-  if (!(t_ego_out < 1e299)) return false;
-  const double front = 0.5 * opp.model->agent(1).vehicle.length;
-  const double t_in = time_to_reach(opp.trajectory(1, k), pr.zone.b_enter - front - s);
-  return t_ego_out <= t_in;
-}
-
 void reset(PlanResult* r) noexcept {
   r->status = PlanStatus::kEstop;
   r->reason = PlanReason::kNone;
   r->solve_status = SolveStatus::kInvalidInput;
   r->solved = false;
+  r->order_kept = false;
   r->state_error = Errc::kOk;
   r->j_exact = 0.0;
   r->evaluations = 0;
@@ -138,7 +115,7 @@ void reset(PlanResult* r) noexcept {
   r->opponent_route = -1;
   r->num_players = 0;
   r->players = {};
-  r->ego_strategy = r->opponent_strategy = -1;
+  r->ego_strategy = r->opponent_strategy = r->equilibrium_strategy = -1;
   r->safety_gap = 0.0;
   r->step_ms = PlanStepTimes{};
   r->checked = false;
@@ -323,11 +300,44 @@ bool warm_profile(const PlannerWorkspace::Impl& w, const WorldSnapshot& snap, co
   return true;
 }
 
+// (3b) Where the solver's equilibrium (k_ego, k_players; costs `cost`) changes a remembered order of
+// passage: best responses from the last equilibrium `warm` (SelectionOptions::keep_order). Their
+// equilibrium replaces it when certified, changing fewer orders, and not worse by the solver's
+// own selection rule (total cost, or the ego's).
+void keep_order(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const Played& pl,
+                const Profile& warm, double ego_s, Clock::time_point deadline, const std::array<double, kMaxAgents>& cost,
+                int* k_ego, int* k_players, PlanResult* r) noexcept {
+  CompositeSolver* keeper = w.order_keepers[static_cast<std::size_t>(pl.n + 1)].get();
+  if (keeper == nullptr) return;
+  const int changes = order_changes(m, w, snap, pl, *k_ego, k_players, ego_s);
+  if (changes == 0) return;
+  SolveRequest req;
+  req.deadline = deadline;
+  req.warm_start = &warm;
+  const SolveResult s = keeper->solve(pl.composite, CompositeGame::Data{}, req);
+  if (s.status != SolveStatus::kCertified) return;
+  int kept[kMaxPlayers - 1];
+  for (int p = 0; p < pl.n; ++p) kept[p] = s.profile[static_cast<std::size_t>(p + 1)];
+  if (order_changes(m, w, snap, pl, s.profile[0], kept, ego_s) >= changes) return;
+  auto rank = [&](const std::array<double, kMaxAgents>& c) {
+    if (m.spec.solver.selection == SelectionRule::kMinEgoCost) return c[0];
+    double total = 0.0;
+    for (int i = 0; i <= pl.n; ++i) total += c[static_cast<std::size_t>(i)];
+    return total;
+  };
+  if (m.spec.solver.selection != SelectionRule::kFirstFound && rank(s.cost) > rank(cost)) return;
+  *k_ego = s.profile[0];
+  for (int p = 0; p < pl.n; ++p) k_players[p] = kept[p];
+  r->order_kept = true;
+  r->j_exact = s.j_exact;
+  r->evaluations += s.evaluations;
+}
+
 // (3) The solve, warm-started from the last equilibrium against the same road users on the same
 // routes; an evasion where every pair collides. False (and the fallback done) when there is no profile.
 bool solve_game(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const Played& pl,
-                std::uint64_t seed, Clock::time_point deadline, int* k_ego, int* k_players, PlanStatus* status,
-                PlanResult* r) noexcept {
+                double ego_s, std::uint64_t seed, Clock::time_point deadline, int* k_ego, int* k_players,
+                PlanStatus* status, PlanResult* r) noexcept {
   SolveRequest req;
   req.seed = seed;
   req.deadline = deadline;
@@ -345,6 +355,7 @@ bool solve_game(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Wo
   *k_ego = ok ? s.profile[0] : -1;
   for (int p = 0; p < pl.n; ++p) k_players[p] = ok ? s.profile[static_cast<std::size_t>(p + 1)] : -1;
   *status = PlanStatus::kEquilibrium;
+  if (ok && use_warm) keep_order(m, w, snap, pl, warm, ego_s, deadline, s.cost, k_ego, k_players, r);
   if (!ok && s.status == SolveStatus::kInfeasible && interaction_infeasible(game) && evade(m, w, snap, pl, k_ego, k_players)) {
     ok = true;
     *status = PlanStatus::kEvade;
@@ -374,6 +385,7 @@ void output(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldS
   w.warm = Profile{};
   w.warm[0] = k_checked;
   w.warm_n = pl.n;
+  w.orders.n = 0;
   for (int p = 0; p < pl.n; ++p) {
     const Candidate& cand = w.candidates[static_cast<std::size_t>(pl.candidate[static_cast<std::size_t>(p)])];
     const WorldObject& o = snap.objects[cand.object];
@@ -383,13 +395,18 @@ void output(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldS
     w.warm_route[static_cast<std::size_t>(p)] = cand.route;
     PlayedRoadUser& u = r->players[static_cast<std::size_t>(p)];
     u.strategy = k_players[p];
-    u.ego_first = ego_passes_first(m, pl.ego(), k_checked, ego.s, g, cand.route, cand.s, k_players[p]);
+    u.order = passage_order(m, pl.ego(), k_checked, ego.s, g, cand.route, cand.s, k_players[p]);
+    if (u.order != PassageOrder::kUndecided) {
+      w.orders.id[static_cast<std::size_t>(w.orders.n)] = o.id;
+      w.orders.order[static_cast<std::size_t>(w.orders.n++)] = u.order;
+    }
     if (p < static_cast<int>(r->predictions.size()))
       write_trajectory(g, 1, k_players[p], o.id, cand.route, &r->predictions[static_cast<std::size_t>(p)]);
   }
   w.have_warm = true;
   r->status = status;
   r->ego_strategy = k_checked;
+  r->equilibrium_strategy = k_ego;
   r->opponent_strategy = k_players[0];
   r->checked = k_checked != k_ego;
   write_trajectory(pl.ego(), 0, k_checked, -1, -1, &r->ego);
@@ -462,7 +479,7 @@ bool game_states(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const W
     const Candidate& cand = w.candidates[static_cast<std::size_t>(pl.candidate[static_cast<std::size_t>(q)])];
     const GameRef& g = pl.game[static_cast<std::size_t>(q)];
     sources[q + 1] = AgentRef{g.model, g.data, 1};
-    r->players[static_cast<std::size_t>(q)] = PlayedRoadUser{snap.objects[cand.object].id, cand.route, -1, false};
+    r->players[static_cast<std::size_t>(q)] = PlayedRoadUser{snap.objects[cand.object].id, cand.route, -1, PassageOrder::kUndecided};
     add_hypotheses(m, w, g, pl.candidate[static_cast<std::size_t>(q)], snap.objects[cand.object], ego.s, ego.v);
   }
   r->opponent_id = r->players[0].id;
@@ -547,7 +564,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
     fail(m, w, &pl.ego(), snap.time, snap.ego, true, PlanReason::kNoEgoStrategy, r);
     return done();
   }
-  const bool solved = solve_game(m, w, snap, pl, seed, deadline, &k_ego, k_players, &status, r);
+  const bool solved = solve_game(m, w, snap, pl, ego.s, seed, deadline, &k_ego, k_players, &status, r);
   r->step_ms.solve += laps.lap();
   if (!solved) return done();
   const int k_checked = safety_check(m, w, pl, k_ego, k_players, ego.s, &r->safety_gap);

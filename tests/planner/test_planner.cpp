@@ -87,6 +87,11 @@ TEST_CASE("planner model: the conflicting routes of every other arm; bad options
   auto e3 = PlannerModel::create(bad);
   REQUIRE_FALSE(e3.ok());
   CHECK(e3.error().message.find("fallback.jerk") != std::string::npos);
+  bad = small_spec();
+  bad.selection.rounds = 0;
+  auto e4 = PlannerModel::create(bad);
+  REQUIRE_FALSE(e4.ok());
+  CHECK(e4.error().message.find("selection.rounds") != std::string::npos);
 }
 
 TEST_CASE("planner_spec: the ego as given, every other road user through the human model; two agents only") {

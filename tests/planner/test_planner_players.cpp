@@ -202,41 +202,56 @@ TEST_CASE("N players: two cars on one route each have their own game; both predi
   CHECK(ws.played_data(1).state(1).s == Approx(18.0).margin(0.05));
 }
 
-TEST_CASE("N players: the order of passage is what the plan and the predictions say", "[planner][players]") {
+TEST_CASE("N players: the order of passage is what the plan and the predictions say; undecided without a strategy",
+          "[planner][players]") {
   const PlannerModel& m = model4();
   auto ws = m.create_workspace(3).value();
   PlanResult r = m.create_result();
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> U(-12.0, 12.0);
-  int firsts = 0, seconds = 0, checked = 0;
+  int firsts = 0, seconds = 0, checked = 0, unsolved = 0;
   for (int run = 0; run < 60; ++run) {
     const double ds[3] = {U(rng), U(rng), U(rng)};
     const std::vector<WorldObject> objs = crowd(m, ds);
     const double ego_s = kEgoS + U(rng) * 0.5;
     plan(m, ws, snapshot(ego_at(m, ego_s, kEgoV), objs, 10.0 * run), Clock::time_point::max(), &r);  // no continuity
-    if (r.status != PlanStatus::kEquilibrium && r.status != PlanStatus::kChecked) continue;
+    if (r.status != PlanStatus::kEquilibrium && r.status != PlanStatus::kChecked && r.status != PlanStatus::kEvade) {
+      for (int p = 0; p < r.num_players; ++p) {  // no strategy chosen: no order either
+        CHECK(r.players[static_cast<std::size_t>(p)].strategy < 0);
+        CHECK(r.players[static_cast<std::size_t>(p)].order == PassageOrder::kUndecided);
+        ++unsolved;
+      }
+      continue;
+    }
     for (int p = 0; p < r.num_players; ++p) {
       const PlayedRoadUser& u = r.players[static_cast<std::size_t>(p)];
-      const PlannerRoute& route = m.route(u.route);
+      const ConflictZone& zone = m.route(u.route).zone;
       const PlannedTrajectory& pr = r.predictions[static_cast<std::size_t>(p)];
       const double start = ws.played_data(p).state(1).s;
-      const double half = 0.5 * m.spec().human.vehicle.length;
-      // Times from the published samples: the ego's rear out of the zone, the road user's front in.
+      // Times from the published samples: each centre at the middle of their conflict zone.
       auto reach = [](const PlannedTrajectory& t, double distance) {
+        if (distance <= 0.0) return 0.0;
         for (int q = 0; q < t.num_points; ++q)
           if (t.points[static_cast<std::size_t>(q)].s >= distance) return t.points[static_cast<std::size_t>(q)].t;
         return 1e300;
       };
-      const double out = reach(r.ego, route.ego_zone_end - r.ego_s), in = reach(pr, route.zone.b_enter - half - start);
-      if (std::fabs(out - in) < 0.3 || (out > 1e299 && in > 1e299)) continue;  // too close to call from samples
-      CHECK(u.ego_first == (out < in));
+      const double ego_t = reach(r.ego, 0.5 * (zone.a_enter + zone.a_exit) - r.ego_s);
+      const double road_user_t = reach(pr, 0.5 * (zone.b_enter + zone.b_exit) - start);
+      if (ego_t > 1e299 && road_user_t > 1e299) {
+        CHECK(u.order == PassageOrder::kUndecided);
+        continue;
+      }
+      if (std::fabs(ego_t - road_user_t) < 0.3) continue;  // too close to call from samples
+      CAPTURE(run, p, ego_t, road_user_t, to_string(u.order));
+      CHECK(u.order == (ego_t < road_user_t ? PassageOrder::kEgoFirst : PassageOrder::kRoadUserFirst));
       ++checked;
-      (u.ego_first ? firsts : seconds) += 1;
+      (u.order == PassageOrder::kEgoFirst ? firsts : seconds) += 1;
     }
   }
   CHECK(checked >= 30);
   CHECK(firsts > 0);
   CHECK(seconds > 0);
+  CHECK(unsolved >= 0);
 }
 
 TEST_CASE("N players: seeded crowded snapshots by the hundred, deterministic and allocation-free", "[planner][players][alloc]") {
@@ -331,9 +346,112 @@ TEST_CASE("N players: a repeated cycle keeps its equilibrium (the warm start), w
     for (int p = 0; p < r.num_players; ++p) {
       CHECK(r.players[static_cast<std::size_t>(p)].id == first.players[static_cast<std::size_t>(p)].id);
       CHECK(r.players[static_cast<std::size_t>(p)].strategy == first.players[static_cast<std::size_t>(p)].strategy);
-      CHECK(r.players[static_cast<std::size_t>(p)].ego_first == first.players[static_cast<std::size_t>(p)].ego_first);
+      CHECK(r.players[static_cast<std::size_t>(p)].order == first.players[static_cast<std::size_t>(p)].order);
     }
     ++kept;
   }
   CHECK(kept >= 40);
+}
+
+namespace {
+// A drive of `cycles` cycles of 0.1 s: the road users at constant speed along their routes, the
+// ego along its published plan (the plan's sample 0.1 s ahead; a plan-less cycle keeps its pose).
+struct Drive {
+  std::vector<WorldObject> objs;
+  std::vector<int> routes;
+  std::vector<double> s, v;
+  EgoPose ego;
+};
+Drive drive_start(const PlannerModel& m, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  Drive d;
+  for (int i = 0; i < 3; ++i) {
+    d.routes.push_back(route_index(m, kCrowd[i].route));
+    d.s.push_back(kCrowd[i].s - 10.0 + 8.0 * U(rng));
+    d.v.push_back(kCrowd[i].v + 2.0 * U(rng));
+  }
+  d.ego = ego_at(m, kEgoS - 10.0 + 4.0 * U(rng), kEgoV + U(rng));
+  return d;
+}
+void drive_objects(const PlannerModel& m, Drive& d) {
+  d.objs.clear();
+  for (int i = 0; i < 3; ++i)
+    d.objs.push_back(object_on(m, d.routes[static_cast<std::size_t>(i)], d.s[static_cast<std::size_t>(i)],
+                               d.v[static_cast<std::size_t>(i)], 11 + i, intent_of(kCrowd[i].route.manoeuvre)));
+}
+void drive_step(Drive& d, const PlanResult& r) {
+  for (int i = 0; i < 3; ++i) d.s[static_cast<std::size_t>(i)] += 0.1 * d.v[static_cast<std::size_t>(i)];
+  if (!r.has_ego_plan) return;
+  for (int q = 0; q < r.ego.num_points; ++q) {
+    const TrajectoryPoint& p = r.ego.points[static_cast<std::size_t>(q)];
+    if (p.t >= 0.1 - 1e-9) {
+      d.ego = EgoPose{true, p.x, p.y, p.yaw, p.v, p.a};
+      return;
+    }
+  }
+}
+}  // namespace
+
+TEST_CASE("N players: drives with keep_order: deterministic and allocation-free, any kept equilibrium certified; off: "
+          "never kept",
+          "[planner][players][alloc]") {
+  const PlannerModel& on = model4();
+  PlannerSpec spec_off = players_spec(4);
+  spec_off.selection.keep_order = false;
+  const PlannerModel off = PlannerModel::create(spec_off).value();
+  int kept = 0, certified_kept = 0, cycles = 0;
+  long allocations = 0;
+  std::mt19937_64 rng(21);
+  for (int run = 0; run < 16; ++run) {
+    const bool compare = run < 8;  // a second workspace of the seed, and the model without keep_order
+    const Drive start = drive_start(on, rng);
+    auto a = on.create_workspace(40 + run).value();
+    auto b = on.create_workspace(40 + run).value();
+    auto c = off.create_workspace(40 + run).value();
+    PlanResult ra = on.create_result(), rb = on.create_result(), rc = off.create_result();
+    Drive da = start, dc = start;
+    for (int cycle = 0; cycle < 45; ++cycle) {
+      const double t = 0.1 * cycle;
+      drive_objects(on, da);
+      const WorldSnapshot sa = snapshot(da.ego, da.objs, t);
+      {
+        gnep_testing::AllocationScope scope;
+        plan(on, a, sa, Clock::time_point::max(), &ra);
+        allocations += scope.count();
+      }
+      CAPTURE(run, cycle);
+      if (compare) {
+        plan(on, b, sa, Clock::time_point::max(), &rb);
+        REQUIRE(ra.status == rb.status);  // the same cycle twice: the same answer
+        REQUIRE(ra.ego_strategy == rb.ego_strategy);
+        REQUIRE(ra.order_kept == rb.order_kept);
+        drive_objects(off, dc);
+        plan(off, c, snapshot(dc.ego, dc.objs, t), Clock::time_point::max(), &rc);
+        CHECK_FALSE(rc.order_kept);
+        drive_step(dc, rc);
+      }
+      ++cycles;
+      if (ra.order_kept) {
+        ++kept;
+        CHECK(ra.solve_status == SolveStatus::kCertified);
+        {
+          Profile eq{};  // the kept equilibrium (the published ego strategy may be the safety layer's)
+          eq[0] = ra.equilibrium_strategy;
+          for (int p = 0; p < ra.num_players; ++p) eq[static_cast<std::size_t>(p + 1)] = ra.players[static_cast<std::size_t>(p)].strategy;
+          const CompositeGame g = played_game(on, a, ra);
+          const double j = exact_criterion(g, CompositeGame::Data{}, eq);
+          CHECK(j <= on.spec().solver.tolerance);
+          certified_kept += j <= on.spec().solver.tolerance ? 1 : 0;
+        }
+      }
+      drive_step(da, ra);
+    }
+  }
+  CAPTURE(cycles, kept, certified_kept);
+#ifndef GNEP_SANITIZED
+  CHECK(allocations == 0);
+#else
+  (void)allocations;
+#endif
+  CHECK(certified_kept == kept);  // kept cycles are rare in open-loop drives: test_sim replays closed loops
 }

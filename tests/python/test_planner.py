@@ -37,7 +37,7 @@ def test_plan_shape_and_status(case1):
         assert r["opponent_id"] == 7 and len(r["predictions"]) >= 1
         assert r["predictions"][0]["object_id"] == 7 and r["predictions"][0]["points"].shape[1] == 8
         assert [u["id"] for u in r["players"]] == [7]
-        assert isinstance(r["players"][0]["ego_first"], bool)
+        assert r["players"][0]["order"] in ("ego-first", "road-user-first", "undecided")
 
 
 def test_max_players_bounds_the_game(case1):

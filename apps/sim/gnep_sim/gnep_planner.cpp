@@ -14,7 +14,8 @@ namespace gnep_sim {
 
 GameSolverKind default_game_solver() noexcept { return GameSolverKind::kPso; }
 
-gnep::PlannerSpec planner_spec(const SimScenario& sc, GameSolverKind kind, const gnep::ContinuityOptions* continuity) {
+gnep::PlannerSpec planner_spec(const SimScenario& sc, GameSolverKind kind, const gnep::ContinuityOptions* continuity,
+                               bool keep_order) {
   gnep::ScenarioSpec duel = sc.game;  // Ego and the model of every human (agent 1)
   duel.agents.resize(2);
   auto planned = gnep::planner_spec(duel);  // agent 1 through the library's human model (as the scenario's)
@@ -26,14 +27,15 @@ gnep::PlannerSpec planner_spec(const SimScenario& sc, GameSolverKind kind, const
   spec.solver.threads = 1;
   spec.max_objects = std::max(4, sc.cars() - 1);
   if (continuity != nullptr) spec.continuity = *continuity;
+  spec.selection.keep_order = keep_order;
   return spec;
 }
 
 GnepPlanner::~GnepPlanner() = default;
 
 GnepPlanner::GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64_t seed,
-                         const gnep::ContinuityOptions* continuity)
-    : model_(cached_planner_model(planner_spec(sc, kind, continuity))), deadline_ms_(sc.sim.deadline_ms) {
+                         const gnep::ContinuityOptions* continuity, bool keep_order)
+    : model_(cached_planner_model(planner_spec(sc, kind, continuity, keep_order))), deadline_ms_(sc.sim.deadline_ms) {
   auto ws = model_->create_workspace(seed);
   if (!ws) throw std::runtime_error("planner workspace: " + ws.error().message);
   workspace_ = std::move(ws.value());
@@ -54,6 +56,10 @@ gnep::WorldSnapshot GnepPlanner::snapshot(const PlannerInput& in, gnep::WorldObj
 }
 
 namespace {
+
+int order_sign(gnep::PassageOrder o) {
+  return o == gnep::PassageOrder::kEgoFirst ? 1 : o == gnep::PassageOrder::kRoadUserFirst ? -1 : 0;
+}
 
 std::string status_string(const gnep::PlanResult& r) {
   const std::string solve = r.solved ? gnep::to_string(r.solve_status) : gnep::to_string(r.reason);
@@ -91,7 +97,7 @@ PlanResult GnepPlanner::plan(const PlannerInput& in, Plan* plan) {
   r.num_players = std::min(result_.num_players, kMaxOtherCars);
   for (int p = 0; p < r.num_players; ++p)
     r.players[static_cast<std::size_t>(p)] = {result_.players[static_cast<std::size_t>(p)].id,
-                                              result_.players[static_cast<std::size_t>(p)].ego_first};
+                                              order_sign(result_.players[static_cast<std::size_t>(p)].order)};
   plan->clear();
   // Every plan the library hands over, checked again against the ego's limits (tests count them).
   if (result_.has_ego_plan)

@@ -24,15 +24,16 @@ GameSolverKind default_game_solver() noexcept;
 
 // The planner's spec for a scenario: its map, horizon, Ego (agent 0) and human model (agent 1: the
 // model of every other car); room for every other car as an object;
-// continuity: the library's default when null (gnep-sim --continuity).
+// continuity: the library's default when null (gnep-sim --continuity); keep_order:
+// gnep::SelectionOptions::keep_order (gnep-sim --keep-order).
 gnep::PlannerSpec planner_spec(const SimScenario& sc, GameSolverKind kind,
-                               const gnep::ContinuityOptions* continuity = nullptr);
+                               const gnep::ContinuityOptions* continuity = nullptr, bool keep_order = true);
 
 class GnepPlanner final : public Planner {
  public:
   // Throws std::runtime_error when the scenario's planner cannot be built (a setup error).
   GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64_t seed,
-              const gnep::ContinuityOptions* continuity = nullptr);
+              const gnep::ContinuityOptions* continuity = nullptr, bool keep_order = true);
   ~GnepPlanner() override;
   const char* name() const noexcept override { return "gnep"; }
   PlanResult plan(const PlannerInput& in, Plan* plan) override;

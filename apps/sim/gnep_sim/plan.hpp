@@ -63,7 +63,7 @@ struct PlannerInput {
 // A road user the gnep planner played this cycle and the order of passage it chose against it.
 struct PlayedOrder {
   std::int64_t id = -1;   // its object id: its agent index
-  bool ego_first = false; // gnep::PlayedRoadUser::ego_first
+  int order = 0;          // gnep::PlayedRoadUser::order: 1 the ego first, -1 the road user first, 0 undecided
 };
 
 struct PlanResult {

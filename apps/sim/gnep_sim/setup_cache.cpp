@@ -64,7 +64,8 @@ std::string planner_key(const gnep::PlannerSpec& p) {
   put(o, f.wait_decel); put(o, f.rest_speed); put(o, f.rest_margin); put(o, f.zone_lat_margin); put(o, f.reuse_for);
   const gnep::FallbackOptions& b = p.fallback;
   put(o, b.decel); put(o, b.jerk); put(o, b.jerk_max); put(o, b.lat_accel_max); put(o, b.zone_margin);
-  put(o, p.max_objects); put(o, p.plan_margin); put(o, p.drivable_slack);
+  put(o, p.max_objects); put(o, p.max_players); put(o, p.plan_margin); put(o, p.drivable_slack);
+  put(o, p.selection.keep_order); put(o, p.selection.rounds);
   const gnep::ContinuityOptions& c = p.continuity;
   put(o, c.enabled); put(o, c.jerk); put(o, c.heading); put(o, c.speed_tol); put(o, c.accel_tol); put(o, c.yaw_tol); put(o, c.offset_tol); put(o, c.heading_min_speed);
   put(o, c.max_age);

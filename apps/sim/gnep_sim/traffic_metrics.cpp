@@ -23,9 +23,9 @@ void StandstillMeter::step(double dt, int pending, bool moving) noexcept {
 void OrderFlipCounter::cycle(const PlanResult& r) noexcept {
   for (int p = 0; p < r.num_players; ++p) {
     const PlayedOrder& o = r.players[static_cast<std::size_t>(p)];
-    if (o.id < 0 || o.id >= kIds) continue;
+    if (o.id < 0 || o.id >= kIds || o.order == 0) continue;  // an undecided cycle changes no order
     std::int8_t& last = last_[static_cast<std::size_t>(o.id)];
-    const std::int8_t now = o.ego_first ? 1 : -1;
+    const auto now = static_cast<std::int8_t>(o.order);
     flips_ += last != 0 && last != now ? 1 : 0;
     last = now;
   }

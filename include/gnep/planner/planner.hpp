@@ -74,6 +74,15 @@ struct ContinuityOptions {
   double max_age = 0.5;     // a last plan older than this is not continued [s]
 };
 
+// Which equilibrium, from cycle to cycle (docs/planner.md). Where the solver's equilibrium changes
+// an order of passage the last deciding cycle chose (PlayedRoadUser::order), best responses from
+// the last equilibrium (same road users, same routes) look for one that keeps every order; it is
+// taken when its exact deviation certifies it (PlanResult::order_kept).
+struct SelectionOptions {
+  bool keep_order = true;
+  int rounds = 8;  // rounds of best responses (each: every agent once) before giving up, >= 1
+};
+
 struct PlannerSpec {
   IntersectionSpec map;
   HorizonSpec horizon;
@@ -84,6 +93,7 @@ struct PlannerSpec {
   SafetyOptions safety;
   FallbackOptions fallback;
   ContinuityOptions continuity;
+  SelectionOptions selection;
   int max_objects = 64;         // objects looked at per snapshot (more: counted, not looked at)
   // Agents of the played game: the ego and up to max_players - 1 road users, the most urgent
   // distinct ones (docs/planner.md); 2 is the paper's duel. The others are still respected by the

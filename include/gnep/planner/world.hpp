@@ -119,15 +119,21 @@ struct PlanStepTimes {
 // The game's players: the ego (agent 0) and up to kMaxPlayers - 1 road users, most urgent first.
 inline constexpr int kMaxPlayers = 4;
 
+// The order of passage of the ego and a road user: whose centre reaches the middle of their
+// conflict zone first, on the published plan and on the road user's prediction.
+enum class PassageOrder : std::uint8_t {
+  kUndecided = 0,      // no strategy this cycle, or neither reaches it within the horizon (or both had)
+  kEgoFirst = 1,
+  kRoadUserFirst = 2,  // the road user reaches it first, or the plan does not within the horizon
+};
+const char* to_string(PassageOrder o) noexcept;  // "undecided", "ego-first", "road-user-first"
+
 // A road user played in the game (agent 1 + its index in PlanResult::players).
 struct PlayedRoadUser {
   std::int64_t id = -1;
   int route = -1;      // index into PlannerModel::routes()
   int strategy = -1;   // its equilibrium strategy (its prediction: PlanResult::predictions[its index])
-  // The order of passage the plan chose against it: the ego's plan has left their conflict zone
-  // (rear past the zone's exit) before this road user's prediction enters it (front at the zone's
-  // entry). False: the road user goes first, or the plan does not get through within the horizon.
-  bool ego_first = false;
+  PassageOrder order = PassageOrder::kUndecided;  // the order the plan chose against it
 };
 
 struct PlanResult {
@@ -135,6 +141,10 @@ struct PlanResult {
   PlanReason reason = PlanReason::kNoEgoState;
   SolveStatus solve_status = SolveStatus::kInvalidInput;  // of this cycle's solve (if any)
   bool solved = false;                // a solve ran this cycle
+  // The solver's equilibrium changed an order of passage the last deciding cycle chose, and best
+  // responses from the last equilibrium found a certified one keeping every order: this one
+  // (SelectionOptions::keep_order).
+  bool order_kept = false;
   Errc state_error = Errc::kOk;
   double j_exact = 0.0;
   std::int64_t evaluations = 0;
@@ -152,6 +162,7 @@ struct PlanResult {
   std::int64_t opponent_id = -1;      // the most urgent road user played in the game (players[0]; -1: none)
   int opponent_route = -1;
   int ego_strategy = -1, opponent_strategy = -1;
+  int equilibrium_strategy = -1;      // the ego's in the equilibrium (ego_strategy unless checked)
   int num_players = 0;                // road users played in the game (PlannerSpec::max_players - 1 at most)
   std::array<PlayedRoadUser, kMaxPlayers - 1> players{};
   bool checked = false;               // the safety layer replaced Ego's solved strategy
