@@ -19,6 +19,7 @@ set(gnep_sources
   planner/model.cpp
   planner/passage.cpp
   planner/plan.cpp
+  planner/solve.cpp
   planner/safety.cpp
   solver/pair_memo.cpp
   solver/solver.cpp

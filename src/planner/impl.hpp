@@ -1,6 +1,6 @@
 // The planner's internals: the model's and the workspace's storage, and the steps of one cycle
-// (each in its own file: continuity.cpp, matching.cpp, safety.cpp, passage.cpp, fallback.cpp; plan.cpp runs
-// them in order).
+// (each in its own file: continuity.cpp, matching.cpp, solve.cpp, safety.cpp, passage.cpp, fallback.cpp;
+// plan.cpp runs them in order).
 #pragma once
 
 #include "gnep/model/composite_game.hpp"
@@ -189,6 +189,19 @@ PassageOrder passage_order(const PlannerModel::Impl& m, const GameRef& ego, int 
 // differs from the one PassageMemory remembers for them (decided).
 int order_changes(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const WorldSnapshot& snap,
                   const Played& played, int k_ego, const int* k_players, double ego_s) noexcept;
+
+// The solve (solve.cpp). Agent i of g has a strategy within its own limits (the ego's: drivable).
+bool has_feasible_strategy(const CompositeGame& g, int i) noexcept;
+// The played game's equilibrium (k_ego, k_players; status kEquilibrium or kEvade), warm-started
+// from the last one against the same road users on the same routes, the orders of passage kept
+// (SelectionOptions::keep_order); false (and the fallback done: fail) when there is no profile.
+bool solve_game(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const Played& pl,
+                double ego_s, std::uint64_t seed, Clock::time_point deadline, int* k_ego, int* k_players,
+                PlanStatus* status, PlanResult* r) noexcept;
+// A failed cycle (plan.cpp): the last plan while younger than reuse_for (may_reuse: a model
+// failure only), else the minimum-risk manoeuvre; reason `why`.
+void fail(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const GameRef* g, double now, const EgoPose& ego,
+          bool may_reuse, PlanReason why, PlanResult* r) noexcept;
 
 // The fallback (fallback.cpp): the minimum-risk manoeuvre.
 void minimum_risk(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const GameRef* g, double ego_s,
