@@ -81,7 +81,7 @@ TEST_CASE("crowded scenarios: names, 2..8 valid agents on mixed manoeuvres, ever
     }
   const ScenarioSpec four = crowded_scenario(PaperCase::kSimultaneousCrossing, 4);
   CHECK(four.agents[2].route.manoeuvre == Manoeuvre::kStraight);
-  CHECK(four.agents[3].route.manoeuvre == Manoeuvre::kLeft);
+  CHECK(four.agents[3].route.manoeuvre == Manoeuvre::kStraight);
   CHECK(four.agents[3].route.from_arm == kArmSouthEast);
   // The old fourth car, a right turn from the south-east, meets nobody: the check above refuses it.
   ScenarioSpec old = four;

@@ -40,17 +40,19 @@ ScenarioSpec crowded_scenario(PaperCase which, int agents, int n_ego, int n_othe
   else if (agents > 4) sc.name += "-" + std::to_string(agents) + "-cars";
   AgentSpec human = sc.agents[1];  // Opp's weights: human drivers
   // The leaders of the other two arms reach their turn start (s = 53.7 m) within ~0.6 s of Ego.
-  // North-west straight on crosses both left turns and merges behind Ego into the south-east exit;
-  // south-east turning left crosses it and both other left turns. (A right turn from the south-east
-  // meets nobody: its exit, the north-east arm, is no other car's.)
-  AgentSpec straight = human, left = human;
+  // North-west straight on crosses both left turns and merges with Ego into the south-east exit;
+  // south-east straight on crosses Ego's left turn and merges with Opp into the north-west exit.
+  // (A right turn from the south-east meets nobody: its exit, the north-east arm, is no other car's;
+  // a left turn there would face the north-west straight car, which the human model leaves to gap
+  // acceptance alone: 40 % human-human collisions in 200 draws of gnep-sim.)
+  AgentSpec straight = human, se = human;
   straight.name = "nw-straight";
   straight.route = {kArmNorthWest, Manoeuvre::kStraight};
   straight.initial = case1 ? AgentState{30.0, 0.0, 7.0, 0.0} : AgentState{24.0, 0.0, 7.0, 0.0};
-  left.name = "se-left";
-  left.route = {kArmSouthEast, Manoeuvre::kLeft};
-  left.initial = case1 ? AgentState{32.0, 0.0, 6.5, 0.0} : AgentState{30.0, 0.0, 6.0, 0.0};
-  const AgentSpec leaders[4] = {sc.agents[0], sc.agents[1], straight, left};
+  se.name = "se-straight";
+  se.route = {kArmSouthEast, Manoeuvre::kStraight};
+  se.initial = case1 ? AgentState{32.0, 0.0, 6.5, 0.0} : AgentState{30.0, 0.0, 6.0, 0.0};
+  const AgentSpec leaders[4] = {sc.agents[0], sc.agents[1], straight, se};
   for (int i = 2; i < agents && i < kMaxAgents; ++i) {
     AgentSpec a = i < 4 ? leaders[i] : leaders[i - 4];
     if (i >= 4) {  // a follower: a human behind the leader of that arm

@@ -60,7 +60,7 @@ enum class GridSize : std::uint8_t { kPaper = 0, kMonteCarlo = 1 };
 SimScenario paper_case(int which, GridSize grid = GridSize::kPaper);
 
 // A paper case with cars on the other arms (gnep::crowded_scenario's routes: agent 2 from the
-// north-west arm straight on, agent 3 from the south-east arm turning right, agents 4..7 second
+// north-west arm straight on, agent 3 from the south-east arm straight on, agents 4..7 second
 // cars on each arm), Ego and Opp as in paper_case(which). 2 <= cars <= gnep::kMaxAgents.
 // Names: "three-cars", "four-cars", "three-cars-case2", "four-cars-case2" (others: "-N-cars").
 SimScenario crowded_case(int which, int cars, GridSize grid = GridSize::kPaper);

@@ -22,7 +22,7 @@ GridSpec paper_grid(int n);
 ScenarioSpec paper_scenario(PaperCase which, int n_ego = 50, int n_opp = 50);
 
 // A paper case extended by cars on the other arms, arriving at about the same time as Ego and
-// Opp: agent 2 from the north-west arm straight on, agent 3 from the south-east arm turning left
+// Opp: agent 2 from the north-west arm straight on, agent 3 from the south-east arm straight on
 // (every path crosses or merges with another one, each car due there within ~1 s of another);
 // agents 4..7 are second cars on NE, SW, NW, SE, 14 m behind the first (ahead where the arm has
 // no room), with the same manoeuvres. 2 <= agents <= kMaxAgents (2: the paper case itself); Ego
