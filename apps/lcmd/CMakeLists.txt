@@ -70,17 +70,16 @@ add_library(gnep_lcmd_core STATIC
   outbound.cpp
   config.cpp
   daemon.cpp
-  sim_car.cpp
 )
 target_include_directories(gnep_lcmd_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(gnep_lcmd_core
   PUBLIC gnep::gnep gnep::cli gnep::io gnep_lcm_types Threads::Threads
   PRIVATE gnep_stats gnep_internal_options)
-target_link_libraries(gnep_lcmd_core PUBLIC gnep_sim_world)  # gnep-sim-car's human driver and footprint check
 add_executable(gnep-lcmd lcmd_main.cpp)
 target_link_libraries(gnep-lcmd PRIVATE gnep_lcmd_core gnep_internal_options)
-add_executable(gnep-sim-car sim_car_main.cpp)
-target_link_libraries(gnep-sim-car PRIVATE gnep_lcmd_core gnep_internal_options)
+# gnep-sim-car: gnep-sim's scenarios, human drivers and footprint check (gnep_sim) over LCM.
+add_executable(gnep-sim-car sim_car_main.cpp sim_car.cpp)
+target_link_libraries(gnep-sim-car PRIVATE gnep_lcmd_core gnep_sim gnep_stats gnep_internal_options)
 if(GNEP_INSTALL)
   include(GNUInstallDirs)
   install(TARGETS gnep-lcmd gnep-sim-car RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

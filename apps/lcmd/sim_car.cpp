@@ -7,6 +7,7 @@
 #include "statistics.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -18,7 +19,7 @@ namespace gnep::lcmd {
 
 namespace {
 
-constexpr std::int64_t kEgoId = 1, kOppId = 2;
+constexpr std::int64_t kEgoId = 1;  // agent i's object id: kEgoId + i
 constexpr double kWorldDt = 0.02;  // largest integration step of the other car (gnep-sim's sim_dt) [s]
 
 void traj_cb(const lcm_recv_buf_t* rbuf, const char*, void* user) {
@@ -43,6 +44,17 @@ gnep_lcm::object_t car(std::int64_t id, double x, double y, double yaw, double v
   return o;
 }
 
+std::vector<Vehicle> vehicles_of(const gnep_sim::SimScenario& sc) {
+  std::vector<Vehicle> v;
+  for (const AgentSpec& a : sc.game.agents) v.push_back(a.vehicle);
+  return v;
+}
+
+// Car i's human seed from the scenario's index, as gnep-sim's from its run seed.
+std::uint64_t human_seed(std::uint64_t seed, int agent) {
+  return seed + 0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(agent - 1);
+}
+
 }  // namespace
 
 std::string SimReport::text() const {
@@ -61,33 +73,34 @@ std::string SimReport::text() const {
   for (const auto& [type, n] : trajectory_types) os << std::exchange(sep, ", ") << type << ": " << n;
   os << "\nlatency (object list published -> trajectory received) ms: p50 " << p50_ms << ", p99 " << p99_ms
      << ", max " << max_ms << " over " << latency_ms.size() << " lists\n";
-  os << "closest approach of the two cars' centres: " << min_gap_m << " m\n";
-  if (collision)
+  os << "closest approach of the ego's centre to another car's: " << min_gap_m << " m\n";
+  if (collision) {
     os << "collision: YES, the footprints overlapped (first at t = " << collision_first_s << " s of a scenario, "
-       << collision_steps << " steps)";
+       << collision_steps << " steps; pairs";
+    for (const std::string& p : collision_pairs) os << " " << p;
+    os << ")";
+  }
   else
     os << "collision: no (footprints at least " << min_clearance_m << " m apart)";
   return os.str();
 }
 
-SimCar::SimCar(const SimOptions& options, lcm_t* lcm) : options_(options), lcm_(lcm) {
-  spec_ = paper_scenario(options.scenario, 10, 10);
-  Expected<Intersection> map = Intersection::create(spec_.intersection);
-  if (!map) return;
-  map_ = std::move(map.value());
-  Expected<ReferencePath> ep = map_.reference_path(spec_.agents[0].route);
-  Expected<ReferencePath> op = map_.reference_path(spec_.agents[1].route);
-  if (!ep || !op) return;
-  ego_path_ = std::move(ep.value());
-  opp_path_ = std::move(op.value());
-  opp_zone_ = gnep_sim::conflict_intervals(map_, opp_path_, spec_.agents[1].vehicle, ego_path_,
-                                           spec_.agents[0].vehicle);
-  Expected<ReferencePath> q1 = map_.reference_path(Route{1, Manoeuvre::kStraight});
-  Expected<ReferencePath> q3 = map_.reference_path(Route{3, Manoeuvre::kStraight});
+SimCar::SimCar(const SimOptions& options, lcm_t* lcm)
+    : options_(options), lcm_(lcm), traffic_(gnep_sim::make_traffic(options.scenario)),
+      checker_(vehicles_of(options.scenario)) {
+  const gnep_sim::SimScenario& sc = options_.scenario;
+  const int n = sc.cars();
+  if (n < 2 || static_cast<int>(sc.humans.size()) != n - 1) return;
+  states_.resize(static_cast<std::size_t>(n));
+  // Standing cars at the outer ends of arms 1 and 3, 59 m from the centre and 7 m apart.
+  const Intersection& map = *traffic_.inter;
+  Expected<ReferencePath> q1 = map.reference_path(Route{1, Manoeuvre::kStraight});
+  Expected<ReferencePath> q3 = map.reference_path(Route{3, Manoeuvre::kStraight});
   if (!q1 || !q3) return;
-  for (int k = 0; k < 8; ++k) {  // up to 8 cars per arm, 7 m apart from 1 m into the arm
-    queued_.push_back(q1.value().at(1.0 + 7.0 * k));
-    queued_.push_back(q3.value().at(1.0 + 7.0 * k));
+  const double s1 = sc.game.intersection.arms[1].length - 59.0, s3 = sc.game.intersection.arms[3].length - 59.0;
+  for (int k = 0; k < 8; ++k) {  // up to 8 cars per arm
+    queued_.push_back(q1.value().at(s1 + 7.0 * k));
+    queued_.push_back(q3.value().at(s3 + 7.0 * k));
   }
   sub_traj_ = lcm_subscribe(lcm_, options_.trajectory_channel.c_str(), &traj_cb, this);
   sub_status_ = lcm_subscribe(lcm_, options_.status_channel.c_str(), &status_cb, this);
@@ -105,19 +118,25 @@ SimCar::~SimCar() {
 }
 
 void SimCar::reset_scenario() {
-  const AgentState& e = spec_.agents[0].initial;
-  const PathPoint p = ego_path_.at(e.s);
+  const gnep_sim::SimScenario& sc = options_.scenario;
+  const AgentState& e = sc.game.agents[0].initial;
+  const PathPoint p = traffic_.paths[0].at(e.s);
   ego_x_ = p.x; ego_y_ = p.y; ego_yaw_ = p.yaw; ego_v_ = e.v; ego_a_ = e.a; ego_s_ = e.s;
-  const AgentState& o = spec_.agents[1].initial;
-  opp_car_ = gnep_sim::KinematicCar(spec_.agents[1].vehicle, gnep_sim::Actuators{});
-  opp_car_.reset(opp_path_, o.s, o.d, o.v);
-  opp_f_ = gnep_sim::project_local(opp_path_, opp_car_.state().x, opp_car_.state().y, opp_car_.state().yaw, o.s);
-  gnep_sim::HumanParams h;  // gnep-sim's defaults, cruising at its initial speed
-  h.desired_speed = o.v;
-  h.decel = options_.human_decel;
-  h.attentive = options_.human_attentive;
-  human_.emplace(h, opp_path_, spec_.agents[1].vehicle, spec_.agents[0].vehicle, opp_zone_,
-                 static_cast<std::uint64_t>(report_.scenarios));
+  cars_.clear();
+  humans_.clear();
+  frenet_.clear();
+  for (int i = 1; i < sc.cars(); ++i) {  // every other car, driven by its scenario's human
+    const AgentSpec& a = sc.game.agents[static_cast<std::size_t>(i)];
+    const ReferencePath& path = traffic_.paths[static_cast<std::size_t>(i)];
+    cars_.emplace_back(a.vehicle, gnep_sim::Actuators{});
+    cars_.back().reset(path, a.initial.s, a.initial.d, a.initial.v);
+    const gnep_sim::CarState& c = cars_.back().state();
+    frenet_.push_back(gnep_sim::project_local(path, c.x, c.y, c.yaw, a.initial.s));
+    gnep_sim::HumanParams h = sc.human(i);
+    h.attentive = h.attentive && options_.human_attentive;
+    humans_.emplace_back(h, path, a.vehicle, traffic_.others_of(i, sc),
+                         human_seed(static_cast<std::uint64_t>(report_.scenarios), i));
+  }
   scenario_t_ = 0.0;
   have_plan_ = false;
   report_.scenarios++;
@@ -210,7 +229,7 @@ void SimCar::step(double dt, std::int64_t now_utime) {
     ego_a_ = ego_v_ > 0.0 ? -options_.self_stop_decel : 0.0;
     ego_v_ = std::max(0.0, ego_v_ - options_.self_stop_decel * dt);
     ego_s_ += ego_v_ * dt;
-    const PathPoint p = ego_path_.at(ego_s_);
+    const PathPoint p = traffic_.paths[0].at(ego_s_);
     ego_x_ = p.x; ego_y_ = p.y; ego_yaw_ = p.yaw;
   } else if (have_plan_) {
     const double tau = (static_cast<double>(now_utime) - static_cast<double>(plan_.source_utime)) * 1e-6;
@@ -233,37 +252,57 @@ void SimCar::step(double dt, std::int64_t now_utime) {
       ego_yaw_ = plan_.yaw[i] + w * wrap_angle(plan_.yaw[j] - plan_.yaw[i]);
       ego_v_ = lerp(plan_.v[i], plan_.v[j]); ego_a_ = lerp(plan_.a[i], plan_.a[j]);
     }
-    ego_s_ = ego_path_.project(Vec2(ego_x_, ego_y_)).s;
+    ego_s_ = traffic_.paths[0].project(Vec2(ego_x_, ego_y_)).s;
   } else {
     ego_s_ += ego_v_ * dt;
-    const PathPoint p = ego_path_.at(ego_s_);
+    const PathPoint p = traffic_.paths[0].at(ego_s_);
     ego_x_ = p.x; ego_y_ = p.y; ego_yaw_ = p.yaw;
   }
-  // The other car: gnep-sim's human driver on a kinematic car, in steps of at most kWorldDt.
+  // Every other car: gnep-sim's human driver on a kinematic car, in steps of at most kWorldDt,
+  // each seeing every other car (agent order, itself skipped) as gnep-sim's closed loop does; the
+  // footprints of every pair checked at every step.
+  const int n = options_.scenario.cars();
   const int substeps = std::max(1, static_cast<int>(std::ceil(dt / kWorldDt - 1e-9)));
-  for (int k = 0; k < substeps; ++k) {
-    const double h = dt / substeps;
-    const gnep_sim::DriverCommand cmd =
-        human_->step(scenario_t_ - dt + k * h, opp_f_, opp_car_.state().v, ego_s_, ego_v_, h);
-    opp_car_.step(cmd.accel, cmd.kappa, h);
-    const gnep_sim::CarState& os = opp_car_.state();
-    opp_f_ = gnep_sim::project_local(opp_path_, os.x, os.y, os.yaw, opp_f_.s);
-  }
-  const gnep_sim::CarState& op = opp_car_.state();
-  report_.min_gap_m = std::min(report_.min_gap_m, std::hypot(op.x - ego_x_, op.y - ego_y_));
-  // The footprints, checked as gnep-sim checks them (gnep_sim::FootprintChecker, FCL boxes).
-  gnep_sim::CarState ego;
+  std::array<double, gnep_sim::kMaxOtherCars> seen_s{}, seen_v{};
+  std::array<gnep_sim::DriverCommand, gnep_sim::kMaxOtherCars> cmd{};
+  gnep_sim::CarState& ego = states_[0];
   ego.x = ego_x_;
   ego.y = ego_y_;
   ego.yaw = ego_yaw_;
-  bool collide = false;
-  const gnep_sim::FootprintChecker checker(spec_.agents[0].vehicle, spec_.agents[1].vehicle);
-  const double clear = checker.distance(ego, op, &collide);
-  report_.min_clearance_m = std::min(report_.min_clearance_m, clear);
-  if (collide) {
-    if (!report_.collision) report_.collision_first_s = scenario_t_;
-    report_.collision = true;
-    ++report_.collision_steps;
+  ego.v = ego_v_;
+  for (int k = 0; k < substeps; ++k) {
+    const double h = dt / substeps;
+    for (int i = 1; i < n; ++i) {
+      int q = 0;
+      for (int j = 0; j < n; ++j) {
+        if (j == i) continue;
+        seen_s[static_cast<std::size_t>(q)] = j == 0 ? ego_s_ : frenet_[static_cast<std::size_t>(j - 1)].s;
+        seen_v[static_cast<std::size_t>(q++)] = j == 0 ? ego_v_ : cars_[static_cast<std::size_t>(j - 1)].state().v;
+      }
+      const std::size_t c = static_cast<std::size_t>(i - 1);
+      cmd[c] = humans_[c].step(scenario_t_ - dt + k * h, frenet_[c], cars_[c].state().v, seen_s.data(), seen_v.data(), h);
+    }
+    for (int i = 1; i < n; ++i) {
+      const std::size_t c = static_cast<std::size_t>(i - 1);
+      cars_[c].step(cmd[c].accel, cmd[c].kappa, h);
+      const gnep_sim::CarState& os = cars_[c].state();
+      frenet_[c] = gnep_sim::project_local(traffic_.paths[static_cast<std::size_t>(i)], os.x, os.y, os.yaw, frenet_[c].s);
+      states_[static_cast<std::size_t>(i)] = os;
+      report_.min_gap_m = std::min(report_.min_gap_m, std::hypot(os.x - ego_x_, os.y - ego_y_));
+    }
+    bool collide = false;
+    const double clear = checker_.step(states_.data(), [this, &collide](int i, int j) {
+      collide = true;
+      const std::string name = std::to_string(i) + "-" + std::to_string(j);
+      if (std::find(report_.collision_pairs.begin(), report_.collision_pairs.end(), name) == report_.collision_pairs.end())
+        report_.collision_pairs.push_back(name);
+    });
+    report_.min_clearance_m = std::min(report_.min_clearance_m, clear);
+    if (collide) {
+      if (!report_.collision) report_.collision_first_s = scenario_t_;
+      report_.collision = true;
+      ++report_.collision_steps;
+    }
   }
 }
 
@@ -273,14 +312,19 @@ void SimCar::publish_list(std::int64_t now_utime) {
   m.seq = next_seq_++;
   m.frame_id = "map";
   m.has_ego = 1;
-  const Vehicle& veh = spec_.agents[0].vehicle;
+  const gnep_sim::SimScenario& sc = options_.scenario;
+  const Vehicle& veh = sc.game.agents[0].vehicle;
   m.ego = car(kEgoId, ego_x_, ego_y_, ego_yaw_, ego_v_, ego_a_, veh);
-  const gnep_sim::CarState& op = opp_car_.state();
-  m.objects.push_back(car(kOppId, op.x, op.y, op.yaw, op.v, op.a, spec_.agents[1].vehicle));
-  // Cars queued, standing, at the outer ends of arms 1 and 3 (no conflict with the ego's turn).
+  for (std::size_t c = 0; c < cars_.size(); ++c) {  // every other car (agent c + 1)
+    const gnep_sim::CarState& op = cars_[c].state();
+    m.objects.push_back(car(kEgoId + 1 + static_cast<std::int64_t>(c), op.x, op.y, op.yaw, op.v, op.a,
+                            sc.game.agents[c + 1].vehicle));
+  }
+  // Cars queued, standing, at the outer ends of arms 1 and 3 (two-car scenarios: no conflict with the ego's turn).
+  const std::int64_t first_queued = kEgoId + static_cast<std::int64_t>(sc.cars());
   for (std::size_t k = 0; k < queued_.size() && static_cast<int>(m.objects.size()) < options_.objects; ++k) {
     const PathPoint& q = queued_[k];
-    m.objects.push_back(car(kOppId + 1 + static_cast<std::int64_t>(k), q.x, q.y, q.yaw, 0.0, 0.0, veh));
+    m.objects.push_back(car(first_queued + static_cast<std::int64_t>(k), q.x, q.y, q.yaw, 0.0, 0.0, veh));
   }
   m.num_objects = static_cast<std::int32_t>(m.objects.size());
   std::vector<std::uint8_t> buf(static_cast<std::size_t>(m.getEncodedSize()));
@@ -310,9 +354,10 @@ SimReport SimCar::run(const volatile bool* stop) {
     const std::int64_t now = wall_utime();
     if (!first) step(dt, now);
     first = false;
-    const bool ego_done = ego_s_ > ego_path_.turn_end_s + 15.0;
-    const bool opp_done = opp_f_.s > opp_path_.turn_end_s + 15.0;
-    const bool scenario_over = (ego_done && opp_done) || scenario_t_ > options_.scenario_max_s;
+    bool all_done = ego_s_ > traffic_.paths[0].turn_end_s + 15.0;
+    for (std::size_t c = 0; c < frenet_.size(); ++c)
+      all_done = all_done && frenet_[c].s > traffic_.paths[c + 1].turn_end_s + 15.0;
+    const bool scenario_over = all_done || scenario_t_ > options_.scenario_max_s;
     const std::int64_t sent = next_seq_ - 1;
     if (options_.lists > 0 && sent >= options_.lists) break;
     if (scenario_over) {

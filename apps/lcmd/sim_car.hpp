@@ -1,9 +1,11 @@
-// gnep-sim-car: the paper's scenarios as a closed loop over LCM. Publishes object lists at a fixed
-// rate, moves the ego along the trajectories it receives (at constant speed along its lane before
-// the first one) and the other car by gnep-sim's human driver model (gnep_sim::HumanDriver on a
-// gnep_sim::KinematicCar, library gnep_sim_world), and measures how every list was
-// answered (one status each; one trajectory each unless superseded by a newer list) and how fast
-// (list published -> trajectory received). A heartbeat on GNEP_STATUS: no status for
+// gnep-sim-car: a gnep-sim scenario (the paper cases, three-cars, four-cars, ..., or a scenario
+// file; gnep_sim::resolve_scenario) as a closed loop over LCM. Publishes object lists at a fixed
+// rate with every other car, moves the ego along the trajectories it receives (at constant speed
+// along its lane before the first one) and every other car by gnep-sim's human driver model
+// (gnep_sim::HumanDriver on a gnep_sim::KinematicCar, each reacting to every other car as in
+// gnep-sim), checks the footprints of every pair (gnep_sim::PairChecker), and measures how every
+// list was answered (one status each; one trajectory each unless superseded by a newer list) and
+// how fast (list published -> trajectory received). A heartbeat on GNEP_STATUS: no status for
 // --status-timeout-ms and the car drops the last plan and stops by itself.
 #pragma once
 
@@ -11,6 +13,8 @@
 
 #include "gnep_sim/footprint.hpp"
 #include "gnep_sim/human_driver.hpp"
+#include "gnep_sim/scenario.hpp"
+#include "gnep_sim/traffic.hpp"
 
 #include <gnep/geometry/intersection.hpp>
 #include <gnep/model/game.hpp>
@@ -28,7 +32,7 @@
 namespace gnep::lcmd {
 
 struct SimOptions {
-  PaperCase scenario = PaperCase::kSimultaneousCrossing;
+  gnep_sim::SimScenario scenario;      // 2..8 cars (gnep_sim::resolve_scenario); agent 0: the ego
   std::string lcm_url;                 // empty: LCM_DEFAULT_URL
   std::string object_list_channel = "GNEP_OBJECT_LIST";
   std::string trajectory_channel = "GNEP_TRAJECTORY";
@@ -37,9 +41,10 @@ struct SimOptions {
   int lists = 0;                       // 0: one scenario run; > 0: repeat scenarios until this many lists
   double scenario_max_s = 25.0;        // a scenario ends at the latest after this long [s]
   double answer_timeout_ms = 3000.0;   // wait for late answers after the last list [ms]
-  double human_decel = 3.0;            // the human driver's comfortable (yielding) braking [m/s^2]
-  bool human_attentive = true;         // false: the human driver ignores the ego (HumanParams::attentive)
-  int objects = 1;                     // objects per list: the other car, plus cars queued on arms 1 and 3
+  bool human_attentive = true;         // false: every human driver ignores the others (HumanParams::attentive)
+  // Objects per list: the scenario's other cars, then standing cars queued on arms 1 and 3 (only
+  // in two-car scenarios: arms 1 and 3 are free there); 0: the other cars only.
+  int objects = 0;
   // Heartbeat: the daemon publishes a status per list (and one per --watchdog-ms when lists stop);
   // no status for this long means it is gone: the car stops by itself [ms].
   double status_timeout_ms = 500.0;
@@ -72,9 +77,10 @@ struct SimReport {
   std::map<int, std::int64_t> trajectory_types;   // type -> count
   std::vector<double> latency_ms;                 // per answered list
   double p50_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;
-  double min_gap_m = 1e9;                         // closest centre distance of the two cars [m]
-  // Collision verdict from the footprints (FCL boxes of length x width, as the library's check).
+  double min_gap_m = 1e9;                         // closest centre distance of the ego to another car [m]
+  // Collision verdict from the footprints of every pair (FCL boxes of length x width, as gnep-sim).
   bool collision = false;
+  std::vector<std::string> collision_pairs;       // "i-j" (agent indices, 0 = ego), as gnep-sim's
   double collision_first_s = -1.0;                // scenario time of the first overlap [s]; -1: none
   std::int64_t collision_steps = 0;               // simulation steps with overlapping footprints
   double min_clearance_m = 1e9;                   // smallest footprint distance (0 when colliding) [m]
@@ -113,16 +119,15 @@ class SimCar {
   bool ok_ = false;
   lcm_subscription_t* sub_traj_ = nullptr;
   lcm_subscription_t* sub_status_ = nullptr;
-  Intersection map_;
-  ScenarioSpec spec_;
-  ReferencePath ego_path_, opp_path_;
-  gnep_sim::ConflictIntervals opp_zone_;  // the conflict zone seen from the other car
+  gnep_sim::Traffic traffic_;      // every car's path and how they meet (gnep-sim's)
+  gnep_sim::PairChecker checker_;  // every pair's footprints
   std::vector<PathPoint> queued_;  // where the standing extra cars are
   // Simulated state.
   double ego_x_ = 0, ego_y_ = 0, ego_yaw_ = 0, ego_v_ = 0, ego_a_ = 0, ego_s_ = 0;
-  gnep_sim::KinematicCar opp_car_;           // the other car, driven by human_
-  std::optional<gnep_sim::HumanDriver> human_;  // re-seeded per scenario (seed: its index)
-  gnep_sim::Frenet opp_f_;                   // the other car map-matched on its path
+  std::vector<gnep_sim::KinematicCar> cars_;     // cars_[i - 1]: agent i, driven by humans_[i - 1]
+  std::vector<gnep_sim::HumanDriver> humans_;    // re-seeded per scenario (seed: its index)
+  std::vector<gnep_sim::Frenet> frenet_;         // agent i map-matched on its path (i - 1)
+  std::vector<gnep_sim::CarState> states_;       // every car's state for the pair check (0: the ego)
   double scenario_t_ = 0;
   bool have_plan_ = false;
   EgoPlan plan_;

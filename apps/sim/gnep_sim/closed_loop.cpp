@@ -86,45 +86,35 @@ RunSummary initial_summary(const SimScenario& sc, PlannerKind kind, std::uint64_
   return sum;
 }
 
-// The footprints of every pair of cars (FCL boxes).
-class PairChecker {
+// The footprints of every pair of cars (gnep_sim::PairChecker, FCL boxes) into the summary.
+class PairMeter {
  public:
-  explicit PairChecker(const SimScenario& sc) {
-    for (int i = 0; i < sc.cars(); ++i)
-      for (int j = i + 1; j < sc.cars(); ++j)
-        pairs_.push_back({i, j, FootprintChecker(sc.game.agents[static_cast<std::size_t>(i)].vehicle,
-                                                 sc.game.agents[static_cast<std::size_t>(j)].vehicle)});
-  }
+  explicit PairMeter(const SimScenario& sc) : checker_(vehicles_of(sc)), states_(static_cast<std::size_t>(sc.cars())) {}
   // Updates the summary's collision, pairs and clearance from this step's states.
-  void step(const std::vector<KinematicCar>& cars, RunSummary* sum) const {
-    for (const Pair& p : pairs_) {
-      bool collide = false;
-      const double clear = p.checker.distance(cars[p.i].state(), cars[p.j].state(), &collide);
-      sum->min_clearance_m = std::min(sum->min_clearance_m, clear);
-      if (!collide) continue;
+  void step(const std::vector<KinematicCar>& cars, RunSummary* sum) {
+    const double clear = checker_.step(states(cars), [sum](int i, int j) {
       sum->collision = true;
-      const std::string name = std::to_string(p.i) + "-" + std::to_string(p.j);
+      const std::string name = std::to_string(i) + "-" + std::to_string(j);
       if (std::find(sum->collision_pairs.begin(), sum->collision_pairs.end(), name) == sum->collision_pairs.end())
         sum->collision_pairs.push_back(name);
-    }
+    });
+    sum->min_clearance_m = std::min(sum->min_clearance_m, clear);
   }
   // Smallest footprint distance of Ego to another car [m].
-  double ego_clearance(const std::vector<KinematicCar>& cars) const {
-    double best = 1e9;
-    for (const Pair& p : pairs_) {
-      if (p.i != 0) continue;
-      bool collide = false;
-      best = std::min(best, p.checker.distance(cars[0].state(), cars[p.j].state(), &collide));
-    }
-    return best;
-  }
+  double ego_clearance(const std::vector<KinematicCar>& cars) { return checker_.ego_clearance(states(cars)); }
 
  private:
-  struct Pair {
-    int i, j;
-    FootprintChecker checker;
-  };
-  std::vector<Pair> pairs_;
+  static std::vector<gnep::Vehicle> vehicles_of(const SimScenario& sc) {
+    std::vector<gnep::Vehicle> v;
+    for (const gnep::AgentSpec& a : sc.game.agents) v.push_back(a.vehicle);
+    return v;
+  }
+  const CarState* states(const std::vector<KinematicCar>& cars) {
+    for (std::size_t i = 0; i < cars.size(); ++i) states_[i] = cars[i].state();
+    return states_.data();
+  }
+  PairChecker checker_;
+  std::vector<CarState> states_;
 };
 
 // What every integration step measures of Ego and Opp (agent 1) into the summary.
@@ -280,7 +270,7 @@ RunRecord run_closed_loop(const SimScenario& sc, PlannerKind kind, std::uint64_t
   std::unique_ptr<Planner> own = opt.planner != nullptr ? nullptr : make_planner(kind, sc, w, seed, opt);
   Planner* planner = opt.planner != nullptr ? opt.planner : own.get();
   PlanFollower follower(w.paths[0]);
-  const PairChecker checker(sc);
+  PairMeter checker(sc);
 
   RunRecord rec;
   RunSummary& sum = rec.summary;

@@ -1,5 +1,5 @@
-// The footprint check of two simulated cars, with the library's FCL box verifier
-// (gnep::fcl_boxes, as fcl_verify_pair): the one checker of gnep-sim and gnep-sim-car.
+// The footprint check of simulated cars, with the library's FCL box verifier (gnep::fcl_boxes, as
+// fcl_verify_pair): of two cars, and of every pair of N; the one checker of gnep-sim and gnep-sim-car.
 #pragma once
 
 #include "gnep_sim/kinematic_car.hpp"
@@ -7,7 +7,9 @@
 #include <gnep/model/vehicle.hpp>
 #include <gnep/verify/fcl_check.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace gnep_sim {
 
@@ -33,6 +35,46 @@ class FootprintChecker {
  private:
   gnep::Vehicle va_, vb_;
   double reach_;  // sum of half diagonals [m]
+};
+
+// The footprints of every pair of N cars (car i: vehicles[i], states[i]).
+class PairChecker {
+ public:
+  explicit PairChecker(const std::vector<gnep::Vehicle>& vehicles) {
+    const int n = static_cast<int>(vehicles.size());
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j)
+        pairs_.push_back({i, j, FootprintChecker(vehicles[static_cast<std::size_t>(i)], vehicles[static_cast<std::size_t>(j)])});
+  }
+  // Every pair at these states; on_collision(i, j) (i < j) for each pair whose footprints overlap.
+  // Returns the smallest footprint distance of any pair [m] (0 when some collide).
+  template <class OnCollision>
+  double step(const CarState* states, OnCollision&& on_collision) const {
+    double best = 1e9;
+    for (const Pair& p : pairs_) {
+      bool collide = false;
+      best = std::min(best, p.checker.distance(states[p.i], states[p.j], &collide));
+      if (collide) on_collision(p.i, p.j);
+    }
+    return best;
+  }
+  // Smallest footprint distance of car 0 (Ego) to another car [m].
+  double ego_clearance(const CarState* states) const {
+    double best = 1e9;
+    for (const Pair& p : pairs_) {
+      if (p.i != 0) continue;
+      bool collide = false;
+      best = std::min(best, p.checker.distance(states[0], states[p.j], &collide));
+    }
+    return best;
+  }
+
+ private:
+  struct Pair {
+    int i, j;
+    FootprintChecker checker;
+  };
+  std::vector<Pair> pairs_;
 };
 
 }  // namespace gnep_sim

@@ -7,6 +7,7 @@
 #include <gnep/model/scenarios.hpp>
 
 #include <cmath>
+#include <filesystem>
 
 #include <cstdio>
 #include <initializer_list>
@@ -261,6 +262,12 @@ json scenario_to_json(const SimScenario& sc) {
 SimScenario resolve_scenario(const std::string& name, GridSize grid) {
   SimScenario sc;
   if (builtin_scenario(name, grid, &sc)) return sc;
+  std::error_code ec;
+  if (!std::filesystem::exists(name, ec)) {
+    std::string list;
+    for (const char* b : kBuiltinSimScenarios) list += (list.empty() ? "" : ", ") + std::string(b);
+    throw std::runtime_error("--scenario: '" + name + "' is neither a built-in scenario (" + list + ") nor a file");
+  }
   return load_scenario_file(name);
 }
 
