@@ -51,6 +51,12 @@ add_test(NAME "lcm: udpm closed loop, one paper-case2 scenario"
          COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_closed_loop.sh ${gnep_lcm_bin} ${gnep_lcm_work}
                  paper-case2 0)
 
+# Four cars through the daemon with gnep-sim-car: every other car in every list, each driven by
+# gnep-sim's human model, every pair's footprints checked (one scenario at 20 Hz, ~25 s).
+add_test(NAME "lcm: udpm closed loop, one four-cars scenario, gnep-sim-car"
+         COMMAND ${gnep_lcm_netns} bash ${CMAKE_CURRENT_SOURCE_DIR}/run_closed_loop.sh ${gnep_lcm_bin} ${gnep_lcm_work}
+                 four-cars 0)
+
 # gnep-sim's Monte Carlo through the daemon over udpm (a short draw set here; 200+ draws:
 # docs/planner.md gives the command).
 add_executable(gnep_lcm_mc_client mc_client.cpp)
@@ -121,6 +127,7 @@ endif()
 set_tests_properties(
   "lcm: udpm closed loop, 1000 lists, paper-case1" "lcm: udpm closed loop, one paper-case2 scenario"
   "lcm: udpm closed loop, one paper-case2 scenario, inattentive human"
+  "lcm: udpm closed loop, one four-cars scenario, gnep-sim-car"
   "lcm: udpm every bad input to a running daemon"
   PROPERTIES LABELS "lcm;udpm" SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL ON)
 if(Python3_Interpreter_FOUND)
