@@ -1,7 +1,7 @@
 # gnep_sim: the closed-loop simulation (human driver model, kinematic vehicles, rule-based and
 # gnep planners, runner, traces and summaries); gnep-sim: its command line.
-# gnep_sim_world: the simulated world that gnep-sim and gnep-sim-car share (map matching, the
-# kinematic car, the human driver of Opp, the footprint check).
+# gnep_sim_world: the simulated world (map matching, the kinematic car, the human driver, the
+# footprint check); gnep-sim-car links all of gnep_sim (its scenarios and traffic too).
 add_library(gnep_sim_world STATIC
   gnep_sim/frenet.cpp
   gnep_sim/kinematic_car.cpp
