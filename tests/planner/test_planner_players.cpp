@@ -59,9 +59,9 @@ EgoPose ego_at(const PlannerModel& m, double s, double v) {
 
 using planner_fixtures::snapshot;
 
-// Three road users on routes that meet the ego's left turn (ids 11, 12, 13), near-simultaneous
-// arrivals as in four-cars (whose fourth car, the south-east right-turner, never meets the ego's
-// path: the planner does not look at it), their intents given, each start moved by ds [m].
+// Three road users on routes that meet the ego's left turn (ids 11, 12, 13): four-cars' other cars
+// (the south-west left turn, straight on from the north-west and from the south-east), with
+// near-simultaneous arrivals, their intents given, each start moved by ds [m].
 struct Car {
   Route route;
   double s, v;  // [m], [m/s]
