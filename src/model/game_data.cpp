@@ -137,10 +137,11 @@ void set_agent_state(const GameModel& model, GameData& data, int i, const AgentS
   std::copy(grid.speed_index.begin(), grid.speed_index.end(), b.speed_index.begin());
   b.sampled.next_cycle();  // every row's samples are now stale: written on first read
   std::fill(data.path_ready_[i].begin(), data.path_ready_[i].end(), 0);
+  data.reference_[i].filled = 0;  // a new state: new reference points
   std::fill(data.unary_ready_[i].begin(), data.unary_ready_[i].end(), 0);
   if (level == Sampling::kOnDemand) return;
   for (int p = 0; p < static_cast<int>(paths.size()); ++p) {
-    detail::build_path_table(model, i, p, st, need_sigma, goal_s - st.s, &paths[p]);
+    detail::build_path_table(model, i, p, st, need_sigma, goal_s - st.s, &data.reference_[i], &paths[p]);
     data.path_ready_[i][static_cast<std::size_t>(p)] = 1;
   }
   for (int k = 0; k < b.strategies; ++k) sample_unary_on(model, data, i, k, thread);
@@ -178,7 +179,7 @@ void sample_unary_on(const GameModel& model, GameData& data, int i, int k, int t
   const AgentState& st = data.states_[static_cast<std::size_t>(i)];
   if (data.path_ready_[static_cast<std::size_t>(i)][static_cast<std::size_t>(p)] == 0) {
     detail::build_path_table(model, i, p, st, data.need_sigma_[static_cast<std::size_t>(i)],
-                             data.need_ds_[static_cast<std::size_t>(i)], &tb);
+                             data.need_ds_[static_cast<std::size_t>(i)], &data.reference_[static_cast<std::size_t>(i)], &tb);
     data.path_ready_[static_cast<std::size_t>(i)][static_cast<std::size_t>(p)] = 1;
   }
   const double goal = detail::driven_distance(tb, data.need_ds_[static_cast<std::size_t>(i)], model.table_step());
@@ -234,6 +235,8 @@ bool GameData::fits(const GameModel& model) const noexcept {
       return false;
     for (const detail::PathTable& pt : path_tables_[i])
       if (pt.n != model.table_points()) return false;
+    if (reference_.size() != static_cast<std::size_t>(n) || reference_[i].x.size() != static_cast<std::size_t>(model.table_points()))
+      return false;
   }
   return true;
 }
@@ -255,6 +258,7 @@ std::size_t GameData::memory_bytes() const noexcept {
   }
   for (const auto& v : path_tables_)
     for (const detail::PathTable& t : v) bytes += 10 * t.sigma.size() * sizeof(double);
+  for (const detail::ReferenceSamples& r : reference_) bytes += 7 * r.x.size() * sizeof(double);
   return bytes;
 }
 

@@ -154,6 +154,7 @@ GameData GameModel::create_data() const {
   d.scratch_.assign(2 * 3 * static_cast<std::size_t>(T), 0.0);  // per thread of set_states
   d.banks_.resize(n);
   d.path_tables_.resize(n);
+  d.reference_.resize(n);
   d.path_ready_.resize(n);
   d.unary_ready_.resize(n);
   d.need_sigma_.assign(n, 0.0);
@@ -189,6 +190,8 @@ GameData GameModel::create_data() const {
       for (auto* arr : {&pt.sigma, &pt.x, &pt.y, &pt.yaw, &pt.c, &pt.s, &pt.kappa, &pt.dkappa, &pt.d, &pt.road})
         arr->assign(pt.n, 0.0);
     }
+    detail::ReferenceSamples& rs = d.reference_[i];
+    for (auto* arr : {&rs.x, &rs.y, &rs.yaw, &rs.kappa, &rs.dkappa, &rs.sin_yaw, &rs.cos_yaw}) arr->assign(table_points_, 0.0);
   }
   AgentState init[kMaxAgents];
   for (int i = 0; i < n; ++i) init[i] = agents_[i].initial;

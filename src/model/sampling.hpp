@@ -10,9 +10,10 @@ namespace gnep::detail {
 // Path p of agent i, from state st, resampled by reference arc length as far as any strategy can
 // drive within the horizon (pose, curvature and its slope, road margin of the footprint) — and no
 // further than what is read: driven distance need_sigma [m] and reference arc length need_ds [m]
-// ahead (two points past both, so every value read is the one of the full table).
+// ahead (two points past both, so every value read is the one of the full table). ref: agent i's
+// reference samples of this cycle (filled further as needed; filled = 0 after a new state).
 void build_path_table(const GameModel& model, int i, int p, const AgentState& st, double need_sigma, double need_ds,
-                      PathTable* table) noexcept;
+                      ReferenceSamples* ref, PathTable* table) noexcept;
 // Speed profile q of agent i from state st, at every sample time (v, a, jerk, driven distance).
 void build_speed_table(const GameModel& model, int i, int q, const AgentState& st, SpeedTable* table) noexcept;
 // The path table at driven distance sigma [m]: pose, curvature and its slope, offset, and the

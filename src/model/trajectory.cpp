@@ -228,7 +228,7 @@ double footprint_road_margin(const Intersection& map, double x, double y, double
 }  // namespace
 
 void build_path_table(const GameModel& model, int i, int p, const AgentState& st, double need_sigma, double need_ds,
-                      PathTable* table) noexcept {
+                      ReferenceSamples* reference, PathTable* table) noexcept {
   const AgentSpec& a = model.agent(i);
   const OffsetCurve oc = offset_curve(a, model.grid(i).paths[p], st);
   PathTable& tb = *table;
@@ -241,12 +241,21 @@ void build_path_table(const GameModel& model, int i, int p, const AgentState& st
   const double reach = v_bound * model.spec().horizon.duration * 1.05 + 5.0;
   tb.used = std::min(tb.n, static_cast<int>(reach / step) + 3);
   const double hl = 0.5 * a.vehicle.length, hw = 0.5 * a.vehicle.width;
+  ReferenceSamples& rs = *reference;
   double sigma = 0.0, g_prev = 1.0, yaw_prev = 0.0;
   for (int n = 0; n < tb.used; ++n) {
     const double s = st.s + n * step;
     double d, d1, d2;
     oc.eval(s, &d, &d1, &d2);
-    const PathPoint r = ref.at(s);
+    if (n >= rs.filled) {  // the reference at s, once per agent and cycle (every path reads the same s)
+      const PathPoint at = ref.at(s);
+      rs.x[n] = at.x; rs.y[n] = at.y; rs.yaw[n] = at.yaw; rs.kappa[n] = at.kappa; rs.dkappa[n] = at.dkappa;
+      rs.sin_yaw[n] = std::sin(at.yaw);
+      rs.cos_yaw[n] = std::cos(at.yaw);
+      rs.filled = n + 1;
+    }
+    PathPoint r;
+    r.x = rs.x[n]; r.y = rs.y[n]; r.yaw = rs.yaw[n]; r.kappa = rs.kappa[n]; r.dkappa = rs.dkappa[n];
     const double A = 1.0 - r.kappa * d;
     const double g = std::sqrt(A * A + d1 * d1);
     double yaw = r.yaw + std::atan2(d1, A);
@@ -255,7 +264,7 @@ void build_path_table(const GameModel& model, int i, int p, const AgentState& st
     if (n > 0) sigma += 0.5 * (g + g_prev) * step;
     g_prev = g;
     tb.sigma[n] = sigma;
-    const Vec2 at_d = r.offset(d);
+    const Vec2 at_d = r.offset(d, rs.sin_yaw[n], rs.cos_yaw[n]);
     tb.x[n] = at_d.x();
     tb.y[n] = at_d.y();
     tb.yaw[n] = yaw;

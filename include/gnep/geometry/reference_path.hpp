@@ -13,7 +13,9 @@ struct PathPoint {
   double kappa = 0.0;       // curvature [1/m], > 0 turning left
   double dkappa = 0.0;      // d kappa / ds [1/m^2]
   // The world position at lateral offset d [m] (> 0 left) from this point: the one Frenet -> world.
-  Vec2 offset(double d) const noexcept { return Vec2(x - d * std::sin(yaw), y + d * std::cos(yaw)); }
+  Vec2 offset(double d) const noexcept { return offset(d, std::sin(yaw), std::cos(yaw)); }
+  // The same with sin and cos of yaw already at hand.
+  Vec2 offset(double d, double sin_yaw, double cos_yaw) const noexcept { return Vec2(x - d * sin_yaw, y + d * cos_yaw); }
 };
 
 // Arc-length table with constant spacing ds; queries are O(1) and never allocate. Beyond either

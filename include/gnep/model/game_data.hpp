@@ -69,6 +69,7 @@ class GameData {
   mutable std::vector<detail::TrajectoryBank> banks_;  // rows sampled on first read
   std::vector<SafetyZone> group_zone_;  // the model's perspective groups (for rows sampled later)
   std::vector<std::vector<detail::PathTable>> path_tables_;
+  std::vector<detail::ReferenceSamples> reference_;  // per agent, shared by its path tables
   std::vector<std::vector<detail::SpeedTable>> speed_tables_;
   // Sampling::kOnDemand: per agent, which paths' tables and strategies' unary values are this
   // cycle's (1) and the tables' reach (the farthest driven distance, the goal's arc length) [m].

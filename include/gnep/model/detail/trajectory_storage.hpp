@@ -24,6 +24,15 @@ struct PathTable {
   int used = 0;  // points filled this cycle (as far as any strategy can drive)
 };
 
+// The reference path at the points of an agent's path tables (arc length state.s + n step, the
+// same for every path of the agent): pose, curvature and its slope, sin/cos of the heading.
+// Filled this cycle as far as a path table has read it (`filled`): each point is computed once
+// per agent rather than once per path.
+struct ReferenceSamples {
+  std::vector<double> x, y, yaw, kappa, dkappa, sin_yaw, cos_yaw;
+  int filled = 0;
+};
+
 // One distinct speed profile sampled at every step: speed, acceleration, jerk, driven distance.
 struct SpeedTable {
   std::vector<double> v, a, j, progress;
