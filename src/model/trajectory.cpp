@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace gnep {
@@ -270,7 +271,9 @@ void build_path_table(const GameModel& model, int i, int p, const AgentState& st
     tb.yaw[n] = yaw;
     tb.kappa[n] = (A * (r.kappa * A + d2) - d1 * (-r.dkappa * d - 2.0 * r.kappa * d1)) / (g * g * g);
     tb.d[n] = d;
-    const double c = std::cos(yaw), sn = std::sin(yaw);
+    // Where the heading is the reference's to the bit (a constant offset), so are its cos and sin.
+    const bool same_yaw = std::memcmp(&yaw, &r.yaw, sizeof yaw) == 0;
+    const double c = same_yaw ? rs.cos_yaw[n] : std::cos(yaw), sn = same_yaw ? rs.sin_yaw[n] : std::sin(yaw);
     tb.c[n] = c;
     tb.s[n] = sn;
     // Past the end of its route the map says nothing: no road constraint there.
