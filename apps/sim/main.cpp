@@ -68,7 +68,7 @@ void write_json_file(const std::string& path, const nlohmann::json& j) {
 struct Args {
   std::string scenarios = "paper-case1", planners = "gnep", out_dir, solver_name = "pso", grid_name, record_path;
   std::string continuity = "default";
-  bool keep_order = true;
+  bool keep_order = false;
   int runs = 1, workers = 2, max_traces = 0;
   std::uint64_t seed = 1;
   gnep::cli::JsonTarget json_out;
@@ -104,7 +104,7 @@ void add_options(CLI::App& app, Args* a) {
       ->check(CLI::IsMember({"default", "va", "jerk", "heading", "full"}));
   app.add_option("--keep-order", a->keep_order,
                  "gnep: where the solver's equilibrium changes the last order of passage, look for one that keeps it "
-                 "(docs/planner.md, SelectionOptions::keep_order): true (the library's default) or false")
+                 "(docs/planner.md, SelectionOptions::keep_order; off: the library's default)")
       ->capture_default_str();
   app.add_option("--grid-preset", a->grid_name,
                  "strategy grid of a built-in scenario: paper (default for one run) or monte-carlo (default for "

@@ -395,10 +395,11 @@ void drive_step(Drive& d, const PlanResult& r) {
 TEST_CASE("N players: drives with keep_order: deterministic and allocation-free, any kept equilibrium certified; off: "
           "never kept",
           "[planner][players][alloc]") {
-  const PlannerModel& on = model4();
-  PlannerSpec spec_off = players_spec(4);
-  spec_off.selection.keep_order = false;
-  const PlannerModel off = PlannerModel::create(spec_off).value();
+  PlannerSpec spec_on = players_spec(4);
+  spec_on.selection.keep_order = true;
+  const PlannerModel on = PlannerModel::create(spec_on).value();
+  const PlannerModel& off = model4();  // the default: off
+  REQUIRE_FALSE(off.spec().selection.keep_order);
   int kept = 0, certified_kept = 0, cycles = 0;
   long allocations = 0;
   std::mt19937_64 rng(21);

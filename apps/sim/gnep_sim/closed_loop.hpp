@@ -40,7 +40,7 @@ struct RunOptions {
   bool keep_snapshots = false;  // every cycle's WorldSnapshot (gnep-sim --record-snapshots)
   GameSolverKind solver = default_game_solver();
   const gnep::ContinuityOptions* continuity = nullptr;  // the gnep planner's; null: the library's default
-  bool keep_order = true;  // the gnep planner's gnep::SelectionOptions::keep_order (gnep-sim --keep-order)
+  bool keep_order = false;  // the gnep planner's gnep::SelectionOptions::keep_order (gnep-sim --keep-order)
   // A planner of the caller's for Ego (e.g. gnep-lcmd behind LCM); the PlannerKind then only names it.
   Planner* planner = nullptr;
 };

@@ -27,13 +27,13 @@ GameSolverKind default_game_solver() noexcept;
 // continuity: the library's default when null (gnep-sim --continuity); keep_order:
 // gnep::SelectionOptions::keep_order (gnep-sim --keep-order).
 gnep::PlannerSpec planner_spec(const SimScenario& sc, GameSolverKind kind,
-                               const gnep::ContinuityOptions* continuity = nullptr, bool keep_order = true);
+                               const gnep::ContinuityOptions* continuity = nullptr, bool keep_order = false);
 
 class GnepPlanner final : public Planner {
  public:
   // Throws std::runtime_error when the scenario's planner cannot be built (a setup error).
   GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64_t seed,
-              const gnep::ContinuityOptions* continuity = nullptr, bool keep_order = true);
+              const gnep::ContinuityOptions* continuity = nullptr, bool keep_order = false);
   ~GnepPlanner() override;
   const char* name() const noexcept override { return "gnep"; }
   PlanResult plan(const PlannerInput& in, Plan* plan) override;

@@ -74,12 +74,14 @@ struct ContinuityOptions {
   double max_age = 0.5;     // a last plan older than this is not continued [s]
 };
 
-// Which equilibrium, from cycle to cycle (docs/planner.md). Where the solver's equilibrium changes
-// an order of passage the last deciding cycle chose (PlayedRoadUser::order), best responses from
-// the last equilibrium (same road users, same routes) look for one that keeps every order; it is
-// taken when its exact deviation certifies it (PlanResult::order_kept).
+// Which equilibrium, from cycle to cycle (docs/planner.md). keep_order: where the solver's
+// equilibrium changes an order of passage the last deciding cycle chose (PlayedRoadUser::order),
+// best responses from the last equilibrium (same road users, same routes) look for one that keeps
+// more orders; it is taken when its exact deviation certifies it and the solver's selection rule
+// does not rank it worse (PlanResult::order_kept). Off by default: gnep-sim measured fewer order
+// flips with it but more Ego collisions (three-cars, 1000 draws: 3 against 1; docs/planner.md).
 struct SelectionOptions {
-  bool keep_order = true;
+  bool keep_order = false;
   int rounds = 8;  // rounds of best responses (each: every agent once) before giving up, >= 1
 };
 
