@@ -28,6 +28,9 @@ target_link_libraries(test_statistics PRIVATE gnep_stats)
 gnep_test(test_planner planner/test_planner.cpp planner/test_planner_players.cpp)
 target_link_libraries(test_planner PRIVATE gnep_counting_allocator)
 
+# No ';' in a Catch2 test name: catch_discover_tests would split it and ctest would run nothing.
+add_test(NAME test_names COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.py ${CMAKE_CURRENT_SOURCE_DIR})
+
 # The README's example, compiled, run, and compared with the README's text.
 add_executable(example_quickstart ${PROJECT_SOURCE_DIR}/docs/examples/quickstart.cpp)
 target_link_libraries(example_quickstart PRIVATE gnep::gnep gnep_internal_options)

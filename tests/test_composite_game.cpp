@@ -82,7 +82,7 @@ TEST_CASE("composite game: agents of two-agent games cost what they cost in the 
   CHECK(pairs > 3000);
 }
 
-TEST_CASE("composite game: its solves are the N-agent game's (exhaustive's equilibria; PSO's profile and J)",
+TEST_CASE("composite game: its solves are the N-agent game's (exhaustive's equilibria, PSO's profile and J)",
           "[solver][composite]") {
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     const int agents = 3 + static_cast<int>(seed % 2);

@@ -159,7 +159,7 @@ TEST_CASE("the intersection object (scenario files and gnep-lcmd's --map): degre
   }
 }
 
-TEST_CASE("a base's agents stay when the file overrides fewer; grids keep their stated size", "[io][bad-input]") {
+TEST_CASE("a base's agents stay when the file overrides fewer, grids keep their stated size", "[io][bad-input]") {
   auto one = io::scenario_from_json(json::parse(R"({"base": "paper-case1", "agents": [{"grid": {"size": 12}}]})"));
   REQUIRE(one.ok());
   REQUIRE(one->agents.size() == 2);  // agent 1 is the base's, untouched

@@ -267,7 +267,7 @@ TEST_CASE("a speed profile ramping its jerk from the handed-over one keeps it co
   }
 }
 
-TEST_CASE("an offset curve may start with a slope and a curvature; d stays C3 at the knots", "[model]") {
+TEST_CASE("an offset curve may start with a slope and a curvature, d stays C3 at the knots", "[model]") {
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int trial = 0; trial < 300; ++trial) {
@@ -315,7 +315,7 @@ TEST_CASE("an offset curve may start with a slope and a curvature; d stays C3 at
   }
 }
 
-TEST_CASE("offset curves: the knots beyond max(5 m, 1 s) ahead; continued, the ones the last had", "[model]") {
+TEST_CASE("offset curves: the knots beyond max(5 m, 1 s) ahead, continued, the ones the last had", "[model]") {
   gnep_testing::ModelData g = make(paper_scenario(PaperCase::kSimultaneousCrossing, 40, 40));
   AgentSpec a = g.model.agent(0);
   a.blend_kappa = 0.0;  // the knots where they are (the sized first blend: the next test)
@@ -834,7 +834,7 @@ TEST_CASE("a workspace made for another model is refused, not read out of bounds
 // strategy it keeps feasible passes the planner's sample-by-sample drivability check (the model's
 // steering-rate bound is conservative), it only ever removes strategies, and what it removes
 // breaks a jerk or steering limit.
-TEST_CASE("drivable_only: a feasible strategy is drivable sample by sample; it removes only undrivable ones") {
+TEST_CASE("drivable_only: a feasible strategy is drivable sample by sample, it removes only undrivable ones") {
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int kept = 0, removed = 0;

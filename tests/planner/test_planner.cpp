@@ -63,7 +63,7 @@ bool finite_trajectory(const PlannedTrajectory& p) {
 
 }  // namespace
 
-TEST_CASE("planner model: the conflicting routes of every other arm; bad options name their field") {
+TEST_CASE("planner model: the conflicting routes of every other arm, bad options name their field") {
   const PlannerModel& m = model();
   REQUIRE(m.num_routes() >= 3);
   for (int r = 0; r < m.num_routes(); ++r) {
@@ -94,7 +94,7 @@ TEST_CASE("planner model: the conflicting routes of every other arm; bad options
   CHECK(e4.error().message.find("selection.rounds") != std::string::npos);
 }
 
-TEST_CASE("planner_spec: the ego as given, every other road user through the human model; two agents only") {
+TEST_CASE("planner_spec: the ego as given, every other road user through the human model, two agents only") {
   ScenarioSpec sc = paper_scenario(PaperCase::kEarlyCrossing, 20, 30);
   sc.agents[1].vehicle.limits.a_lat_max = 1.5;  // a scenario's own value for the human: the model's wins
   const PlannerSpec spec = planner_spec(sc).value();
@@ -153,7 +153,7 @@ TEST_CASE("map matching: every route of the lane when intent is unknown, the ind
   CHECK(r.hypotheses < hyp_unknown);
 }
 
-TEST_CASE("map matching: off-road, wrong-way, past and far objects are ignored and counted; bad ones too") {
+TEST_CASE("map matching: off-road, wrong-way, past and far objects are ignored and counted, bad ones too") {
   const PlannerModel& m = model();
   auto ws = m.create_workspace(1).value();
   PlanResult r = m.create_result();
@@ -190,7 +190,7 @@ TEST_CASE("map matching: off-road, wrong-way, past and far objects are ignored a
   CHECK(r.objects_matched + r.objects_ignored + r.objects_bad == 0);
 }
 
-TEST_CASE("no ego state: ESTOP without a plan; an ego off its lane: a stop on a straight line") {
+TEST_CASE("no ego state: ESTOP without a plan, an ego off its lane: a stop on a straight line") {
   const PlannerModel& m = model();
   auto ws = m.create_workspace(1).value();
   PlanResult r = m.create_result();

@@ -155,7 +155,7 @@ TEST_CASE("N players: three road users are played at once, most urgent first", "
   }
 }
 
-TEST_CASE("N players: max_players bounds the game (2: the paper's duel, the others hypotheses); bad values refused",
+TEST_CASE("N players: max_players bounds the game (2: the paper's duel, the others hypotheses), bad values refused",
           "[planner][players]") {
   std::vector<std::int64_t> order4;
   for (int players = 4; players >= 2; --players) {
@@ -179,7 +179,7 @@ TEST_CASE("N players: max_players bounds the game (2: the paper's duel, the othe
   }
 }
 
-TEST_CASE("N players: two cars on one route each have their own game; both predictions start at their car",
+TEST_CASE("N players: two cars on one route each have their own game, both predictions start at their car",
           "[planner][players]") {
   const PlannerModel& m = model4();
   auto ws = m.create_workspace(1).value();
@@ -202,7 +202,7 @@ TEST_CASE("N players: two cars on one route each have their own game; both predi
   CHECK(ws.played_data(1).state(1).s == Approx(18.0).margin(0.05));
 }
 
-TEST_CASE("N players: the order of passage is what the plan and the predictions say; undecided without a strategy",
+TEST_CASE("N players: the order of passage is what the plan and the predictions say, undecided without a strategy",
           "[planner][players]") {
   const PlannerModel& m = model4();
   auto ws = m.create_workspace(3).value();
@@ -392,7 +392,7 @@ void drive_step(Drive& d, const PlanResult& r) {
 }
 }  // namespace
 
-TEST_CASE("N players: drives with keep_order: deterministic and allocation-free, any kept equilibrium certified; off: "
+TEST_CASE("N players: drives with keep_order: deterministic and allocation-free, any kept equilibrium certified, off: "
           "never kept",
           "[planner][players][alloc]") {
   PlannerSpec spec_on = players_spec(4);

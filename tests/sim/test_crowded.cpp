@@ -43,7 +43,7 @@ TEST_CASE("crowded built-ins: Ego and Opp as in the paper case, one human per ot
   CHECK_THROWS(crowded_case(1, 9));
 }
 
-TEST_CASE("perturbed: a crowded draw of Ego, Opp and Opp's human is the two-car draw; every car varies") {
+TEST_CASE("perturbed: a crowded draw of Ego, Opp and Opp's human is the two-car draw, every car varies") {
   const SimScenario two = paper_case(1, GridSize::kMonteCarlo), four = crowded_case(1, 4, GridSize::kMonteCarlo);
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     const SimScenario a = perturbed(two, seed), b = perturbed(four, seed);
@@ -215,18 +215,24 @@ TEST_CASE("deadlock and order-flip counters") {
   OrderFlipCounter f;
   PlanResult r;
   r.num_players = 2;
-  r.players[0] = {1, true};
-  r.players[1] = {2, false};
+  r.players[0] = {1, 1};   // the ego first
+  r.players[1] = {2, -1};  // the road user first
   f.cycle(r);
   f.cycle(r);
   CHECK(f.flips() == 0);
   r.num_players = 1;
-  r.players[0] = {2, true};  // 2 flips (its last play said false); 1 is not played
+  r.players[0] = {2, 1};  // 2 flips (its last decided play said the road user first); 1 is not played
   f.cycle(r);
   CHECK(f.flips() == 1);
-  r.players[0] = {1, false};  // 1 flips against the last cycle it was played in
+  r.players[0] = {2, 0};  // undecided: no flip, and the last decided order stays
+  f.cycle(r);
+  CHECK(f.flips() == 1);
+  r.players[0] = {2, -1};  // a flip against its last decided order (1, two cycles ago)
   f.cycle(r);
   CHECK(f.flips() == 2);
+  r.players[0] = {1, -1};  // 1 flips against the last cycle it was played in
+  f.cycle(r);
+  CHECK(f.flips() == 3);
 }
 
 TEST_CASE("scenario JSON: crowded bases, per-car overrides, and a bad cars list named") {

@@ -49,7 +49,7 @@ gnep::CompositeGame played_game(const gnep::PlannerModel& m, const gnep::Planner
 
 }  // namespace
 
-TEST_CASE("keep_order on recorded three- and four-cars cycles: every kept equilibrium certified; off: never kept") {
+TEST_CASE("keep_order on recorded three- and four-cars cycles: every kept equilibrium certified, off: never kept") {
   int kept = 0, certified = 0, cycles = 0;
   long allocations = 0;
   OrderChanges with, without;
