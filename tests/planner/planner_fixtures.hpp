@@ -1,6 +1,7 @@
 // Shared helpers of the planner tests.
 #pragma once
 
+#include <gnep/model/composite_game.hpp>
 #include <gnep/planner/planner.hpp>
 
 #include <vector>
@@ -16,6 +17,15 @@ inline gnep::WorldSnapshot snapshot(const gnep::EgoPose& ego, const std::vector<
   s.objects = objects.data();
   s.num_objects = static_cast<int>(objects.size());
   return s;
+}
+
+// The played game of r as the workspace holds it, for an independent check (false: not assignable).
+inline bool played_game(const gnep::PlannerModel& m, const gnep::PlannerWorkspace& ws, const gnep::PlanResult& r,
+                        gnep::CompositeGame* g) {
+  std::vector<gnep::AgentRef> src{gnep::AgentRef{&m.route_game(r.players[0].route), &ws.played_data(0), 0}};
+  for (int p = 0; p < r.num_players; ++p)
+    src.push_back(gnep::AgentRef{&m.route_game(r.players[static_cast<std::size_t>(p)].route), &ws.played_data(p), 1});
+  return g->assign(src.data(), static_cast<int>(src.size())) == gnep::Errc::kOk;
 }
 
 }  // namespace planner_fixtures

@@ -91,11 +91,8 @@ double ttc(const PlannerModel& m, const PlayedRoadUser& u, const std::vector<Wor
 
 // The played game as the workspace holds it, for an independent check.
 CompositeGame played_game(const PlannerModel& m, const PlannerWorkspace& ws, const PlanResult& r) {
-  std::vector<AgentRef> src{AgentRef{&m.route_game(r.players[0].route), &ws.played_data(0), 0}};
-  for (int p = 0; p < r.num_players; ++p)
-    src.push_back(AgentRef{&m.route_game(r.players[static_cast<std::size_t>(p)].route), &ws.played_data(p), 1});
   CompositeGame g;
-  REQUIRE(g.assign(src.data(), static_cast<int>(src.size())) == Errc::kOk);
+  REQUIRE(planner_fixtures::played_game(m, ws, r, &g));
   return g;
 }
 

@@ -4,6 +4,7 @@ add_executable(test_sim test_components.cpp test_planners.cpp test_paper_cases.c
                test_crowded.cpp test_passage_order.cpp
                $<TARGET_OBJECTS:gnep_test_main>)
 target_link_libraries(test_sim PRIVATE gnep_sim Catch2::Catch2 gnep_internal_options gnep_counting_allocator)
+target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # planner/planner_fixtures.hpp
 catch_discover_tests(test_sim TEST_PREFIX "test_sim: " PROPERTIES TIMEOUT 600)
 
 add_test(NAME sim_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:gnep-sim>

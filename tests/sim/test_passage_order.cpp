@@ -12,38 +12,20 @@
 #include <gnep/solver/solver.hpp>
 
 #include "counting_allocator.hpp"
+#include "planner/planner_fixtures.hpp"
 
 #include <catch2/catch.hpp>
 
-#include <map>
 #include <vector>
 
 using namespace gnep_sim;
 
 namespace {
 
-// Decided orders that differ from the road user's last decided one.
-struct OrderChanges {
-  std::map<std::int64_t, gnep::PassageOrder> last;
-  int changes = 0;
-  void cycle(const gnep::PlanResult& r) {
-    for (int p = 0; p < r.num_players; ++p) {
-      const gnep::PlayedRoadUser& u = r.players[static_cast<std::size_t>(p)];
-      if (u.order == gnep::PassageOrder::kUndecided) continue;
-      auto it = last.find(u.id);
-      changes += it != last.end() && it->second != u.order ? 1 : 0;
-      last[u.id] = u.order;
-    }
-  }
-};
-
 // The played game as the workspace holds it.
 gnep::CompositeGame played_game(const gnep::PlannerModel& m, const gnep::PlannerWorkspace& ws, const gnep::PlanResult& r) {
-  std::vector<gnep::AgentRef> src{gnep::AgentRef{&m.route_game(r.players[0].route), &ws.played_data(0), 0}};
-  for (int p = 0; p < r.num_players; ++p)
-    src.push_back(gnep::AgentRef{&m.route_game(r.players[static_cast<std::size_t>(p)].route), &ws.played_data(p), 1});
   gnep::CompositeGame g;
-  REQUIRE(g.assign(src.data(), static_cast<int>(src.size())) == gnep::Errc::kOk);
+  REQUIRE(planner_fixtures::played_game(m, ws, r, &g));
   return g;
 }
 
@@ -52,7 +34,6 @@ gnep::CompositeGame played_game(const gnep::PlannerModel& m, const gnep::Planner
 TEST_CASE("keep_order on recorded three- and four-cars cycles: every kept equilibrium certified, off: never kept") {
   int kept = 0, certified = 0, cycles = 0;
   long allocations = 0;
-  OrderChanges with, without;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     const SimScenario sc = perturbed(crowded_case(1, seed % 2 == 1 ? 3 : 4, GridSize::kMonteCarlo), seed);
     RunOptions ro;
@@ -64,7 +45,6 @@ TEST_CASE("keep_order on recorded three- and four-cars cycles: every kept equili
     auto ws_on = on.create_workspace(seed).value();
     auto ws_off = off.create_workspace(seed).value();
     gnep::PlanResult r_on = on.create_result(), r_off = off.create_result();
-    OrderChanges run_with, run_without;  // per run: ids are agent indices
     for (const RecordedCycle& c : rec.snapshots) {
       const gnep::WorldSnapshot snap = c.snapshot();
       {
@@ -75,8 +55,6 @@ TEST_CASE("keep_order on recorded three- and four-cars cycles: every kept equili
       gnep::plan(off, ws_off, snap, gnep::Clock::time_point::max(), &r_off);
       CAPTURE(seed, c.time);
       CHECK_FALSE(r_off.order_kept);
-      run_with.cycle(r_on);
-      run_without.cycle(r_off);
       ++cycles;
       if (!r_on.order_kept) continue;
       ++kept;
@@ -89,10 +67,8 @@ TEST_CASE("keep_order on recorded three- and four-cars cycles: every kept equili
       CHECK(j <= on.spec().solver.tolerance);
       certified += j <= on.spec().solver.tolerance ? 1 : 0;
     }
-    with.changes += run_with.changes;
-    without.changes += run_without.changes;
   }
-  CAPTURE(cycles, kept, certified, with.changes, without.changes);
+  CAPTURE(cycles, kept, certified);
 #ifndef GNEP_SANITIZED
   CHECK(allocations == 0);
 #else

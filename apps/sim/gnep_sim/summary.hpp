@@ -32,8 +32,8 @@ struct RunSummary {
   // above the stop speed (while some car has not completed).
   int deadlocks = 0;
   double longest_standstill_s = 0.0;  // the longest such standstill, deadlock or not [s]
-  // Order flips (gnep only; rules: 0): cycles in which a road user played this cycle and in the
-  // previous cycle it was played has a different ego_first.
+  // Order flips (gnep only; rules: 0): cycles in which a played road user's decided order of passage
+  // (gnep::PlayedRoadUser::order) differs from the last decided one it had.
   int order_flips = 0;
   // Times the car's footprint first enters / finally leaves the conflict zone [s]; NaN: never.
   double ego_enter_conflict_s = 0.0, ego_exit_conflict_s = 0.0;
