@@ -4,6 +4,8 @@
 
 #include "statistics.hpp"
 
+#include <sched.h>
+
 #include <fstream>
 #include <string>
 #include <thread>
@@ -23,5 +25,21 @@ inline std::string cpu_model() {
 }
 
 inline int cores() { return static_cast<int>(std::thread::hardware_concurrency()); }
+
+// The calling thread on one CPU (sched_setaffinity); false (errno set) if refused.
+inline bool pin_to(int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  return sched_setaffinity(0, sizeof set, &set) == 0;
+}
+
+// The calling thread at SCHED_FIFO `priority` (1..99), or back to SCHED_OTHER for 0; false (errno
+// set) if refused (no CAP_SYS_NICE / RLIMIT_RTPRIO).
+inline bool set_fifo_self(int priority) {
+  sched_param p{};
+  p.sched_priority = priority;
+  return sched_setscheduler(0, priority > 0 ? SCHED_FIFO : SCHED_OTHER, &p) == 0;
+}
 
 }  // namespace bench

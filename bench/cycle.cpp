@@ -10,9 +10,12 @@
 #include <gnep/planner/planner.hpp>
 
 #include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -40,12 +43,13 @@ struct Replay {
   std::vector<gnep::WorldSnapshot> snapshots;
 };
 
-std::string make_replay(const gnep_sim::SnapshotRun& run, int grid, int threads, bool compare, Replay* out) {
+std::string make_replay(const gnep_sim::SnapshotRun& run, int grid, const CycleOptions& o, Replay* out) {
   gnep_sim::SimScenario sc = gnep_sim::scenario_from_json(run.scenario);
   for (gnep::AgentSpec& a : sc.game.agents) a.grid = gnep::planner_grid(grid);
   const auto kind = run.solver == "exhaustive" ? gnep_sim::GameSolverKind::kExhaustive : gnep_sim::GameSolverKind::kPso;
   gnep::PlannerSpec spec = gnep_sim::planner_spec(sc, kind);
-  spec.solver.threads = threads;
+  spec.solver.threads = o.threads;
+  if (o.threads > 1) spec.solver.worker_priority = o.rt_priority;  // the worker as the planning thread
   auto model = gnep::PlannerModel::create(spec);
   if (!model) return "planner: " + model.error().message;
   out->run = &run;
@@ -59,7 +63,7 @@ std::string make_replay(const gnep_sim::SnapshotRun& run, int grid, int threads,
     auto s = gnep::Solver::create(out->model->route_game(0), spec.solver);
     if (!s) return "solver: " + s.error().message;
     out->solver = std::make_unique<gnep::Solver>(std::move(s.value()));
-    for (int t = 0; t < 2 && compare; ++t) {
+    for (int t = 0; t < 2 && o.compare_threads; ++t) {
       gnep::SolverOptions so = spec.solver;
       so.threads = t + 1;
       auto st = gnep::Solver::create(out->model->route_game(0), so);
@@ -99,13 +103,22 @@ struct Times {
   std::vector<CycleSteps> steps;
   long thread_mismatches = 0;
   std::array<long, 8> statuses{};
+  std::array<long, gnep::kMaxAgents + 1> agents{};  // timed cycles by the played game's agents (0: no game)
   long mismatches = 0, checked = 0, no_plan = 0;
 };
+
+void rest(long us) {
+  if (us <= 0) return;
+  timespec ts{static_cast<time_t>(us / 1000000), static_cast<long>(us % 1000000) * 1000};
+  while (clock_nanosleep(CLOCK_MONOTONIC, 0, &ts, &ts) == EINTR) {
+  }
+}
 
 // The timed loop: the recording's cycles in order (runs one after the other), again from the start
 // until `timed` cycles after `warmup` untimed ones. The first pass checks Ego's strategies against
 // the recording when `check`.
-void replay(std::vector<Replay>& replays, long warmup, long timed, bool check, Times* t, long* allocations) {
+void replay(std::vector<Replay>& replays, const CycleOptions& o, long timed, bool check, Times* t, long* allocations) {
+  const long warmup = o.warmup;
   long pass_len = 0;
   for (const Replay& r : replays) pass_len += static_cast<long>(r.snapshots.size());
   t->cycle.reserve(static_cast<std::size_t>(timed));
@@ -123,7 +136,7 @@ void replay(std::vector<Replay>& replays, long warmup, long timed, bool check, T
     gnep::plan(*r.model, r.workspace, snap, gnep::Clock::time_point::max(), &r.result);
     const auto t1 = Clock::now();
     const gnep::PlanResult& res = r.result;
-    if (res.solved && res.opponent_route >= 0 && res.num_players == 1) {  // the played game's parts alone, from its states
+    if (!o.plan_only && res.solved && res.opponent_route >= 0 && res.num_players == 1) {  // the played game's parts alone
       const int route = res.opponent_route;
       const gnep::GameData& played = r.workspace.played_data(0);
       const gnep::AgentState st[2] = {played.state(0), played.state(1)};
@@ -164,11 +177,13 @@ void replay(std::vector<Replay>& replays, long warmup, long timed, bool check, T
       t->steps.push_back(CycleSteps{res.step_ms, ms(t0, t1), n, ri, ci, res.status});
       ++t->statuses[static_cast<std::size_t>(res.status) & 7u];
       t->no_plan += !res.has_ego_plan;
+      ++t->agents[res.solved ? static_cast<std::size_t>(std::min(res.num_players + 1, gnep::kMaxAgents)) : 0u];
     }
     if (check && n < pass_len) {
       ++t->checked;
       t->mismatches += res.ego_strategy != r.run->cycles[ci].ego_strategy;
     }
+    rest(o.rest_us);
     if (++ci == r.snapshots.size()) {
       ci = 0;
       ri = (ri + 1) % replays.size();
@@ -214,7 +229,28 @@ json steps_json(const std::vector<CycleSteps>& steps, const std::vector<Replay>&
   return out;
 }
 
-int case_of(const gnep_sim::SnapshotRun& run) { return run.scenario.value("base", std::string()) == "paper-case2" ? 2 : 1; }
+// The largest played game of the timed cycles (agents, the ego included; 2 when none was played).
+int max_agents(const Times& t) {
+  for (int k = gnep::kMaxAgents; k >= 2; --k)
+    if (t.agents[static_cast<std::size_t>(k)] > 0) return k;
+  return 2;
+}
+
+// Timed cycles by the played game's agents: {"0": cycles without a solve, "2": ..., "4": ...}.
+json agents_json(const Times& t) {
+  json j = json::object();
+  for (int k = 0; k <= gnep::kMaxAgents; ++k)
+    if (t.agents[static_cast<std::size_t>(k)] > 0) j[std::to_string(k)] = t.agents[static_cast<std::size_t>(k)];
+  return j;
+}
+
+// The recording's built-in scenario ("paper-case1", "four-cars", ...) and its paper case (2 for a
+// case-2 intersection: paper-case2, three-cars-case2, four-cars-case2; else 1).
+std::string scenario_of(const gnep_sim::SnapshotRun& run) { return run.scenario.value("base", std::string()); }
+int case_of(const gnep_sim::SnapshotRun& run) {
+  const std::string base = scenario_of(run);
+  return base.size() >= 5 && base.compare(base.size() - 5, 5, "case2") == 0 ? 2 : 1;
+}
 
 void print_row(std::FILE* text, const std::string& file, int grid, const Times& t, long allocations, int case_no) {
   auto p = [](const std::vector<double>& v, double q) { return v.empty() ? 0.0 : gnep_stats::percentile(v, q); };
@@ -228,9 +264,12 @@ void print_row(std::FILE* text, const std::string& file, int grid, const Times& 
 
 std::string run_cycle_bench(const CycleOptions& o, std::FILE* text, json* rows, bool* failed) {
   *failed = false;
+  const std::string where = (o.pin_cpu >= 0 ? "pinned to CPU " + std::to_string(o.pin_cpu) : std::string("not pinned")) +
+                            (o.rt_priority > 0 ? ", SCHED_FIFO " + std::to_string(o.rt_priority) + ", mlockall" : "") +
+                            (o.rest_us > 0 ? ", " + std::to_string(o.rest_us) + " us rest after each cycle" : "") +
+                            (o.plan_only ? ", plan() only" : "");
   std::fprintf(text, "gnep-bench --cycle: recorded closed-loop states through gnep::plan (steady_clock; %ld warm-up cycles; "
-               "solver threads %d; planning thread %s)\n", o.warmup, o.threads,
-               o.pin_cpu >= 0 ? ("pinned to CPU " + std::to_string(o.pin_cpu)).c_str() : "not pinned");
+               "solver threads %d; planning thread %s)\n", o.warmup, o.threads, where.c_str());
   std::fprintf(text, "%-26s %4s %-7s %8s | %-33s | %-15s | %-15s | %-15s | %s\n", "recording", "case", "grid", "cycles",
                "plan() ms p50 p99 p99.999 max", "set_states p50 p99", "solve p50 p99", "full sampling", "allocs");
   for (const std::string& file : o.files) {
@@ -247,7 +286,7 @@ std::string run_cycle_bench(const CycleOptions& o, std::FILE* text, json* rows, 
       for (std::size_t q = 0; q < runs.size(); ++q) {
         std::string e;
         try {
-          e = make_replay(runs[q], grid, o.threads, o.compare_threads, &replays[q]);
+          e = make_replay(runs[q], grid, o, &replays[q]);
         } catch (const std::exception& ex) {
           e = ex.what();
         }
@@ -255,26 +294,32 @@ std::string run_cycle_bench(const CycleOptions& o, std::FILE* text, json* rows, 
         check = check && recording_grid(runs[q]) == grid;
         pass_len += static_cast<long>(runs[q].cycles.size());
       }
-      if (o.pin_cpu >= 0) {  // the planning thread only: the solver's worker keeps its own mask
-        cpu_set_t set;
-        CPU_ZERO(&set);
-        CPU_SET(o.pin_cpu, &set);
-        if (sched_setaffinity(0, sizeof set, &set) != 0)
-          return "--pin " + std::to_string(o.pin_cpu) + ": sched_setaffinity: " + std::strerror(errno);
+      if (o.pin_cpu >= 0 && !pin_to(o.pin_cpu))  // the planning thread only: the solver's worker keeps its own mask
+        return "--pin " + std::to_string(o.pin_cpu) + ": sched_setaffinity: " + std::strerror(errno);
+      if (o.rt_priority > 0) {  // as on the car: no page faults, not preempted by SCHED_OTHER work
+        if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) return std::string("--rt: mlockall: ") + std::strerror(errno);
+        if (!set_fifo_self(o.rt_priority))
+          return "--rt " + std::to_string(o.rt_priority) + ": sched_setscheduler(SCHED_FIFO): " + std::strerror(errno);
       }
       const long timed = o.cycles > 0 ? o.cycles : pass_len;
       Times t;
       long allocations = 0;
-      replay(replays, o.warmup, timed, check, &t, &allocations);
+      replay(replays, o, timed, check, &t, &allocations);
+      if (o.rt_priority > 0) {
+        set_fifo_self(0);
+        munlockall();
+      }
       const std::string name = std::filesystem::path(file).filename().string();
       print_row(text, name, grid, t, allocations, case_of(runs[0]));
       json statuses;
       for (int s = 0; s < 8; ++s)
         if (t.statuses[static_cast<std::size_t>(s)] > 0)
           statuses[gnep::to_string(static_cast<gnep::PlanStatus>(s))] = t.statuses[static_cast<std::size_t>(s)];
-      json row = {{"kind", "cycle"}, {"case", case_of(runs[0])}, {"recording", name}, {"runs", runs.size()},
-                  {"grid", {grid, grid}}, {"agents", 2}, {"threads", o.threads}, {"cycles", t.cycle.size()},
+      json row = {{"kind", "cycle"}, {"case", case_of(runs[0])}, {"scenario", scenario_of(runs[0])}, {"recording", name}, {"runs", runs.size()},
+                  {"grid", {grid, grid}}, {"agents", max_agents(t)}, {"threads", o.threads}, {"cycles", t.cycle.size()},
                   {"warmup", o.warmup}, {"clock", "steady_clock"}, {"pinned_cpu", o.pin_cpu},
+                  {"sched", o.rt_priority > 0 ? "SCHED_FIFO " + std::to_string(o.rt_priority) + ", mlockall" : "SCHED_OTHER"},
+                  {"rest_us", o.rest_us}, {"plan_only", o.plan_only}, {"cycles_by_agents", agents_json(t)},
                   {"time_ms", summary_json(t.cycle)}, {"set_states_ms", summary_json(t.set_states)},
                   {"solve_ms", summary_json(t.solve)},
                   {"full_sampling_ms", summary_json(t.full_sampling)}, {"allocations", allocations},

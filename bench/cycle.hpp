@@ -25,6 +25,12 @@ struct CycleOptions {
   bool compare_threads = false;     // solve each played game with 1 and 2 threads too (same seed):
                                     // both times, and the two answers must be identical
   int worst_cycles = 5;             // the slowest cycles' plan() by step (PlanResult::step_ms) in the output
+  // The worst-case replay (docs/embedded.md): a planning thread as on the car.
+  int rt_priority = 0;              // > 0: the planning thread (and a 2-thread solver's worker) at SCHED_FIFO
+                                    // this priority, memory locked (mlockall); 0: SCHED_OTHER
+  long rest_us = 0;                 // untimed sleep after each cycle [us]: a planner's idle time between
+                                    // cycles (keeps a SCHED_FIFO loop under the kernel's RT throttling)
+  bool plan_only = false;           // time plan() only: no set_states / solve / full sampling alone between
 };
 
 // Runs every (file, grid); prints a table on text and appends one JSON row per (file, grid) to rows.

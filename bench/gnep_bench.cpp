@@ -180,9 +180,15 @@ void add_options(CLI::App& app, Args* a) {
       ->capture_default_str()->check(integer_in(1, 1000));
   app.add_flag("!--worker-always", a->load.worker_adaptive, "--under-load: the two-thread solver uses its worker in every "
                "solve (SolverOptions::worker_adaptive = false)");
-  app.add_option("--rt", a->load.rt_priority, "--under-load: the solving thread and the two-thread solver's worker at "
-                 "SCHED_FIFO this priority (SolverOptions::worker_priority); the stress loop stays SCHED_OTHER; 0: normal")
+  app.add_option("--rt", a->load.rt_priority, "--under-load, --cycle: the solving / planning thread and the two-thread "
+                 "solver's worker at SCHED_FIFO this priority (SolverOptions::worker_priority); --cycle also locks memory "
+                 "(mlockall); the stress loop stays SCHED_OTHER; 0: normal")
       ->capture_default_str()->check(integer_in(0, 99));
+  app.add_option("--rest-us", a->cyc.rest_us, "--cycle: untimed sleep after each cycle [us] (a planner's idle time; keeps "
+                 "an --rt loop under the kernel's RT throttling, sched_rt_runtime_us)")
+      ->capture_default_str()->check(CLI::Range(0L, 1000000L));
+  app.add_flag("--plan-only", a->cyc.plan_only, "--cycle: time plan() only (no set_states / solve / full sampling of the "
+               "played game alone between cycles): the worst-case replay");
 }
 
 // Every *.jsonl of bench/data, sorted.
@@ -216,6 +222,7 @@ int cycle_main(CLI::App& app, Args& a) {
   using namespace gnep::cli;
   std::FILE* text = a.json_out.to_stdout() ? stderr : stdout;
   a.cyc.threads = app.count("--threads") > 0 ? a.threads : 1;  // the daemon's default: one solver thread
+  a.cyc.rt_priority = a.load.rt_priority;
   if (a.cyc.files.empty()) a.cyc.files = default_recordings();
   if (a.cyc.files.empty()) return fail(app, kExitUsage, std::string("--cycle: no recording in ") + GNEP_BENCH_DATA);
   json rows = json::array();

@@ -24,13 +24,6 @@ namespace {
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-bool pin_to(int cpu) {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  CPU_SET(cpu, &set);
-  return sched_setaffinity(0, sizeof set, &set) == 0;
-}
-
 // The stress process: a forked child spinning on `cpu` until killed. Returns its pid, -1 on failure.
 pid_t start_stress(int cpu) {
   const pid_t parent = getpid();
@@ -62,12 +55,6 @@ bool same_answer(const gnep::SolveResult& a, const gnep::SolveResult& b) {
 }
 
 json summary_json(const Summary& s) { return {{"p50", s.p50}, {"p99", s.p99}, {"max", s.max}, {"mean", s.mean}}; }
-
-bool set_fifo_self(int priority) {
-  sched_param p{};
-  p.sched_priority = priority;
-  return sched_setscheduler(0, priority > 0 ? SCHED_FIFO : SCHED_OTHER, &p) == 0;
-}
 
 // One (case, grid, stress) row over the rounds: how many rounds had the two-thread p99 at most
 // the one-thread p99, and the median ratio.

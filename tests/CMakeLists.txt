@@ -111,9 +111,12 @@ if(TARGET gnep-bench)
            --grids 72 --recordings ${rec}/mc-case1.jsonl,${rec}/mc-case2.jsonl)
   add_test(NAME bench_cycle_replay_paper COMMAND gnep-bench --cycle --warmup 0 --check-recorded
            --grids 240 --recordings ${rec}/paper-case1.jsonl,${rec}/paper-case2.jsonl)
+  # Three and four cars: the planner plays up to 3 and 4 agents at once (the recordings' plans again).
+  add_test(NAME bench_cycle_replay_ncars COMMAND gnep-bench --cycle --warmup 0 --check-recorded
+           --grids 72 --recordings ${rec}/mc-three-cars.jsonl,${rec}/mc-four-cars.jsonl)
   add_test(NAME bench_cycle_repeat COMMAND gnep-bench --cycle --warmup 20 --grids 160 --cycles 400
            --recordings ${rec}/mc-case1.jsonl)
-  set_tests_properties(bench_cycle_replay bench_cycle_replay_paper bench_cycle_repeat PROPERTIES TIMEOUT 600)
+  set_tests_properties(bench_cycle_replay bench_cycle_replay_paper bench_cycle_replay_ncars bench_cycle_repeat PROPERTIES TIMEOUT 600)
   # The scaling sweeps' code paths on a few small points (no timing asserted): 0 allocations, no
   # false certificate, both files written.
   add_test(NAME bench_scaling_quick COMMAND gnep-bench --scaling --quick --out ${CMAKE_CURRENT_BINARY_DIR}/scaling-quick)
