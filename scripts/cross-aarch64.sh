@@ -11,6 +11,7 @@ build=${2:-build/aarch64}
 jobs=${GNEP_JOBS:-2}
 scripts/install-cross-aarch64.sh
 toolchain="$PWD/cmake/toolchains/aarch64-linux-gnu.cmake"
+sysroot="$PWD/build/sysroot-arm64"  # the toolchain's default GNEP_ARM64_SYSROOT (install-cross-aarch64.sh)
 cmake -S tests/embedded/cross -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_TOOLCHAIN_FILE="$toolchain" \
       -DCMAKE_CXX_FLAGS="-fcallgraph-info=su" >/dev/null
 cmake --build "$build" -j "$jobs"
@@ -44,3 +45,24 @@ else
   echo "aarch64 and x86-64 differ (above): see docs/embedded.md"
   exit 1
 fi
+# gnep-solve on both targets: the same answers (every JSON field but time_ms, doubles to 17 digits).
+native_solve=$(dirname "$(dirname "$native")")/apps/solve/gnep-solve
+solve_cfgs=("paper-case1 160 pso" "paper-case2 160 pso" "paper-case1 160 exhaustive" "paper-case2 160 exhaustive"
+            "four-cars 40 pso" "three-cars-case2 40 ibr")
+for cfg in "${solve_cfgs[@]}"; do
+  read -r sc grid solver <<< "$cfg"
+  args=(--scenario "$sc" --grid "$grid" --solver "$solver" --threads 1)
+  "$native_solve" "${args[@]}" --json "$build-fcl/solve-x86_64.json" > /dev/null
+  $qemu -E "LD_LIBRARY_PATH=$sysroot/usr/lib/aarch64-linux-gnu" "$build-fcl/solve/gnep-solve" "${args[@]}" \
+    --json "$build-fcl/solve-aarch64.json" > /dev/null
+  python3 - "$build-fcl/solve-x86_64.json" "$build-fcl/solve-aarch64.json" "$cfg" <<'PY'
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+for d in (a, b):
+    d.pop("time_ms", None)
+if a != b:
+    print(f"gnep-solve {sys.argv[3]}: aarch64 and x86-64 answers differ:", {k: (a.get(k), b.get(k)) for k in a if a.get(k) != b.get(k)})
+    sys.exit(1)
+print(f"gnep-solve {sys.argv[3]}: aarch64 = x86-64 ({a['status']}, profile {a['profile']}, costs {a['costs']})")
+PY
+done
