@@ -5,6 +5,9 @@
 #include "statistics.hpp"
 
 #include <sched.h>
+#include <time.h>
+
+#include <cerrno>
 
 #include <fstream>
 #include <string>
@@ -40,6 +43,15 @@ inline bool set_fifo_self(int priority) {
   sched_param p{};
   p.sched_priority = priority;
   return sched_setscheduler(0, priority > 0 ? SCHED_FIFO : SCHED_OTHER, &p) == 0;
+}
+
+// An untimed sleep of `us` microseconds (CLOCK_MONOTONIC; resumed after a signal): a planner's idle
+// time between cycles, which keeps a SCHED_FIFO loop from starving the CPU's kernel threads.
+inline void rest_us(long us) {
+  if (us <= 0) return;
+  timespec ts{static_cast<time_t>(us / 1000000), static_cast<long>(us % 1000000) * 1000};
+  while (clock_nanosleep(CLOCK_MONOTONIC, 0, &ts, &ts) == EINTR) {
+  }
 }
 
 }  // namespace bench

@@ -11,7 +11,6 @@
 
 #include <sched.h>
 #include <sys/mman.h>
-#include <time.h>
 
 #include <algorithm>
 #include <array>
@@ -107,12 +106,6 @@ struct Times {
   long mismatches = 0, checked = 0, no_plan = 0;
 };
 
-void rest(long us) {
-  if (us <= 0) return;
-  timespec ts{static_cast<time_t>(us / 1000000), static_cast<long>(us % 1000000) * 1000};
-  while (clock_nanosleep(CLOCK_MONOTONIC, 0, &ts, &ts) == EINTR) {
-  }
-}
 
 // The timed loop: the recording's cycles in order (runs one after the other), again from the start
 // until `timed` cycles after `warmup` untimed ones. The first pass checks Ego's strategies against
@@ -183,7 +176,7 @@ void replay(std::vector<Replay>& replays, const CycleOptions& o, long timed, boo
       ++t->checked;
       t->mismatches += res.ego_strategy != r.run->cycles[ci].ego_strategy;
     }
-    rest(o.rest_us);
+    rest_us(o.rest_us);
     if (++ci == r.snapshots.size()) {
       ci = 0;
       ri = (ri + 1) % replays.size();

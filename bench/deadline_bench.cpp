@@ -14,10 +14,13 @@
 #include <gnep/planner/planner.hpp>
 
 #include <CLI/CLI.hpp>
+#include <sys/mman.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <iostream>
 #include <random>
@@ -30,6 +33,8 @@ using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
 double us_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::micro>(b - a).count(); }
+
+long g_rest_us = 0;  // --rest-us: untimed sleep after each timed call
 
 struct Overruns {
   std::vector<double> late_us;  // return - deadline, over the calls the deadline cut [us]
@@ -73,6 +78,7 @@ Overruns solver_overruns(const gnep::GameModel& model, const gnep::GameData& dat
     req.deadline = t0 + std::chrono::nanoseconds(static_cast<long long>(frac(rng) * out.undisturbed_us * 1e3));
     const gnep::SolveResult r = solver->solve(model, data, req);
     const auto t1 = Clock::now();
+    bench::rest_us(g_rest_us);
     if (r.status != gnep::SolveStatus::kDeadline) continue;
     ++out.cut;
     out.late_us.push_back(std::max(0.0, us_between(req.deadline, t1)));
@@ -118,6 +124,7 @@ Overruns planner_overruns(int threads, int n, std::mt19937_64& rng) {
     const auto deadline = t0 + std::chrono::nanoseconds(static_cast<long long>(frac(rng) * out.undisturbed_us * 1e3));
     gnep::plan(*model, *ws, snap, deadline, &result);
     const auto t1 = Clock::now();
+    bench::rest_us(g_rest_us);
     if (!result.solved || result.solve_status != gnep::SolveStatus::kDeadline) continue;
     ++out.cut;
     out.late_us.push_back(std::max(0.0, us_between(deadline, t1)));
@@ -152,6 +159,7 @@ json planner_scaling(int objects, int reps, int* matched) {
     const auto t0 = Clock::now();
     gnep::plan(*model, *ws, snap, Clock::time_point::max(), &result);
     if (c >= 3) t.push_back(us_between(t0, Clock::now()));
+    bench::rest_us(g_rest_us);
   }
   *matched = result.objects_matched;
   const bench::Summary s = bench::summarize(t);
@@ -170,8 +178,18 @@ int main(int argc, char** argv) {
   app.add_option("--calls", calls, "calls with a random deadline per configuration")->capture_default_str()->check(integer_in(1, 10000000));
   app.add_option("--grid", grid, "strategies per agent of the solver rows (N x N)")->capture_default_str()->check(integer_in(2, 1024));
   app.add_option("--seed", seed, "seed of the deadlines")->capture_default_str()->check(seed_value());
+  int pin_cpu = -1, rt_priority = 0;
+  app.add_option("--pin", pin_cpu, "pin the calling thread to this CPU (sched_setaffinity)")->check(integer_in(0, 1023));
+  app.add_option("--rt", rt_priority, "the calling thread and the 2-thread solvers' workers at SCHED_FIFO this priority, "
+                 "memory locked (mlockall); 0: SCHED_OTHER")->capture_default_str()->check(integer_in(0, 99));
+  app.add_option("--rest-us", g_rest_us, "untimed sleep after each call [us] (keeps an --rt run under the kernel's RT "
+                 "throttling)")->capture_default_str()->check(CLI::Range(0L, 1000000L));
   add_json(app, &json_out, "the rows as JSON");
   if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
+  if (pin_cpu >= 0 && !bench::pin_to(pin_cpu))
+    return fail(app, kExitUsage, "--pin " + std::to_string(pin_cpu) + ": sched_setaffinity: " + std::strerror(errno));
+  if (rt_priority > 0 && (mlockall(MCL_CURRENT | MCL_FUTURE) != 0 || !bench::set_fifo_self(rt_priority)))
+    return fail(app, kExitUsage, "--rt " + std::to_string(rt_priority) + ": " + std::strerror(errno));
   std::FILE* text = json_out.to_stdout() ? stderr : stdout;
   std::string error;
   if (json_out.to_file() && !check_output_file(json_out.path, &error)) return fail(app, kExitIo, error);
@@ -179,6 +197,9 @@ int main(int argc, char** argv) {
   json out;
   out["machine"] = {{"cores", bench::cores()}, {"cpu", bench::cpu_model()}};
   out["clock"] = "std::chrono::steady_clock";
+  out["sched"] = rt_priority > 0 ? "SCHED_FIFO " + std::to_string(rt_priority) + ", mlockall" : std::string("SCHED_OTHER");
+  out["pinned_cpu"] = pin_cpu;
+  out["rest_us"] = g_rest_us;
   std::fprintf(text, "gnep-deadline-bench on %s (%d cores): %d calls per row, deadlines uniform in [0, 1.1 T]\n",
                bench::cpu_model().c_str(), bench::cores(), calls);
   std::fprintf(text, "%-12s %-6s %-8s %3s %12s %6s %10s %10s %10s\n", "what", "case", "solver", "thr", "T [us]", "cut",
