@@ -11,6 +11,7 @@
 
 #include <sched.h>
 #include <sys/mman.h>
+#include <time.h>
 
 #include <algorithm>
 #include <array>
@@ -95,7 +96,15 @@ struct CycleSteps {
   long n = 0;                  // the cycle's number in the timed loop (warm-up included)
   std::size_t run = 0, at = 0; // the recording's run and cycle
   gnep::PlanStatus status = gnep::PlanStatus::kEstop;
+  double on_cpu_ms = 0.0;      // the planning thread's CPU time over the cycle (CLOCK_THREAD_CPUTIME_ID):
+                               // total - on_cpu is time it was not running (preempted, or the vCPU stolen)
 };
+
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
 
 struct Times {
   std::vector<double> cycle, set_states, solve, full_sampling, solve_by_threads[2];
@@ -125,9 +134,11 @@ void replay(std::vector<Replay>& replays, const CycleOptions& o, long timed, boo
     if (n == warmup) gnep_testing::arm_allocation_counter();
     Replay& r = replays[ri];
     const gnep::WorldSnapshot& snap = r.snapshots[ci];
+    const double c0 = thread_cpu_ms();
     const auto t0 = Clock::now();
     gnep::plan(*r.model, r.workspace, snap, gnep::Clock::time_point::max(), &r.result);
     const auto t1 = Clock::now();
+    const double c1 = thread_cpu_ms();
     const gnep::PlanResult& res = r.result;
     if (!o.plan_only && res.solved && res.opponent_route >= 0 && res.num_players == 1) {  // the played game's parts alone
       const int route = res.opponent_route;
@@ -167,7 +178,7 @@ void replay(std::vector<Replay>& replays, const CycleOptions& o, long timed, boo
     }
     if (n >= warmup) {
       t->cycle.push_back(ms(t0, t1));
-      t->steps.push_back(CycleSteps{res.step_ms, ms(t0, t1), n, ri, ci, res.status});
+      t->steps.push_back(CycleSteps{res.step_ms, ms(t0, t1), n, ri, ci, res.status, c1 - c0});
       ++t->statuses[static_cast<std::size_t>(res.status) & 7u];
       t->no_plan += !res.has_ego_plan;
       ++t->agents[res.solved ? static_cast<std::size_t>(std::min(res.num_players + 1, gnep::kMaxAgents)) : 0u];
@@ -206,18 +217,28 @@ json steps_json(const std::vector<CycleSteps>& steps, const std::vector<Replay>&
   std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n), order.end(),
                     [&](std::size_t a, std::size_t b) { return steps[a].total_ms > steps[b].total_ms; });
   out["worst_cycles"] = json::array();
+  // Time off CPU over the timed cycles (wall - thread CPU time, where it exceeds 0.1 ms: preemption, a stolen vCPU).
+  long off_cycles = 0;
+  double off_max = 0.0;
+  for (const CycleSteps& c : steps) {
+    const double off = c.total_ms - c.on_cpu_ms;
+    off_cycles += off > 0.1;
+    off_max = std::max(off_max, off);
+  }
+  out["off_cpu"] = {{"cycles_over_0.1ms", off_cycles}, {"max_ms", off_max}};
+  std::fprintf(text, "    off CPU (wall - thread CPU time): %ld cycles over 0.1 ms, at most %.3f ms\n", off_cycles, off_max);
   if (n > 0)
     std::fprintf(text, "    worst cycles [ms]: plan() = matching + hypotheses + game states + solve + safety + output\n");
   for (std::size_t q = 0; q < n; ++q) {
     const CycleSteps& c = steps[order[q]];
     const std::array<double, 6> sv = step_values(c.ms);
     json row = {{"cycle", c.n}, {"run", replays[c.run].run->run}, {"recorded_cycle", c.at},
-                {"status", gnep::to_string(c.status)}, {"time_ms", c.total_ms}};
+                {"status", gnep::to_string(c.status)}, {"time_ms", c.total_ms}, {"on_cpu_ms", c.on_cpu_ms}};
     for (std::size_t k = 0; k < 6; ++k) row["steps_ms"][kStepNames[k]] = sv[k];
     out["worst_cycles"].push_back(row);
-    std::fprintf(text, "      %7.3f = %6.3f + %6.3f + %6.3f + %6.3f + %6.3f + %6.3f  (run %s, recorded cycle %zu, %s)\n",
-                 c.total_ms, sv[0], sv[1], sv[2], sv[3], sv[4], sv[5], replays[c.run].run->run.c_str(), c.at,
-                 gnep::to_string(c.status));
+    std::fprintf(text, "      %7.3f = %6.3f + %6.3f + %6.3f + %6.3f + %6.3f + %6.3f  (run %s, recorded cycle %zu, %s; "
+                 "on CPU %.3f ms)\n", c.total_ms, sv[0], sv[1], sv[2], sv[3], sv[4], sv[5],
+                 replays[c.run].run->run.c_str(), c.at, gnep::to_string(c.status), c.on_cpu_ms);
   }
   return out;
 }
@@ -331,6 +352,7 @@ std::string run_cycle_bench(const CycleOptions& o, std::FILE* text, json* rows, 
         const json st = steps_json(t.steps, replays, o.worst_cycles, text);
         row["steps_ms"] = st["steps_ms"];
         row["worst_cycles"] = st["worst_cycles"];
+        row["off_cpu"] = st["off_cpu"];
       }
       if (check) {
         row["recorded_checked"] = t.checked;
