@@ -226,7 +226,12 @@ json steps_json(const std::vector<CycleSteps>& steps, const std::vector<Replay>&
     off_max = std::max(off_max, off);
   }
   out["off_cpu"] = {{"cycles_over_0.1ms", off_cycles}, {"max_ms", off_max}};
-  std::fprintf(text, "    off CPU (wall - thread CPU time): %ld cycles over 0.1 ms, at most %.3f ms\n", off_cycles, off_max);
+  for (std::size_t c = 0; c < steps.size(); ++c) v[c] = steps[c].on_cpu_ms;
+  out["on_cpu_ms"] = summary_json(v);
+  std::fprintf(text, "    off CPU (wall - thread CPU time): %ld cycles over 0.1 ms, at most %.3f ms; on CPU p50 %.3f p99 %.3f "
+               "p99.999 %.3f max %.3f ms\n", off_cycles, off_max, v.empty() ? 0.0 : gnep_stats::percentile(v, 50),
+               v.empty() ? 0.0 : gnep_stats::percentile(v, 99), v.empty() ? 0.0 : gnep_stats::percentile(v, 99.999),
+               gnep_stats::max_of(v));
   if (n > 0)
     std::fprintf(text, "    worst cycles [ms]: plan() = matching + hypotheses + game states + solve + safety + output\n");
   for (std::size_t q = 0; q < n; ++q) {
@@ -353,6 +358,7 @@ std::string run_cycle_bench(const CycleOptions& o, std::FILE* text, json* rows, 
         row["steps_ms"] = st["steps_ms"];
         row["worst_cycles"] = st["worst_cycles"];
         row["off_cpu"] = st["off_cpu"];
+        row["on_cpu_ms"] = st["on_cpu_ms"];
       }
       if (check) {
         row["recorded_checked"] = t.checked;
