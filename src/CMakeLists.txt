@@ -15,6 +15,7 @@ set(gnep_sources
   planner/continuity.cpp
   planner/drivability.cpp
   planner/fallback.cpp
+  planner/leader.cpp
   planner/matching.cpp
   planner/model.cpp
   planner/passage.cpp

@@ -59,7 +59,7 @@ void sample_windows(const std::vector<SafetyZone>& zones, int T, int W, int k, d
 // Row k's unary terms (trapezoidal weights), its own constraints, feasibility and cost, from its
 // path and speed tables (the values sample_trajectory writes, not written here). scratch: 3 T.
 void unary_row(const GameModel& m, int i, int k, const detail::PathTable& tb, const detail::SpeedTable& spd,
-               double goal, double* scratch, detail::TrajectoryBank* bank) noexcept {
+               double goal, const AgentState& st, double* scratch, detail::TrajectoryBank* bank) noexcept {
   detail::TrajectoryBank& b = *bank;
   const AgentSpec& agent = m.agent(i);
   const VehicleLimits& lim = agent.vehicle.limits;
@@ -84,6 +84,20 @@ void unary_row(const GameModel& m, int i, int k, const detail::PathTable& tb, co
     const Vehicle& car = agent.vehicle;
     const double kappa_max = std::tan(car.limits.steer_max) / car.wheelbase;
     for (int t = 1; t < T; ++t) note_step(cons, car, kappa_max, dt, acc[t - 1], acc[t], a_lat[t - 1], a_lat[t], kappa[t - 1], kappa[t]);
+  }
+  if (st.leader.active) {  // the car ahead on its path (LeaderState): the gap to stop behind it
+    const LeaderState& l = st.leader;
+    double worst = -1e9, e0 = 0.0;
+    for (int t = 0; t < T; ++t) {
+      double s_l = 0.0, v_l = 0.0;
+      leader_at(l.s, l.v, l.a, t * dt, &s_l, &v_l);
+      const double e = leader_deficit(st.s + spd.progress[t], spd.v[t], s_l, v_l, l.gap, l.response, l.own_decel,
+                                      l.leader_decel);
+      if (t == 0) e0 = std::max(e, 0.0);
+      const double allowed = l.recover_time > 0.0 ? e0 * std::max(0.0, 1.0 - t * dt / l.recover_time) : 0.0;
+      worst = std::max(worst, e - allowed);
+    }
+    cons.leader = worst;
   }
   terms.time = completion_time(spd.progress.data(), T, dt, spd.v[T - 1], goal);
   b.terms[k] = terms;
@@ -184,7 +198,7 @@ void sample_unary_on(const GameModel& model, GameData& data, int i, int k, int t
   }
   const double goal = detail::driven_distance(tb, data.need_ds_[static_cast<std::size_t>(i)], model.table_step());
   unary_row(model, i, k, tb, data.speed_tables_[static_cast<std::size_t>(i)][static_cast<std::size_t>(grid.speed_index[k])],
-            goal, data.scratch_.data() + static_cast<std::size_t>(thread) * 3 * model.num_steps(),
+            goal, st, data.scratch_.data() + static_cast<std::size_t>(thread) * 3 * model.num_steps(),
             &data.banks_[static_cast<std::size_t>(i)]);
   ready = 1;
 }

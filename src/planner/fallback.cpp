@@ -125,7 +125,7 @@ namespace {
 // emergency limits (publish_limits): what a clearing manoeuvre may do.
 bool emergency_feasible(const PlannerModel::Impl& m, const GameRef& g, int k) noexcept {
   const UnaryConstraints c = g.data->unary_constraints(0, k);
-  if (std::max({c.speed, c.accel, c.decel, c.road}) > 1e-9) return false;
+  if (std::max({c.speed, c.accel, c.decel, c.road, c.leader}) > 1e-9) return false;
   const Vehicle car = publish_limits(m.spec, PlanStatus::kFallbackClear);
   return check_drivable(g.trajectory(0, k), kMaxPlanPoints, car, m.spec.drivable_slack).drivable();
 }
@@ -147,14 +147,19 @@ void minimum_risk(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const 
     if (ego_s > r.ego_stop_limit) inside = true;
     limit = std::min(limit, r.ego_stop_limit - f.zone_margin);
   }
+  // The car ahead (leader.cpp): the stop ends behind where it would stop braking hard, at full
+  // braking if need be, never a clearing manoeuvre into it.
+  const double behind = ego_matched ? leader_stop_limit(w.leader) : 1e300;
+  const bool leader_first = behind < limit;
+  limit = std::min(limit, behind);
   const bool have_strategies = g != nullptr && ego_matched;
-  if (!inside || !have_strategies) {
+  if (!inside || !have_strategies || leader_first) {
     const double room = limit - ego_s;
     const double d_hard = std::max(f.decel, m.spec.ego.vehicle.limits.d_max);
     const double j_hard = f.jerk_max;  // beyond the comfort j_lon_max: see emergency_vehicle()
     const bool comfortable = stop_profile(path, ego_s, ego_d, ego, f.decel, f.jerk, dt, nullptr) <= room;
     const bool hard = comfortable || stop_profile(path, ego_s, ego_d, ego, d_hard, j_hard, dt, nullptr) <= room;
-    if (hard || !have_strategies) {
+    if (hard || !have_strategies || leader_first) {
       if (comfortable) stop_profile(path, ego_s, ego_d, ego, f.decel, f.jerk, dt, &result->ego);
       else stop_profile(path, ego_s, ego_d, ego, d_hard, j_hard, dt, &result->ego);
       result->status = PlanStatus::kFallbackStop;

@@ -125,6 +125,7 @@ struct PlannerWorkspace::Impl {
   std::array<std::int64_t, kMaxPlayers - 1> warm_id{};
   std::array<int, kMaxPlayers - 1> warm_route{};
   planner_detail::PassageMemory orders;  // the last decided cycle's orders of passage
+  LeaderState leader;  // this cycle's car ahead on the ego's path (inactive: none; leader.cpp)
   // The last published strategy plan (re-published for up to reuse_for on a failed cycle).
   PlannedTrajectory last;
   bool have_last = false;
@@ -156,6 +157,16 @@ AgentState ego_state(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& 
 bool match_ego(const PlannerModel::Impl& m, const EgoPose& ego, double* s, double* d) noexcept;
 void match_objects(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap, double ego_s,
                    PlanResult* result) noexcept;
+
+// The car ahead on the ego's path (leader.cpp): the nearest object on it ahead of ego_s
+// (FollowOptions) as the ego's LeaderState (inactive: none, or follow off), written to r.
+LeaderState find_leader(const PlannerModel::Impl& m, const WorldSnapshot& snap, double ego_s, PlanResult* r) noexcept;
+// Why agent 0 (the ego) of g has no feasible strategy: kLeaderGap when one is within every limit
+// but the leader's gap, else kNoEgoStrategy.
+PlanReason no_strategy_reason(const GameRef& g, const LeaderState& l) noexcept;
+// The arc length at or before which the ego's centre must stop behind the leader braking hard [m]
+// (1e300: no leader).
+double leader_stop_limit(const LeaderState& l) noexcept;
 
 // The safety layer (safety.cpp).
 int constant_speed_strategy(const GameRef& g, double v) noexcept;

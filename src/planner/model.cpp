@@ -54,6 +54,16 @@ Error check_options(const PlannerSpec& s) {
   if (!positive(b.lat_accel_max)) return bad("fallback.lat_accel_max", "must be > 0");
   if (!(s.plan_margin > 0.0 && s.plan_margin <= 1.0)) return bad("plan_margin", "must be in (0, 1]");
   if (!std::isfinite(b.zone_margin) || b.zone_margin < 0.0) return bad("fallback.zone_margin", "must be >= 0");
+  const FollowOptions& l = s.follow;
+  auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  if (!positive(l.max_lateral)) return bad("follow.max_lateral", "must be > 0");
+  if (!positive(l.range)) return bad("follow.range", "must be > 0");
+  if (!non_negative(l.gap)) return bad("follow.gap", "must be >= 0");
+  if (!non_negative(l.response)) return bad("follow.response", "must be >= 0");
+  if (!positive(l.ego_decel) || l.ego_decel > s.ego.vehicle.limits.d_max + 1e-12)
+    return bad("follow.ego_decel", "must be > 0 and <= the ego's d_max");
+  if (!positive(l.leader_decel)) return bad("follow.leader_decel", "must be > 0");
+  if (!non_negative(l.recover_time)) return bad("follow.recover_time", "must be >= 0");
   return {};
 }
 
@@ -88,8 +98,8 @@ Expected<PlannerModel> PlannerModel::create(const PlannerSpec& spec) {
   if (!solo) return Error{solo.error().code, "ego: " + solo.error().message};
   m.solo = std::move(solo.value());
 
-  // Every manoeuvre from every other arm whose path meets the ego's (the ego's own arm: leaders
-  // and followers, not a crossing; not modelled).
+  // Every manoeuvre from every other arm whose path meets the ego's (the ego's own arm: not a
+  // crossing; the car ahead on the ego's path is the leader, leader.cpp; a follower is not modelled).
   const double hw_ego = 0.5 * spec.ego.vehicle.width + spec.safety.zone_lat_margin;
   const double hw_human = 0.5 * spec.human.vehicle.width + spec.safety.zone_lat_margin;
   for (int arm = 0; arm < 4; ++arm) {
@@ -260,6 +270,7 @@ const char* to_string(PlanReason r) noexcept {
     case PlanReason::kNoEgoStrategy: return "no-ego-strategy";
     case PlanReason::kDeadline: return "deadline";
     case PlanReason::kUndrivable: return "undrivable";
+    case PlanReason::kLeaderGap: return "leader-gap";
   }
   return "?";
 }

@@ -117,6 +117,8 @@ void reset(PlanResult* r) noexcept {
   r->objects_matched = r->objects_ignored = r->objects_bad = r->objects_over_capacity = r->hypotheses = 0;
   r->opponent_id = -1;
   r->opponent_route = -1;
+  r->leader_id = -1;
+  r->leader_s = r->leader_gap = r->leader_v = 0.0;
   r->num_players = 0;
   r->players = {};
   r->ego_strategy = r->opponent_strategy = r->equilibrium_strategy = -1;
@@ -228,8 +230,9 @@ void plan_alone(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Wo
   int k = -1;  // the cheapest strategy within its limits (drivable: AgentSpec::drivable_only)
   for (int q = 0; q < g.num_strategies(0); ++q)
     if (g.unary_feasible(0, q) && (k < 0 || g.unary_cost(0, q) < g.unary_cost(0, k))) k = q;
-  if (k < 0) {
-    fail(m, w, &g, snap.time, snap.ego, true, PlanReason::kNoEgoStrategy, r);
+  if (k < 0) {  // too close to the leader: no reuse of a plan made against its older state
+    const PlanReason why = no_strategy_reason(g, w.leader);
+    fail(m, w, &g, snap.time, snap.ego, why != PlanReason::kLeaderGap, why, r);
     return;
   }
   w.have_warm = false;
@@ -381,6 +384,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   }
   w.num_candidates = 0;
   w.num_hypotheses = 0;
+  w.leader = LeaderState{};
   const std::uint64_t seed = w.seed * 1000003ULL + w.cycle++;
   auto done = [&] {
     predict_unsolved(w, snap, r);
@@ -402,6 +406,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
     return done();
   }
   match_objects(m, w, snap, r->ego_s, r);
+  w.leader = find_leader(m, snap, r->ego_s, r);  // the car ahead: every ego strategy keeps its gap
   Played& pl = w.played;
   pl.n = select_players(m, w, pl.candidate.data());
   w.first_stop_limit = 1e300;
@@ -409,7 +414,11 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
     const PlannerRoute& route = m.routes[static_cast<std::size_t>(w.candidates[static_cast<std::size_t>(c)].route)];
     w.first_stop_limit = std::min(w.first_stop_limit, route.ego_stop_limit);
   }
-  const AgentState ego = ego_state(m, w, hand, r->ego_s, r->ego_d);
+  const AgentState ego = [&] {
+    AgentState st = ego_state(m, w, hand, r->ego_s, r->ego_d);
+    st.leader = w.leader;
+    return st;
+  }();
   r->step_ms.matching += laps.lap();
 
   // (2) Game states and hypotheses (slots 0..n-1 of the predictions: the played road users').
@@ -427,7 +436,8 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   int k_ego = -1, k_players[kMaxPlayers - 1] = {-1, -1, -1};
   PlanStatus status = PlanStatus::kEquilibrium;
   if (!has_feasible_strategy(pl.composite, 0)) {  // nothing drivable to play: no game (the last plan, else the fallback)
-    fail(m, w, &pl.ego(), snap.time, snap.ego, true, PlanReason::kNoEgoStrategy, r);
+    const PlanReason why = no_strategy_reason(pl.ego(), w.leader);  // leader-gap: no reuse
+    fail(m, w, &pl.ego(), snap.time, snap.ego, why != PlanReason::kLeaderGap, why, r);
     return done();
   }
   const bool solved = solve_game(m, w, snap, pl, ego.s, seed, deadline, &k_ego, k_players, &status, r);

@@ -23,12 +23,33 @@ struct UnaryConstraints {
   double jerk_lat = 0.0;   // max |d a_lat/dt| - j_lat_max [m/s^3]
   double steer = 0.0;      // max |kappa| - tan(steer_max) / wheelbase [1/m]
   double steer_rate = 0.0; // max bound on |d atan(wheelbase kappa)/dt| - steer_rate_max [rad/s]
+  // Only with a leader (AgentState::leader active): max over the samples of the stopping gap
+  // missing behind it, minus what a state already breaking it may still miss (leader_deficit) [m].
+  double leader = 0.0;
   double worst() const noexcept {
-    return std::max({speed, accel, decel, lat_accel, road, jerk_lon, jerk_lat, steer, steer_rate});
+    return std::max({speed, accel, decel, lat_accel, road, jerk_lon, jerk_lat, steer, steer_rate, leader});
   }
   // Nothing noted yet: every component at -1e9.
-  static UnaryConstraints none() noexcept { return {-1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9}; }
+  static UnaryConstraints none() noexcept { return {-1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9, -1e9}; }
 };
+
+// The leader's predicted arc length and speed at time t [s] from (s, v) at acceleration a <= 0
+// (it stops and stays), and the stopping gap an agent at (s_e, v_e) misses behind it (> 0:
+// missing) under LeaderState's rule [m].
+inline void leader_at(double s, double v, double a, double t, double* s_t, double* v_t) noexcept {
+  if (a < 0.0 && v + a * t <= 0.0) {
+    *s_t = s + v * v / (-2.0 * a);
+    *v_t = 0.0;
+    return;
+  }
+  *s_t = s + v * t + 0.5 * std::min(a, 0.0) * t * t;
+  *v_t = v + std::min(a, 0.0) * t;
+}
+inline double leader_deficit(double s_e, double v_e, double s_l, double v_l, double gap, double response,
+                             double own_decel, double leader_decel) noexcept {
+  const double ve = std::max(v_e, 0.0), vl = std::max(v_l, 0.0);
+  return s_e + ve * response + ve * ve / (2.0 * own_decel) + gap - (s_l + vl * vl / (2.0 * leader_decel));
+}
 
 // Folds one sample into the worst case: speed v [m/s], acceleration a [m/s^2], lateral
 // acceleration a_lat [m/s^2] and the footprint's road margin [m].

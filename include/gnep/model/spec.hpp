@@ -20,6 +20,25 @@ namespace gnep {
 // with its jerk j [m/s^3] (has_jerk) and with its heading and curvature, as an offset slope
 // d1 = dd/ds [-] and offset curvature d2 = d''(s) [1/m] (has_heading); without, with each
 // profile's own jerk and d' = d'' = 0 (the paper's).
+// A car ahead on the agent's own path (the planner's leader, docs/planner.md "The car ahead"):
+// when active, every strategy of the agent keeps, at every sample t, the gap it needs to stop
+// behind the leader braking hard from its predicted state (a hard unary constraint,
+// UnaryConstraints::leader):
+//   s(t) + v(t) response + v(t)^2 / (2 own_decel) + gap <= s_l(t) + v_l(t)^2 / (2 leader_decel),
+// s(t) = s + the strategy's driven distance, the leader predicted from (s_l, v_l) at accel a_l
+// (<= 0: braking until it stops; the planner passes min(measured, 0)). A state that already
+// breaks it by e0 > 0 needs only to close the deficit linearly within recover_time (the bound at
+// t is e0 (1 - t / recover_time), never below 0). Inactive: no constraint (the paper's).
+struct LeaderState {
+  bool active = false;
+  double s = 0.0, v = 0.0, a = 0.0;  // the leader's centre arc length on the agent's path [m], speed [m/s], accel [m/s^2]
+  double gap = 0.0;            // centre distance kept at rest: half lengths + the bumper gap [m]
+  double response = 0.0;       // the agent's response time [s]
+  double own_decel = 4.0;      // the agent's braking assumed [m/s^2]
+  double leader_decel = 6.0;   // the leader's hard braking [m/s^2]
+  double recover_time = 0.0;   // [s]; 0: a broken gap makes every strategy infeasible
+};
+
 struct AgentState {
   double s = 0.0, d = 0.0, v = 0.0, a = 0.0;
   bool has_jerk = false;
@@ -30,6 +49,7 @@ struct AgentState {
   // that are more than kKnotMinGap ahead (continuing a last plan: the knots it still had ahead,
   // +inf: none); without, the knots beyond max(5 m, 1 s of travel) ahead (offset_curve).
   double first_knot = -1e300;
+  LeaderState leader{};  // a car ahead on the agent's path (inactive: none)
 };
 inline constexpr double kKnotMinGap = 0.5;  // [m]
 

@@ -85,6 +85,28 @@ struct SelectionOptions {
   int rounds = 8;  // rounds of best responses (each: every agent once) before giving up, >= 1
 };
 
+// The car ahead on the ego's own path (docs/planner.md "The car ahead"): the nearest tracked
+// object on the ego's reference path ahead of it (its centre within max_lateral of the path and
+// at most range ahead of the ego's, its heading within MatchOptions::max_heading of the path's;
+// on the approach arm, in the junction or beyond, wherever the ego's path goes) is the leader
+// (PlanResult::leader_id). Every ego strategy must keep, at every sample of the horizon, the gap
+// it needs to stop behind the leader if the leader brakes at leader_decel from its predicted
+// state (constant speed, or its measured braking, at most leader_decel), the ego braking at
+// ego_decel after response: a hard unary constraint of the games (LeaderState), so the solver
+// certifies equilibria among the strategies that keep it. None keeps it: the minimum-risk stop,
+// reason leader-gap. A state already too close (a cut-in, a leader braking harder than
+// predicted) need only close the deficit within recover_time.
+struct FollowOptions {
+  bool enabled = true;
+  double max_lateral = 1.6;    // |lateral offset| of its centre from the ego's path [m]
+  double range = 100.0;        // farther ahead (centre to centre along the path) is no leader [m]
+  double gap = 2.0;            // bumper-to-bumper gap kept at rest [m]
+  double response = 0.3;       // the ego's response time [s] (a cycle, the controller, the brakes)
+  double ego_decel = 4.0;      // the ego's braking assumed [m/s^2] (<= its VehicleLimits::d_max)
+  double leader_decel = 6.0;   // the leader's hard braking [m/s^2]
+  double recover_time = 3.0;   // [s] (0: a state too close has no strategy: the minimum-risk stop)
+};
+
 struct PlannerSpec {
   IntersectionSpec map;
   HorizonSpec horizon;
@@ -96,6 +118,7 @@ struct PlannerSpec {
   FallbackOptions fallback;
   ContinuityOptions continuity;
   SelectionOptions selection;
+  FollowOptions follow;
   int max_objects = 64;         // objects looked at per snapshot (more: counted, not looked at)
   // Agents of the played game: the ego and up to max_players - 1 road users, the most urgent
   // distinct ones (docs/planner.md); 2 is the paper's duel. The others are still respected by the

@@ -102,6 +102,7 @@ enum class PlanReason : std::uint8_t {
   kNoOpponentStrategy = 8,// the opponent's model has no strategy within its limits (e.g. it arrives at
                           // its turn faster than the model can slow down for the curvature)
   kUndrivable = 9,        // the plan broke a vehicle limit (PlanResult::drivability): not published
+  kLeaderGap = 10,        // no ego strategy keeps the gap to stop behind the car ahead (FollowOptions)
 };
 const char* to_string(PlanReason r) noexcept;
 
@@ -159,6 +160,11 @@ struct PlanResult {
   int objects_bad = 0;                // non-finite pose or speed
   int objects_over_capacity = 0;      // beyond PlannerSpec::max_objects (not looked at)
   int hypotheses = 0;                 // checked by the safety layer
+  // The car ahead on the ego's path (FollowOptions; -1: none): its id, its centre's arc length on
+  // the ego's path [m], its bumper gap to the ego (centre distance minus the half lengths) [m] and
+  // speed [m/s]. Every strategy plan keeps the gap to stop behind it (LeaderState).
+  std::int64_t leader_id = -1;
+  double leader_s = 0.0, leader_gap = 0.0, leader_v = 0.0;
   std::int64_t opponent_id = -1;      // the most urgent road user played in the game (players[0]; -1: none)
   int opponent_route = -1;
   int ego_strategy = -1, opponent_strategy = -1;
