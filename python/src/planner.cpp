@@ -127,6 +127,8 @@ nb::dict result_dict(const gnep::PlanResult& r) {
   out["hypotheses"] = r.hypotheses;
   out["opponent_id"] = r.opponent_id;
   out["opponent_route"] = r.opponent_route;
+  out["leader_id"] = r.leader_id;  // the car ahead on the ego's path (-1: none), its bumper gap [m]
+  out["leader_gap"] = r.leader_gap;
   out["ego_strategy"] = r.ego_strategy;
   out["opponent_strategy"] = r.opponent_strategy;
   nb::list players;  // the road users played in the game, most urgent first

@@ -361,6 +361,6 @@ TEST_CASE("plan() allocates nothing with a leader: followed, too close, with a c
     allocations = a.count();
   }
   CHECK(followed >= 10);
-  CHECK(too_close >= 1);
+  CHECK(too_close >= 3);
   CHECK(allocations == 0);
 }
