@@ -30,10 +30,14 @@ PlannerSpec leader_spec(bool follow) {
   return spec;
 }
 
+// Each built on first use (a test case run alone builds only what it needs).
 const PlannerModel& model(bool follow = true) {
-  static const PlannerModel on = PlannerModel::create(leader_spec(true)).value();
+  if (follow) {
+    static const PlannerModel on = PlannerModel::create(leader_spec(true)).value();
+    return on;
+  }
   static const PlannerModel off = PlannerModel::create(leader_spec(false)).value();
-  return follow ? on : off;
+  return off;
 }
 
 EgoPose ego_at(double s, double v, double a = 0.0) {
