@@ -132,7 +132,9 @@ struct PlannerWorkspace::Impl {
   // The lateral offset curve of the last published strategy plan (its heading and curvature are
   // handed over along the lane: ContinuityOptions::heading), and the one of the plan being made.
   OffsetCurve last_curve{}, plan_curve{};
-  std::uint64_t seed = 1, cycle = 0;
+  std::uint64_t seed = 1, cycle = 0;  // cycle: since the memory last started over (plan())
+  bool have_cycle = false;            // a snapshot was planned since the workspace was made
+  double last_cycle_time = 0.0;       // its time [s]
 };
 
 namespace planner_detail {

@@ -364,6 +364,10 @@ bool game_states(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const W
 }  // namespace planner_detail
 
 
+double memory_horizon(const PlannerSpec& spec) noexcept {
+  return std::max(spec.safety.reuse_for, spec.continuity.max_age);
+}
+
 void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSnapshot& measured,
           Clock::time_point deadline, PlanResult* r) noexcept {
   using namespace planner_detail;
@@ -372,6 +376,18 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   const PlannerModel::Impl& m = model.impl();
   PlannerWorkspace::Impl& w = *workspace.impl;
   reset(r);
+  // A new drive (the first snapshot, the time going back, a gap longer than any memory): the
+  // workspace's memory starts over, as a new workspace's (the same snapshots, the same plans).
+  const double gap = measured.time - w.last_cycle_time;
+  if (!w.have_cycle || !(gap >= 0.0) || gap > memory_horizon(m.spec)) {
+    w.cycle = 0;
+    w.have_warm = false;
+    w.have_last = false;
+    w.last_time = -1e300;
+    w.orders.n = 0;
+  }
+  w.have_cycle = true;
+  w.last_cycle_time = measured.time;
   WorldSnapshot snap = measured;
   Handover hand;
   if (snap.ego.known && finite_ego(snap.ego)) {

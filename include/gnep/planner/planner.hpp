@@ -168,9 +168,18 @@ struct PlannerWorkspace {
 };
 
 // One planning cycle. result must come from model.create_result(). Never allocates, throws or
-// prints; every outcome is a status and a reason in result.
+// prints; every outcome is a status and a reason in result. A plan depends on the snapshot and on
+// the workspace's memory of the last cycles (the handover, the re-published plan, the warm start,
+// the orders of passage, the solver's seeds: seed * 1000003 + cycle). That memory starts over,
+// as in a new workspace, at the first snapshot, when the time goes back, and after a gap of more
+// than memory_horizon(spec) since the last snapshot: the same snapshots give the same plans
+// whatever the workspace planned before (gnep-lcmd between drives, gnep-sim's fresh planner per run).
 void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSnapshot& snapshot,
           Clock::time_point deadline, PlanResult* result) noexcept;
+
+// The longest a workspace remembers across a gap between snapshots [s]: the larger of
+// SafetyOptions::reuse_for and ContinuityOptions::max_age.
+double memory_horizon(const PlannerSpec& spec) noexcept;
 
 // The limits a published plan is checked against (check_drivable, sample by sample): the ego's
 // vehicle limits; a minimum-risk manoeuvre (PlanStatus::kFallbackStop, kFallbackClear) against
