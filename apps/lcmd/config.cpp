@@ -328,4 +328,11 @@ bool finalize_daemon_config(DaemonConfig& c, std::string& error) {
   return true;
 }
 
+PlannerOptions daemon_planner_options(const DaemonConfig& config) {
+  PlannerOptions planner = config.planner;
+  planner.fallback.decel = config.stop.decel;  // one stop profile: the planner's and the daemon's own
+  planner.fallback.jerk = config.stop.jerk;
+  return planner;
+}
+
 }  // namespace gnep::lcmd

@@ -41,6 +41,10 @@ int parse_daemon_config(int argc, const char* const* argv, DaemonConfig& out, st
 // Checks values and loads the map file; false with a reason when something is off.
 bool finalize_daemon_config(DaemonConfig& config, std::string& error);
 
+// The planner's options of a configuration, as gnep-lcmd plans with them (the planner's
+// minimum-risk stop is the daemon's --stop-* profile).
+PlannerOptions daemon_planner_options(const DaemonConfig& config);
+
 nlohmann::json to_json(const DaemonConfig& c);
 void from_json_into(const nlohmann::json& j, DaemonConfig& c);  // throws nlohmann::json::exception
 bool parse_manoeuvre(const std::string& name, Manoeuvre& out);

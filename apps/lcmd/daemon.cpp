@@ -53,10 +53,7 @@ std::unique_ptr<Daemon> Daemon::create(const DaemonConfig& config, std::string* 
   std::unique_ptr<Daemon> d(new Daemon());
   d->config_ = config;
   std::string why;
-  PlannerOptions planner = config.planner;
-  planner.fallback.decel = config.stop.decel;  // one stop profile: the planner's and the daemon's own
-  planner.fallback.jerk = config.stop.jerk;
-  d->planner_ = Planner::create(planner, &why);
+  d->planner_ = Planner::create(daemon_planner_options(config), &why);
   if (!d->planner_) return fail(why);
   if (lcm != nullptr) {
     d->lcm_ = lcm;

@@ -125,8 +125,16 @@ void Planner::plan(const InputSnapshot& in, MonoClock::time_point deadline, Plan
     const TrackedObject& o = in.objects[static_cast<std::size_t>(i)];
     objects_[static_cast<std::size_t>(i)] = WorldObject{o.id, o.x, o.y, o.yaw, o.v, o.a, Intent::kUnknown};
   }
+  // The list's time [s] from the first list of this drive (a gap longer than the planner's memory,
+  // or the time going back, starts a new drive, as the library's memory does): differences of
+  // whole microseconds, so the last plan ages exactly as in gnep-sim (whose runs start at t = 0),
+  // not in seconds since 1970 (a double there resolves 0.24 us).
+  const std::int64_t gap_us = in.utime - last_utime_;
+  if (!have_epoch_ || gap_us < 0 || static_cast<double>(gap_us) * 1e-6 > memory_horizon(model_->spec())) epoch_utime_ = in.utime;
+  have_epoch_ = true;
+  last_utime_ = in.utime;
   WorldSnapshot snap;
-  snap.time = static_cast<double>(in.utime) * 1e-6;  // the list's time [s] (the last plan's age)
+  snap.time = static_cast<double>(in.utime - epoch_utime_) * 1e-6;
   snap.ego = EgoPose{in.has_ego, in.ego.x, in.ego.y, in.ego.yaw, in.ego.v, in.ego.a};
   snap.objects = objects_.data();
   snap.num_objects = n;

@@ -87,6 +87,8 @@ class Planner {
   gnep::PlanResult result_;
   std::array<WorldObject, kMaxObjectsHard> objects_{};
   std::string solver_name_;
+  bool have_epoch_ = false;
+  std::int64_t epoch_utime_ = 0, last_utime_ = 0;  // the drive's first list's utime, the last list's [us]
 };
 
 }  // namespace gnep::lcmd
