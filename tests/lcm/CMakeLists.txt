@@ -22,8 +22,8 @@ add_executable(gnep_lcm_car_sim test_car_equals_sim.cpp)
 target_link_libraries(gnep_lcm_car_sim PRIVATE gnep_lcm_catch_main gnep_lcmd_core gnep_sim Catch2::Catch2
                       gnep_internal_options)
 target_include_directories(gnep_lcm_car_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-add_test(NAME "lcm: car = simulator, plans bit for bit (both paper cases, one Monte Carlo draw)" COMMAND gnep_lcm_car_sim)
-set_tests_properties("lcm: car = simulator, plans bit for bit (both paper cases, one Monte Carlo draw)" PROPERTIES
+add_test(NAME "lcm: car = simulator, plans bit for bit (both paper cases, one Monte Carlo draw, N cars as gnep-lcmd is configured)" COMMAND gnep_lcm_car_sim)
+set_tests_properties("lcm: car = simulator, plans bit for bit (both paper cases, one Monte Carlo draw, N cars as gnep-lcmd is configured)" PROPERTIES
                      LABELS lcm TIMEOUT 300)
 
 add_executable(gnep_lcm_fuzz test_fuzz.cpp)

@@ -9,11 +9,17 @@
 // answered with a FALLBACK, or (paper cases) an executed-jerk p95 over the limit.
 // CASE: 1 or 2 (the paper cases), or a built-in of gnep-sim (three-cars, four-cars, ...: every car
 // in the list; the executed-jerk bound is then reported, not asserted: it is the paper cases' claim).
-//   gnep_lcm_mc_client CASE DRAWS SEED   (LCM_DEFAULT_URL: the udpm provider)
+// --compare: each draw also in gnep-sim's own closed loop with its planner seeded as gnep-lcmd's (1;
+// gnep-sim's Monte Carlo seeds it with the run seed, a different sample of the solver's choices):
+// reports its Ego collisions and stops and how many draws executed identically, step for step
+// (a draw differs where the daemon's deadline cut a solve short; not asserted: timing).
+// One draw: DRAWS 1, SEED its seed (seed 1 alone is the nominal scenario, as gnep-sim's --runs 1).
+//   gnep_lcm_mc_client CASE DRAWS SEED [--compare]   (LCM_DEFAULT_URL: the udpm provider)
 #include "lcm_test_support.hpp"
 #include "snapshot.hpp"
 
 #include "gnep_sim/closed_loop.hpp"
+#include "gnep_sim/gnep_planner.hpp"
 #include "gnep_sim/scenario.hpp"
 #include "gnep_sim/summary.hpp"
 
@@ -125,7 +131,9 @@ class LcmPlanner final : public Planner {
     }
     check(t);
     plan->clear();
-    set_ego_samples(t.points.data(), t.num_points, *path_, in.ego_f.s, plan);
+    // From the library's map matching of the ego (its nearest point on the path), as gnep-sim's
+    // planner (the planner's ego_s): a projection started elsewhere ends up to 1e-6 m away.
+    set_ego_samples(t.points.data(), t.num_points, *path_, path_->project(gnep::Vec2(in.ego.x, in.ego.y)).s, plan);
     return r;
   }
 
@@ -168,8 +176,10 @@ class LcmPlanner final : public Planner {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::fprintf(stderr, "usage: %s CASE DRAWS SEED (CASE: 1, 2 or a gnep-sim built-in, e.g. four-cars)\n", argv[0]);
+  const bool compare = argc == 5 && std::string(argv[4]) == "--compare";
+  if (argc != 4 && !compare) {
+    std::fprintf(stderr, "usage: %s CASE DRAWS SEED [--compare] (CASE: 1, 2 or a gnep-sim built-in, e.g. four-cars)\n",
+                 argv[0]);
     return 2;
   }
   const std::string name = argv[1];
@@ -197,6 +207,12 @@ int main(int argc, char** argv) {
   LcmPlanner planner(lcm, ego_path, spec);
   RunOptions opt;
   opt.planner = &planner;
+  opt.keep_trace = compare;
+  // --compare: every draw also in gnep-sim's own closed loop, its planner seeded as gnep-lcmd's
+  // (gnep::PlannerModel::create_workspace's default, 1; gnep-sim's Monte Carlo seeds it with the run
+  // seed): the same draw must give the same executed motion of every car, step for step.
+  int same_draws = 0, sim_collisions = 0, sim_stops = 0;
+  std::vector<std::string> differing;
   int collisions = 0, human_collisions = 0, stops = 0, incomplete = 0;
   std::vector<double> clearance, jerk_lon, jerk_lat, steer, steer_rate;
   for (int d = 0; d < draws; ++d) {
@@ -205,7 +221,30 @@ int main(int argc, char** argv) {
     // Each scenario its own span of the clock (within --stale-ms of the wall clock: a built-in after case 2's).
     const std::int64_t offset = paper ? 0 : 100000 + 1000 * static_cast<std::int64_t>(name.size());
     planner.time_base_us = (static_cast<std::int64_t>(which) * 1000000 + offset + d + 1) * 1000000000LL;
-    const RunSummary s = run_closed_loop(sc, PlannerKind::kGnep, seed, opt).summary;
+    const RunRecord rec = run_closed_loop(sc, PlannerKind::kGnep, seed, opt);
+    const RunSummary& s = rec.summary;
+    if (compare) {
+      GnepPlanner own(sc, GameSolverKind::kPso, 1);
+      RunOptions o;
+      o.planner = &own;
+      o.keep_trace = true;
+      const RunRecord ref = run_closed_loop(sc, PlannerKind::kGnep, seed, o);
+      bool same = ref.rows.size() == rec.rows.size();
+      std::size_t first = 0;
+      for (; same && first < ref.rows.size(); ++first)
+        for (std::size_t i = 0; same && i < ref.rows[first].cars.size(); ++i) {
+          const CarState &a = ref.rows[first].cars[i], &b = rec.rows[first].cars[i];
+          same = a.x == b.x && a.y == b.y && a.yaw == b.yaw && a.v == b.v && a.a == b.a;
+        }
+      same_draws += same;
+      if (!same && differing.size() < 20)
+        differing.push_back(std::to_string(seed) + " (from cycle " + std::to_string(first == 0 ? 0 : first - 1) + ")");
+      bool hit = false;
+      for (const std::string& pair : ref.summary.collision_pairs) hit = hit || pair.rfind("0-", 0) == 0;
+      sim_collisions += hit;
+      sim_stops += ref.summary.ego_stopped;
+      if (hit) std::printf("gnep-sim (planner seed 1): Ego collision, draw seed %llu\n", static_cast<unsigned long long>(seed));
+    }
     // Ego's collisions fail the run; two humans colliding is the human model's (reported).
     bool ego_hit = false;
     for (const std::string& pair : s.collision_pairs) ego_hit = ego_hit || pair.rfind("0-", 0) == 0;
@@ -224,6 +263,12 @@ int main(int argc, char** argv) {
   std::printf("%s through gnep-lcmd: %d cars, %d draws (seeds %llu..), Ego collisions %d (humans alone %d), stops %d, incomplete %d, "
               "clearance p5 %.2f / median %.2f m\n", base.name.c_str(), static_cast<int>(base.game.agents.size()), draws, static_cast<unsigned long long>(seed0), collisions,
               human_collisions, stops, incomplete, percentile(clearance, 5.0), percentile(clearance, 50.0));
+  if (compare) {
+    std::printf("gnep-sim's own loop, planner seeded as gnep-lcmd's: Ego collisions %d, stops %d; draws identical "
+                "step for step (every car's state) %d of %d", sim_collisions, sim_stops, same_draws, draws);
+    for (const std::string& d : differing) std::printf("%s %s", &d == &differing.front() ? "; differing:" : ",", d.c_str());
+    std::printf("\n");
+  }
   std::printf("lists %ld, missing answers %ld, FALLBACK trajectories %ld; status codes (code: lists):", planner.lists,
               planner.missing, planner.fallbacks);
   for (const auto& [code, n] : planner.codes) std::printf(" %d: %ld", code, n);
