@@ -44,6 +44,7 @@ Error check_options(const PlannerSpec& s) {
   if (!std::isfinite(f.check_margin) || f.check_margin < 0.0) return bad("safety.check_margin", "must be >= 0");
   if (!positive(f.wait_decel)) return bad("safety.wait_decel", "must be > 0");
   if (!std::isfinite(f.goes_below) || !std::isfinite(f.braking_below)) return bad("safety.goes_below", "must be finite");
+  if (!std::isfinite(f.starting_above)) return bad("safety.starting_above", "must be finite");
   if (!std::isfinite(f.rest_speed) || !std::isfinite(f.rest_margin)) return bad("safety.rest_speed", "must be finite");
   if (!std::isfinite(f.zone_lat_margin) || f.zone_lat_margin < 0.0) return bad("safety.zone_lat_margin", "must be >= 0");
   if (!std::isfinite(f.reuse_for) || f.reuse_for < 0.0) return bad("safety.reuse_for", "must be >= 0");

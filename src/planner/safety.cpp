@@ -4,7 +4,8 @@
 // hypothesis on every road user on every route it may drive:
 //  (a) it keeps its speed and lane (the feasible grid strategy nearest to that, at any speed);
 //  (b) when slower than goes_below and not braking (it may be waiting at its line), while Ego can
-//      still stop (at wait_decel) with its front outside the first zone ahead: it starts at once;
+//      still stop (at wait_decel) with its front outside the first zone ahead, or wherever Ego is
+//      when it is seen starting (accelerating at starting_above or more): it starts at once;
 // and (c) Ego's strategy must not come to rest (below rest_speed, decelerating) in a zone or with
 // its front less than rest_margin before it. Measured on 1000 runs of case 1 (seeds 1, 100001):
 // without a check Ego collided; with (a) alone 0 and 2 collisions (Ego stopped in the zone); (a),
@@ -94,8 +95,12 @@ void add_hypotheses(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, cons
   int k[2] = {constant_speed_strategy(g, o.v), -1};
   const double ego_stop_s = ego_s + ego_v * ego_v / (2.0 * opt.wait_decel);
   // Before the first zone ahead only: once Ego is committed to it, stopping before a later zone
-  // (e.g. a right-turner's merge) would stop it inside the first.
-  if (o.v < opt.goes_below && o.a >= opt.braking_below && ego_stop_s < w.first_stop_limit) {
+  // (e.g. a right-turner's merge) would stop it inside the first. A road user seen starting
+  // (accelerating from slow) is not a hypothesis: it is checked wherever Ego is (three-cars draw
+  // 357: Ego crept inside the first zone, the straight car from its right started from its line
+  // into Ego's exit, and Ego, checked against its standstill only, went with it).
+  const bool starting = o.a >= opt.starting_above;
+  if (o.v < opt.goes_below && o.a >= opt.braking_below && (starting || ego_stop_s < w.first_stop_limit)) {
     const int k_go = goes_strategy(g, m.check_steps);
     if (k_go >= 0 && k_go != k[0]) k[1] = k_go;
   }

@@ -327,3 +327,20 @@ TEST_CASE("Monte Carlo smoke, three-cars and four-cars: every planner, reproduci
     }
   }
 }
+
+TEST_CASE("gnep, three-cars draw 357: Ego waits for the straight car from its right that starts from its line") {
+  // Seed 1's 1000-draw Monte Carlo before 2026-12-17 (docs/sim.md, "N cars"): Ego crept at 0.2 m/s
+  // inside the first zone ahead (the NW car as a left-turner), the NW straight car waiting at its
+  // line for it started (Ego seen at rest), and the safety layer, which checked the "starts now"
+  // hypothesis only while Ego could stop before the first zone, checked Ego against its standstill
+  // only: both went, and collided in the merge into the south-east exit. A road user seen starting
+  // is checked wherever Ego is (SafetyOptions::starting_above).
+  const SimScenario draw = perturbed(crowded_case(1, 3, GridSize::kMonteCarlo), 357);
+  const RunSummary s = run_closed_loop(draw, PlannerKind::kGnep, 357, {}).summary;
+  INFO("pairs " << s.collision_pairs.size() << " clearance " << s.min_clearance_m);
+  CHECK_FALSE(s.collision);
+  CHECK(s.min_clearance_m > 0.5);
+  REQUIRE(s.completion_s.size() == 3);
+  CHECK(s.completion_s[2] < s.completion_s[0]);  // the car from the right went first
+  CHECK(s.deadlocks == 0);
+}

@@ -60,7 +60,7 @@ std::string planner_key(const gnep::PlannerSpec& p) {
   const gnep::MatchOptions& m = p.match;
   put(o, m.max_lateral); put(o, m.max_heading); put(o, m.min_speed_ttc); put(o, m.max_ttc);
   const gnep::SafetyOptions& f = p.safety;
-  put(o, f.check_margin); put(o, f.check_horizon); put(o, f.goes_below); put(o, f.braking_below);
+  put(o, f.check_margin); put(o, f.check_horizon); put(o, f.goes_below); put(o, f.braking_below); put(o, f.starting_above);
   put(o, f.wait_decel); put(o, f.rest_speed); put(o, f.rest_margin); put(o, f.zone_lat_margin); put(o, f.reuse_for);
   const gnep::FallbackOptions& b = p.fallback;
   put(o, b.decel); put(o, b.jerk); put(o, b.jerk_max); put(o, b.lat_accel_max); put(o, b.zone_margin);

@@ -33,6 +33,9 @@ struct SafetyOptions {
   double check_horizon = 3.0;   // checked time ahead [s]; later, the human can react
   double goes_below = 3.0;      // a slower road user may start at once [m/s] ...
   double braking_below = -0.3;  // ... unless it brakes harder than this [m/s^2]
+  // ... only while the ego can still stop before the first zone ahead, unless it is seen starting:
+  // slower than goes_below and accelerating at least this much [m/s^2] (a start, not a hypothesis)
+  double starting_above = 0.3;
   double wait_decel = 3.0;      // ... while the ego can still stop before the zone so [m/s^2]
   double rest_speed = 0.2;      // below this speed a car is waiting [m/s]
   double rest_margin = 0.5;     // the ego may rest with its front this far before a zone [m]
