@@ -32,6 +32,27 @@ gnep_lcm::object_t car(std::int64_t id, const gnep_sim::CarState& c) {
   return o;
 }
 
+// Points of the car's plan and prediction that differ from gnep-sim's plan p (bit for bit); the
+// counts and presence must agree (REQUIREd).
+int plan_mismatches(const PlanOutcome& out, const gnep_sim::Plan& p) {
+  REQUIRE(out.ego_plan.num_points == p.size());
+  int mismatches = 0;
+  for (int q = 0; q < p.size(); ++q) {
+    const PlanPoint& e = out.ego_plan.points[static_cast<std::size_t>(q)];
+    const auto k = static_cast<std::size_t>(q);
+    mismatches += e.t != p.t[k] || e.x != p.x[k] || e.y != p.y[k] || e.yaw != p.yaw[k] || e.v != p.v[k] || e.a != p.a[k];
+  }
+  REQUIRE(out.has_prediction == !p.opp_x.empty());
+  if (out.has_prediction) {
+    REQUIRE(out.prediction.num_points == static_cast<int>(p.opp_x.size()));
+    for (std::size_t q = 0; q < p.opp_x.size(); ++q) {
+      const PlanPoint& o = out.prediction.points[q];
+      mismatches += o.x != p.opp_x[q] || o.y != p.opp_y[q] || o.yaw != p.opp_yaw[q] || o.v != p.opp_v[q];
+    }
+  }
+  return mismatches;
+}
+
 // Replays run `rec` of scenario sc (seed) through the daemon's planner; returns the cycles compared.
 int replay(const gnep_sim::SimScenario& sc, std::uint64_t seed, const gnep_sim::RunRecord& rec) {
   std::string error;
@@ -62,21 +83,8 @@ int replay(const gnep_sim::SimScenario& sc, std::uint64_t seed, const gnep_sim::
     const gnep_sim::Plan& p = rec.plans[c];
     INFO("cycle " << c << " t " << row.t << " sim status " << row.result.status << "; car: " << out->message.data());
     REQUIRE(out->has_ego_plan);
-    REQUIRE(out->ego_plan.num_points == p.size());
     fallbacks += out->ego_plan.type != 0;
-    for (int q = 0; q < p.size(); ++q) {
-      const PlanPoint& e = out->ego_plan.points[static_cast<std::size_t>(q)];
-      const auto k = static_cast<std::size_t>(q);
-      mismatches += e.t != p.t[k] || e.x != p.x[k] || e.y != p.y[k] || e.yaw != p.yaw[k] || e.v != p.v[k] || e.a != p.a[k];
-    }
-    REQUIRE(out->has_prediction == !p.opp_x.empty());
-    if (out->has_prediction) {
-      REQUIRE(out->prediction.num_points == static_cast<int>(p.opp_x.size()));
-      for (std::size_t q = 0; q < p.opp_x.size(); ++q) {
-        const PlanPoint& o = out->prediction.points[q];
-        mismatches += o.x != p.opp_x[q] || o.y != p.opp_y[q] || o.yaw != p.opp_yaw[q] || o.v != p.opp_v[q];
-      }
-    }
+    mismatches += plan_mismatches(*out, p);
     REQUIRE(mismatches == 0);
   }
   return static_cast<int>(rec.rows.size());
@@ -151,21 +159,7 @@ int replay_all(Planner& planner, const gnep_sim::RunRecord& rec, std::int64_t ti
     const gnep_sim::Plan& p = rec.plans[c];
     INFO("cycle " << c << " t " << row.t << " sim status " << row.result.status << "; car: " << out->message.data());
     REQUIRE(out->has_ego_plan == (p.size() > 0));
-    REQUIRE(out->ego_plan.num_points == p.size());
-    int mismatches = 0;
-    for (int q = 0; q < p.size(); ++q) {
-      const PlanPoint& e = out->ego_plan.points[static_cast<std::size_t>(q)];
-      const auto k = static_cast<std::size_t>(q);
-      mismatches += e.t != p.t[k] || e.x != p.x[k] || e.y != p.y[k] || e.yaw != p.yaw[k] || e.v != p.v[k] || e.a != p.a[k];
-    }
-    REQUIRE(out->has_prediction == !p.opp_x.empty());
-    if (out->has_prediction) {
-      REQUIRE(out->prediction.num_points == static_cast<int>(p.opp_x.size()));
-      for (std::size_t q = 0; q < p.opp_x.size(); ++q) {
-        const PlanPoint& o = out->prediction.points[q];
-        mismatches += o.x != p.opp_x[q] || o.y != p.opp_y[q] || o.yaw != p.opp_yaw[q] || o.v != p.opp_v[q];
-      }
-    }
+    int mismatches = plan_mismatches(*out, p);
     // The road users it played, in its order.
     const gnep::PlanResult& lr = planner.last_result();
     REQUIRE(std::min(lr.num_players, gnep_sim::kMaxOtherCars) == row.result.num_players);
