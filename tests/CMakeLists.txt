@@ -43,7 +43,9 @@ add_executable(nfg_oracle_cases gambit/make_cases.cpp)
 target_link_libraries(nfg_oracle_cases PRIVATE gnep::gnep gnep::io gnep_internal_options)
 add_test(NAME gambit_oracle COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gambit/run.sh $<TARGET_FILE:nfg_oracle_cases>
          ${CMAKE_CURRENT_BINARY_DIR}/gambit)
-set_tests_properties(gambit_oracle PROPERTIES TIMEOUT 1800 SKIP_RETURN_CODE 77)
+# COST: started first (pip builds pygambit from source, ~7 min of one core on a fresh machine), so
+# that it runs beside the others instead of holding back the serial tests at the end.
+set_tests_properties(gambit_oracle PROPERTIES TIMEOUT 1800 SKIP_RETURN_CODE 77 COST 10000)
 
 # The Python package (scripts/test-python.sh: venv, pip install ., pytest tests/python), its
 # results compared with gnep-solve's and gnep-sim's. Not in the sanitizer builds (the extension is not).

@@ -3,6 +3,7 @@
 // bit; its solves equal the N-agent game's; assign() refuses what it cannot rest on.
 #include "solver_fixtures.hpp"
 #include "support/game_fixture.hpp"
+#include "support/test_scale.hpp"
 
 #include <gnep/model/composite_game.hpp>
 
@@ -44,7 +45,8 @@ TEST_CASE("composite game: agents of two-agent games cost what they cost in the 
           "[solver][composite]") {
   std::mt19937_64 rng(7);
   int pairs = 0;
-  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+  const int seeds = gnep_testing::scaled(30, 6);  // GNEP_TEST_SCALE: tests/support/test_scale.hpp
+  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(seeds); ++seed) {
     const int agents = 2 + static_cast<int>(seed % 3);
     Split s = split(fixtures::random_scenario(seed, agents));
     const GameModel& m = s.whole.model;
@@ -79,12 +81,13 @@ TEST_CASE("composite game: agents of two-agent games cost what they cost in the 
           ++pairs;
         }
   }
-  CHECK(pairs > 3000);
+  CHECK(pairs > 100 * seeds);  // 40 per pair of agents, 2 to 4 agents
 }
 
 TEST_CASE("composite game: its solves are the N-agent game's (exhaustive's equilibria, PSO's profile and J)",
           "[solver][composite]") {
-  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+  const int seeds = gnep_testing::scaled(12, 4);
+  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(seeds); ++seed) {
     const int agents = 3 + static_cast<int>(seed % 2);
     Split s = split(fixtures::random_scenario(seed, agents, false, agents == 4 ? 6 : 10));
     CAPTURE(seed, agents);

@@ -4,6 +4,7 @@
 // lists only true equilibria. Deadlines are spread over each solve's own undisturbed duration.
 #include "solver_fixtures.hpp"
 #include "support/game_fixture.hpp"
+#include "support/test_scale.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -119,7 +120,7 @@ void report(const char* label, SolverKind kind, const Tally& t) {
 TEST_CASE("no false certificate under any deadline: every solver, 1 and 2 threads, >= 2000 deadlines each",
           "[solver][deadline][property]") {
   const std::vector<Case> all = cases();
-  constexpr int kPerThreadCount = 130;  // x 2 thread counts x 8 cases = 2080 deadlines per solver
+  const int per_thread = gnep_testing::scaled(130, 10);  // x 2 thread counts x 8 cases = 2080 deadlines per solver
   for (SolverKind kind : kKinds) {
     Tally t;
     std::mt19937_64 rng(static_cast<std::uint64_t>(kind) + 1);
@@ -135,7 +136,7 @@ TEST_CASE("no false certificate under any deadline: every solver, 1 and 2 thread
         SolveResult full;
         const double T = undisturbed_ms(s.value(), *g, &full);
         verify(s.value(), full, o.tolerance, oracle, &t);
-        for (int d = 0; d < kPerThreadCount; ++d) {
+        for (int d = 0; d < per_thread; ++d) {
           SolveRequest req;
           req.seed = static_cast<std::uint64_t>(d) + 1;
           const auto offset = std::chrono::duration<double, std::milli>(U(rng) * T);
@@ -147,7 +148,7 @@ TEST_CASE("no false certificate under any deadline: every solver, 1 and 2 thread
     }
     report("deadlines", kind, t);
     INFO(to_string(kind) << ": " << t.first_failure);
-    CHECK(t.runs >= 2000);
+    CHECK(t.runs >= 16L * per_thread);  // 2080 in a full run (GNEP_TEST_SCALE: tests/support/test_scale.hpp)
     CHECK(t.cut >= t.runs / 5);  // the deadlines did cut many solves (else nothing was tested)
     CHECK(t.failures() == 0);
   }
@@ -155,7 +156,7 @@ TEST_CASE("no false certificate under any deadline: every solver, 1 and 2 thread
 
 TEST_CASE("no false certificate under any work budget, and a budget's cut replays exactly", "[solver][deadline][property]") {
   const std::vector<Case> all = cases();
-  constexpr int kBudgets = 60;
+  const int budgets = gnep_testing::scaled(60, 8);
   for (SolverKind kind : kKinds) {
     Tally t;
     long replays = 0, replay_mismatch = 0;
@@ -172,9 +173,9 @@ TEST_CASE("no false certificate under any work budget, and a budget's cut replay
         REQUIRE(full.status == SolveStatus::kInfeasible);
         continue;
       }
-      for (int b = 0; b < kBudgets; ++b) {
+      for (int b = 0; b < budgets; ++b) {
         SolveRequest req;
-        req.work_budget = 1 + (full.work * b) / kBudgets;  // cuts spread over the whole run
+        req.work_budget = 1 + (full.work * b) / budgets;  // cuts spread over the whole run
         const SolveResult r = s1->solve(g->model, g->data, req);
         verify(s1.value(), r, 1e-9, oracle, &t);
         const SolveResult again = s1->solve(g->model, g->data, req);  // the same cut, replayed
@@ -191,7 +192,7 @@ TEST_CASE("no false certificate under any work budget, and a budget's cut replay
     INFO(to_string(kind) << ": " << t.first_failure);
     CHECK(t.cut >= t.runs / 2);
     CHECK(t.failures() == 0);
-    CHECK(replays >= 6L * kBudgets);
+    CHECK(replays >= 6L * budgets);
     CHECK(replay_mismatch == 0);
   }
 }

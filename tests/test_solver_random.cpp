@@ -4,6 +4,7 @@
 // search can promise that, so there the rates are measured and bounded.
 #include "solver_fixtures.hpp"
 #include "support/game_fixture.hpp"
+#include "support/test_scale.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -48,14 +49,15 @@ void compare(const Model& m, const typename Model::Data& d, std::uint64_t seed, 
 
 TEST_CASE("PSO certifies every random intersection scenario that has an equilibrium (220 seeds)", "[solver][random]") {
   Tally t;
-  for (std::uint64_t seed = 0; seed < 220; ++seed) {
+  const int seeds = gnep_testing::scaled(220, 20);  // GNEP_TEST_SCALE: tests/support/test_scale.hpp
+  for (std::uint64_t seed = 0; seed < static_cast<std::uint64_t>(seeds); ++seed) {
     auto g = gnep_testing::make_game(fixtures::random_scenario(seed, 2, seed % 2 == 1));
     REQUIRE(g.ok());
     compare(g->model, g->data, seed + 1, &t);
   }
   std::printf("intersection scenarios: %d with an equilibrium, PSO certified %d; %d without; %d infeasible\n",
               t.with_eq, t.certified, t.without_eq, t.infeasible);
-  CHECK(t.with_eq >= 200);
+  CHECK(t.with_eq >= seeds * 200 / 220);
   CHECK(t.certified == t.with_eq);
   CHECK(t.min_eps == t.without_eq);
 }

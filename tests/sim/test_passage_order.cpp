@@ -12,6 +12,7 @@
 #include <gnep/solver/solver.hpp>
 
 #include "counting_allocator.hpp"
+#include "support/test_scale.hpp"
 #include "planner/planner_fixtures.hpp"
 
 #include <catch2/catch.hpp>
@@ -34,7 +35,8 @@ gnep::CompositeGame played_game(const gnep::PlannerModel& m, const gnep::Planner
 TEST_CASE("keep_order on recorded three- and four-cars cycles: every kept equilibrium certified, off: never kept") {
   int kept = 0, certified = 0, cycles = 0;
   long allocations = 0;
-  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+  const int seeds = gnep_testing::scaled(8, 2);  // GNEP_TEST_SCALE: tests/support/test_scale.hpp
+  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(seeds); ++seed) {
     const SimScenario sc = perturbed(crowded_case(1, seed % 2 == 1 ? 3 : 4, GridSize::kMonteCarlo), seed);
     RunOptions ro;
     ro.keep_snapshots = true;
@@ -74,6 +76,6 @@ TEST_CASE("keep_order on recorded three- and four-cars cycles: every kept equili
 #else
   (void)allocations;  // the sanitizers replace the allocator
 #endif
-  CHECK(kept >= 1);  // the mechanism runs on these cycles (2 of 1455 when written; deterministic)
+  if (seeds == 8) CHECK(kept >= 1);  // the mechanism runs on these cycles (2 of 1455 when written; deterministic)
   CHECK(certified == kept);
 }
