@@ -19,6 +19,9 @@ step() {  # a step's title, and how long the step before it took
 # The sanitizer runs cover a quarter of each large randomized sample (the same code paths; the
 # release run covers all of it): tests/support/test_scale.hpp.
 sanitized_scale=${GNEP_TEST_SCALE:-0.25}
+# Their debug information is line tables only (-g1): file:line in every report, a third less
+# compile time than -g for the Catch2 test files.
+sanitized_flags="-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
 step "dependencies"
 scripts/install-deps.sh --all
 jobs=${GNEP_JOBS:-2}
@@ -42,12 +45,12 @@ fi
 if [ "${GNEP_TEST_SKIP_SANITIZERS:-0}" = 1 ]; then step "done"; exit 0; fi
 
 step "AddressSanitizer + UndefinedBehaviorSanitizer build and tests"
-configure build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGNEP_SANITIZE=address,undefined -DGNEP_BUILD_BENCH=OFF
+configure build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "$sanitized_flags" -DGNEP_SANITIZE=address,undefined -DGNEP_BUILD_BENCH=OFF
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  GNEP_TEST_SCALE=$sanitized_scale ctest --test-dir build/asan -j "$jobs" --output-on-failure --timeout 1800 -LE sumo  # the harness is Python; the daemon is covered by the lcm tests
+  GNEP_TEST_SCALE=$sanitized_scale ctest --test-dir build/asan -j "$jobs" --output-on-failure --timeout 1800 -LE "sumo|python"  # Python harnesses (SUMO, Gambit): the daemon and the .nfg export are covered by the lcm and CLI tests
 
 step "ThreadSanitizer build and tests (the two-thread solver)"
-cmake -S . -B build/tsan -G Ninja -DGNEP_WARNINGS_AS_ERRORS=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+cmake -S . -B build/tsan -G Ninja -DGNEP_WARNINGS_AS_ERRORS=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo "$sanitized_flags" \
       -DGNEP_SANITIZE=thread -DGNEP_BUILD_BENCH=OFF >/dev/null
 cmake --build build/tsan -j "$jobs" --target test_solver
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" GNEP_TEST_SCALE=$sanitized_scale \

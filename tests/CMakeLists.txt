@@ -45,7 +45,7 @@ add_test(NAME gambit_oracle COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gambit/run.
          ${CMAKE_CURRENT_BINARY_DIR}/gambit)
 # COST: started first (pip builds pygambit from source, ~7 min of one core on a fresh machine), so
 # that it runs beside the others instead of holding back the serial tests at the end.
-set_tests_properties(gambit_oracle PROPERTIES TIMEOUT 1800 SKIP_RETURN_CODE 77 COST 10000)
+set_tests_properties(gambit_oracle PROPERTIES TIMEOUT 1800 SKIP_RETURN_CODE 77 COST 10000 LABELS python)
 
 # The Python package (scripts/test-python.sh: venv, pip install ., pytest tests/python), its
 # results compared with gnep-solve's and gnep-sim's. Not in the sanitizer builds (the extension is not).
