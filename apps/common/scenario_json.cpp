@@ -174,6 +174,8 @@ void parse_intersection(const json& j, const std::string& path, IntersectionSpec
         spec->arms[k].heading = deg * kDeg;
         fa.number("length", &spec->arms[k].length);
         fa.number("turn_start", &spec->arms[k].turn_start);
+        fa.boolean("stop", &spec->arms[k].stop);
+        fa.number("stop_line", &spec->arms[k].stop_line);
         fa.finish();
       }
     }
@@ -188,7 +190,8 @@ json intersection_to_json(const IntersectionSpec& spec) {
   j["turn_curvature_rate"] = spec.turn_curvature_rate;
   j["left_turn_past_centre"] = spec.left_turn_past_centre;
   for (const ArmSpec& a : spec.arms)
-    j["arms"].push_back({{"heading_deg", a.heading / kDeg}, {"length", a.length}, {"turn_start", a.turn_start}});
+    j["arms"].push_back({{"heading_deg", a.heading / kDeg}, {"length", a.length}, {"turn_start", a.turn_start},
+                         {"stop", a.stop}, {"stop_line", a.stop_line}});
   return j;
 }
 

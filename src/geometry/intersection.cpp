@@ -167,6 +167,9 @@ Expected<Intersection> Intersection::create(const IntersectionSpec& spec) {
     if (a.turn_start < 0.0) return make_error(Errc::kOutOfRange, f + ".turn_start: must be >= 0");
     if (a.length < ts + 5.0) return make_error(Errc::kOutOfRange, f + ".length: must exceed turn_start by 5 m");
     if (a.length > 1000.0) return make_error(Errc::kOutOfRange, f + ".length: must be <= 1000 m");
+    if (!all_finite(a.stop_line)) return make_error(Errc::kNonFinite, f + ".stop_line: must be finite");
+    if (a.stop && (a.stop_line < ts || a.stop_line >= a.length))  // only a stop sign's line is used
+      return make_error(Errc::kOutOfRange, f + ".stop_line: must be within the straight approach, [turn_start, length)");
     x.turn_start_[k] = ts;
     x.arm_dir_[k] = unit(a.heading);
     x.arm_normal_[k] = left_normal(a.heading);

@@ -14,6 +14,12 @@ struct ArmSpec {
   double heading = 0.0;     // direction from the centre out along the arm [rad]
   double length = 60.0;     // from the centre to the arm's end [m]
   double turn_start = 0.0;  // distance from the centre where turns begin [m]; 0: 2 lane widths
+  // A stop sign: every car arriving on this arm comes to a full stop at the stop line before it
+  // enters the junction (an all-way stop: every arm's). Off: the paper's uncontrolled junction.
+  bool stop = false;
+  // Distance of the arm's stop line from the centre [m]; on the straight approach (>= turn_start,
+  // < length). 10.5: where the SUMO network of tools/sumo begins the junction (its stop line).
+  double stop_line = 10.5;
 };
 
 struct IntersectionSpec {
