@@ -110,7 +110,7 @@ struct Times {
   std::vector<double> cycle, set_states, solve, full_sampling, solve_by_threads[2];
   std::vector<CycleSteps> steps;
   long thread_mismatches = 0;
-  std::array<long, 8> statuses{};
+  std::array<long, gnep::kNumPlanStatuses> statuses{};
   std::array<long, gnep::kMaxAgents + 1> agents{};  // timed cycles by the played game's agents (0: no game)
   long mismatches = 0, checked = 0, no_plan = 0;
 };
@@ -179,7 +179,7 @@ void replay(std::vector<Replay>& replays, const CycleOptions& o, long timed, boo
     if (n >= warmup) {
       t->cycle.push_back(ms(t0, t1));
       t->steps.push_back(CycleSteps{res.step_ms, ms(t0, t1), n, ri, ci, res.status, c1 - c0});
-      ++t->statuses[static_cast<std::size_t>(res.status) & 7u];
+      ++t->statuses[std::min<std::size_t>(static_cast<std::size_t>(res.status), gnep::kNumPlanStatuses - 1)];
       t->no_plan += !res.has_ego_plan;
       ++t->agents[res.solved ? static_cast<std::size_t>(std::min(res.num_players + 1, gnep::kMaxAgents)) : 0u];
     }
@@ -331,7 +331,7 @@ std::string run_cycle_bench(const CycleOptions& o, std::FILE* text, json* rows, 
       const std::string name = std::filesystem::path(file).filename().string();
       print_row(text, name, grid, t, allocations, case_of(runs[0]));
       json statuses;
-      for (int s = 0; s < 8; ++s)
+      for (int s = 0; s < gnep::kNumPlanStatuses; ++s)
         if (t.statuses[static_cast<std::size_t>(s)] > 0)
           statuses[gnep::to_string(static_cast<gnep::PlanStatus>(s))] = t.statuses[static_cast<std::size_t>(s)];
       json row = {{"kind", "cycle"}, {"case", case_of(runs[0])}, {"scenario", scenario_of(runs[0])}, {"recording", name}, {"runs", runs.size()},

@@ -16,6 +16,7 @@ set(gnep_sources
   planner/drivability.cpp
   planner/fallback.cpp
   planner/leader.cpp
+  planner/stop_sign.cpp
   planner/matching.cpp
   planner/model.cpp
   planner/passage.cpp

@@ -46,6 +46,7 @@ std::int16_t code_of(const gnep::PlanResult& r) noexcept {
              : r.solve_status == SolveStatus::kApproximate ? Status::OK_APPROXIMATE
                                                            : Status::DEADLINE_MISSED;
     case PlanStatus::kEgoAlone: return Status::OK_EGO_ALONE;
+    case PlanStatus::kStopSign: return Status::OK_STOP_SIGN;
     case PlanStatus::kEvade: return Status::OK_APPROXIMATE;
     default: break;
   }

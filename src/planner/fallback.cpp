@@ -18,15 +18,17 @@ namespace gnep {
 namespace {
 
 // Integrates the stop; writes points when out is not null. Returns the distance driven [m].
+// from_accel: a positive acceleration ramps down at jerk (a planned stop: continuous in a), else
+// it is dropped to 0 at once (the minimum-risk stop never keeps accelerating).
 double stop_points(const ReferencePath* path, double s0, double d0, const EgoPose& ego, double decel, double jerk,
-                   double dt, TrajectoryPoint* points, int capacity, int* num_points) noexcept {
+                   double dt, TrajectoryPoint* points, int capacity, int* num_points, bool from_accel = false) noexcept {
   const double dmax = std::max(0.1, std::fabs(decel));
   const double j = std::max(0.1, std::fabs(jerk));
   dt = std::clamp(dt, 0.01, 1.0);
   constexpr int kSub = 20;  // integration substeps per point
   const double h = dt / kSub;
   double v = std::max(0.0, ego.v);
-  double a = std::isfinite(ego.a) ? std::min(ego.a, 0.0) : 0.0;  // never keep accelerating
+  double a = std::isfinite(ego.a) ? (from_accel ? ego.a : std::min(ego.a, 0.0)) : 0.0;
   double dist = 0.0;
   int n = 0, rest_points = 0;
   bool easing_out = false;
@@ -93,6 +95,19 @@ double jerk_limited_stop(const ReferencePath* path, const EgoPose& ego, double s
   return stop_points(path != nullptr && !path->empty() ? path : nullptr, s0, d0, ego, decel, jerk, dt, points,
                      std::max(0, capacity), num_points);
 }
+
+namespace planner_detail {
+
+double planned_stop(const ReferencePath* path, double s0, double d0, const EgoPose& ego, double decel, double jerk,
+                    double dt, PlannedTrajectory* out) noexcept {
+  if (out == nullptr) return stop_points(path, s0, d0, ego, decel, jerk, dt, nullptr, 0, nullptr, true);
+  out->strategy = -1;
+  out->object_id = -1;
+  out->route = -1;
+  return stop_points(path, s0, d0, ego, decel, jerk, dt, out->points.data(), kMaxPlanPoints, &out->num_points, true);
+}
+
+}  // namespace planner_detail
 
 GridSpec planner_grid(int n) {
   GridSpec g;

@@ -98,6 +98,7 @@ struct PlannerModel::Impl {
   std::vector<GameModel> duels;
   GameModel solo;
   int check_steps = 0;   // samples within SafetyOptions::check_horizon
+  double stop_line_s = -1.0;  // the ego arm's stop line on the ego's path [m] (< 0: no stop sign, or not obeyed)
 };
 
 struct PlannerWorkspace::Impl {
@@ -126,6 +127,10 @@ struct PlannerWorkspace::Impl {
   std::array<int, kMaxPlayers - 1> warm_route{};
   planner_detail::PassageMemory orders;  // the last decided cycle's orders of passage
   LeaderState leader;  // this cycle's car ahead on the ego's path (inactive: none; leader.cpp)
+  // The stop sign (stop_sign.cpp): the ego has made its full stop (or passed the line), and since
+  // when it is at rest before the line [s] (-1: not).
+  bool stop_done = false;
+  double rest_since = -1.0;
   // The last published strategy plan (re-published for up to reuse_for on a failed cycle).
   PlannedTrajectory last;
   bool have_last = false;
@@ -169,6 +174,20 @@ PlanReason no_strategy_reason(const GameRef& g, const LeaderState& l) noexcept;
 // The arc length at or before which the ego's centre must stop behind the leader braking hard [m]
 // (1e300: no leader).
 double leader_stop_limit(const LeaderState& l) noexcept;
+// A planned jerk-limited stop along path from (v, a) (a > 0 ramps down at jerk): as the
+// minimum-risk stop's integrator (jerk_limited_stop), writes out when not null; the distance [m].
+double planned_stop(const ReferencePath* path, double s0, double d0, const EgoPose& ego, double decel, double jerk,
+                    double dt, PlannedTrajectory* out) noexcept;
+// The stop sign on the ego's arm (stop_sign.cpp, StopSignOptions): updates the workspace's memory
+// of the ego's full stop (r->stop_sign, r->stop_line_gap); measured_v: the measured speed [m/s].
+void stop_sign_state(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, double time, double ego_s,
+                     double measured_v, PlanResult* r) noexcept;
+// While the stop is to be made: when braking at StopSignOptions::decel must begin (or has), the
+// plan is the stop with its front at the line (status kStopSign; true), unless the car ahead
+// stops the ego first (false: planned as usual, behind it). From the measured (v, a): the stop
+// plans are not the continuity's last plan (each one continues the one before by construction).
+bool stop_at_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoPose& ego, double ego_s,
+                  double ego_d, PlanResult* r) noexcept;
 
 // The safety layer (safety.cpp).
 int constant_speed_strategy(const GameRef& g, double v) noexcept;

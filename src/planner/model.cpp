@@ -65,6 +65,14 @@ Error check_options(const PlannerSpec& s) {
     return bad("follow.ego_decel", "must be > 0 and <= the ego's d_max");
   if (!positive(l.leader_decel)) return bad("follow.leader_decel", "must be > 0");
   if (!non_negative(l.recover_time)) return bad("follow.recover_time", "must be >= 0");
+  const StopSignOptions& st = s.stop_sign;
+  if (!positive(st.rest_speed)) return bad("stop_sign.rest_speed", "must be > 0");
+  if (!non_negative(st.rest_time)) return bad("stop_sign.rest_time", "must be >= 0");
+  if (!positive(st.reach)) return bad("stop_sign.reach", "must be > 0");
+  if (!non_negative(st.margin) || st.margin >= st.reach) return bad("stop_sign.margin", "must be >= 0 and < reach");
+  if (!positive(st.decel) || st.decel > s.ego.vehicle.limits.d_max + 1e-12)
+    return bad("stop_sign.decel", "must be > 0 and <= the ego's d_max");
+  if (!non_negative(st.response)) return bad("stop_sign.response", "must be >= 0");
   return {};
 }
 
@@ -82,6 +90,10 @@ Expected<PlannerModel> PlannerModel::create(const PlannerSpec& spec) {
   Expected<ReferencePath> ego_path = m.map.reference_path(spec.ego.route);
   if (!ego_path) return Error{ego_path.error().code, "ego.route: " + ego_path.error().message};
   m.ego_path = std::move(ego_path.value());
+  {  // the ego arm's stop line on its path (the straight approach from the arm's end)
+    const ArmSpec& arm = spec.map.arms[static_cast<std::size_t>(spec.ego.route.from_arm)];
+    m.stop_line_s = arm.stop && spec.stop_sign.obey ? arm.length - arm.stop_line : -1.0;
+  }
 
   ScenarioSpec game;
   game.name = "planner-ego";
@@ -246,6 +258,7 @@ const char* to_string(PlanStatus s) noexcept {
     case PlanStatus::kFallbackStop: return "fallback-stop";
     case PlanStatus::kFallbackClear: return "fallback-clear";
     case PlanStatus::kEstop: return "estop";
+    case PlanStatus::kStopSign: return "stop-sign";
   }
   return "?";
 }
@@ -272,6 +285,17 @@ const char* to_string(PlanReason r) noexcept {
     case PlanReason::kDeadline: return "deadline";
     case PlanReason::kUndrivable: return "undrivable";
     case PlanReason::kLeaderGap: return "leader-gap";
+    case PlanReason::kStopLine: return "stop-line";
+  }
+  return "?";
+}
+
+const char* to_string(StopSignState s) noexcept {
+  switch (s) {
+    case StopSignState::kNone: return "none";
+    case StopSignState::kApproaching: return "approaching";
+    case StopSignState::kStopped: return "stopped";
+    case StopSignState::kPassed: return "passed";
   }
   return "?";
 }

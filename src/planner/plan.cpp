@@ -119,6 +119,8 @@ void reset(PlanResult* r) noexcept {
   r->opponent_route = -1;
   r->leader_id = -1;
   r->leader_s = r->leader_gap = r->leader_v = 0.0;
+  r->stop_sign = StopSignState::kNone;
+  r->stop_line_gap = 0.0;
   r->num_players = 0;
   r->players = {};
   r->ego_strategy = r->opponent_strategy = r->equilibrium_strategy = -1;
@@ -232,7 +234,7 @@ void plan_alone(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Wo
     if (g.unary_feasible(0, q) && (k < 0 || g.unary_cost(0, q) < g.unary_cost(0, k))) k = q;
   if (k < 0) {  // too close to the leader: no reuse of a plan made against its older state
     const PlanReason why = no_strategy_reason(g, w.leader);
-    fail(m, w, &g, snap.time, snap.ego, why != PlanReason::kLeaderGap, why, r);
+    fail(m, w, &g, snap.time, snap.ego, why == PlanReason::kNoEgoStrategy, why, r);
     return;
   }
   w.have_warm = false;
@@ -388,6 +390,8 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
     w.have_last = false;
     w.last_time = -1e300;
     w.orders.n = 0;
+    w.stop_done = false;
+    w.rest_since = -1.0;
   }
   w.have_cycle = true;
   w.last_cycle_time = measured.time;
@@ -423,6 +427,11 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   }
   match_objects(m, w, snap, r->ego_s, r);
   w.leader = find_leader(m, snap, r->ego_s, r);  // the car ahead: every ego strategy keeps its gap
+  stop_sign_state(m, w, snap.time, r->ego_s, measured.ego.v, r);  // the full stop made yet?
+  if (stop_at_line(m, w, measured.ego, r->ego_s, r->ego_d, r)) {  // the stop sign's stop, from the measured (v, a)
+    r->step_ms.matching += laps.lap();
+    return done();
+  }
   Played& pl = w.played;
   pl.n = select_players(m, w, pl.candidate.data());
   w.first_stop_limit = 1e300;
@@ -453,7 +462,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   PlanStatus status = PlanStatus::kEquilibrium;
   if (!has_feasible_strategy(pl.composite, 0)) {  // nothing drivable to play: no game (the last plan, else the fallback)
     const PlanReason why = no_strategy_reason(pl.ego(), w.leader);  // leader-gap: no reuse
-    fail(m, w, &pl.ego(), snap.time, snap.ego, why != PlanReason::kLeaderGap, why, r);
+    fail(m, w, &pl.ego(), snap.time, snap.ego, why == PlanReason::kNoEgoStrategy, why, r);
     return done();
   }
   const bool solved = solve_game(m, w, snap, pl, ego.s, seed, deadline, &k_ego, k_players, &status, r);

@@ -431,7 +431,7 @@ TEST_CASE("seeded random snapshots by the hundred: never a crash, always a statu
   std::mt19937_64 rng(12345);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<WorldObject> objs(static_cast<std::size_t>(m.spec().max_objects + 4));
-  int statuses[8] = {};
+  int statuses[kNumPlanStatuses] = {};
   for (int cycle = 0; cycle < 300; ++cycle) {
     EgoPose ego = u(rng) < 0.8 ? ego_at(5.0 + 80.0 * u(rng), 10.0 * u(rng), -3.0 + 5.0 * u(rng))
                                : EgoPose{u(rng) < 0.9, -80.0 + 160.0 * u(rng), -80.0 + 160.0 * u(rng), 6.3 * u(rng), 8.0 * u(rng), 0.0};
@@ -455,7 +455,7 @@ TEST_CASE("seeded random snapshots by the hundred: never a crash, always a statu
     plan(m, ws, snap, past ? Clock::now() - std::chrono::seconds(1) : Clock::time_point::max(), &r);
     const int st = static_cast<int>(r.status);
     REQUIRE(st >= 0);
-    REQUIRE(st < 8);
+    REQUIRE(st < kNumPlanStatuses);
     ++statuses[st];
     const int looked = std::min(n, m.spec().max_objects);
     if (r.status != PlanStatus::kEstop && r.ego_matched)

@@ -110,6 +110,24 @@ struct FollowOptions {
   double recover_time = 3.0;   // [s] (0: a state too close has no strategy: the minimum-risk stop)
 };
 
+// Stop signs (ArmSpec::stop, docs/planner.md "Stop signs"): arriving on an arm with a stop sign,
+// the ego comes to a full stop with its front bumper at the stop line before it enters. Until it
+// has stood still (below rest_speed for rest_time with its front within reach of the line), the
+// line is a car at rest ahead of it: every ego strategy keeps the gap to stop there braking at
+// decel after response (LeaderState, a hard unary constraint), the nearer of the line and a car
+// ahead counts; none keeps it: the minimum-risk stop ends at the line (reason stop-line). Then
+// the junction is played as without the sign. Past the line (a drive that starts inside the
+// junction): no stop. The memory starts over with the workspace's (a new drive).
+struct StopSignOptions {
+  bool obey = true;
+  double rest_speed = 0.1;  // at rest below [m/s]
+  double rest_time = 0.5;   // a full stop: at rest this long [s]
+  double reach = 2.0;       // the stop counts with the front at most this far before the line [m]
+  double margin = 0.3;      // the front stops this far before the line at the latest [m]
+  double decel = 2.5;       // the braking the stop is planned with [m/s^2]
+  double response = 0.3;    // [s]
+};
+
 struct PlannerSpec {
   IntersectionSpec map;
   HorizonSpec horizon;
@@ -122,6 +140,7 @@ struct PlannerSpec {
   ContinuityOptions continuity;
   SelectionOptions selection;
   FollowOptions follow;
+  StopSignOptions stop_sign;
   int max_objects = 64;         // objects looked at per snapshot (more: counted, not looked at)
   // Agents of the played game: the ego and up to max_players - 1 road users, the most urgent
   // distinct ones (docs/planner.md); 2 is the paper's duel. The others are still respected by the

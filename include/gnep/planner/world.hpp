@@ -86,7 +86,9 @@ enum class PlanStatus : std::uint8_t {
   kFallbackStop = 5,  // minimum-risk manoeuvre: a jerk-limited stop before the conflict zone
   kFallbackClear = 6, // minimum-risk manoeuvre: the strategy clearing the zone with the widest gap
   kEstop = 7,         // no ego state: no plan
+  kStopSign = 8,      // the stop sign's full stop: a planned jerk-limited stop with the front at the line
 };
+inline constexpr int kNumPlanStatuses = 9;  // kEquilibrium .. kStopSign
 const char* to_string(PlanStatus s) noexcept;
 
 // Why (kNone for a normal cycle).
@@ -103,7 +105,12 @@ enum class PlanReason : std::uint8_t {
                           // its turn faster than the model can slow down for the curvature)
   kUndrivable = 9,        // the plan broke a vehicle limit (PlanResult::drivability): not published
   kLeaderGap = 10,        // no ego strategy keeps the gap to stop behind the car ahead (FollowOptions)
+  kStopLine = 11,         // the stop sign's stop needs more than d_max: it ends past the line (StopSignOptions)
 };
+
+// The ego's stop sign (StopSignOptions): none on its arm, to stop at, or stopped at (or passed).
+enum class StopSignState : std::uint8_t { kNone = 0, kApproaching = 1, kStopped = 2, kPassed = 3 };
+const char* to_string(StopSignState s) noexcept;
 const char* to_string(PlanReason r) noexcept;
 
 // One plan() call's time by step [ms] (monotonic clock; a step that did not run: 0). They add up to
@@ -165,6 +172,10 @@ struct PlanResult {
   // speed [m/s]. Every strategy plan keeps the gap to stop behind it (LeaderState).
   std::int64_t leader_id = -1;
   double leader_s = 0.0, leader_gap = 0.0, leader_v = 0.0;
+  // The stop sign on the ego's arm (StopSignOptions): its state, and the ego front's distance to
+  // the stop line [m] (> 0: before it; 0 without a sign).
+  StopSignState stop_sign = StopSignState::kNone;
+  double stop_line_gap = 0.0;
   std::int64_t opponent_id = -1;      // the most urgent road user played in the game (players[0]; -1: none)
   int opponent_route = -1;
   int ego_strategy = -1, opponent_strategy = -1;

@@ -1,0 +1,73 @@
+// The stop sign on the ego's arm (StopSignOptions, docs/planner.md "Stop signs"): the ego's memory
+// of its full stop, and the planned stop with its front at the line. Never allocates, throws or
+// prints.
+#include "planner/impl.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gnep::planner_detail {
+
+namespace {
+constexpr double kPassedBy = 0.5;  // the front this far past the line without a stop: passed [m]
+}
+
+void stop_sign_state(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, double time, double ego_s,
+                     double measured_v, PlanResult* r) noexcept {
+  if (m.stop_line_s < 0.0) return;  // no stop sign on the ego's arm (or not obeyed): kNone
+  const StopSignOptions& o = m.spec.stop_sign;
+  const double to_line = m.stop_line_s - (ego_s + 0.5 * m.spec.ego.vehicle.length);  // the front's [m]
+  r->stop_line_gap = to_line;
+  if (!w.stop_done && to_line < -kPassedBy) {  // past the line without a stop: nothing left to stop at
+    w.stop_done = true;
+    w.rest_since = -1.0;
+  }
+  if (!w.stop_done) {
+    if (measured_v <= o.rest_speed && to_line <= o.reach) {
+      if (w.rest_since < 0.0) w.rest_since = time;
+      if (time - w.rest_since >= o.rest_time - 1e-9) w.stop_done = true;
+    } else {
+      w.rest_since = -1.0;
+    }
+  }
+  r->stop_sign = !w.stop_done          ? StopSignState::kApproaching
+                 : w.rest_since >= 0.0 ? StopSignState::kStopped
+                                       : StopSignState::kPassed;
+}
+
+bool stop_at_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoPose& ego, double ego_s,
+                  double ego_d, PlanResult* r) noexcept {
+  if (r->stop_sign != StopSignState::kApproaching) return false;
+  const StopSignOptions& o = m.spec.stop_sign;
+  const double half = 0.5 * m.spec.ego.vehicle.length;
+  const double limit = m.stop_line_s - o.margin - half;  // where the ego's centre stops at the latest [m]
+  if (w.leader.active && leader_stop_limit(w.leader) < limit) return false;  // the car ahead first
+  const double room = limit - ego_s;
+  const double dt = m.spec.horizon.dt;
+  const double jerk = m.spec.plan_margin * m.spec.ego.vehicle.limits.j_lon_max;
+  const double v = std::max(0.0, ego.v);
+  const double braking = planned_stop(&m.ego_path, ego_s, ego_d, ego, o.decel, jerk, dt, nullptr);
+  // Not yet: braking at decel from the next cycle on still ends before the line.
+  if (v > o.rest_speed && braking + v * (dt + o.response) < room) return false;
+  if (v <= o.rest_speed && room > o.reach - o.margin) return false;  // at rest short of the line: roll up to it
+  // The stop that ends at the line: the braking (at this jerk) whose distance is the room left,
+  // found by bisection within [0.1 decel, d_max]; beyond d_max, the ego's hardest planned stop.
+  const double d_max = m.spec.ego.vehicle.limits.d_max;
+  double lo = 0.1 * o.decel, hi = d_max;
+  const bool in_time = planned_stop(&m.ego_path, ego_s, ego_d, ego, hi, jerk, dt, nullptr) <= room + o.margin;
+  if (in_time) {
+    for (int it = 0; it < 24; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (planned_stop(&m.ego_path, ego_s, ego_d, ego, mid, jerk, dt, nullptr) > room ? lo : hi) = mid;
+    }
+  }
+  planned_stop(&m.ego_path, ego_s, ego_d, ego, hi, jerk, dt, &r->ego);
+  r->has_ego_plan = true;
+  r->ego_strategy = -1;
+  r->status = PlanStatus::kStopSign;
+  r->reason = in_time ? PlanReason::kNone : PlanReason::kStopLine;  // too late: it ends past the line
+  r->safety_gap = 1e300;
+  return true;
+}
+
+}  // namespace gnep::planner_detail
