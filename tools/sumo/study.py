@@ -170,6 +170,8 @@ def main():
                     help="comma-separated; 'mixed': seed i takes scenario i mod 3")
     ap.add_argument("--lcmd-arg", action="append", default=[], help="an extra gnep-lcmd argument (repeatable)")
     ap.add_argument("--no-baseline", action="store_true")
+    ap.add_argument("--no-stop-signs", action="store_true",
+                    help="gnep-lcmd's map without the all-way stop's signs (the junction as before the library had them)")
     ap.add_argument("--check", action="store_true", help="fail (exit 1) when a harness guarantee breaks")
     ap.add_argument("--summarise", metavar="RUNS_JSONL", help="only write --out/summary.{json,md} from a runs.jsonl "
                     "(e.g. of a study cut short) and exit")
@@ -198,8 +200,13 @@ def main():
     runs, agreement = [], {}
     t_start = time.time()
     nets = {}
+    maps = {}  # gnep-lcmd's map per junction type: an all-way stop's arms have stop signs at SUMO's line
     for jt in a.junctions.split(","):  # every network first; then seed by seed, each junction in turn
         nets[jt] = network.write_network(paths, jt, os.path.join(a.out, jt))
+        if jt == "allway_stop" and not a.no_stop_signs:
+            maps[jt] = os.path.join(a.out, jt, "gnep-map.json")
+            with open(maps[jt], "w") as f:
+                json.dump({"arms": [{"stop": True, "stop_line": network.CUT} for _ in range(4)]}, f)
         agreement[jt] = network.lane_agreement(nets[jt], paths)
         os.makedirs(os.path.join(a.out, jt, "runs"), exist_ok=True)
     with open(os.path.join(a.out, "runs.jsonl"), "w") as log:
@@ -212,7 +219,8 @@ def main():
                 for sc in names:
                     drivers = ["gnep"] + ([] if a.no_baseline else ["sumo"])
                     for ego in drivers:
-                        daemon = cosim.Daemon(lcmd, os.path.join(work, "lcmd.log"), lcmd_args) if ego == "gnep" else None
+                        args = lcmd_args + (["--map", maps[jt]] if jt in maps else [])
+                        daemon = cosim.Daemon(lcmd, os.path.join(work, "lcmd.log"), args) if ego == "gnep" else None
                         try:
                             r = cosim.run(nets[jt], paths, jt, sc, seed, ego, work, link)
                         finally:
