@@ -183,8 +183,9 @@ double planned_stop(const ReferencePath* path, double s0, double d0, const EgoPo
 void stop_sign_state(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, double time, double ego_s,
                      double measured_v, PlanResult* r) noexcept;
 // While the stop is to be made: when braking at StopSignOptions::decel must begin (or has), the
-// plan is the stop with its front at the line (status kStopSign; true), unless the car ahead
-// stops the ego first (false: planned as usual, behind it). From the measured (v, a): the stop
+// plan is the stop with its front at the line (status kStopSign; true), or behind the car ahead
+// where that one would stop first (LeaderState; too close to it: false, its rule decides). Before
+// that: false, planned as usual (behind a car ahead by its rule). From the measured (v, a): the stop
 // plans are not the continuity's last plan (each one continues the one before by construction).
 bool stop_at_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoPose& ego, double ego_s,
                   double ego_d, PlanResult* r) noexcept;

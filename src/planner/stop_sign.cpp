@@ -40,21 +40,25 @@ bool stop_at_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, 
   if (r->stop_sign != StopSignState::kApproaching) return false;
   const StopSignOptions& o = m.spec.stop_sign;
   const double half = 0.5 * m.spec.ego.vehicle.length;
-  const double limit = m.stop_line_s - o.margin - half;  // where the ego's centre stops at the latest [m]
-  if (w.leader.active && leader_stop_limit(w.leader) < limit) return false;  // the car ahead first
-  const double room = limit - ego_s;
+  const double line_limit = m.stop_line_s - o.margin - half;  // where the ego's centre stops at the latest [m]
   const double dt = m.spec.horizon.dt;
   const double jerk = m.spec.plan_margin * m.spec.ego.vehicle.limits.j_lon_max;
   const double v = std::max(0.0, ego.v);
+  const double to_line = line_limit - ego_s;
   const double braking = planned_stop(&m.ego_path, ego_s, ego_d, ego, o.decel, jerk, dt, nullptr);
-  // Not yet: braking at decel from the next cycle on still ends before the line.
-  if (v > o.rest_speed && braking + v * (dt + o.response) < room) return false;
-  if (v <= o.rest_speed && room > o.reach - o.margin) return false;  // at rest short of the line: roll up to it
+  // Not yet: braking at decel from the next cycle on still ends before the line (a car ahead:
+  // kept by the cycle's usual plan, LeaderState).
+  if (v > o.rest_speed && braking + v * (dt + o.response) < to_line) return false;
+  if (v <= o.rest_speed && to_line > o.reach - o.margin) return false;  // at rest short of the line: roll up to it
+  // The stop ends at the line, or behind the car ahead where that one would stop first.
+  const bool behind_leader = w.leader.active && leader_stop_limit(w.leader) < line_limit;
+  const double room = (behind_leader ? leader_stop_limit(w.leader) : line_limit) - ego_s;
   // The stop that ends at the line: the braking (at this jerk) whose distance is the room left,
   // found by bisection within [0.1 decel, d_max]; beyond d_max, the ego's hardest planned stop.
   const double d_max = m.spec.ego.vehicle.limits.d_max;
   double lo = 0.1 * o.decel, hi = d_max;
   const bool in_time = planned_stop(&m.ego_path, ego_s, ego_d, ego, hi, jerk, dt, nullptr) <= room + o.margin;
+  if (!in_time && behind_leader) return false;  // too close to the car ahead: its rule decides (leader-gap)
   if (in_time) {
     for (int it = 0; it < 24; ++it) {
       const double mid = 0.5 * (lo + hi);

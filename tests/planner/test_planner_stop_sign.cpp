@@ -62,11 +62,21 @@ struct Loop {
   double final_front = 0.0;
   int approaching = 0, stopped = 0, passed = 0, plans = 0, stop_line_reason = 0, fallback = 0, stop_plans = 0;
   double worst_jerk = 0.0;  // of the executed motion while stopping, |a_{k+1} - a_k| / dt [m/s^3]
+  double min_gap_ahead = 1e300;  // the smallest bumper gap to a car ahead on the ego's path [m]
   bool stop_seen = false;
 };
 
-// The ego driven along its plans (each cycle to the plan's point at 0.1 s) from (s, v), 25 s.
+// The ego driven along its plans (each cycle to the plan's point at 0.1 s) from (s, v), 25 s,
+// among objects(c) at cycle c (objects: fixed ones).
+template <class Objects>
+Loop drive_among(const PlannerModel& m, double s, double v, Objects objects_at);
+
 Loop drive(const PlannerModel& m, double s, double v, const std::vector<WorldObject>& objects = {}) {
+  return drive_among(m, s, v, [&](int) { return objects; });
+}
+
+template <class Objects>
+Loop drive_among(const PlannerModel& m, double s, double v, Objects objects_at) {
   auto ws = m.create_workspace(1).value();
   PlanResult r = m.create_result();
   const double half = 0.5 * m.spec().ego.vehicle.length;
@@ -74,7 +84,11 @@ Loop drive(const PlannerModel& m, double s, double v, const std::vector<WorldObj
   EgoPose ego = ego_at(s, v);
   Loop out;
   for (int c = 0; c < 250; ++c) {
+    const std::vector<WorldObject> objects = objects_at(c);
     plan(m, ws, snapshot(ego, objects, 0.1 * c), Clock::time_point::max(), &r);
+    for (const WorldObject& o : objects)  // the bumper gap to a car ahead on the ego's path
+      if (const double ds = m.ego_path().project(Vec2(o.x, o.y)).s - r.ego_s; ds > 0.0 && ds < 30.0)
+        out.min_gap_ahead = std::min(out.min_gap_ahead, ds - 0.5 * (m.spec().ego.vehicle.length + m.spec().human.vehicle.length));
     REQUIRE(r.has_ego_plan);
     REQUIRE(r.ego.num_points >= 2);
     ++out.plans;
@@ -197,6 +211,26 @@ TEST_CASE("stop sign: a car stopped before the line holds the ego behind it, the
   for (int q = 0; q < r.ego.num_points; ++q) front_end = std::max(front_end, r.ego.points[static_cast<std::size_t>(q)].s);
   CHECK(r.ego_s + front_end + half <= line);  // the plan ends before the line
   CHECK(r.ego.points[static_cast<std::size_t>(r.ego.num_points - 1)].v == 0.0);
+}
+
+TEST_CASE("stop sign: behind a car that drives through, the ego keeps its gap and still stops at the line") {
+  const PlannerModel& m = model(true);
+  const StopSignOptions& o = m.spec().stop_sign;
+  const double line = line_s(m);
+  for (double lead_v : {3.0, 5.0, 7.0}) {
+    // A car 14 m ahead of the ego (centres), both at lead_v, that never stops (it ran its sign).
+    const double ego_s = 8.0;
+    const Loop l = drive_among(m, ego_s, lead_v, [&](int c) {
+      return std::vector<WorldObject>{on_path(m.ego_path(), std::min(ego_s + 14.0 + lead_v * 0.1 * c, m.ego_path().length() - 1.0), lead_v, 9)};
+    });
+    CAPTURE(lead_v, l.front_at_stop, l.max_front_before_stop, l.min_gap_ahead, l.stop_line_reason, l.worst_jerk);
+    REQUIRE(l.stop_seen);
+    CHECK(l.max_front_before_stop <= line);
+    CHECK(l.front_at_stop >= line - o.reach);
+    CHECK(l.stop_line_reason == 0);
+    CHECK(l.min_gap_ahead >= m.spec().follow.gap - 0.05);
+    CHECK(l.worst_jerk <= m.spec().ego.vehicle.limits.j_lon_max * 1.01);
+  }
 }
 
 TEST_CASE("stop sign: bad maps and options are refused, naming the field") {
