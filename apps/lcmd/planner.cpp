@@ -97,7 +97,7 @@ std::unique_ptr<Planner> Planner::create(const PlannerOptions& options, std::str
     if (error != nullptr) *error = why;
     return nullptr;
   }
-  return create(spec, options.solver, error);
+  return create(spec, options.solver, error, gnep::drive_seed(gnep::DriveSeeding::kCar));  // the car's seeding
 }
 
 std::unique_ptr<Planner> Planner::create(const PlannerSpec& spec, const std::string& solver_name, std::string* error,

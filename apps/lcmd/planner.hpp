@@ -57,9 +57,10 @@ class Planner {
  public:
   static std::unique_ptr<Planner> create(const PlannerOptions& options, std::string* error);
   // With a spec of the caller's (e.g. a gnep-sim scenario's: the proof that car = simulator);
-  // seed: the workspace's (solver seeds seed * 1000003 + cycle, as gnep-sim's run seed).
+  // seed: the workspace's (solver seeds seed * 1000003 + cycle); the car's, gnep::drive_seed(kCar), as
+  // gnep-sim's Monte Carlo seeds every draw by default (gnep::DriveSeeding).
   static std::unique_ptr<Planner> create(const PlannerSpec& spec, const std::string& solver_name, std::string* error,
-                                         std::uint64_t seed = 1);
+                                         std::uint64_t seed = gnep::drive_seed(gnep::DriveSeeding::kCar));
 
   // in: a snapshot that passed decode_and_check and the input gate. deadline: when the solve must
   // have returned. Never allocates.

@@ -67,7 +67,7 @@ void write_json_file(const std::string& path, const nlohmann::json& j) {
 
 struct Args {
   std::string scenarios = "paper-case1", planners = "gnep", out_dir, solver_name = "pso", grid_name, record_path;
-  std::string continuity = "default";
+  std::string continuity = "default", seeding = "car";
   bool keep_order = false;
   int runs = 1, workers = 2, max_traces = 0;
   std::uint64_t seed = 1;
@@ -106,6 +106,11 @@ void add_options(CLI::App& app, Args* a) {
                  "gnep: where the solver's equilibrium changes the last order of passage, look for one that keeps it "
                  "(docs/planner.md, SelectionOptions::keep_order; off: the library's default)")
       ->capture_default_str();
+  app.add_option("--planner-seeding", a->seeding,
+                 "how the gnep planner is seeded (gnep::DriveSeeding): car (as gnep-lcmd on the car, every run and "
+                 "draw) or run (the run's seed: a different sample of the solver's choices per draw, for studies)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"car", "run"}));
   app.add_option("--grid-preset", a->grid_name,
                  "strategy grid of a built-in scenario: paper (default for one run) or monte-carlo (default for "
                  "N runs); a file sets \"grid\" itself")
@@ -191,6 +196,7 @@ McTable monte_carlo(const SimScenario& sc, PlannerKind kind, const Args& a, cons
   const McRuns mc = run_monte_carlo(sc, kind, mo);
   const McTable table = tabulate(mc);
   nlohmann::json agg = {{"scenario", sc.name}, {"planner", to_string(kind)}, {"runs", a.runs}, {"seed", a.seed},
+                        {"planner_seeding", gnep::to_string(ro.seeding)},
                         {"table", to_json(table)}, {"summaries", nlohmann::json::array()}};
   for (const RunSummary& s : mc.summaries) agg["summaries"].push_back(to_json(s));
   for (int i = 0; i < a.max_traces && i < a.runs && !a.out_dir.empty(); ++i) {
@@ -267,6 +273,7 @@ int main(int argc, char** argv) {
   RunOptions ro;
   ro.solver = a.solver_name == "exhaustive" ? GameSolverKind::kExhaustive : GameSolverKind::kPso;
   ro.keep_order = a.keep_order;
+  gnep::parse_drive_seeding(a.seeding.c_str(), &ro.seeding);  // checked by CLI::IsMember
   gnep::ContinuityOptions continuity;
   if (a.continuity != "default") {
     continuity.jerk = a.continuity == "jerk" || a.continuity == "full";

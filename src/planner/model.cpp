@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <string_view>
 
 namespace gnep {
 
@@ -132,6 +133,21 @@ Expected<PlannerModel> PlannerModel::create(const PlannerSpec& spec) {
   }
   m.check_steps = std::min(m.solo.num_steps(), static_cast<int>(std::lround(spec.safety.check_horizon / spec.horizon.dt)) + 1);
   return model;
+}
+
+std::uint64_t drive_seed(DriveSeeding seeding, std::uint64_t run_seed) noexcept {
+  return seeding == DriveSeeding::kPerRun ? run_seed : kCarSeed;
+}
+
+const char* to_string(DriveSeeding seeding) noexcept { return seeding == DriveSeeding::kPerRun ? "run" : "car"; }
+
+bool parse_drive_seeding(const char* name, DriveSeeding* out) noexcept {
+  if (name == nullptr) return false;
+  const std::string_view n(name);
+  if (n == "car") *out = DriveSeeding::kCar;
+  else if (n == "run") *out = DriveSeeding::kPerRun;
+  else return false;
+  return true;
 }
 
 Expected<PlannerWorkspace> PlannerModel::create_workspace(std::uint64_t seed) const {

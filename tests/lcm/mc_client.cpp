@@ -224,7 +224,7 @@ int main(int argc, char** argv) {
     const RunRecord rec = run_closed_loop(sc, PlannerKind::kGnep, seed, opt);
     const RunSummary& s = rec.summary;
     if (compare) {
-      GnepPlanner own(sc, GameSolverKind::kPso, 1);
+      GnepPlanner own(sc, GameSolverKind::kPso, gnep::drive_seed(gnep::DriveSeeding::kCar));
       RunOptions o;
       o.planner = &own;
       o.keep_trace = true;

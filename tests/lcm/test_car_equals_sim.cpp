@@ -192,7 +192,7 @@ TEST_CASE("car = simulator, N cars: gnep-lcmd as configured plans every list of 
     gnep_sim::SimScenario base;
     REQUIRE(gnep_sim::builtin_scenario(d.scenario, gnep_sim::GridSize::kMonteCarlo, &base));
     const gnep_sim::SimScenario sc = gnep_sim::perturbed(base, d.seed);
-    gnep_sim::GnepPlanner own(sc, gnep_sim::GameSolverKind::kPso, 1);
+    gnep_sim::GnepPlanner own(sc, gnep_sim::GameSolverKind::kPso, gnep::drive_seed(gnep::DriveSeeding::kCar));
     gnep_sim::RunOptions opt;
     opt.keep_trace = true;
     opt.planner = &own;

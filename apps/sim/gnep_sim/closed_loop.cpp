@@ -31,7 +31,9 @@ std::unique_ptr<Planner> make_planner(PlannerKind kind, const SimScenario& sc, c
     others.push_back(RuleOther{sc.game.agents[static_cast<std::size_t>(j)].vehicle, w.zone[0][j], w.from_right(0, j)});
   auto rule = [&](RuleKind k) { return std::make_unique<RulePlanner>(k, rp, w.paths[0], ve, others); };
   switch (kind) {
-    case PlannerKind::kGnep: return std::make_unique<GnepPlanner>(sc, opt.solver, seed, opt.continuity, opt.keep_order);
+    case PlannerKind::kGnep:
+      return std::make_unique<GnepPlanner>(sc, opt.solver, gnep::drive_seed(opt.seeding, seed), opt.continuity,
+                                           opt.keep_order);
     case PlannerKind::kConstantSpeed: return rule(RuleKind::kConstantSpeed);
     case PlannerKind::kAlwaysYield: return rule(RuleKind::kAlwaysYield);
     case PlannerKind::kGapAcceptance: return rule(RuleKind::kGapAcceptance);

@@ -41,6 +41,10 @@ struct RunOptions {
   GameSolverKind solver = default_game_solver();
   const gnep::ContinuityOptions* continuity = nullptr;  // the gnep planner's; null: the library's default
   bool keep_order = false;  // the gnep planner's gnep::SelectionOptions::keep_order (gnep-sim --keep-order)
+  // How the gnep planner's workspace is seeded (gnep::drive_seed): kCar, as gnep-lcmd on the car
+  // (default: every run validates the car's behaviour), or kPerRun, the run's seed (gnep-sim
+  // --planner-seeding run, studies of the seed's influence).
+  gnep::DriveSeeding seeding = gnep::DriveSeeding::kCar;
   // A planner of the caller's for Ego (e.g. gnep-lcmd behind LCM); the PlannerKind then only names it.
   Planner* planner = nullptr;
 };

@@ -31,7 +31,8 @@ gnep::PlannerSpec planner_spec(const SimScenario& sc, GameSolverKind kind,
 
 class GnepPlanner final : public Planner {
  public:
-  // Throws std::runtime_error when the scenario's planner cannot be built (a setup error).
+  // Throws std::runtime_error when the scenario's planner cannot be built (a setup error). seed: the
+  // workspace's (gnep::drive_seed; the run loop passes RunOptions::seeding's).
   GnepPlanner(const SimScenario& sc, GameSolverKind kind, std::uint64_t seed,
               const gnep::ContinuityOptions* continuity = nullptr, bool keep_order = false);
   ~GnepPlanner() override;

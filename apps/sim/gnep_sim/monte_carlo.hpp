@@ -16,6 +16,7 @@ namespace gnep_sim {
 struct McOptions {
   int runs = 1000;
   std::uint64_t seed = 1;  // run i draws perturbed(base, seed + i) and seeds its human with seed + i
+                           // (its gnep planner: run.seeding, the car's by default)
   int threads = 2;
   RunOptions run;
 };

@@ -15,6 +15,7 @@
 #include "gnep/planner/world.hpp"
 #include "gnep/solver/solver.hpp"
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -144,6 +145,21 @@ struct PlannerRoute {
 
 struct PlannerWorkspace;
 
+// How a drive seeds the planner (what runs on the car is what was validated). The PSO's choice among
+// several certified equilibria depends on its seed, so a drive planned with another seed is another
+// drive: the car (gnep-lcmd) and gnep-sim's Monte Carlo both create a drive's workspace with
+// drive_seed(), by default the car's seeding, so each Monte Carlo draw is planned exactly as the car
+// plans it (the same plans for the same snapshots, tested over udpm).
+//   kCar:    every drive seeded kCarSeed (gnep-lcmd; gnep-sim by default).
+//   kPerRun: the run's own seed (gnep-sim --planner-seeding run: a different sample of the solver's
+//            choices in every draw, for studies of the seed's influence; not what the car runs).
+enum class DriveSeeding { kCar, kPerRun };
+inline constexpr std::uint64_t kCarSeed = 1;
+// The workspace seed of a drive; run_seed: the run's (gnep-sim's draw seed), used by kPerRun only.
+std::uint64_t drive_seed(DriveSeeding seeding, std::uint64_t run_seed = 0) noexcept;
+const char* to_string(DriveSeeding seeding) noexcept;  // "car", "run"
+bool parse_drive_seeding(const char* name, DriveSeeding* out) noexcept;
+
 class PlannerModel {
  public:
   static Expected<PlannerModel> create(const PlannerSpec& spec);
@@ -151,8 +167,9 @@ class PlannerModel {
   PlannerModel& operator=(PlannerModel&&) noexcept;
   ~PlannerModel();
 
-  // A workspace for this model (allocates). seed: the solver's seeds are seed * 1000003 + cycle.
-  Expected<PlannerWorkspace> create_workspace(std::uint64_t seed = 1) const;
+  // A workspace for this model (allocates). seed: the solver's seeds are seed * 1000003 + cycle;
+  // a drive's: drive_seed() (kCarSeed, the car's, by default).
+  Expected<PlannerWorkspace> create_workspace(std::uint64_t seed = kCarSeed) const;
   // A result with room for a prediction of every object the model looks at (allocates).
   PlanResult create_result() const;
 
