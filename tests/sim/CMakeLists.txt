@@ -1,7 +1,7 @@
 # Tests of gnep-sim: components, the two paper experiments on the fixed seed, a Monte Carlo smoke
 # run and the command line. The full Monte Carlo is a separate command (docs/sim.md).
 add_executable(test_sim test_components.cpp test_planners.cpp test_paper_cases.cpp test_monte_carlo.cpp
-               test_crowded.cpp test_passage_order.cpp
+               test_crowded.cpp test_passage_order.cpp test_seeding.cpp
                $<TARGET_OBJECTS:gnep_test_main>)
 target_link_libraries(test_sim PRIVATE gnep_sim Catch2::Catch2 gnep_internal_options gnep_counting_allocator)
 target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # planner/planner_fixtures.hpp

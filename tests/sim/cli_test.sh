@@ -51,6 +51,10 @@ agg=$("$SIM" --scenario paper-case2 --planner constant-speed --runs 3 --seed 5 -
 printf '%s' "$agg" | grep -q '"table"' || fail "aggregate lacks the table"
 printf '%s' "$agg" | grep -q '"summaries"' || fail "aggregate lacks the summaries"
 [ -s "$OUT/mc/mc_table.md" ] || fail "missing mc_table.md"
+printf '%s' "$agg" | grep -q '"planner_seeding":"car"' || fail "the Monte Carlo is not seeded as the car by default"
+"$SIM" --scenario paper-case2 --planner constant-speed --runs 2 --planner-seeding run --json | grep -q '"planner_seeding":"run"' \
+  || fail "--planner-seeding run not reported"
+if "$SIM" --planner-seeding daemon 2> /dev/null; then fail "unknown --planner-seeding accepted"; fi
 if [ -n "$SCENARIOS" ]; then  # the committed scenario files load and run
   for f in "$SCENARIOS"/*.json; do
     "$SIM" --scenario "$f" --planner constant-speed --json | grep -q '"collision"' || fail "scenario $f"
