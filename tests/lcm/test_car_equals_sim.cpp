@@ -53,10 +53,11 @@ int plan_mismatches(const PlanOutcome& out, const gnep_sim::Plan& p) {
   return mismatches;
 }
 
-// Replays run `rec` of scenario sc (seed) through the daemon's planner; returns the cycles compared.
-int replay(const gnep_sim::SimScenario& sc, std::uint64_t seed, const gnep_sim::RunRecord& rec) {
+// Replays run `rec` of scenario sc through the daemon's planner, seeded as the car seeds it (as
+// gnep-sim seeds every run by default: gnep::drive_seed); returns the cycles compared.
+int replay(const gnep_sim::SimScenario& sc, const gnep_sim::RunRecord& rec) {
   std::string error;
-  auto planner = Planner::create(gnep_sim::planner_spec(sc, gnep_sim::GameSolverKind::kPso), "pso", &error, seed);
+  auto planner = Planner::create(gnep_sim::planner_spec(sc, gnep_sim::GameSolverKind::kPso), "pso", &error);
   INFO(error);
   REQUIRE(planner);
   InboundCaps caps;
@@ -106,7 +107,7 @@ TEST_CASE("car = simulator: gnep-sim's object lists through gnep-lcmd's planning
   for (const Draw& d : draws) {
     const gnep_sim::RunRecord rec = gnep_sim::run_closed_loop(d.sc, gnep_sim::PlannerKind::kGnep, d.seed, opt);
     INFO(d.sc.name << " seed " << d.seed);
-    CHECK(replay(d.sc, d.seed, rec) > 50);
+    CHECK(replay(d.sc, rec) > 50);
   }
 }
 
