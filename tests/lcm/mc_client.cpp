@@ -9,8 +9,8 @@
 // answered with a FALLBACK, or (paper cases) an executed-jerk p95 over the limit.
 // CASE: 1 or 2 (the paper cases), or a built-in of gnep-sim (three-cars, four-cars, ...: every car
 // in the list; the executed-jerk bound is then reported, not asserted: it is the paper cases' claim).
-// --compare: each draw also in gnep-sim's own closed loop with its planner seeded as gnep-lcmd's (1;
-// gnep-sim's Monte Carlo seeds it with the run seed, a different sample of the solver's choices):
+// --compare: each draw also in gnep-sim's own closed loop with its planner seeded as gnep-lcmd's
+// (gnep::drive_seed(kCar), as gnep-sim's Monte Carlo seeds it by default since 2026-12-17):
 // reports its Ego collisions and stops and how many draws executed identically, step for step
 // (a draw differs where the daemon's deadline cut a solve short; not asserted: timing).
 // One draw: DRAWS 1, SEED its seed (seed 1 alone is the nominal scenario, as gnep-sim's --runs 1).
@@ -209,8 +209,8 @@ int main(int argc, char** argv) {
   opt.planner = &planner;
   opt.keep_trace = compare;
   // --compare: every draw also in gnep-sim's own closed loop, its planner seeded as gnep-lcmd's
-  // (gnep::PlannerModel::create_workspace's default, 1; gnep-sim's Monte Carlo seeds it with the run
-  // seed): the same draw must give the same executed motion of every car, step for step.
+  // (gnep::drive_seed(kCar), gnep-sim's default): the same draw must give the same executed motion
+  // of every car, step for step.
   int same_draws = 0, sim_collisions = 0, sim_stops = 0;
   std::vector<std::string> differing;
   int collisions = 0, human_collisions = 0, stops = 0, incomplete = 0;
