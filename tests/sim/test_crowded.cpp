@@ -344,3 +344,50 @@ TEST_CASE("gnep, three-cars draw 357: Ego waits for the straight car from its ri
   CHECK(s.completion_s[2] < s.completion_s[0]);  // the car from the right went first
   CHECK(s.deadlocks == 0);
 }
+
+TEST_CASE("human drivers: in a merge of two humans exactly one goes first, never a merge rule towards Ego") {
+  for (int cars : {3, 4, 8}) {
+    const SimScenario sc = crowded_case(1, cars, GridSize::kMonteCarlo);
+    const Traffic w = make_traffic(sc);
+    int merges = 0;
+    for (int i = 0; i < cars; ++i) {
+      const std::vector<OtherCar> others = w.others_of(i, sc);
+      for (int j = 0, k = 0; j < cars; ++j) {
+        if (j == i) continue;
+        const OtherCar& o = others[static_cast<std::size_t>(k++)];
+        INFO("cars " << cars << " i " << i << " j " << j);
+        CHECK(o.merge_watch == (i != 0 && j != 0 && has_conflict(w.zone[i][j]) && w.lane[i][j].shared));
+        if (!o.merge_watch) continue;
+        ++merges;
+        CHECK(w.merge_first(i, j, sc) == !w.merge_first(j, i, sc));
+        CHECK(o.merge_first == w.merge_first(i, j, sc));
+      }
+    }
+    // three-cars: none (its only merge is Ego's with agent 2); four-cars: Opp and agent 3 into the
+    // north-west exit, seen from each.
+    if (cars < 8) CHECK(merges == (cars == 3 ? 0 : 2));
+  }
+  const SimScenario four = crowded_case(1, 4, GridSize::kMonteCarlo);
+  const Traffic w = make_traffic(four);
+  CHECK(w.merge_first(1, 3, four));  // agent 3 (SE) is on Opp's (SW) right
+}
+
+TEST_CASE("human drivers: two humans merging into one exit do not meet side by side, four-cars replays") {
+  // Seed 1's 1000-draw Monte Carlo of four-cars on main 9564ada (docs/sim.md, "N cars"): Opp (left
+  // turn from the SW) and agent 3 (straight on from the SE, from Opp's right) collided in their
+  // merge into the north-west exit, each committed (each had judged it went first on the other
+  // seen reaction_time late) and neither reacting to the other before the end of the turns: 16
+  // draws with the gnep ego, 12 with the gap-acceptance ego. A human now settles the merge with
+  // the other human (HumanDriver::merge_accel): draws of both kinds replayed.
+  const SimScenario base = crowded_case(1, 4, GridSize::kMonteCarlo);
+  const auto check = [&](PlannerKind k, std::uint64_t seed) {
+    const RunSummary s = run_closed_loop(perturbed(base, seed), k, seed, {}).summary;
+    INFO("seed " << seed << " planner " << static_cast<int>(k));
+    CHECK(std::find(s.collision_pairs.begin(), s.collision_pairs.end(), "1-3") == s.collision_pairs.end());
+    REQUIRE(s.completion_s.size() == 4);
+    CHECK(std::isfinite(s.completion_s[1]));
+    CHECK(std::isfinite(s.completion_s[3]));
+  };
+  for (std::uint64_t seed : {7, 72, 621}) check(PlannerKind::kGnep, seed);
+  for (std::uint64_t seed : {40, 70, 266, 451, 570, 621, 654, 764, 836, 977, 981}) check(PlannerKind::kGapAcceptance, seed);
+}

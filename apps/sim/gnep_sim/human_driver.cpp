@@ -15,6 +15,12 @@ constexpr double kNoiseTau = 1.0;      // correlation time of the acceleration d
 constexpr double kGoSpeed = 3.0;       // speed it assumes for itself when it decides to go [m/s]
 constexpr double kFollowMinGap = 2.0;  // bumper gap it keeps at rest behind a car (IDM s0) [m]
 constexpr double kFollowHeadway = 1.2; // time gap it keeps behind a car (IDM T) [s]
+constexpr double kMergeGoing = 1.0;    // a car in a merge faster than this (anticipated) is going [m/s]
+constexpr double kMergeTie = 0.5;      // reaching a merge zone within this of each other: a tie [s]
+constexpr double kMergeLineReach = 1.0;  // a car this close to its line of a merge is at it [m]
+constexpr double kMergeHold = 1.0;     // letting the other go first is kept unless it is this much later [s]
+constexpr double kMergeStopMargin = 0.3;  // its front stops this far before the merge zone [m]
+constexpr double kAccelWindow = 0.4;   // a car's acceleration is judged from its speeds this far apart [s]
 }  // namespace
 
 HumanDriver::HumanDriver(const HumanParams& p, const gnep::ReferencePath& path, const gnep::Vehicle& self,
@@ -50,11 +56,11 @@ double HumanDriver::stop_s() const noexcept {
   return line;
 }
 
-const HumanDriver::Seen& HumanDriver::perceived(double t) const noexcept {
-  // The newest sample at least reaction_time old (or the oldest kept).
+const HumanDriver::Seen& HumanDriver::perceived(double t, double delay) const noexcept {
+  // The newest sample at least `delay` old (or the oldest kept).
   for (int n = 0; n < count_; ++n) {
     const Seen& h = history_[(head_ - 1 - n + 2 * kHistory) % kHistory];
-    if (h.t <= t - p_.reaction_time + 1e-9) return h;
+    if (h.t <= t - delay + 1e-9) return h;
   }
   return history_[(head_ - count_ + kHistory) % kHistory];
 }
@@ -145,9 +151,102 @@ double HumanDriver::follow_accel(const Frenet& self, double v, const Seen& seen)
     }
   }
   if (!std::isfinite(best_gap)) return kInf;
+  return idm_accel(v, best_gap, lead_v);
+}
+
+double HumanDriver::idm_accel(double v, double gap, double lead_v) const noexcept {
   const double wanted = kFollowMinGap + v * kFollowHeadway + v * (v - lead_v) / (2.0 * std::sqrt(p_.accel * p_.decel));
-  const double ratio = std::max(wanted, 0.0) / std::max(best_gap, 0.1);
+  const double ratio = std::max(wanted, 0.0) / std::max(gap, 0.1);
   return p_.accel * (1.0 - ratio * ratio);
+}
+
+double HumanDriver::stop_accel(double dist, double v) const noexcept {
+  // Towards a stop `dist` ahead: the speed law capped by comfortable braking to the point, and at
+  // least the braking the point needs.
+  if (dist <= 0.05) return -p_.max_decel;
+  const double v_ref = std::sqrt(2.0 * p_.decel * dist);
+  double a = p_.speed_gain * (v_ref - v);
+  const double b_req = v * v / (2.0 * dist);
+  if (b_req > 0.4 * p_.decel) a = std::min(a, -b_req);
+  return a;
+}
+
+double HumanDriver::merge_accel(const Frenet& self, double v, const Seen& seen, const Seen& before) noexcept {
+  // The merge with another human, from this driver's stop line of it on (or once committed to
+  // it), committed or not; +inf: nothing to do. The other car is judged where it is now (seen
+  // reaction_time late, at its seen speed and acceleration: the Human Driver Model's temporal
+  // anticipation), and only while it is going: moving, or inside the zone, or, with the right of
+  // way, at its line (as the gap acceptance expects a car from the right to go); a car without it
+  // waiting before the zone may wait for this one or for a third car, and the gap acceptance
+  // settles that. Who goes first:
+  // - this one is inside the merge zone, the other is not: this one;
+  // - both are inside: the one ahead by the distance left to the shared exit; the other falls in
+  //   behind (IDM; with both at rest exactly one is behind);
+  // - neither is: the one that reaches its zone first at its speed (at least kGoSpeed), the
+  //   `merge_first` one if the two are within kMergeTie; the other stops before the merge zone
+  //   (at its line if it still can), or falls in behind if there is room for it, and keeps to that
+  //   unless the other turns out kMergeHold later.
+  // Seen alike, of two humans exactly one goes first; each sees the other late, so the margins
+  // (kMergeTie, the right of way at the line) lean towards letting the other go.
+  double a = kInf;
+  for (std::size_t j = 0; j < others_.size(); ++j) {
+    const OtherCar& o = others_[j];
+    bool& held = merge_held_[j];
+    const bool was_held = held;
+    held = false;
+    if (!o.merge_watch || !o.lane.shared || !has_conflict(o.zone)) continue;
+    const ConflictIntervals& z = o.zone;
+    if ((self.s < z.self_stop - 0.1 && !committed_[j]) || self.s > o.lane.until) continue;
+    // Where it is now and how fast: from its seen speed and the acceleration seen over kAccelWindow
+    // before (a car starting from its line is not taken for one creeping), at rest at the least.
+    const double dt_seen = seen.t - before.t;
+    const double aj = dt_seen > 0.05 ? std::clamp((seen.v[j] - before.v[j]) / dt_seen, -p_.max_decel, p_.accel + 1.0) : 0.0;
+    const double tr = p_.reaction_time;
+    const double t_stop = aj < 0.0 ? std::min(tr, seen.v[j] / -aj) : tr;  // it does not reverse
+    const double sj = seen.s[j] + seen.v[j] * t_stop + 0.5 * aj * t_stop * t_stop;
+    const double vj = std::max(seen.v[j] + aj * tr, 0.0);
+    const double my_begin = occupancy_begin(z.self_enter, self_);
+    const double o_begin = occupancy_begin(z.other_enter, o.vehicle), o_end = occupancy_end(z.other_exit, o.vehicle);
+    const bool other_inside = sj >= o_begin;
+    // A car with the right of way at (or just before) its line is about to go, as the gap
+    // acceptance expects it (a car from the right); towards the other one only moving counts.
+    const bool about_to_go = o.merge_first && seen.s[j] >= z.other_stop - kMergeLineReach;
+    if (!other_inside && !about_to_go && vj < kMergeGoing) continue;
+    const double ahead = sj + o.lane.offset - self.s;  // the other car ahead by this [m]
+    const double room = ahead - 0.5 * (self_.length + o.vehicle.length);
+    if (sj >= o_end) {  // past the merge: a car ahead in the lane
+      if (ahead > 0.0 && sj + o.lane.offset <= o.lane.until) a = std::min(a, idm_accel(v, room, vj));
+      continue;
+    }
+    bool other_first;
+    if (self.s >= my_begin) {
+      if (other_inside && ahead > 0.0) a = std::min(a, idm_accel(v, room, vj));
+      continue;
+    }
+    if (other_inside) {
+      other_first = true;
+    } else {
+      // Hysteresis: once it lets the other go first it keeps to it unless the other is clearly later.
+      const double my_in = (my_begin - self.s) / std::max(v, kGoSpeed);
+      const double o_in = (o_begin - sj) / std::max(vj, kGoSpeed);
+      other_first = o_in < my_in + (o.merge_first ? kMergeTie : -kMergeTie) + (was_held ? kMergeHold : 0.0);
+    }
+    if (!other_first) continue;
+    held = true;
+    if (room > kFollowMinGap) {
+      a = std::min(a, idm_accel(v, room, vj));
+      continue;
+    }
+    // Stop before the merge zone: at its line if it can still stop there comfortably, else its
+    // front just before the zone; it goes on if it cannot stop there even braking hard.
+    const double line_dist = z.self_stop - self.s, zone_dist = my_begin - kMergeStopMargin - self.s;
+    if (line_dist > 0.05 && v * v <= 2.0 * p_.decel * line_dist) {
+      a = std::min(a, stop_accel(line_dist, v));
+    } else if (zone_dist > 0.0 && v * v <= 2.0 * p_.max_decel * zone_dist) {
+      a = std::min(a, stop_accel(zone_dist, v));
+    }
+  }
+  return a;
 }
 
 DriverCommand HumanDriver::step(double t, const Frenet& self, double v, const double* others_s, const double* others_v,
@@ -160,7 +259,8 @@ DriverCommand HumanDriver::step(double t, const Frenet& self, double v, const do
   }
   head_ = (head_ + 1) % kHistory;
   count_ = std::min(count_ + 1, kHistory);
-  const Seen& seen = perceived(t);
+  const Seen& seen = perceived(t, p_.reaction_time);
+  const Seen& before = perceived(t, p_.reaction_time + kAccelWindow);
   decide(self, v, seen);
 
   // Longitudinal: speed law towards the reference, plus a correlated disturbance.
@@ -177,7 +277,7 @@ DriverCommand HumanDriver::step(double t, const Frenet& self, double v, const do
       if (b_req > 0.4 * p_.decel) a = std::min(a, -b_req);
     }
   }
-  if (p_.attentive) a = std::min(a, follow_accel(self, v, seen));
+  if (p_.attentive) a = std::min({a, follow_accel(self, v, seen), merge_accel(self, v, seen, before)});
   accel_noise_ += -accel_noise_ / kNoiseTau * dt + p_.accel_noise * std::sqrt(2.0 * dt / kNoiseTau) * normal_(rng_);
   a = std::clamp(a, -p_.max_decel, p_.accel) + (v > 0.5 ? accel_noise_ : 0.0);
 

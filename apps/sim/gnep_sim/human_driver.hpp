@@ -20,8 +20,8 @@ namespace gnep_sim {
 // speed) with comfortable acceleration/braking, a reaction delay on every decision and a noisy
 // acceleration; lateral: an Ornstein-Uhlenbeck wander of the lane offset; interaction: a
 // gap-acceptance decision at each conflict zone on the (delayed) perception of the car whose path
-// crosses there (it yields when any of them says yield), and a car-following term (IDM's) behind
-// a car in its own lane.
+// crosses there (it yields when any of them says yield), a car-following term (IDM's) behind
+// a car in its own lane, and in a merge with another human who goes first (merge_accel).
 struct HumanParams {
   double desired_speed = 8.0;      // cruising speed [m/s]
   double lat_accel_comfort = 2.0;  // lateral acceleration it accepts in the turn [m/s^2]
@@ -56,6 +56,12 @@ struct OtherCar {
   // It has the right of way when it waits at its line (a human from this driver's right: humans
   // settle a standstill between them by the right-hand rule; never set towards Ego).
   bool priority = false;
+  // A merge with another human (never set towards Ego: towards Ego the human is the two-car model,
+  // unchanged): from its stop line of the merge on, committed or not, it settles with that car who
+  // goes first and lets it go first (stops before the merge zone or falls in behind) when it is
+  // (HumanDriver::merge_accel): a driver merging still watches the car beside it.
+  bool merge_watch = false;
+  bool merge_first = false;  // in a tie the other car goes first (Traffic::merge_first)
 };
 inline constexpr int kMaxOtherCars = gnep::kMaxAgents - 1;
 
@@ -95,10 +101,13 @@ class HumanDriver {
     double t = -1e9;
     std::array<double, kMaxOtherCars> s{}, v{};
   };
-  const Seen& perceived(double t) const noexcept;
+  const Seen& perceived(double t, double delay) const noexcept;
   void decide(const Frenet& self, double v, const Seen& seen) noexcept;
   void decide_crossing(int j, const Frenet& self, double v, double other_s, double other_v) noexcept;
   double follow_accel(const Frenet& self, double v, const Seen& seen) const noexcept;
+  double merge_accel(const Frenet& self, double v, const Seen& seen, const Seen& before) noexcept;
+  double idm_accel(double v, double gap, double lead_v) const noexcept;
+  double stop_accel(double dist, double v) const noexcept;
   double curve_speed_limit(double s) const noexcept;
 
   HumanParams p_;
@@ -112,6 +121,7 @@ class HumanDriver {
   int head_ = 0, count_ = 0;
   double offset_ = 0.0, accel_noise_ = 0.0, v_ref_ = 0.0;
   std::array<bool, kMaxOtherCars> yielding_{}, committed_{};  // per other car (crossing ones)
+  std::array<bool, kMaxOtherCars> merge_held_{};  // per other car: it lets that one go first in their merge
 };
 
 }  // namespace gnep_sim

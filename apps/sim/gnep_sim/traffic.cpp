@@ -54,11 +54,25 @@ Traffic make_traffic(const SimScenario& sc) {
 
 std::vector<OtherCar> Traffic::others_of(int i, const SimScenario& sc) const {
   std::vector<OtherCar> out;
-  for (int j = 0; j < cars(); ++j)
-    if (j != i)
-      out.push_back(OtherCar{sc.game.agents[static_cast<std::size_t>(j)].vehicle, zone[i][j], lane[i][j],
-                             j != 0 && from_right(i, j)});
+  for (int j = 0; j < cars(); ++j) {
+    if (j == i) continue;
+    OtherCar o{sc.game.agents[static_cast<std::size_t>(j)].vehicle, zone[i][j], lane[i][j], j != 0 && from_right(i, j)};
+    const std::size_t ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
+    o.merge_watch = i != 0 && j != 0 && has_conflict(zone[ui][uj]) && lane[ui][uj].shared;
+    if (o.merge_watch) o.merge_first = merge_first(i, j, sc);
+    out.push_back(o);
+  }
   return out;
+}
+
+bool Traffic::merge_first(int i, int j, const SimScenario& sc) const noexcept {
+  if (from_right(i, j)) return true;
+  if (from_right(j, i)) return false;
+  // Opposite arms (a left and a right turn into one exit): the right turn first; else the lower index.
+  const gnep::Manoeuvre mi = sc.game.agents[static_cast<std::size_t>(i)].route.manoeuvre;
+  const gnep::Manoeuvre mj = sc.game.agents[static_cast<std::size_t>(j)].route.manoeuvre;
+  if (mi != mj) return static_cast<int>(mj) > static_cast<int>(mi);
+  return j < i;
 }
 
 bool Traffic::from_right(int i, int j) const noexcept {

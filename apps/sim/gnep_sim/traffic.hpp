@@ -33,6 +33,10 @@ struct Traffic {
   // Car j arrives from the arm on car i's right (its approach heading is i's turned left by 90
   // degrees, within 45).
   bool from_right(int i, int j) const noexcept;
+  // In a merge of two humans, abreast, car i lets car j go first: j from i's right; else (opposite
+  // arms) j turning right and i left; else the lower agent index. Of two cars exactly one goes
+  // first (merge_first(i, j) == !merge_first(j, i)).
+  bool merge_first(int i, int j, const SimScenario& sc) const noexcept;
 };
 
 // Throws std::runtime_error naming the scenario on a bad route.
