@@ -379,9 +379,13 @@ TEST_CASE("human drivers: two humans merging into one exit do not meet side by s
   // seen reaction_time late) and neither reacting to the other before the end of the turns: 16
   // draws with the gnep ego, 12 with the gap-acceptance ego. A human now settles the merge with
   // the other human (HumanDriver::merge_accel): draws of both kinds replayed.
+  // The draws as that Monte Carlo ran them: the gnep planner seeded per run (gnep-sim's default
+  // before it seeded as the car, gnep::drive_seed).
   const SimScenario base = crowded_case(1, 4, GridSize::kMonteCarlo);
+  RunOptions as_recorded;
+  as_recorded.seeding = gnep::DriveSeeding::kPerRun;
   const auto check = [&](PlannerKind k, std::uint64_t seed) {
-    const RunSummary s = run_closed_loop(perturbed(base, seed), k, seed, {}).summary;
+    const RunSummary s = run_closed_loop(perturbed(base, seed), k, seed, as_recorded).summary;
     INFO("seed " << seed << " planner " << static_cast<int>(k));
     CHECK(std::find(s.collision_pairs.begin(), s.collision_pairs.end(), "1-3") == s.collision_pairs.end());
     REQUIRE(s.completion_s.size() == 4);
