@@ -4,6 +4,8 @@
 #include <gnep/model/composite_game.hpp>
 #include <gnep/planner/planner.hpp>
 
+#include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace planner_fixtures {
@@ -17,6 +19,19 @@ inline gnep::WorldSnapshot snapshot(const gnep::EgoPose& ego, const std::vector<
   s.objects = objects.data();
   s.num_objects = static_cast<int>(objects.size());
   return s;
+}
+
+// The ego at arc length s [m] on path, along it, at speed v [m/s] and acceleration a [m/s^2].
+inline gnep::EgoPose ego_on(const gnep::ReferencePath& path, double s, double v, double a = 0.0) {
+  const gnep::PathPoint p = path.at(s);
+  return gnep::EgoPose{true, p.x, p.y, p.yaw, v, a};
+}
+
+// An object at arc length s [m] on path, d [m] to its left, along it.
+inline gnep::WorldObject object_on(const gnep::ReferencePath& path, double s, double v, double a, std::int64_t id,
+                                   double d = 0.0) {
+  const gnep::PathPoint p = path.at(s);
+  return gnep::WorldObject{id, p.x - d * std::sin(p.yaw), p.y + d * std::cos(p.yaw), p.yaw, v, a, gnep::Intent::kUnknown};
 }
 
 // The played game of r as the workspace holds it, for an independent check (false: not assignable).

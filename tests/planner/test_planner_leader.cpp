@@ -19,6 +19,7 @@
 #include <vector>
 
 using namespace gnep;
+using planner_fixtures::object_on;
 using planner_fixtures::snapshot;
 
 namespace {
@@ -40,16 +41,7 @@ const PlannerModel& model(bool follow = true) {
   return off;
 }
 
-EgoPose ego_at(double s, double v, double a = 0.0) {
-  const PathPoint p = model().ego_path().at(s);
-  return EgoPose{true, p.x, p.y, p.yaw, v, a};
-}
-
-// An object at arc length s on path, d to its left, along it.
-WorldObject on_path(const ReferencePath& path, double s, double v, double a, std::int64_t id, double d = 0.0) {
-  const PathPoint p = path.at(s);
-  return WorldObject{id, p.x - d * std::sin(p.yaw), p.y + d * std::cos(p.yaw), p.yaw, v, a, Intent::kUnknown};
-}
+EgoPose ego_at(double s, double v, double a = 0.0) { return planner_fixtures::ego_on(model().ego_path(), s, v, a); }
 
 int route_index(const PlannerModel& m, int arm, Manoeuvre man) {
   for (int r = 0; r < m.num_routes(); ++r)
@@ -121,8 +113,8 @@ Outcome run_draws(const PlannerModel& m, int n, std::uint64_t seed) {
     const Draw d = draw(rng);
     if (!starts_safe(model(), d)) continue;
     ++out.safe_draws;
-    std::vector<WorldObject> objs = {on_path(m.ego_path(), d.ego_s + d.lead_ds, d.lead_v, d.lead_a, 11)};
-    if (d.crossing) objs.push_back(on_path(m.route_path(left), d.cross_s, d.cross_v, 0.0, 12));
+    std::vector<WorldObject> objs = {object_on(m.ego_path(), d.ego_s + d.lead_ds, d.lead_v, d.lead_a, 11)};
+    if (d.crossing) objs.push_back(object_on(m.route_path(left), d.cross_s, d.cross_v, 0.0, 12));
     plan(m, ws, snapshot(ego_at(d.ego_s, d.ego_v, d.ego_a), objs, 10.0 * i), Clock::time_point::max(), &r);
     INFO("draw " << i << " status " << to_string(r.status) << " reason " << to_string(r.reason));
     if (m.spec().follow.enabled) {
@@ -149,22 +141,22 @@ TEST_CASE("leader: the nearest car ahead on the ego's path, not one behind, besi
   PlanResult r = m.create_result();
   const ReferencePath& p = m.ego_path();
   const double ego_s = 20.0;
-  WorldObject oncoming = on_path(p, ego_s + 8.0, 3.0, 0.0, 4);
+  WorldObject oncoming = object_on(p, ego_s + 8.0, 3.0, 0.0, 4);
   oncoming.yaw += 3.14159;
-  std::vector<WorldObject> objs = {on_path(p, ego_s + 30.0, 3.0, 0.0, 1), on_path(p, ego_s + 15.0, 3.0, -1.0, 2, 0.8),
-                                   on_path(p, ego_s - 8.0, 3.0, 0.0, 3), oncoming,
-                                   on_path(p, ego_s + 10.0, 3.0, 0.0, 5, 3.15)};
+  std::vector<WorldObject> objs = {object_on(p, ego_s + 30.0, 3.0, 0.0, 1), object_on(p, ego_s + 15.0, 3.0, -1.0, 2, 0.8),
+                                   object_on(p, ego_s - 8.0, 3.0, 0.0, 3), oncoming,
+                                   object_on(p, ego_s + 10.0, 3.0, 0.0, 5, 3.15)};
   plan(m, ws, snapshot(ego_at(ego_s, 4.0), objs), Clock::time_point::max(), &r);
   CHECK(r.leader_id == 2);
   CHECK(r.leader_s == Approx(ego_s + 15.0).margin(1e-6));
   CHECK(r.leader_gap == Approx(15.0 - 0.5 * (m.spec().ego.vehicle.length + m.spec().human.vehicle.length)).margin(1e-6));
   CHECK(r.leader_v == 3.0);
   // None ahead (only one behind): no leader. The rule off: none either.
-  objs = {on_path(p, ego_s - 8.0, 3.0, 0.0, 3)};
+  objs = {object_on(p, ego_s - 8.0, 3.0, 0.0, 3)};
   plan(m, ws, snapshot(ego_at(ego_s, 4.0), objs, 10.0), Clock::time_point::max(), &r);
   CHECK(r.leader_id == -1);
   auto ws_off = model(false).create_workspace(1).value();
-  objs = {on_path(p, ego_s + 15.0, 3.0, 0.0, 2)};
+  objs = {object_on(p, ego_s + 15.0, 3.0, 0.0, 2)};
   plan(model(false), ws_off, snapshot(ego_at(ego_s, 4.0), objs), Clock::time_point::max(), &r);
   CHECK(r.leader_id == -1);
 }
@@ -197,9 +189,9 @@ TEST_CASE("leader: without a car ahead the plans are bit for bit those of the ru
     const int n = static_cast<int>(u(rng) * 4.0);
     for (int k = 0; k < n; ++k) {
       const int route = static_cast<int>(u(rng) * m.num_routes()) % m.num_routes();
-      objs.push_back(on_path(m.route_path(route), 10.0 + 40.0 * u(rng), 8.0 * u(rng), 0.0, k));
+      objs.push_back(object_on(m.route_path(route), 10.0 + 40.0 * u(rng), 8.0 * u(rng), 0.0, k));
     }
-    if (u(rng) < 0.5) objs.push_back(on_path(m.ego_path(), 2.0, 5.0, 0.0, 9));  // a follower: not modelled
+    if (u(rng) < 0.5) objs.push_back(object_on(m.ego_path(), 2.0, 5.0, 0.0, 9));  // a follower: not modelled
     const EgoPose ego = ego_at(10.0 + 35.0 * u(rng), 7.0 * u(rng));
     // Consecutive cycles 0.1 s apart: continuity and warm starts as in a loop.
     plan(model(true), ws_on, snapshot(ego, objs, 0.1 * i), Clock::time_point::max(), &a);
@@ -237,7 +229,7 @@ Loop follow_loop(const PlannerModel& m, double ego_s, double ego_v, double lead_
   EgoPose ego = ego_at(ego_s, ego_v);
   Loop out;
   for (int c = 0; c < 150; ++c) {
-    std::vector<WorldObject> objs = {on_path(m.ego_path(), lead_s, lead_v, lead_v > 0.0 ? lead_a : 0.0, 21)};
+    std::vector<WorldObject> objs = {object_on(m.ego_path(), lead_s, lead_v, lead_v > 0.0 ? lead_a : 0.0, 21)};
     plan(m, ws, snapshot(ego, objs, 0.1 * c), Clock::time_point::max(), &r);
     REQUIRE(r.has_ego_plan);
     REQUIRE(r.ego.num_points >= 2);
@@ -292,7 +284,7 @@ TEST_CASE("leader: a car ahead turning away leaves the ego's path and stops cons
   PlanResult r = m.create_result(), alone = m.create_result();
   const double ego_s = 30.0;
   // On the shared approach, 15 m ahead, slow: the leader, and it slows the plan.
-  std::vector<WorldObject> objs = {on_path(other, ego_s + 15.0, 2.0, 0.0, 31)};
+  std::vector<WorldObject> objs = {object_on(other, ego_s + 15.0, 2.0, 0.0, 31)};
   plan(m, ws, snapshot(ego_at(ego_s, 4.0), objs, 0.0), Clock::time_point::max(), &r);
   std::vector<WorldObject> none;
   plan(m, ws_alone, snapshot(ego_at(ego_s, 4.0), none, 0.0), Clock::time_point::max(), &alone);
@@ -302,7 +294,7 @@ TEST_CASE("leader: a car ahead turning away leaves the ego's path and stops cons
   CHECK(r.ego.points[30].s < alone.ego.points[30].s - 1.0);
   // Well past the junction on its own exit: no longer on the ego's path, the plan as with no car.
   const double beyond = m.map().reference_path(straight).value().length() - 5.0;
-  objs = {on_path(other, beyond, 1.0, 0.0, 31)};
+  objs = {object_on(other, beyond, 1.0, 0.0, 31)};
   plan(m, ws, snapshot(ego_at(ego_s, 4.0), objs, 10.0), Clock::time_point::max(), &r);
   plan(m, ws_alone, snapshot(ego_at(ego_s, 4.0), none, 10.0), Clock::time_point::max(), &alone);
   CHECK(r.leader_id == -1);
@@ -315,7 +307,7 @@ TEST_CASE("leader: too close to stop behind it, the minimum-risk stop with reaso
   auto ws = m.create_workspace(1).value();
   PlanResult r = m.create_result();
   // 6 m/s, a stopped car 5 m ahead (bumper gap ~0.5 m): no strategy keeps the gap, nor recovers it.
-  std::vector<WorldObject> objs = {on_path(m.ego_path(), 25.0, 0.0, 0.0, 41)};
+  std::vector<WorldObject> objs = {object_on(m.ego_path(), 25.0, 0.0, 0.0, 41)};
   plan(m, ws, snapshot(ego_at(20.0, 6.0), objs, 0.0), Clock::time_point::max(), &r);
   CHECK(r.leader_id == 41);
   CHECK(r.reason == PlanReason::kLeaderGap);
@@ -349,7 +341,7 @@ TEST_CASE("plan() allocates nothing with a leader: followed, too close, with a c
   auto ws = m.create_workspace(1).value();
   PlanResult r = m.create_result();
   const int left = route_index(m, kArmSouthWest, Manoeuvre::kLeft);
-  std::vector<WorldObject> objs = {on_path(m.ego_path(), 40.0, 2.0, 0.0, 1), on_path(m.route_path(left), 35.0, 6.0, 0.0, 2)};
+  std::vector<WorldObject> objs = {object_on(m.ego_path(), 40.0, 2.0, 0.0, 1), object_on(m.route_path(left), 35.0, 6.0, 0.0, 2)};
   plan(m, ws, snapshot(ego_at(20.0, 5.0), objs), Clock::time_point::max(), &r);  // warm-up
   long allocations = 0;
   int followed = 0, too_close = 0;
@@ -357,7 +349,7 @@ TEST_CASE("plan() allocates nothing with a leader: followed, too close, with a c
     gnep_testing::AllocationScope a;
     for (int c = 0; c < 20; ++c) {
       const bool close = c % 4 == 3;
-      objs[0] = on_path(m.ego_path(), close ? 25.0 : 40.0 + 0.2 * c, close ? 0.0 : 2.0, 0.0, 1);
+      objs[0] = object_on(m.ego_path(), close ? 25.0 : 40.0 + 0.2 * c, close ? 0.0 : 2.0, 0.0, 1);
       plan(m, ws, snapshot(ego_at(20.0 + 0.3 * c, close ? 6.0 : 5.0), objs, 0.1 * c), Clock::time_point::max(), &r);
       followed += r.leader_id == 1 && strategy_plan(r.status);
       too_close += r.reason == PlanReason::kLeaderGap;

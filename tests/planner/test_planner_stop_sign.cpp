@@ -39,14 +39,10 @@ const PlannerModel& model(bool all_way_stop = true) {
   return off;
 }
 
-EgoPose ego_at(double s, double v, double a = 0.0) {
-  const PathPoint p = model().ego_path().at(s);
-  return EgoPose{true, p.x, p.y, p.yaw, v, a};
-}
+EgoPose ego_at(double s, double v, double a = 0.0) { return planner_fixtures::ego_on(model().ego_path(), s, v, a); }
 
 WorldObject on_path(const ReferencePath& path, double s, double v, std::int64_t id) {
-  const PathPoint p = path.at(s);
-  return WorldObject{id, p.x, p.y, p.yaw, v, 0.0, Intent::kUnknown};
+  return planner_fixtures::object_on(path, s, v, 0.0, id);
 }
 
 // The ego arm's stop line on the ego's path [m].
