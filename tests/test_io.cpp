@@ -145,11 +145,33 @@ TEST_CASE("the intersection object (scenario files and gnep-lcmd's --map): degre
   }
   CHECK(back.lane_width == spec.lane_width);
   CHECK(back.path_ds == spec.path_ds);
+  // The junction's rules (docs/planner.md "Stop signs", "Giving way"): read, and round-tripped.
+  IntersectionSpec rules;
+  io::parse_intersection(json::parse(R"({"right_before_left": true, "arms": [{"give_way": true, "stop_line": 12},
+                                        {"stop": true}, {}, {"give_way": true}]})"), "map", &rules, &err);
+  REQUIRE(err.code == Errc::kOk);
+  CHECK(rules.right_before_left);
+  CHECK(rules.arms[0].give_way);
+  CHECK(rules.arms[0].stop_line == 12.0);
+  CHECK(rules.arms[1].stop);
+  CHECK_FALSE(rules.arms[1].give_way);
+  CHECK_FALSE(rules.arms[2].give_way);
+  IntersectionSpec rules_back;
+  io::parse_intersection(io::intersection_to_json(rules), "map", &rules_back, &err);
+  REQUIRE(err.code == Errc::kOk);
+  CHECK(rules_back.right_before_left);
+  for (int k = 0; k < 4; ++k) {
+    CHECK(rules_back.arms[k].give_way == rules.arms[k].give_way);
+    CHECK(rules_back.arms[k].stop == rules.arms[k].stop);
+    CHECK(rules_back.arms[k].stop_line == rules.arms[k].stop_line);
+  }
+  CHECK_FALSE(back.right_before_left);
   for (const auto& [text, want] : std::vector<std::pair<std::string, std::string>>{
            {R"({"arms": [{"heading": 1.57}, {}, {}, {}]})", "map.arms[0].heading: unknown key"},  // radians: the old key
            {R"({"arms": [{}, {"heading_deg": "north"}, {}, {}]})", "map.arms[1].heading_deg: expected a number, got string"},
            {R"({"arms": [{}, {}]})", "map.arms: expected an array of 4 arms"},
            {R"({"lanes": 2})", "map.lanes: unknown key"},
+           {R"({"right_before_left": 1})", "map.right_before_left: expected true or false, got number"},
        }) {
     Error e;
     IntersectionSpec s;

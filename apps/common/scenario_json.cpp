@@ -163,6 +163,7 @@ void parse_intersection(const json& j, const std::string& path, IntersectionSpec
   fi.number("path_ds", &spec->path_ds);
   fi.number("turn_curvature_rate", &spec->turn_curvature_rate);
   fi.number("left_turn_past_centre", &spec->left_turn_past_centre);
+  fi.boolean("right_before_left", &spec->right_before_left);
   if (const json* arms = fi.get("arms"); arms != nullptr && fi.ok()) {
     if (!arms->is_array() || arms->size() != 4) {
       fi.fail(fi.at("arms"), "expected an array of 4 arms");
@@ -175,6 +176,7 @@ void parse_intersection(const json& j, const std::string& path, IntersectionSpec
         fa.number("length", &spec->arms[k].length);
         fa.number("turn_start", &spec->arms[k].turn_start);
         fa.boolean("stop", &spec->arms[k].stop);
+        fa.boolean("give_way", &spec->arms[k].give_way);
         fa.number("stop_line", &spec->arms[k].stop_line);
         fa.finish();
       }
@@ -189,9 +191,10 @@ json intersection_to_json(const IntersectionSpec& spec) {
   j["path_ds"] = spec.path_ds;
   j["turn_curvature_rate"] = spec.turn_curvature_rate;
   j["left_turn_past_centre"] = spec.left_turn_past_centre;
+  j["right_before_left"] = spec.right_before_left;
   for (const ArmSpec& a : spec.arms)
     j["arms"].push_back({{"heading_deg", a.heading / kDeg}, {"length", a.length}, {"turn_start", a.turn_start},
-                         {"stop", a.stop}, {"stop_line", a.stop_line}});
+                         {"stop", a.stop}, {"give_way", a.give_way}, {"stop_line", a.stop_line}});
   return j;
 }
 

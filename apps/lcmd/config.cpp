@@ -89,7 +89,7 @@ void add_options(CLI::App& app, DaemonConfig& out) {
       ->capture_default_str();
   app.add_option("--status-channel", out.status_channel, "status channel (planner_status_t)")->capture_default_str();
   app.add_option("--map", out.map_file,
-                 "intersection JSON {lane_width, path_ds, arms[4]{heading_deg, length, turn_start, stop, stop_line}} "
+                 "intersection JSON {lane_width, path_ds, right_before_left, arms[4]{heading_deg, length, turn_start, stop, give_way, stop_line}} "
                  "(a scenario file's \"intersection\", docs/scenario-schema.md); empty: the paper's test track")
       ->capture_default_str();
   app.add_option("--ego-arm", out.ego_arm, "arm the ego arrives on: 0 NE, 1 NW, 2 SW, 3 SE")

@@ -168,7 +168,7 @@ Expected<Intersection> Intersection::create(const IntersectionSpec& spec) {
     if (a.length < ts + 5.0) return make_error(Errc::kOutOfRange, f + ".length: must exceed turn_start by 5 m");
     if (a.length > 1000.0) return make_error(Errc::kOutOfRange, f + ".length: must be <= 1000 m");
     if (!all_finite(a.stop_line)) return make_error(Errc::kNonFinite, f + ".stop_line: must be finite");
-    if (a.stop && (a.stop_line < ts || a.stop_line >= a.length))  // only a stop sign's line is used
+    if ((a.stop || a.give_way) && (a.stop_line < ts || a.stop_line >= a.length))  // only a sign's line is used
       return make_error(Errc::kOutOfRange, f + ".stop_line: must be within the straight approach, [turn_start, length)");
     x.turn_start_[k] = ts;
     x.arm_dir_[k] = unit(a.heading);
@@ -380,6 +380,38 @@ double Intersection::road_margin(const Vec2& p) const noexcept {
   const double v00 = raster_[i0], v10 = raster_[i0 + 1];
   const double v01 = raster_[i0 + raster_n_], v11 = raster_[i0 + raster_n_ + 1];
   return (1 - wy) * ((1 - wx) * v00 + wx * v10) + wy * ((1 - wx) * v01 + wx * v11);
+}
+
+const char* to_string(RightOfWay r) noexcept {
+  switch (r) {
+    case RightOfWay::kFirst: return "first";
+    case RightOfWay::kSecond: return "second";
+    case RightOfWay::kNone: break;
+  }
+  return "none";
+}
+
+bool Intersection::has_rules() const noexcept {
+  if (spec_.right_before_left) return true;
+  for (const ArmSpec& a : spec_.arms)
+    if (a.give_way) return true;
+  return false;
+}
+
+RightOfWay Intersection::right_of_way(const Route& a, const Route& b) const noexcept {
+  if (!has_rules() || a.from_arm == b.from_arm) return RightOfWay::kNone;
+  const bool a_minor = spec_.arms[static_cast<std::size_t>(a.from_arm)].give_way;
+  const bool b_minor = spec_.arms[static_cast<std::size_t>(b.from_arm)].give_way;
+  if (a_minor != b_minor) return a_minor ? RightOfWay::kSecond : RightOfWay::kFirst;
+  if (spec_.right_before_left) {
+    if (b.from_arm == exit_arm(Route{a.from_arm, Manoeuvre::kRight})) return RightOfWay::kSecond;  // b from a's right
+    if (a.from_arm == exit_arm(Route{b.from_arm, Manoeuvre::kRight})) return RightOfWay::kFirst;
+  }
+  if (b.from_arm == exit_arm(Route{a.from_arm, Manoeuvre::kStraight})) {  // oncoming
+    const bool a_left = a.manoeuvre == Manoeuvre::kLeft, b_left = b.manoeuvre == Manoeuvre::kLeft;
+    if (a_left != b_left) return a_left ? RightOfWay::kSecond : RightOfWay::kFirst;
+  }
+  return RightOfWay::kNone;
 }
 
 ConflictZone Intersection::conflict_zone(const ReferencePath& a, double half_width_a, const ReferencePath& b,

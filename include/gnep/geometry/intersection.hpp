@@ -17,8 +17,13 @@ struct ArmSpec {
   // A stop sign: every car arriving on this arm comes to a full stop at the stop line before it
   // enters the junction (an all-way stop: every arm's). Off: the paper's uncontrolled junction.
   bool stop = false;
+  // A give-way sign: cars arriving on this arm give way to the cars on the arms without one (the
+  // priority road), waiting at the stop line (Intersection::right_of_way). Off on every arm: no
+  // priority road.
+  bool give_way = false;
   // Distance of the arm's stop line from the centre [m]; on the straight approach (>= turn_start,
-  // < length). 10.5: where the SUMO network of tools/sumo begins the junction (its stop line).
+  // < length) where a stop or give-way sign uses it. 10.5: where the SUMO network of tools/sumo
+  // begins the junction (its stop line).
   double stop_line = 10.5;
 };
 
@@ -36,6 +41,9 @@ struct IntersectionSpec {
   // paper's track. 0.15: radius 4.3 m on the default map, the widest with which gnep-sim still
   // reproduces both paper cases' timings (0.5: 4.9 m, Ego turns faster than the paper's car).
   double left_turn_past_centre = 0.15;
+  // Right before left: between two arms of equal rank (both with or both without a give-way
+  // sign), a car gives way to one arriving from its right (Intersection::right_of_way).
+  bool right_before_left = false;
 };
 
 enum class Manoeuvre : std::uint8_t { kLeft = 0, kStraight = 1, kRight = 2 };
@@ -45,6 +53,14 @@ struct Route {
   int from_arm = 0;  // arm the vehicle arrives on (index into IntersectionSpec::arms)
   Manoeuvre manoeuvre = Manoeuvre::kLeft;
 };
+
+// Which of two cars on conflicting routes has the right of way by the junction's rules.
+enum class RightOfWay : std::uint8_t {
+  kNone = 0,    // no rule decides (the uncontrolled junction; the same rank, nobody from the right)
+  kFirst = 1,   // the car on the first route has it: the other gives way
+  kSecond = 2,  // the car on the second route has it
+};
+const char* to_string(RightOfWay r) noexcept;
 
 // Where two reference paths come closer than the sum of their half corridor widths.
 struct ConflictZone {
@@ -85,6 +101,15 @@ class Intersection {
 
   ConflictZone conflict_zone(const ReferencePath& a, double half_width_a, const ReferencePath& b,
                              double half_width_b) const;
+
+  // The junction's rules (ArmSpec::give_way, IntersectionSpec::right_before_left; none: the
+  // paper's uncontrolled junction, where every answer is kNone). Between routes a and b from
+  // different arms, in this order: (1) an arm without a give-way sign ranks above one with;
+  // (2) at equal rank, right before left: the car arriving from the other's right (the arm a right
+  // turn leaves by); (3) at equal rank from opposite arms, a left turn gives way to the oncoming
+  // car going straight or right. Whether the two routes conflict at all is the caller's question.
+  bool has_rules() const noexcept;
+  RightOfWay right_of_way(const Route& a, const Route& b) const noexcept;
 
   // Boundary polygon (counter-clockwise) of the drivable area, for drawing and tests.
   const std::vector<Vec2>& boundary() const noexcept { return boundary_; }
