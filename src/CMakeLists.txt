@@ -17,6 +17,7 @@ set(gnep_sources
   planner/fallback.cpp
   planner/leader.cpp
   planner/stop_sign.cpp
+  planner/give_way.cpp
   planner/matching.cpp
   planner/model.cpp
   planner/passage.cpp

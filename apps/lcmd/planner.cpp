@@ -47,6 +47,7 @@ std::int16_t code_of(const gnep::PlanResult& r) noexcept {
                                                            : Status::DEADLINE_MISSED;
     case PlanStatus::kEgoAlone: return Status::OK_EGO_ALONE;
     case PlanStatus::kStopSign: return Status::OK_STOP_SIGN;
+    case PlanStatus::kGiveWay: return Status::OK_GIVE_WAY;
     case PlanStatus::kEvade: return Status::OK_APPROXIMATE;
     default: break;
   }

@@ -99,6 +99,8 @@ struct PlannerModel::Impl {
   GameModel solo;
   int check_steps = 0;   // samples within SafetyOptions::check_horizon
   double stop_line_s = -1.0;  // the ego arm's stop line on the ego's path [m] (< 0: no stop sign, or not obeyed)
+  double line_s = 0.0;        // the ego arm's stop line on the ego's path [m] (a give-way's too)
+  bool gives_way = false;     // some road user may have the right of way over the ego (GiveWayOptions)
 };
 
 struct PlannerWorkspace::Impl {
@@ -131,6 +133,7 @@ struct PlannerWorkspace::Impl {
   // when it is at rest before the line [s] (-1: not).
   bool stop_done = false;
   double rest_since = -1.0;
+  bool give_way_stop = false;  // the last cycle published the give-way stop at the line (give_way.cpp)
   // The last published strategy plan (re-published for up to reuse_for on a failed cycle).
   PlannedTrajectory last;
   bool have_last = false;
@@ -189,6 +192,21 @@ void stop_sign_state(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, dou
 // plans are not the continuity's last plan (each one continues the one before by construction).
 bool stop_at_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoPose& ego, double ego_s,
                   double ego_d, PlanResult* r) noexcept;
+
+// A planned stop with the ego's front margin before its line at line_s [m] (StopSignOptions'
+// braking), or behind the car ahead where that one would stop first. kNotYet: braking at decel
+// from the next cycle on still ends before the line (or at rest short of it: roll up); kTooLate:
+// even d_max ends past it (with late_stop the d_max stop is planned, else nothing); kPlanned: in
+// r->ego. Too close to a car ahead to stop at the line: kTooLate, nothing planned (its rule decides).
+enum class LineStop : std::uint8_t { kNotYet, kPlanned, kTooLate };
+LineStop stop_before_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoPose& ego, double ego_s,
+                          double ego_d, double line_s, bool late_stop, PlanResult* r) noexcept;
+// Giving way (give_way.cpp, GiveWayOptions) on the cycle's strategy plan in r->ego: r->give_way
+// and give_way_to set, and where the ego must wait, the plan replaced by the stop at its line
+// (status kGiveWay); a cycle that re-uses or falls back while that stop is under way goes on with
+// the stop. From the measured (v, a), as the stop sign's stop.
+void give_way(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap,
+              const EgoPose& measured, PlanResult* r) noexcept;
 
 // The safety layer (safety.cpp).
 int constant_speed_strategy(const GameRef& g, double v) noexcept;

@@ -74,6 +74,10 @@ Error check_options(const PlannerSpec& s) {
   if (!positive(st.decel) || st.decel > s.ego.vehicle.limits.d_max + 1e-12)
     return bad("stop_sign.decel", "must be > 0 and <= the ego's d_max");
   if (!non_negative(st.response)) return bad("stop_sign.response", "must be >= 0");
+  const GiveWayOptions& g = s.give_way;
+  if (!non_negative(g.clear_margin)) return bad("give_way.clear_margin", "must be >= 0");
+  if (!positive(g.min_speed)) return bad("give_way.min_speed", "must be > 0");
+  if (!positive(g.merge_length)) return bad("give_way.merge_length", "must be > 0");
   return {};
 }
 
@@ -94,6 +98,7 @@ Expected<PlannerModel> PlannerModel::create(const PlannerSpec& spec) {
   {  // the ego arm's stop line on its path (the straight approach from the arm's end)
     const ArmSpec& arm = spec.map.arms[static_cast<std::size_t>(spec.ego.route.from_arm)];
     m.stop_line_s = arm.stop && spec.stop_sign.obey ? arm.length - arm.stop_line : -1.0;
+    m.line_s = arm.length - arm.stop_line;
   }
 
   ScenarioSpec game;
@@ -129,6 +134,12 @@ Expected<PlannerModel> PlannerModel::create(const PlannerSpec& spec) {
       pr.zone = zone;
       pr.ego_stop_limit = zone.a_enter - 0.5 * spec.ego.vehicle.length;
       pr.ego_zone_end = zone.a_exit + 0.5 * spec.ego.vehicle.length;
+      pr.right_of_way = m.map.right_of_way(spec.ego.route, r);
+      // A merge: the zone runs on to both paths' ends (conflict_zone's 0.25 m scan).
+      pr.merge = zone.a_exit >= m.ego_path.length() - 0.5 && zone.b_exit >= path.value().length() - 0.5;
+      pr.give_way_end = pr.merge ? std::min(pr.ego_zone_end, zone.a_enter + spec.give_way.merge_length + 0.5 * spec.ego.vehicle.length)
+                                 : pr.ego_zone_end;
+      m.gives_way = m.gives_way || (spec.give_way.obey && pr.right_of_way == RightOfWay::kSecond);
       AgentSpec human = spec.human;
       human.route = r;
       human.initial = AgentState{10.0, 0.0, 5.0, 0.0};
@@ -275,6 +286,7 @@ const char* to_string(PlanStatus s) noexcept {
     case PlanStatus::kFallbackClear: return "fallback-clear";
     case PlanStatus::kEstop: return "estop";
     case PlanStatus::kStopSign: return "stop-sign";
+    case PlanStatus::kGiveWay: return "give-way";
   }
   return "?";
 }
@@ -302,6 +314,16 @@ const char* to_string(PlanReason r) noexcept {
     case PlanReason::kUndrivable: return "undrivable";
     case PlanReason::kLeaderGap: return "leader-gap";
     case PlanReason::kStopLine: return "stop-line";
+  }
+  return "?";
+}
+
+const char* to_string(GiveWayState s) noexcept {
+  switch (s) {
+    case GiveWayState::kNone: return "none";
+    case GiveWayState::kGap: return "gap";
+    case GiveWayState::kYield: return "yield";
+    case GiveWayState::kCommitted: return "committed";
   }
   return "?";
 }

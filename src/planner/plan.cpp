@@ -121,6 +121,8 @@ void reset(PlanResult* r) noexcept {
   r->leader_s = r->leader_gap = r->leader_v = 0.0;
   r->stop_sign = StopSignState::kNone;
   r->stop_line_gap = 0.0;
+  r->give_way = GiveWayState::kNone;
+  r->give_way_to = -1;
   r->num_players = 0;
   r->players = {};
   r->ego_strategy = r->opponent_strategy = r->equilibrium_strategy = -1;
@@ -392,6 +394,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
     w.orders.n = 0;
     w.stop_done = false;
     w.rest_since = -1.0;
+    w.give_way_stop = false;
   }
   w.have_cycle = true;
   w.last_cycle_time = measured.time;
@@ -408,6 +411,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   const std::uint64_t seed = w.seed * 1000003ULL + w.cycle++;
   auto done = [&] {
     predict_unsolved(w, snap, r);
+    give_way(m, w, snap, measured.ego, r);  // the map's right of way on the cycle's plan
     drivable_gate(m, w, snap.time, snap.ego, r);
     r->step_ms.output += laps.lap();
     r->time_ms = std::chrono::duration<double, std::milli>(laps.last - t0).count();

@@ -35,12 +35,11 @@ void stop_sign_state(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, dou
                                        : StopSignState::kPassed;
 }
 
-bool stop_at_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoPose& ego, double ego_s,
-                  double ego_d, PlanResult* r) noexcept {
-  if (r->stop_sign != StopSignState::kApproaching) return false;
+LineStop stop_before_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoPose& ego, double ego_s,
+                          double ego_d, double line_s, bool late_stop, PlanResult* r) noexcept {
   const StopSignOptions& o = m.spec.stop_sign;
   const double half = 0.5 * m.spec.ego.vehicle.length;
-  const double line_limit = m.stop_line_s - o.margin - half;  // where the ego's centre stops at the latest [m]
+  const double line_limit = line_s - o.margin - half;  // where the ego's centre stops at the latest [m]
   const double dt = m.spec.horizon.dt;
   const double jerk = m.spec.plan_margin * m.spec.ego.vehicle.limits.j_lon_max;
   const double v = std::max(0.0, ego.v);
@@ -48,8 +47,8 @@ bool stop_at_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, 
   const double braking = planned_stop(&m.ego_path, ego_s, ego_d, ego, o.decel, jerk, dt, nullptr);
   // Not yet: braking at decel from the next cycle on still ends before the line (a car ahead:
   // kept by the cycle's usual plan, LeaderState).
-  if (v > o.rest_speed && braking + v * (dt + o.response) < to_line) return false;
-  if (v <= o.rest_speed && to_line > o.reach - o.margin) return false;  // at rest short of the line: roll up to it
+  if (v > o.rest_speed && braking + v * (dt + o.response) < to_line) return LineStop::kNotYet;
+  if (v <= o.rest_speed && to_line > o.reach - o.margin) return LineStop::kNotYet;  // at rest short of the line: roll up to it
   // The stop ends at the line, or behind the car ahead where that one would stop first.
   const bool behind_leader = w.leader.active && leader_stop_limit(w.leader) < line_limit;
   const double room = (behind_leader ? leader_stop_limit(w.leader) : line_limit) - ego_s;
@@ -58,7 +57,7 @@ bool stop_at_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, 
   const double d_max = m.spec.ego.vehicle.limits.d_max;
   double lo = 0.1 * o.decel, hi = d_max;
   const bool in_time = planned_stop(&m.ego_path, ego_s, ego_d, ego, hi, jerk, dt, nullptr) <= room + o.margin;
-  if (!in_time && behind_leader) return false;  // too close to the car ahead: its rule decides (leader-gap)
+  if (!in_time && (behind_leader || !late_stop)) return LineStop::kTooLate;  // (a car ahead: its rule decides, leader-gap)
   if (in_time) {
     for (int it = 0; it < 24; ++it) {
       const double mid = 0.5 * (lo + hi);
@@ -68,9 +67,17 @@ bool stop_at_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, 
   planned_stop(&m.ego_path, ego_s, ego_d, ego, hi, jerk, dt, &r->ego);
   r->has_ego_plan = true;
   r->ego_strategy = -1;
-  r->status = PlanStatus::kStopSign;
-  r->reason = in_time ? PlanReason::kNone : PlanReason::kStopLine;  // too late: it ends past the line
   r->safety_gap = 1e300;
+  return in_time ? LineStop::kPlanned : LineStop::kTooLate;
+}
+
+bool stop_at_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoPose& ego, double ego_s,
+                  double ego_d, PlanResult* r) noexcept {
+  if (r->stop_sign != StopSignState::kApproaching) return false;
+  const LineStop st = stop_before_line(m, w, ego, ego_s, ego_d, m.stop_line_s, true, r);
+  if (st == LineStop::kNotYet || (st == LineStop::kTooLate && !r->has_ego_plan)) return false;
+  r->status = PlanStatus::kStopSign;
+  r->reason = st == LineStop::kPlanned ? PlanReason::kNone : PlanReason::kStopLine;  // too late: it ends past the line
   return true;
 }
 

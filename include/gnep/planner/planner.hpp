@@ -129,6 +129,24 @@ struct StopSignOptions {
   double response = 0.3;    // [s]
 };
 
+// Giving way (docs/planner.md "Giving way"): where the map's rules give a road user the right of
+// way over the ego (Intersection::right_of_way, PlannerRoute::right_of_way), the ego's front does
+// not pass its arm's stop line before that road user's rear has left their conflict zone, unless
+// the plan's rear leaves the zone clear_margin before the road user's front can reach it (a gap
+// accepted). Otherwise the plan is the stop at the line (StopSignOptions' braking, margin and
+// response; PlanStatus::kGiveWay) once that braking must begin, and until then the usual plan.
+// Past the line, or too late to stop before it even at d_max, the ego is committed: the usual plan.
+// The road user's arrival is timed from its measured speed (at least min_speed) and acceleration
+// (at least 0), its clearing from its measured speed. Without rules (the paper's junction): nothing.
+struct GiveWayOptions {
+  bool obey = true;
+  double clear_margin = 1.5;  // [s]
+  double min_speed = 0.5;     // [m/s]
+  // Two routes leaving by one arm meet and stay together: their zone counts this long from where
+  // it begins on each path [m] (then the car behind follows: FollowOptions).
+  double merge_length = 8.0;
+};
+
 struct PlannerSpec {
   IntersectionSpec map;
   HorizonSpec horizon;
@@ -142,6 +160,7 @@ struct PlannerSpec {
   SelectionOptions selection;
   FollowOptions follow;
   StopSignOptions stop_sign;
+  GiveWayOptions give_way;
   int max_objects = 64;         // objects looked at per snapshot (more: counted, not looked at)
   // Agents of the played game: the ego and up to max_players - 1 road users, the most urgent
   // distinct ones (docs/planner.md); 2 is the paper's duel. The others are still respected by the
@@ -160,6 +179,11 @@ struct PlannerRoute {
   ConflictZone zone;            // a_*: on the ego's path, b_*: on this route's path (half widths + margin)
   double ego_stop_limit = 0.0;  // ego centre arc length at which its front reaches the zone [m]
   double ego_zone_end = 0.0;    // ego centre arc length at which its rear has left the zone [m]
+  // Who has the right of way by the map's rules: kFirst the ego, kSecond the road user on this
+  // route (the ego gives way: GiveWayOptions), kNone no rule.
+  RightOfWay right_of_way = RightOfWay::kNone;
+  bool merge = false;           // the zone runs on to the paths' ends (both leave by one arm)
+  double give_way_end = 0.0;    // ego_zone_end, a merge's zone counted GiveWayOptions::merge_length [m]
 };
 
 struct PlannerWorkspace;

@@ -87,8 +87,9 @@ enum class PlanStatus : std::uint8_t {
   kFallbackClear = 6, // minimum-risk manoeuvre: the strategy clearing the zone with the widest gap
   kEstop = 7,         // no ego state: no plan
   kStopSign = 8,      // the stop sign's full stop: a planned jerk-limited stop with the front at the line
+  kGiveWay = 9,       // giving way to a road user with the right of way: the stop with the front at the line
 };
-inline constexpr int kNumPlanStatuses = 9;  // kEquilibrium .. kStopSign
+inline constexpr int kNumPlanStatuses = 10;  // kEquilibrium .. kGiveWay
 const char* to_string(PlanStatus s) noexcept;
 
 // Why (kNone for a normal cycle).
@@ -112,6 +113,13 @@ enum class PlanReason : std::uint8_t {
 enum class StopSignState : std::uint8_t { kNone = 0, kApproaching = 1, kStopped = 2, kPassed = 3 };
 const char* to_string(StopSignState s) noexcept;
 const char* to_string(PlanReason r) noexcept;
+
+// Giving way (GiveWayOptions): no road user with the right of way over the ego is in the way; one
+// is, and the plan clears the zone ahead of it by the margin (a gap accepted); the ego waits for
+// one at its stop line (the stop, or the usual plan until that stop must begin); or the ego is
+// committed (past its line, or too late to stop before it).
+enum class GiveWayState : std::uint8_t { kNone = 0, kGap = 1, kYield = 2, kCommitted = 3 };
+const char* to_string(GiveWayState s) noexcept;
 
 // One plan() call's time by step [ms] (monotonic clock; a step that did not run: 0). They add up to
 // PlanResult::time_ms but for the few reads of the clock between them.
@@ -176,6 +184,9 @@ struct PlanResult {
   // the stop line [m] (> 0: before it; 0 without a sign).
   StopSignState stop_sign = StopSignState::kNone;
   double stop_line_gap = 0.0;
+  // Giving way (GiveWayOptions): the state, and the road user it is about (-1: none).
+  GiveWayState give_way = GiveWayState::kNone;
+  std::int64_t give_way_to = -1;
   std::int64_t opponent_id = -1;      // the most urgent road user played in the game (players[0]; -1: none)
   int opponent_route = -1;
   int ego_strategy = -1, opponent_strategy = -1;
