@@ -157,7 +157,9 @@ TEST_CASE("a worker stalled in a chunk: the caller takes over, every chunk exact
   g_worker = &w;
   HookGuard guard(&stall_until_seen);
   int stalled_solves = 0, unhooked_stalls = 0, unhooked_solves = 0;
-  for (int solve = 0; solve < 200; ++solve) {  // a solve: a few tasks, then park()
+  // 200 solves, and on until 30 of them had the hook fire (a loaded machine runs the worker late,
+  // and a worker that claims no chunk cannot stall in one): at most 20000.
+  for (int solve = 0; solve < 20000 && (solve < 200 || stalled_solves < 30); ++solve) {  // a solve: a few tasks, then park()
     g_stalls_before = w.stalls();
     g_fired = g_seen = false;
     g_countdown = solve % 4 == 3 ? -1000000 : static_cast<int>(rng() % 6);  // every 4th: no stall
@@ -198,7 +200,7 @@ TEST_CASE("a worker stalled in a chunk: the caller takes over, every chunk exact
   // Turned back on: the worker takes chunks again.
   detail::Worker::test_stall_hook = nullptr;
   int by_worker = 0;
-  for (int task = 0; task < 200 && by_worker == 0; ++task) {
+  for (int task = 0; task < 20000 && by_worker == 0; ++task) {
     ChunkLog log(97);
     w.run(&slow_chunk_task, &log, 97);
     for (int c = 0; c < 97; ++c) by_worker += log.thread[static_cast<std::size_t>(c)] == 1;
