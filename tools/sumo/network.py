@@ -134,6 +134,19 @@ def _fmt(pts):
     return " ".join(f"{x:.2f},{y:.2f}" for x, y in pts)
 
 
+def gnep_rules(junction_type, cut=CUT, priority_arms=(1, 3)):
+    """gnep's map rules (the intersection JSON of gnep-lcmd --map) of this SUMO junction type: an
+    all-way stop's signs on every arm; the priority junction's give-way signs on the arms off the
+    main road; right before left. Every line at SUMO's (cut)."""
+    if junction_type == "allway_stop":
+        return {"arms": [{"stop": True, "stop_line": cut} for _ in range(4)]}
+    if junction_type == "priority":
+        return {"arms": [{"give_way": k not in priority_arms, "stop_line": cut} for k in range(4)]}
+    if junction_type == "right_before_left":
+        return {"right_before_left": True, "arms": [{"stop_line": cut} for _ in range(4)]}
+    raise ValueError(f"junction type '{junction_type}'")
+
+
 def write_network(paths, junction_type, out_dir, netconvert="netconvert", cut=CUT, priority_arms=(1, 3)):
     """Writes out_dir/gnep.{nod,edg,con}.xml and builds out_dir/gnep.net.xml. Returns the net path.
     In a `priority` junction the road through `priority_arms` is the main road."""

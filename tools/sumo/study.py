@@ -170,8 +170,9 @@ def main():
                     help="comma-separated; 'mixed': seed i takes scenario i mod 3")
     ap.add_argument("--lcmd-arg", action="append", default=[], help="an extra gnep-lcmd argument (repeatable)")
     ap.add_argument("--no-baseline", action="store_true")
-    ap.add_argument("--no-stop-signs", action="store_true",
-                    help="gnep-lcmd's map without the all-way stop's signs (the junction as before the library had them)")
+    ap.add_argument("--no-junction-rules", "--no-stop-signs", dest="no_rules", action="store_true",
+                    help="gnep-lcmd's map without the junction's rules (no stop signs at the all-way stop, no give-way "
+                         "signs on the priority junction's minor road, no right before left): as before the library had them")
     ap.add_argument("--check", action="store_true", help="fail (exit 1) when a harness guarantee breaks")
     ap.add_argument("--summarise", metavar="RUNS_JSONL", help="only write --out/summary.{json,md} from a runs.jsonl "
                     "(e.g. of a study cut short) and exit")
@@ -200,13 +201,13 @@ def main():
     runs, agreement = [], {}
     t_start = time.time()
     nets = {}
-    maps = {}  # gnep-lcmd's map per junction type: an all-way stop's arms have stop signs at SUMO's line
+    maps = {}  # gnep-lcmd's map per junction type, with the junction's rules (lines at SUMO's: network.CUT)
     for jt in a.junctions.split(","):  # every network first; then seed by seed, each junction in turn
         nets[jt] = network.write_network(paths, jt, os.path.join(a.out, jt))
-        if jt == "allway_stop" and not a.no_stop_signs:
+        if not a.no_rules:
             maps[jt] = os.path.join(a.out, jt, "gnep-map.json")
             with open(maps[jt], "w") as f:
-                json.dump({"arms": [{"stop": True, "stop_line": network.CUT} for _ in range(4)]}, f)
+                json.dump(network.gnep_rules(jt), f)
         agreement[jt] = network.lane_agreement(nets[jt], paths)
         os.makedirs(os.path.join(a.out, jt, "runs"), exist_ok=True)
     with open(os.path.join(a.out, "runs.jsonl"), "w") as log:
