@@ -30,6 +30,54 @@ double time_to_cover(double distance, double v, double a) noexcept {
   return (std::sqrt(v * v + 2.0 * a * distance) - v) / a;
 }
 
+constexpr int kMaxInWay = 16;  // road users not cleared a gap plan is checked against (more: no gap plan)
+
+// Time [s] at which a sampled trajectory's driven distance first reaches `distance` [m] (kNever: not within it).
+double view_time_to(const TrajectoryView& tv, double distance) noexcept {
+  if (distance <= 0.0) return tv.t[0];
+  for (int q = 1; q < tv.steps; ++q)
+    if (tv.progress[q] >= distance) {
+      const double p0 = tv.progress[q - 1], p1 = tv.progress[q];
+      return tv.t[q - 1] + (tv.t[q] - tv.t[q - 1]) * (distance - p0) / std::max(p1 - p0, 1e-12);
+    }
+  return kNever;
+}
+
+// The cheapest strategy of the played game's ego that takes the gap before every road user with
+// the right of way not cleared yet (its rear past clear_s[u] - ego_s by t_in[u] - clear_margin), feasible against the
+// played road users' strategies, keeping the safety layer's margin to every hypothesis and not
+// resting in a zone; -1: none. *gap: its hypotheses gap [m].
+int gap_strategy(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoChoice& c, double ego_s,
+                 const double* t_in, const double* clear_s, int n, double* gap) noexcept {
+  const Played& pl = *c.played;
+  const GameRef& g = pl.ego();
+  int best = -1;
+  double best_cost = 1e300;
+  for (int k = 0; k < g.num_strategies(0); ++k) {
+    if (!g.unary_feasible(0, k)) continue;
+    const TrajectoryView tv = g.trajectory(0, k);
+    bool takes = true;
+    for (int u = 0; u < n && takes; ++u)
+      takes = view_time_to(tv, clear_s[u] - ego_s) + m.spec.give_way.clear_margin <= t_in[u];
+    if (!takes) continue;
+    double q = g.unary_cost(0, k);
+    bool feasible = true;
+    for (int p = 0; p < pl.n && feasible; ++p) {
+      if (c.k_players[p] < 0) continue;
+      double c0 = 0.0, c1 = 0.0;
+      feasible = pl.composite.pair_costs(0, p + 1, k, c.k_players[p], &c0, &c1);
+      q += c0;
+    }
+    if (!feasible || q >= best_cost) continue;
+    const double hyp = hypotheses_gap(m, w, g, k);
+    if (hyp < m.spec.safety.check_margin || rests_in_zone(m, w, g, k, ego_s)) continue;
+    best = k;
+    best_cost = q;
+    *gap = hyp;
+  }
+  return best;
+}
+
 bool strategy_plan(PlanStatus s) noexcept {
   return s == PlanStatus::kEquilibrium || s == PlanStatus::kChecked || s == PlanStatus::kEgoAlone ||
          s == PlanStatus::kEvade;
@@ -37,7 +85,7 @@ bool strategy_plan(PlanStatus s) noexcept {
 }  // namespace
 
 void give_way(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap,
-              const EgoPose& measured, PlanResult* r) noexcept {
+              const EgoPose& measured, const EgoChoice& choice, PlanResult* r) noexcept {
   const bool was_stopping = w.give_way_stop;
   w.give_way_stop = false;
   if (!m.gives_way || !r->has_ego_plan || !r->ego_matched) return;
@@ -46,7 +94,7 @@ void give_way(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Worl
   // nothing drivable from the braking yet).
   const bool failed = r->status == PlanStatus::kReused || r->status == PlanStatus::kFallbackStop;
   if (was_stopping && failed) {
-    if (stop_before_line(m, w, measured, r->ego_s, r->ego_d, m.line_s, false, r) == LineStop::kPlanned) {
+    if (stop_before_line(m, w, measured, r->ego_s, r->ego_d, m.line_s, false, true, r) == LineStop::kPlanned) {
       r->status = PlanStatus::kGiveWay;
       r->give_way = GiveWayState::kYield;
       w.give_way_stop = true;
@@ -60,6 +108,8 @@ void give_way(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Worl
   const double t_line = plan_time_to(r->ego, to_line);      // the plan's front at the line [s]
   bool in_way = false, gap = false;
   std::int64_t first = -1;
+  double user_t_in[kMaxInWay], user_clear[kMaxInWay];  // each not cleared: its arrival [s], the ego's clearing arc length [m]
+  int n_users = 0;
   for (int c = 0; c < w.num_candidates; ++c) {
     const Candidate& cand = w.candidates[static_cast<std::size_t>(c)];
     const PlannerRoute& route = m.routes[static_cast<std::size_t>(cand.route)];
@@ -74,6 +124,11 @@ void give_way(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Worl
     const double t_out = time_to_cover(user_end + half_user - cand.s, v, 0.0);
     // The plan's rear leaves the zone clear_margin before it can arrive: a gap accepted.
     const double t_clear = plan_time_to(r->ego, route.give_way_end - r->ego_s);
+    if (n_users < kMaxInWay) {  // a gap plan must take the gap before every one not cleared
+      user_t_in[n_users] = t_in;
+      user_clear[n_users] = route.give_way_end;
+    }
+    ++n_users;
     if (t_clear + o.clear_margin <= t_in) {
       gap = true;
       if (first < 0) first = obj.id;
@@ -94,8 +149,25 @@ void give_way(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Worl
     r->give_way = GiveWayState::kCommitted;
     return;
   }
-  // The plan is in the way: the stop at the line, from the measured (v, a), once it must begin.
-  const LineStop st = stop_before_line(m, w, measured, r->ego_s, r->ego_d, m.line_s, false, r);
+  // The plan is in the way. A strategy of the game that takes the gap before every road user in
+  // the way goes instead (decisively: the game's own may have been a slower one).
+  if (choice.played != nullptr && n_users <= kMaxInWay) {
+    double hyp = 0.0;
+    const int k = gap_strategy(m, w, choice, r->ego_s, user_t_in, user_clear, n_users, &hyp);
+    if (k >= 0) {
+      const GameRef& g = choice.played->ego();
+      write_trajectory(g, 0, k, -1, -1, &r->ego);
+      w.plan_curve = ego_curve(g, k, choice.ego);
+      r->ego_strategy = k;
+      r->status = PlanStatus::kChecked;
+      r->checked = true;
+      r->safety_gap = hyp;
+      r->give_way = GiveWayState::kGapPlan;
+      return;
+    }
+  }
+  // Else the stop at the line, from the measured (v, a), once it must begin.
+  const LineStop st = stop_before_line(m, w, measured, r->ego_s, r->ego_d, m.line_s, false, was_stopping, r);
   if (st == LineStop::kTooLate) {
     r->give_way = GiveWayState::kCommitted;
     return;

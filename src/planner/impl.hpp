@@ -195,18 +195,30 @@ bool stop_at_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, 
 
 // A planned stop with the ego's front margin before its line at line_s [m] (StopSignOptions'
 // braking), or behind the car ahead where that one would stop first. kNotYet: braking at decel
-// from the next cycle on still ends before the line (or at rest short of it: roll up); kTooLate:
+// from the next cycle on still ends before the line (not asked once the stop is under_way: it
+// goes on with the braking it began), or at rest short of it (roll up); kTooLate:
 // even d_max ends past it (with late_stop the d_max stop is planned, else nothing); kPlanned: in
 // r->ego. Too close to a car ahead to stop at the line: kTooLate, nothing planned (its rule decides).
 enum class LineStop : std::uint8_t { kNotYet, kPlanned, kTooLate };
 LineStop stop_before_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoPose& ego, double ego_s,
-                          double ego_d, double line_s, bool late_stop, PlanResult* r) noexcept;
+                          double ego_d, double line_s, bool late_stop, bool under_way, PlanResult* r) noexcept;
 // Giving way (give_way.cpp, GiveWayOptions) on the cycle's strategy plan in r->ego: r->give_way
 // and give_way_to set, and where the ego must wait, the plan replaced by the stop at its line
 // (status kGiveWay); a cycle that re-uses or falls back while that stop is under way goes on with
 // the stop. From the measured (v, a), as the stop sign's stop.
+// What the cycle's strategy plan was chosen from (null played: nothing to choose from).
+struct EgoChoice {
+  const Played* played = nullptr;
+  const int* k_players = nullptr;  // the played road users' equilibrium strategies
+  AgentState ego{};                // the ego's game state
+};
+// ... where the plan is in the way but a strategy of the played game takes a gap (its rear leaves
+// every such zone clear_margin before that road user can arrive, feasible against the played
+// strategies, passing the safety layer's hypotheses): the cheapest such one (status kChecked).
 void give_way(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap,
-              const EgoPose& measured, PlanResult* r) noexcept;
+              const EgoPose& measured, const EgoChoice& choice, PlanResult* r) noexcept;
+// The ego's offset curve of strategy k (agent 0 of g) from its state (what the game sampled it from).
+OffsetCurve ego_curve(const GameRef& g, int k, const AgentState& ego) noexcept;
 
 // The safety layer (safety.cpp).
 int constant_speed_strategy(const GameRef& g, double v) noexcept;

@@ -324,6 +324,7 @@ const char* to_string(GiveWayState s) noexcept {
     case GiveWayState::kGap: return "gap";
     case GiveWayState::kYield: return "yield";
     case GiveWayState::kCommitted: return "committed";
+    case GiveWayState::kGapPlan: return "gap-plan";
   }
   return "?";
 }

@@ -46,13 +46,12 @@ void fail(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const GameRef*
   minimum_risk(m, w, g, r->ego_s, r->ego_d, ego, r->ego_matched, r);
 }
 
-namespace {
-
-// The ego's offset curve of strategy k from state ego (what the game sampled it from).
 OffsetCurve ego_curve(const GameRef& g, int k, const AgentState& ego) noexcept {
   const StrategyGrid& grid = g.grid(0);
   return offset_curve(g.model->agent(0), grid.paths[static_cast<std::size_t>(grid.path_index[static_cast<std::size_t>(k)])], ego);
 }
+
+namespace {
 
 // The time between successive reads of the monotonic clock [ms] (PlanResult::step_ms).
 struct Laps {
@@ -409,9 +408,10 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   w.num_hypotheses = 0;
   w.leader = LeaderState{};
   const std::uint64_t seed = w.seed * 1000003ULL + w.cycle++;
+  EgoChoice choice;  // the played game's, once its equilibrium is out: what giving way may choose from
   auto done = [&] {
     predict_unsolved(w, snap, r);
-    give_way(m, w, snap, measured.ego, r);  // the map's right of way on the cycle's plan
+    give_way(m, w, snap, measured.ego, choice, r);  // the map's right of way on the cycle's plan
     drivable_gate(m, w, snap.time, snap.ego, r);
     r->step_ms.output += laps.lap();
     r->time_ms = std::chrono::duration<double, std::milli>(laps.last - t0).count();
@@ -479,6 +479,7 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
     return done();
   }
   output(m, w, snap, pl, ego, k_ego, k_checked, k_players, status, r);
+  choice = EgoChoice{&pl, k_players, ego};
   done();
 }
 

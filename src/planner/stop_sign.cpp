@@ -36,7 +36,7 @@ void stop_sign_state(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, dou
 }
 
 LineStop stop_before_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoPose& ego, double ego_s,
-                          double ego_d, double line_s, bool late_stop, PlanResult* r) noexcept {
+                          double ego_d, double line_s, bool late_stop, bool under_way, PlanResult* r) noexcept {
   const StopSignOptions& o = m.spec.stop_sign;
   const double half = 0.5 * m.spec.ego.vehicle.length;
   const double line_limit = line_s - o.margin - half;  // where the ego's centre stops at the latest [m]
@@ -47,7 +47,7 @@ LineStop stop_before_line(const PlannerModel::Impl& m, const PlannerWorkspace::I
   const double braking = planned_stop(&m.ego_path, ego_s, ego_d, ego, o.decel, jerk, dt, nullptr);
   // Not yet: braking at decel from the next cycle on still ends before the line (a car ahead:
   // kept by the cycle's usual plan, LeaderState).
-  if (v > o.rest_speed && braking + v * (dt + o.response) < to_line) return LineStop::kNotYet;
+  if (!under_way && v > o.rest_speed && braking + v * (dt + o.response) < to_line) return LineStop::kNotYet;
   if (v <= o.rest_speed && to_line > o.reach - o.margin) return LineStop::kNotYet;  // at rest short of the line: roll up to it
   // The stop ends at the line, or behind the car ahead where that one would stop first.
   const bool behind_leader = w.leader.active && leader_stop_limit(w.leader) < line_limit;
@@ -74,7 +74,7 @@ LineStop stop_before_line(const PlannerModel::Impl& m, const PlannerWorkspace::I
 bool stop_at_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoPose& ego, double ego_s,
                   double ego_d, PlanResult* r) noexcept {
   if (r->stop_sign != StopSignState::kApproaching) return false;
-  const LineStop st = stop_before_line(m, w, ego, ego_s, ego_d, m.stop_line_s, true, r);
+  const LineStop st = stop_before_line(m, w, ego, ego_s, ego_d, m.stop_line_s, true, false, r);
   if (st == LineStop::kNotYet || (st == LineStop::kTooLate && !r->has_ego_plan)) return false;
   r->status = PlanStatus::kStopSign;
   r->reason = st == LineStop::kPlanned ? PlanReason::kNone : PlanReason::kStopLine;  // too late: it ends past the line

@@ -61,9 +61,10 @@ struct Drive {
   bool both_in_zone = false;            // the two footprints' centres within the zone at once
   bool waited = false;                  // at rest with the front within reach of the line
   bool seen_before_line = false;        // the car was on the map before the ego's front crossed its line
-  int yield_cycles = 0, gap_cycles = 0, give_way_plans = 0, fallback = 0, committed = 0;  // fallback: while yielding
+  int yield_cycles = 0, gap_cycles = 0, gap_plans = 0, give_way_plans = 0, fallback = 0, committed = 0;  // fallback: while yielding
   double final_front = 0.0;
   double min_gap_time = 1e300;  // where a gap was accepted: the car's arrival at the zone minus the ego's clearing [s]
+  double worst_jerk = 0.0;  // executed, |a_{k+1} - a_k| / dt, on give-way stops and the cycle after one [m/s^3]
 };
 
 // The ego driven along its plans (each cycle to the plan's point at 0.1 s) from (s, v), 25 s, and
@@ -79,6 +80,7 @@ Drive drive(const PlannerModel& m, double s, double v, int route, double s_car, 
   EgoPose ego = planner_fixtures::ego_on(m.ego_path(), s, v);
   Drive out;
   double gap_accepted_at = -1.0;  // when the front crossed the line on an accepted gap [s]
+  bool last_give_way = false;
   for (int c = 0; c < 250; ++c) {
     const double t = 0.1 * c, sc = s_car + v_car * t;
     std::vector<WorldObject> objects;  // the car, from when it enters the map until it leaves it
@@ -92,7 +94,8 @@ Drive drive(const PlannerModel& m, double s, double v, int route, double s_car, 
     const bool car_cleared = sc + v_car * 0.1 - half_car >= car_end;  // by the next cycle
     const bool car_present = !objects.empty();
     out.yield_cycles += r.give_way == GiveWayState::kYield;
-    out.gap_cycles += r.give_way == GiveWayState::kGap;
+    out.gap_cycles += r.give_way == GiveWayState::kGap || r.give_way == GiveWayState::kGapPlan;
+    out.gap_plans += r.give_way == GiveWayState::kGapPlan;
     out.give_way_plans += r.status == PlanStatus::kGiveWay;
     out.committed += r.give_way == GiveWayState::kCommitted;
     out.fallback += r.give_way == GiveWayState::kYield &&  // the wait is the planned stop, not a fallback
@@ -100,6 +103,8 @@ Drive drive(const PlannerModel& m, double s, double v, int route, double s_car, 
     const double front = r.ego_s + half_ego;
     if (ego.v < 0.1 && front >= line - m.spec().stop_sign.reach && front <= line) out.waited = true;
     const TrajectoryPoint& next = r.ego.points[1];
+    if (r.status == PlanStatus::kGiveWay || last_give_way) out.worst_jerk = std::max(out.worst_jerk, std::fabs(next.a - ego.a) / 0.1);
+    last_give_way = r.status == PlanStatus::kGiveWay;
     const double next_front = front + next.s;
     if (front <= line && car_present) out.seen_before_line = true;
     if (front <= line && next_front > line && car_present && !car_cleared) {
@@ -107,6 +112,7 @@ Drive drive(const PlannerModel& m, double s, double v, int route, double s_car, 
       // too late to stop at the line (committed): the ego must then clear the zone before the car
       // comes (min_gap_time). Waiting for it: the front must not pass.
       if (r.give_way == GiveWayState::kYield) out.front_past_line_in_way = true;
+      if (r.give_way == GiveWayState::kGapPlan) CHECK(r.status == PlanStatus::kChecked);
       else gap_accepted_at = t;
     }
     // The ego's centre between its zone's limits, and the car's.
@@ -206,13 +212,14 @@ TEST_CASE("give way: a car on the priority road arriving with the ego: the ego w
     const double s_car = m.route(route).zone.b_enter - 0.5 * m.spec().human.vehicle.length - v_car * t_car;
     INFO("drive " << i << ": route " << route << ", ego from " << s << " at " << v << ", car from " << s_car << " at " << v_car);
     const Drive d = drive(m, s, v, route, s_car, v_car);  // (it enters the map at arc length 1 m)
-    CAPTURE(i, route, s, v, v_car, t_car, d.yield_cycles, d.give_way_plans, d.fallback, d.committed, d.final_front,
+    CAPTURE(i, route, s, v, v_car, t_car, d.worst_jerk, d.yield_cycles, d.give_way_plans, d.fallback, d.committed, d.final_front,
             d.min_gap_time);
     CHECK_FALSE(d.front_past_line_in_way);
     if (d.seen_before_line) {  // (a car that appears when the ego is in the junction: no rule to keep)
       CHECK_FALSE(d.both_in_zone);
       CHECK(d.committed == 0);  // never too late to wait at the line
       if (d.min_gap_time < 1e300) CHECK(d.min_gap_time >= m.spec().give_way.clear_margin - 0.3);
+      CHECK(d.worst_jerk <= m.spec().ego.vehicle.limits.j_lon_max * 1.01);  // the stop, and the handover out of it
       ++seen;
     }
     CHECK(d.fallback == 0);
@@ -227,7 +234,7 @@ TEST_CASE("give way: a car on the priority road arriving later: a gap taken wher
   const PlannerModel& m = model(Rules::kEgoMinor);
   std::mt19937_64 rng(1617);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  int gaps = 0;
+  int gaps = 0, gap_plans = 0;
   for (int i = 0; i < 20; ++i) {
     const int route = route_index(m, 3, Manoeuvre::kStraight);
     const double s = 15.0 + 15.0 * u(rng), v = 5.0 + 2.0 * u(rng), v_car = 4.0 + 4.0 * u(rng);
@@ -240,8 +247,10 @@ TEST_CASE("give way: a car on the priority road arriving later: a gap taken wher
     // A gap taken keeps the margin; a car seen too late to stop for (committed) is still cleared.
     if (d.min_gap_time < 1e300) CHECK(d.min_gap_time >= (d.committed > 0 ? 0.0 : m.spec().give_way.clear_margin - 0.3));
     gaps += d.min_gap_time < 1e300;
+    gap_plans += d.gap_plans > 0;
   }
   CHECK(gaps >= 5);
+  CHECK(gap_plans >= 1);  // where the game's plan was too slow for the gap, another of its strategies took it
 }
 
 TEST_CASE("give way: a car far away on the priority road is a gap: no stop") {

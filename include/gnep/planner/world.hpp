@@ -115,10 +115,11 @@ const char* to_string(StopSignState s) noexcept;
 const char* to_string(PlanReason r) noexcept;
 
 // Giving way (GiveWayOptions): no road user with the right of way over the ego is in the way; one
-// is, and the plan clears the zone ahead of it by the margin (a gap accepted); the ego waits for
+// is, and the plan clears the zone ahead of it by the margin (a gap accepted); the game's plan was
+// in the way and another strategy of the game takes the gap instead (kGapPlan); the ego waits for
 // one at its stop line (the stop, or the usual plan until that stop must begin); or the ego is
 // committed (past its line, or too late to stop before it).
-enum class GiveWayState : std::uint8_t { kNone = 0, kGap = 1, kYield = 2, kCommitted = 3 };
+enum class GiveWayState : std::uint8_t { kNone = 0, kGap = 1, kYield = 2, kCommitted = 3, kGapPlan = 4 };
 const char* to_string(GiveWayState s) noexcept;
 
 // One plan() call's time by step [ms] (monotonic clock; a step that did not run: 0). They add up to
