@@ -32,17 +32,6 @@ double time_to_cover(double distance, double v, double a) noexcept {
 
 constexpr int kMaxInWay = 16;  // road users not cleared a gap plan is checked against (more: no gap plan)
 
-// Time [s] at which a sampled trajectory's driven distance first reaches `distance` [m] (kNever: not within it).
-double view_time_to(const TrajectoryView& tv, double distance) noexcept {
-  if (distance <= 0.0) return tv.t[0];
-  for (int q = 1; q < tv.steps; ++q)
-    if (tv.progress[q] >= distance) {
-      const double p0 = tv.progress[q - 1], p1 = tv.progress[q];
-      return tv.t[q - 1] + (tv.t[q] - tv.t[q - 1]) * (distance - p0) / std::max(p1 - p0, 1e-12);
-    }
-  return kNever;
-}
-
 // The cheapest strategy of the played game's ego that takes the gap before every road user with
 // the right of way not cleared yet (its rear past clear_s[u] - ego_s by t_in[u] - clear_margin), feasible against the
 // played road users' strategies, keeping the safety layer's margin to every hypothesis and not
@@ -58,7 +47,7 @@ int gap_strategy(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, c
     const TrajectoryView tv = g.trajectory(0, k);
     bool takes = true;
     for (int u = 0; u < n && takes; ++u)
-      takes = view_time_to(tv, clear_s[u] - ego_s) + m.spec.give_way.clear_margin <= t_in[u];
+      takes = time_to_reach(tv, clear_s[u] - ego_s) + m.spec.give_way.clear_margin <= t_in[u];
     if (!takes) continue;
     double q = g.unary_cost(0, k);
     bool feasible = true;

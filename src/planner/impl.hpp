@@ -244,6 +244,9 @@ bool rests_in_zone(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w,
 int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const Played& played, int k_ego,
                  const int* k_players, double ego_s, double* gap) noexcept;
 
+// Time [s] at which a sampled trajectory's driven distance first reaches `distance` [m] (1e300:
+// not within it; passage.cpp).
+double time_to_reach(const TrajectoryView& tv, double distance) noexcept;
 // The order of passage (passage.cpp) of the ego's strategy k_ego (agent 0 of ego, from arc length
 // ego_s) and the road user's strategy k (agent 1 of opp, from arc length s on route `route`).
 PassageOrder passage_order(const PlannerModel::Impl& m, const GameRef& ego, int k_ego, double ego_s, const GameRef& opp,

@@ -6,8 +6,6 @@
 
 namespace gnep::planner_detail {
 
-namespace {
-// Time [s] at which a trajectory's driven distance first reaches `distance` [m] (+inf: not within it).
 double time_to_reach(const TrajectoryView& tv, double distance) noexcept {
   if (distance <= 0.0) return tv.t[0];
   for (int q = 1; q < tv.steps; ++q)
@@ -17,7 +15,6 @@ double time_to_reach(const TrajectoryView& tv, double distance) noexcept {
     }
   return 1e300;
 }
-}  // namespace
 
 // Who reaches the middle of the route's conflict zone first (centre arc lengths). A middle
 // both have passed, or neither reaches within the horizon, decides nothing.
