@@ -55,7 +55,7 @@ struct Planning {
   gnep::PlannerWorkspace* workspace;
   gnep::PlanResult* result;
   int road_users = 1;  // 1: the paper's opponent; 3: and a car going straight on from each other arm
-  int planned = 0, cycles = 0, max_agents = 0;
+  int planned = 0, cycles = 0, max_agents = 0, gave_way = 0;  // gave_way: cycles giving way (GiveWayState not none)
 };
 
 // 20 cycles of paper case 1's approach: the ego and the road users 0.6 m further each 0.1 s.
@@ -88,6 +88,7 @@ void* planning(void* arg) {
     snap.num_objects = p.road_users;
     gnep::plan(m, *p.workspace, snap, gnep::Clock::time_point::max(), p.result);
     p.planned += p.result->has_ego_plan && p.result->solved;
+    p.gave_way += p.result->give_way != gnep::GiveWayState::kNone;
     if (p.result->solved && p.result->num_players + 1 > p.max_agents) p.max_agents = p.result->num_players + 1;
   }
   return nullptr;
@@ -193,12 +194,19 @@ int main(int argc, char** argv) {
   gnep::ScenarioSpec paper = gnep::paper_scenario(gnep::PaperCase::kSimultaneousCrossing);
   for (gnep::AgentSpec& a : paper.agents) a.grid = gnep::planner_grid(gnep::kValidatedGrid);
   long plan_used = 0;
-  int planned = 0, cycles = 0, max_agents = 0;
+  int planned = 0, cycles = 0, max_agents = 0, gave_way = 0;
   std::vector<gnep::PlannerModel> planners;
-  planners.reserve(2);
+  planners.reserve(3);
   for (int threads : {1, 2}) {
     gnep::PlannerSpec spec = gnep::planner_spec(paper).value();
     spec.solver.threads = threads;
+    planners.push_back(gnep::PlannerModel::create(spec).value());
+  }
+  {  // and the ego giving way: its arm and the opposite one minor (give-way signs), the straight cars on the priority road
+    gnep::PlannerSpec spec = gnep::planner_spec(paper).value();
+    spec.solver.threads = 2;
+    spec.map.arms[gnep::kArmSouthWest].give_way = true;
+    spec.map.arms[(gnep::kArmSouthWest + 2) % 4].give_way = true;
     planners.push_back(gnep::PlannerModel::create(spec).value());
   }
   auto plan_cycles = [&](bool painted, long allowed) {
@@ -215,13 +223,16 @@ int main(int argc, char** argv) {
         }
         planned += p.planned;
         cycles += p.cycles;
+        gave_way += p.gave_way;
         max_agents = p.max_agents > max_agents ? p.max_agents : max_agents;
       }
   };
   plan_cycles(true, 0);
-  std::printf("stack probe: %d of %d plan() cycles planned after a solve (games of up to %d agents); deepest stack "
-              "use %ld bytes, computed bound %ld bytes\n", planned, cycles, max_agents, plan_used, plan_bound);
-  const bool painted_ok = w.certified == 4 && used <= bound && cycles == 80 && planned == cycles && max_agents == 4 &&
+  std::printf("stack probe: %d of %d plan() cycles planned after a solve (games of up to %d agents; %d giving way); "
+              "deepest stack use %ld bytes, computed bound %ld bytes\n", planned, cycles, max_agents, gave_way, plan_used,
+              plan_bound);
+  const bool painted_ok = w.certified == 4 && used <= bound && cycles == 120 && planned == cycles && max_agents == 4 &&
+                          gave_way > 0 &&
                           plan_used <= plan_bound;
   std::fflush(stdout);  // the guarded runs' overflow ends the process with _exit
   // Again, on stacks that end at the bound plus a margin (the empty thread's own use on top).
@@ -238,6 +249,6 @@ int main(int argc, char** argv) {
   std::printf("stack probe: on stacks of the bound + %ld bytes (+ the empty thread's %ld) with a guard page below: "
               "%d of 4 solves certified, %d of %d plan() cycles planned, no overflow\n", kMargin, baseline, g.certified,
               planned, cycles);
-  const bool guarded_ok = g.certified == 4 && cycles == 80 && planned == cycles && max_agents == 4;
+  const bool guarded_ok = g.certified == 4 && cycles == 120 && planned == cycles && max_agents == 4;
   return painted_ok && guarded_ok ? 0 : 1;
 }
