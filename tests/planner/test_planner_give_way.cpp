@@ -8,6 +8,7 @@
 
 #include "counting_allocator.hpp"
 #include "planner/planner_fixtures.hpp"
+#include "support/test_scale.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -201,7 +202,8 @@ TEST_CASE("give way: a car on the priority road arriving with the ego: the ego w
   std::mt19937_64 rng(1616);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int waited = 0, seen = 0;
-  for (int i = 0; i < 40; ++i) {
+  const int drives = gnep_testing::scaled(40, 10);  // GNEP_TEST_SCALE: tests/support/test_scale.hpp
+  for (int i = 0; i < drives; ++i) {
     // A car crossing (arm 3 straight) or merging into the ego's exit (arm 1 straight), 6-12 m/s,
     // reaching its zone within +-2 s of the ego's unhindered arrival (it enters the map at its arm's end).
     const int route = route_index(m, i % 2 == 0 ? 3 : 1, Manoeuvre::kStraight);
@@ -226,8 +228,8 @@ TEST_CASE("give way: a car on the priority road arriving with the ego: the ego w
     CHECK(d.final_front > line_s(m) + 10.0);  // then through the junction and on
     waited += d.waited;
   }
-  CHECK(seen >= 30);
-  CHECK(waited >= 10);
+  CHECK(seen * 4 >= drives * 3);
+  CHECK(waited * 4 >= drives);
 }
 
 TEST_CASE("give way: a car on the priority road arriving later: a gap taken where the ego clears by the margin (20 seeded drives)") {
