@@ -12,7 +12,7 @@ const int16_t object_t::CLASS_UNKNOWN, object_t::CLASS_CAR, object_t::CLASS_TRUC
 
 const int8_t trajectory_t::TYPE_NORMAL, trajectory_t::TYPE_FALLBACK, trajectory_t::TYPE_ESTOP;
 
-const int16_t planner_status_t::OK, planner_status_t::OK_APPROXIMATE, planner_status_t::OK_EGO_ALONE, planner_status_t::OK_STOP_SIGN, planner_status_t::OK_GIVE_WAY,
+const int16_t planner_status_t::OK, planner_status_t::OK_APPROXIMATE, planner_status_t::OK_EGO_ALONE, planner_status_t::OK_STOP_SIGN, planner_status_t::OK_GIVE_WAY, planner_status_t::OK_YIELD,
     planner_status_t::DEADLINE_MISSED, planner_status_t::ERR_TOO_LARGE, planner_status_t::ERR_TRUNCATED,
     planner_status_t::ERR_FINGERPRINT, planner_status_t::ERR_COUNT_OVER_CAP, planner_status_t::ERR_DECODE,
     planner_status_t::ERR_NON_FINITE, planner_status_t::ERR_INVALID_FIELD, planner_status_t::ERR_EGO_MISSING,

@@ -48,6 +48,7 @@ std::int16_t code_of(const gnep::PlanResult& r) noexcept {
     case PlanStatus::kEgoAlone: return Status::OK_EGO_ALONE;
     case PlanStatus::kStopSign: return Status::OK_STOP_SIGN;
     case PlanStatus::kGiveWay: return Status::OK_GIVE_WAY;
+    case PlanStatus::kYield: return Status::OK_YIELD;
     case PlanStatus::kEvade: return Status::OK_APPROXIMATE;
     default: break;
   }

@@ -67,9 +67,11 @@ int gap_strategy(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, c
   return best;
 }
 
+// The plans giving way judges (the safety layer's stop too: where the line comes before the zone,
+// the stop at the line replaces it).
 bool strategy_plan(PlanStatus s) noexcept {
   return s == PlanStatus::kEquilibrium || s == PlanStatus::kChecked || s == PlanStatus::kEgoAlone ||
-         s == PlanStatus::kEvade;
+         s == PlanStatus::kEvade || s == PlanStatus::kYield;
 }
 }  // namespace
 

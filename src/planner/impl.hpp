@@ -134,6 +134,7 @@ struct PlannerWorkspace::Impl {
   bool stop_done = false;
   double rest_since = -1.0;
   bool give_way_stop = false;  // the last cycle published the give-way stop at the line (give_way.cpp)
+  bool yield_stop = false;     // the last cycle published the safety layer's stop before the zone (safety.cpp)
   // The last published strategy plan (re-published for up to reuse_for on a failed cycle).
   PlannedTrajectory last;
   bool have_last = false;
@@ -200,6 +201,17 @@ bool stop_at_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, 
 // even d_max ends past it (with late_stop the d_max stop is planned, else nothing); kPlanned: in
 // r->ego. Too close to a car ahead to stop at the line: kTooLate, nothing planned (its rule decides).
 enum class LineStop : std::uint8_t { kNotYet, kPlanned, kTooLate };
+// How stop_before plans: late_stop (too late: the d_max stop anyway), under_way (begun: no kNotYet
+// for braking later), roll_up (at rest short of the stop: kNotYet, roll up to it).
+struct StopMode {
+  bool late_stop = false;
+  bool under_way = false;
+  bool roll_up = true;
+};
+// The same stop with the ego's centre at stop_s [m] at the latest (what stop_before_line plans
+// with stop_s = line_s - margin - half the ego's length).
+LineStop stop_before(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoPose& ego, double ego_s,
+                     double ego_d, double stop_s, StopMode mode, PlanResult* r) noexcept;
 LineStop stop_before_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoPose& ego, double ego_s,
                           double ego_d, double line_s, bool late_stop, bool under_way, PlanResult* r) noexcept;
 // Giving way (give_way.cpp, GiveWayOptions) on the cycle's strategy plan in r->ego: r->give_way
@@ -241,8 +253,18 @@ bool rests_in_zone(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w,
 // k_ego if it passes; else the cheapest that passes (feasible against every played road user's
 // strategy k_players[p], costed with the composite game); else the one with the widest gap to
 // every prediction; -1: no feasible strategy.
+// *passed: the returned strategy keeps the margin and does not rest in a zone (not the widest).
 int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const Played& played, int k_ego,
-                 const int* k_players, double ego_s, double* gap) noexcept;
+                 const int* k_players, double ego_s, double* gap, bool* passed) noexcept;
+// Smallest footprint gap [m] of a published plan (at rest after its last point) to every hypothesis.
+double plan_hypotheses_gap(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w,
+                           const PlannedTrajectory& plan) noexcept;
+// Where no strategy passed the safety layer (SafetyOptions::yield): while the ego can still stop
+// with its front rest_margin before the first conflict zone ahead, the planned jerk-limited stop
+// there (stop_before: from the measured (v, a), once braking must begin, going on once under_way)
+// replaces the cycle's plan in r (status kYield, reason kUnsafe; true). Else false, r unchanged.
+bool yield_before_zone(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const EgoPose& measured,
+                       bool under_way, PlanResult* r) noexcept;
 
 // Time [s] at which a sampled trajectory's driven distance first reaches `distance` [m] (1e300:
 // not within it; passage.cpp).

@@ -287,6 +287,7 @@ const char* to_string(PlanStatus s) noexcept {
     case PlanStatus::kEstop: return "estop";
     case PlanStatus::kStopSign: return "stop-sign";
     case PlanStatus::kGiveWay: return "give-way";
+    case PlanStatus::kYield: return "yield";
   }
   return "?";
 }

@@ -128,6 +128,7 @@ void reset(PlanResult* r) noexcept {
   r->safety_gap = 0.0;
   r->step_ms = PlanStepTimes{};
   r->checked = false;
+  r->safety_passed = false;
   r->has_ego_plan = false;
   r->continued = false;
   r->drivability = Drivability{};
@@ -147,8 +148,9 @@ void drivable_gate(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, doubl
   if (!r->has_ego_plan) return;
   r->drivability = check_published(m.spec, r->status, r->ego);
   const PlanStatus st = r->status;
+  // The plans the next one continues (ContinuityOptions): the strategy plans and the safety layer's stop.
   const bool strategy_plan = st == PlanStatus::kEquilibrium || st == PlanStatus::kChecked ||
-                             st == PlanStatus::kEgoAlone || st == PlanStatus::kEvade;
+                             st == PlanStatus::kEgoAlone || st == PlanStatus::kEvade || st == PlanStatus::kYield;
   if (r->drivability.drivable()) {
     if (strategy_plan) {
       w.last = r->ego;
@@ -394,9 +396,12 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
     w.stop_done = false;
     w.rest_since = -1.0;
     w.give_way_stop = false;
+    w.yield_stop = false;
   }
   w.have_cycle = true;
   w.last_cycle_time = measured.time;
+  const bool was_yielding = w.yield_stop;  // the safety layer's stop was under way (yield_before_zone)
+  w.yield_stop = false;
   WorldSnapshot snap = measured;
   Handover hand;
   if (snap.ego.known && finite_ego(snap.ego)) {
@@ -472,13 +477,17 @@ void plan(const PlannerModel& model, PlannerWorkspace& workspace, const WorldSna
   const bool solved = solve_game(m, w, snap, pl, ego.s, seed, deadline, &k_ego, k_players, &status, r);
   r->step_ms.solve += laps.lap();
   if (!solved) return done();
-  const int k_checked = safety_check(m, w, pl, k_ego, k_players, ego.s, &r->safety_gap);
+  bool passed = false;
+  const int k_checked = safety_check(m, w, pl, k_ego, k_players, ego.s, &r->safety_gap, &passed);
   r->step_ms.safety += laps.lap();
   if (k_checked < 0) {
     fail(m, w, &pl.ego(), snap.time, snap.ego, true, PlanReason::kUnsafe, r);
     return done();
   }
   output(m, w, snap, pl, ego, k_ego, k_checked, k_players, status, r);
+  r->safety_passed = passed;
+  // Nothing passed: the stop before the zone while there is room for it, else the widest gap.
+  if (!passed && yield_before_zone(m, w, snap.ego, was_yielding, r)) return done();
   choice = EgoChoice{&pl, k_players, ego};
   done();
 }

@@ -10,7 +10,10 @@
 // its front less than rest_margin before it. Measured on 1000 runs of case 1 (seeds 1, 100001):
 // without a check Ego collided; with (a) alone 0 and 2 collisions (Ego stopped in the zone); (a),
 // (c) and (b) for every slow human: 0 and 0 collisions but 249 and 267 runs with a stop; (a), (b),
-// (c) as here: 0 and 0 collisions, 7 and 22 runs with a stop.
+// (c) as here: 0 and 0 collisions, 7 and 22 runs with a stop. When no strategy passes, the stop
+// before the first zone while it still fits (yield_before_zone, SafetyOptions::yield), else the
+// widest gap of the strategies not resting in a zone: seeded as the car, case 1 2 -> 0 collisions
+// in 1000 draws (draws 525 and 743 had come to rest in the human's path; docs/planner.md).
 #include "planner/impl.hpp"
 
 #include "gnep/planner/drivability.hpp"
@@ -152,23 +155,29 @@ bool rests_in_zone(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w,
       const double s = ego_s + e.progress[t];
       if (s >= hi) break;  // through the zone
       if (s > lo && e.v[t] < opt.rest_speed && e.a[t] <= 0.0) return true;  // stopping (not starting) there
+      // Still in it at the end of the check, slower than crawl_speed: creeping in (a road user
+      // waiting at its line takes the ego for a car at rest and goes).
+      if (t == m.check_steps - 1 && s > route.ego_stop_limit && e.v[t] < opt.crawl_speed) return true;
     }
   }
   return false;
 }
 
 int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const Played& played, int k_ego,
-                 const int* k_players, double ego_s, double* gap) noexcept {
+                 const int* k_players, double ego_s, double* gap, bool* passed) noexcept {
   const double margin = m.spec.safety.check_margin;
   const GameRef& g = played.ego();
+  *passed = false;
   if (k_ego >= 0) {
     const double hyp = hypotheses_gap(m, w, g, k_ego);
     if (hyp >= margin && !rests_in_zone(m, w, g, k_ego, ego_s)) {
       *gap = hyp;
+      *passed = true;
       return k_ego;
     }
   }
   int best = -1, widest = -1;
+  bool widest_rests = true;
   double best_cost = 1e300, widest_gap = -1e300, best_gap = 0.0;
   for (int k = 0; k < g.num_strategies(0); ++k) {
     if (!g.unary_feasible(0, k)) continue;  // the ego's: drivable (AgentSpec::drivable_only)
@@ -188,15 +197,60 @@ int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, c
       best = k;
       best_gap = hyp;
     }
-    // The strategy keeping the widest gap to every prediction (when none passes).
+    // The strategy keeping the widest gap to every prediction (when none passes), of those not
+    // coming to rest in a zone first (resting there is what a committed road user hits).
     const double wide = std::min(hyp, players_gap(played, k, k_players, m.check_steps));
-    if (wide > widest_gap) {
+    if (widest < 0 || (widest_rests && !rests) || (widest_rests == rests && wide > widest_gap)) {
       widest_gap = wide;
       widest = k;
+      widest_rests = rests;
     }
   }
   *gap = best >= 0 ? best_gap : widest_gap;
+  *passed = best >= 0;
   return best >= 0 ? best : widest;
+}
+
+double plan_hypotheses_gap(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w,
+                           const PlannedTrajectory& plan) noexcept {
+  if (plan.num_points < 1) return 1e300;
+  const Vehicle& car = m.spec.ego.vehicle;
+  double gap = 1e300;
+  for (int t = 0; t < m.check_steps; ++t) {
+    const TrajectoryPoint& q = plan.points[static_cast<std::size_t>(std::min(t, plan.num_points - 1))];  // at rest after its end
+    const OrientedBox e{q.x, q.y, q.yaw, 0.5 * car.length, 0.5 * car.width};
+    for (int h = 0; h < w.num_hypotheses; ++h)
+      gap = std::min(gap, box_separation(e, w.boxes[static_cast<std::size_t>(w.hypotheses[static_cast<std::size_t>(h)].first_box + t)]));
+  }
+  return gap;
+}
+
+bool yield_before_zone(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const EgoPose& ego,
+                       bool under_way, PlanResult* r) noexcept {
+  const SafetyOptions& opt = m.spec.safety;
+  if (!opt.yield || !r->ego_matched) return false;
+  const double zone_s = w.first_stop_limit;  // the centre's where the front reaches the first zone [m]
+  if (!(zone_s < 1e299) || r->ego_s > zone_s) return false;  // no zone ahead, or the front in it
+  // Committed where even the hardest planned stop (d_max at the comfort jerk) ends with the front in it.
+  const Vehicle& car = m.spec.ego.vehicle;
+  const double jerk = m.spec.plan_margin * car.limits.j_lon_max;
+  if (r->ego_s + planned_stop(&m.ego_path, r->ego_s, r->ego_d, ego, car.limits.d_max, jerk, m.spec.horizon.dt, nullptr) > zone_s)
+    return false;
+  // The front rest_margin before the zone; already nearer (a stop that overshot): where it is.
+  const double stop_s = std::max(zone_s - opt.rest_margin, r->ego_s);
+  const LineStop st = stop_before(m, w, ego, r->ego_s, r->ego_d, stop_s, StopMode{true, under_way, false}, r);
+  if (st == LineStop::kNotYet) return false;  // braking later still stops there: the checked strategy goes on
+  r->status = PlanStatus::kYield;
+  r->reason = PlanReason::kUnsafe;
+  r->checked = true;
+  r->safety_gap = plan_hypotheses_gap(m, w, r->ego);
+  // Along the lane at the ego's offset: what the next plan continues (ContinuityOptions::heading).
+  w.plan_curve = OffsetCurve{};
+  w.plan_curve.n = 1;
+  w.plan_curve.s[0] = r->ego_s;
+  w.plan_curve.d[0] = r->ego_d;
+  w.yield_stop = true;
+  return true;
 }
 
 }  // namespace gnep::planner_detail

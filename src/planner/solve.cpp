@@ -24,10 +24,10 @@ bool interaction_infeasible(const CompositeGame& g) noexcept {
 }
 
 // Every pair collides in the model: the widest gap to every played road user's constant-speed
-// hypothesis rather than a brake (braking inside the zone is what the human hits). False if Ego
-// has no strategy at all.
+// hypothesis, of the strategies not coming to rest in a zone first (braking to rest inside the
+// zone is what the human hits). False if Ego has no strategy at all.
 bool evade(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const WorldSnapshot& snap, const Played& pl,
-           int* k_ego, int* k_players) noexcept {
+           double ego_s, int* k_ego, int* k_players) noexcept {
   for (int p = 0; p < pl.n; ++p) {
     const Candidate& cand = w.candidates[static_cast<std::size_t>(pl.candidate[static_cast<std::size_t>(p)])];
     k_players[p] = constant_speed_strategy(pl.game[static_cast<std::size_t>(p)], snap.objects[cand.object].v);
@@ -35,12 +35,15 @@ bool evade(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const W
   const GameRef& g = pl.ego();
   double widest = -1e300;
   int best = -1;
+  bool best_rests = true;
   for (int k = 0; k < g.num_strategies(0); ++k) {
     if (!g.unary_feasible(0, k)) continue;
     const double gap = players_gap(pl, k, k_players, m.check_steps);
-    if (gap > widest) {
+    const bool rests = rests_in_zone(m, w, g, k, ego_s);
+    if (best < 0 || (best_rests && !rests) || (best_rests == rests && gap > widest)) {
       widest = gap;
       best = k;
+      best_rests = rests;
     }
   }
   if (best < 0) return false;
@@ -127,7 +130,7 @@ bool solve_game(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Wo
   for (int p = 0; p < pl.n; ++p) k_players[p] = ok ? s.profile[static_cast<std::size_t>(p + 1)] : -1;
   *status = PlanStatus::kEquilibrium;
   if (ok && use_warm) keep_order(m, w, snap, pl, warm, ego_s, deadline, s.cost, k_ego, k_players, r);
-  if (!ok && s.status == SolveStatus::kInfeasible && interaction_infeasible(game) && evade(m, w, snap, pl, k_ego, k_players)) {
+  if (!ok && s.status == SolveStatus::kInfeasible && interaction_infeasible(game) && evade(m, w, snap, pl, ego_s, k_ego, k_players)) {
     ok = true;
     *status = PlanStatus::kEvade;
   }

@@ -35,29 +35,27 @@ void stop_sign_state(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, dou
                                        : StopSignState::kPassed;
 }
 
-LineStop stop_before_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoPose& ego, double ego_s,
-                          double ego_d, double line_s, bool late_stop, bool under_way, PlanResult* r) noexcept {
+LineStop stop_before(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoPose& ego, double ego_s,
+                     double ego_d, double stop_s, StopMode mode, PlanResult* r) noexcept {
   const StopSignOptions& o = m.spec.stop_sign;
-  const double half = 0.5 * m.spec.ego.vehicle.length;
-  const double line_limit = line_s - o.margin - half;  // where the ego's centre stops at the latest [m]
   const double dt = m.spec.horizon.dt;
   const double jerk = m.spec.plan_margin * m.spec.ego.vehicle.limits.j_lon_max;
   const double v = std::max(0.0, ego.v);
-  const double to_line = line_limit - ego_s;
+  const double to_stop = stop_s - ego_s;
   const double braking = planned_stop(&m.ego_path, ego_s, ego_d, ego, o.decel, jerk, dt, nullptr);
   // Not yet: braking at decel from the next cycle on still ends before the line (a car ahead:
   // kept by the cycle's usual plan, LeaderState).
-  if (!under_way && v > o.rest_speed && braking + v * (dt + o.response) < to_line) return LineStop::kNotYet;
-  if (v <= o.rest_speed && to_line > o.reach - o.margin) return LineStop::kNotYet;  // at rest short of the line: roll up to it
-  // The stop ends at the line, or behind the car ahead where that one would stop first.
-  const bool behind_leader = w.leader.active && leader_stop_limit(w.leader) < line_limit;
-  const double room = (behind_leader ? leader_stop_limit(w.leader) : line_limit) - ego_s;
+  if (!mode.under_way && v > o.rest_speed && braking + v * (dt + o.response) < to_stop) return LineStop::kNotYet;
+  if (mode.roll_up && v <= o.rest_speed && to_stop > o.reach - o.margin) return LineStop::kNotYet;  // at rest short of the line: roll up to it
+  // The stop ends at stop_s, or behind the car ahead where that one would stop first.
+  const bool behind_leader = w.leader.active && leader_stop_limit(w.leader) < stop_s;
+  const double room = (behind_leader ? leader_stop_limit(w.leader) : stop_s) - ego_s;
   // The stop that ends at the line: the braking (at this jerk) whose distance is the room left,
   // found by bisection within [0.1 decel, d_max]; beyond d_max, the ego's hardest planned stop.
   const double d_max = m.spec.ego.vehicle.limits.d_max;
   double lo = 0.1 * o.decel, hi = d_max;
   const bool in_time = planned_stop(&m.ego_path, ego_s, ego_d, ego, hi, jerk, dt, nullptr) <= room + o.margin;
-  if (!in_time && (behind_leader || !late_stop)) return LineStop::kTooLate;  // (a car ahead: its rule decides, leader-gap)
+  if (!in_time && (behind_leader || !mode.late_stop)) return LineStop::kTooLate;  // (a car ahead: its rule decides, leader-gap)
   if (in_time) {
     for (int it = 0; it < 24; ++it) {
       const double mid = 0.5 * (lo + hi);
@@ -69,6 +67,13 @@ LineStop stop_before_line(const PlannerModel::Impl& m, const PlannerWorkspace::I
   r->ego_strategy = -1;
   r->safety_gap = 1e300;
   return in_time ? LineStop::kPlanned : LineStop::kTooLate;
+}
+
+LineStop stop_before_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoPose& ego, double ego_s,
+                          double ego_d, double line_s, bool late_stop, bool under_way, PlanResult* r) noexcept {
+  // Where the ego's centre stops at the latest: the front StopSignOptions::margin before the line [m].
+  const double stop_s = line_s - m.spec.stop_sign.margin - 0.5 * m.spec.ego.vehicle.length;
+  return stop_before(m, w, ego, ego_s, ego_d, stop_s, StopMode{late_stop, under_way, true}, r);
 }
 
 bool stop_at_line(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const EgoPose& ego, double ego_s,

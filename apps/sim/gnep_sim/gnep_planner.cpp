@@ -70,6 +70,7 @@ std::string status_string(const gnep::PlanResult& r) {
     case gnep::PlanStatus::kEgoAlone: return "ego-alone";
     case gnep::PlanStatus::kStopSign: return r.reason == gnep::PlanReason::kNone ? "stop-sign" : "stop-sign(stop-line)";
     case gnep::PlanStatus::kGiveWay: return gnep::to_string(r.status);  // "give-way"
+    case gnep::PlanStatus::kYield: return std::string(gnep::to_string(r.status)) + "(" + solve + ")";  // "yield(certified)"
     case gnep::PlanStatus::kEvade: return "evade(" + solve + ")" + checked;
     default: break;
   }

@@ -40,8 +40,14 @@ struct SafetyOptions {
   double wait_decel = 3.0;      // ... while the ego can still stop before the zone so [m/s^2]
   double rest_speed = 0.2;      // below this speed a car is waiting [m/s]
   double rest_margin = 0.5;     // the ego may rest with its front this far before a zone [m]
+  double crawl_speed = 1.0;     // ... and is not in a zone at the end of the check slower than this [m/s]
   double zone_lat_margin = 0.3; // conflict zones: centre lines closer than the half widths + this each [m]
   double reuse_for = 1.0;       // a failed cycle re-publishes the last plan this long [s]
+  // No strategy keeps check_margin to every hypothesis (or all rest in a zone): while the ego can
+  // still stop with its front rest_margin before the first zone ahead (StopSignOptions' braking at
+  // the comfort jerk, within d_max), the planned stop there once it must begin (PlanStatus::kYield),
+  // not the strategy of widest gap (which may come to rest in the zone; docs/planner.md).
+  bool yield = true;
 };
 
 // The minimum-risk manoeuvre's stop: jerk-limited, a comfortable profile first, the ego's full

@@ -88,8 +88,9 @@ enum class PlanStatus : std::uint8_t {
   kEstop = 7,         // no ego state: no plan
   kStopSign = 8,      // the stop sign's full stop: a planned jerk-limited stop with the front at the line
   kGiveWay = 9,       // giving way to a road user with the right of way: the stop with the front at the line
+  kYield = 10,        // no strategy passed the safety layer: a planned jerk-limited stop before the first zone
 };
-inline constexpr int kNumPlanStatuses = 10;  // kEquilibrium .. kGiveWay
+inline constexpr int kNumPlanStatuses = 11;  // kEquilibrium .. kYield
 const char* to_string(PlanStatus s) noexcept;
 
 // Why (kNone for a normal cycle).
@@ -196,6 +197,9 @@ struct PlanResult {
   std::array<PlayedRoadUser, kMaxPlayers - 1> players{};
   bool checked = false;               // the safety layer replaced Ego's solved strategy
   double safety_gap = 0.0;            // smallest footprint gap of the plan to every hypothesis [m]
+  // The played game's strategy passed the safety layer: check_margin to every hypothesis, not
+  // resting or crawling in a zone (false: the widest gap was taken, or the stop of kYield).
+  bool safety_passed = false;
   bool has_ego_plan = false;
   Drivability drivability;            // of the plan this cycle made (check_drivable)
   PlannedTrajectory ego;
