@@ -26,7 +26,7 @@ target_link_libraries(test_embedded PRIVATE gnep_counting_allocator)
 gnep_test(test_statistics test_statistics.cpp)
 target_link_libraries(test_statistics PRIVATE gnep_stats)
 gnep_test(test_planner planner/test_planner.cpp planner/test_planner_players.cpp planner/test_planner_leader.cpp
-          planner/test_planner_stop_sign.cpp planner/test_planner_give_way.cpp)
+          planner/test_planner_stop_sign.cpp planner/test_planner_give_way.cpp planner/test_planner_yield.cpp)
 target_link_libraries(test_planner PRIVATE gnep_counting_allocator)
 
 # No ';' in a Catch2 test name: catch_discover_tests would split it and ctest would run nothing.

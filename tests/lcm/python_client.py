@@ -92,6 +92,7 @@ if first is not None:
 # Behaviour, not plan quality: every list answered once, by known codes, most of them with a plan
 # (the others with ERR_PLANNER and a FALLBACK stop, when the grids hold no feasible profile).
 known = all(c in (planner_status_t.OK, planner_status_t.OK_APPROXIMATE, planner_status_t.OK_EGO_ALONE,
+                  planner_status_t.OK_STOP_SIGN, planner_status_t.OK_GIVE_WAY, planner_status_t.OK_YIELD,
                   planner_status_t.DEADLINE_MISSED, planner_status_t.ERR_PLANNER) for c in codes)
 ok = not missing and known and planned >= LISTS // 2 and first is not None and first.type == trajectory_t.TYPE_NORMAL
 print("PASSED" if ok else "FAILED")

@@ -12,7 +12,8 @@ using namespace gnep_sim;
 
 namespace {
 RunSummary run_case(int which) { return run_closed_loop(paper_case(which), PlannerKind::kGnep, 1, RunOptions{}).summary; }
-// Every planning cycle's solve was certified (statuses "certified" or "certified+<safety note>").
+// Every planning cycle's solve was certified (statuses "certified", "certified+<safety note>", or
+// "yield(certified)": the safety layer's stop before the zone replaced the certified plan).
 // Cycles without a solve: "ego-alone" (no road user left before its conflict zone) and the rare
 // cycle where the ego has no drivable strategy in its grid (it re-publishes its last plan:
 // "reuse(no-ego-strategy)"; at most 5 per run).
@@ -25,7 +26,7 @@ void every_solve_certified(const RunSummary& s) {
       continue;
     }
     total += count;
-    if (status.rfind("certified", 0) == 0) certified += count;
+    if (status.rfind("certified", 0) == 0 || status.rfind("yield(certified", 0) == 0) certified += count;
   }
   INFO("solves " << total << ", certified " << certified << ", cycles without a drivable ego strategy " << undrivable_grid);
   CHECK(total > 0);

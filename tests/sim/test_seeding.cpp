@@ -11,6 +11,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -101,5 +102,29 @@ TEST_CASE("draws that collided only when seeded as the car: no Ego collision, re
     INFO(draw.name << " draw " << d.seed << " min clearance " << s.min_clearance_m);
     CHECK_FALSE(ego_collided(s));
     CHECK(s.plans_undrivable == 0);
+  }
+}
+
+TEST_CASE("paper case 1 draws that collided seeded as the car: the ego stops before the zone, no collision") {
+  // The car-seeded 1000-draw Monte Carlo of case 1 (seed 1) before the safety layer's stop
+  // (SafetyOptions::yield, docs/planner.md): draws 525 and 743 collided. 525: both slowed for a
+  // near-simultaneous arrival, the human started at 1.9 m/s, no ego strategy kept the margin, and
+  // the widest-gap one was a gentle stop that came to rest in the human's path. 196 collided with a
+  // first version that treated an ego at rest 0.3 m past its planned stop as committed (it crept
+  // in). 743: the evasion braked to rest inside the zone.
+  for (const std::uint64_t seed : {525u, 743u, 196u}) {
+    const SimScenario draw = perturbed(paper_case(1, GridSize::kMonteCarlo), seed);
+    const RunSummary s = run_closed_loop(draw, PlannerKind::kGnep, seed, {}).summary;
+    INFO("draw " << seed << " min clearance " << s.min_clearance_m);
+    CHECK_FALSE(s.collision);
+    CHECK(s.min_clearance_m > 0.5);
+    CHECK(s.plans_undrivable == 0);
+    REQUIRE(s.completion_s.size() == 2);
+    CHECK(std::isfinite(s.completion_s[0]));
+    if (seed == 525u) {  // the stop was made
+      int yields = 0;
+      for (const auto& [status, count] : s.status_counts) yields += status.rfind("yield(", 0) == 0 ? count : 0;
+      CHECK(yields > 0);
+    }
   }
 }
