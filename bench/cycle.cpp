@@ -54,7 +54,7 @@ std::string make_replay(const gnep_sim::SnapshotRun& run, int grid, const CycleO
   if (!model) return "planner: " + model.error().message;
   out->run = &run;
   out->model = std::make_unique<gnep::PlannerModel>(std::move(model.value()));
-  auto ws = out->model->create_workspace(run.seed);
+  auto ws = out->model->create_workspace(run.planner_seed);
   if (!ws) return "planner workspace: " + ws.error().message;
   out->workspace = std::move(ws.value());
   out->result = out->model->create_result();

@@ -157,6 +157,9 @@ std::string recorded(const RunRecord& rec, const SimScenario& sc, PlannerKind ki
   SnapshotRun r;
   r.run = run;
   r.seed = seed;
+  gnep::DriveSeeding seeding = gnep::DriveSeeding::kCar;
+  gnep::parse_drive_seeding(a.seeding.c_str(), &seeding);  // checked by CLI::IsMember
+  r.planner_seed = gnep::drive_seed(seeding, seed);
   r.planner = to_string(kind);
   r.solver = a.solver_name;
   // Loadable by scenario_from_json: the built-in base (the map and routes) and every override.

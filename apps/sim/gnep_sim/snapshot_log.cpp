@@ -73,7 +73,8 @@ RecordedCycle cycle_from(const json& j) {
 
 std::string snapshot_lines(const SnapshotRun& run) {
   const json header = {{"kind", "gnep-snapshots"}, {"version", 1}, {"run", run.run}, {"seed", run.seed},
-                       {"planner", run.planner}, {"solver", run.solver}, {"scenario", run.scenario}};
+                       {"planner_seed", run.planner_seed}, {"planner", run.planner}, {"solver", run.solver},
+                       {"scenario", run.scenario}};
   std::string out = header.dump() + "\n";
   for (const RecordedCycle& c : run.cycles) out += cycle_json(c).dump() + "\n";
   return out;
@@ -93,6 +94,7 @@ std::vector<SnapshotRun> read_snapshot_file(const std::string& path) {
         SnapshotRun r;
         r.run = j.value("run", std::string("nominal"));
         r.seed = j.value("seed", std::uint64_t{1});
+        r.planner_seed = j.value("planner_seed", r.seed);  // recorded before 2026-12-25: seeded per run
         r.planner = j.value("planner", std::string("gnep"));
         r.solver = j.value("solver", std::string("pso"));
         if (!j.contains("scenario") || !j["scenario"].is_object()) throw std::runtime_error("\"scenario\": missing");

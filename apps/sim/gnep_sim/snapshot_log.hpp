@@ -35,7 +35,8 @@ struct RecordedCycle {
 
 struct SnapshotRun {
   std::string run = "nominal";  // "nominal" or "draw I"
-  std::uint64_t seed = 1;
+  std::uint64_t seed = 1;          // the run's (its draw and human model)
+  std::uint64_t planner_seed = 1;  // its planner workspace's (gnep::drive_seed; files without it: seed)
   std::string planner = "gnep", solver = "pso";
   nlohmann::json scenario;      // scenario_to_json of the run's (perturbed) scenario
   std::vector<RecordedCycle> cycles;
