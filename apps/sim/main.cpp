@@ -152,14 +152,12 @@ struct JsonSink {
 };
 
 // A run's snapshots, as recorded lines (header first).
-std::string recorded(const RunRecord& rec, const SimScenario& sc, PlannerKind kind, const Args& a, const std::string& run,
-                     std::uint64_t seed) {
+std::string recorded(const RunRecord& rec, const SimScenario& sc, PlannerKind kind, const Args& a, const RunOptions& ro,
+                     const std::string& run, std::uint64_t seed) {
   SnapshotRun r;
   r.run = run;
   r.seed = seed;
-  gnep::DriveSeeding seeding = gnep::DriveSeeding::kCar;
-  gnep::parse_drive_seeding(a.seeding.c_str(), &seeding);  // checked by CLI::IsMember
-  r.planner_seed = gnep::drive_seed(seeding, seed);
+  r.planner_seed = gnep::drive_seed(ro.seeding, seed);  // as run_closed_loop seeds the planner
   r.planner = to_string(kind);
   r.solver = a.solver_name;
   // Loadable by scenario_from_json: the built-in base (the map and routes) and every override.
@@ -178,7 +176,7 @@ void single_run(const SimScenario& sc, PlannerKind kind, const Args& a, const Ru
   one.keep_trace = !a.out_dir.empty();
   one.keep_snapshots = !a.record_path.empty();
   const RunRecord rec = run_closed_loop(sc, kind, a.seed, one);
-  if (one.keep_snapshots) *record += recorded(rec, sc, kind, a, "nominal", a.seed);
+  if (one.keep_snapshots) *record += recorded(rec, sc, kind, a, ro, "nominal", a.seed);
   const nlohmann::json j = to_json(rec.summary);
   if (!a.out_dir.empty()) {
     if (!write_trace(rec, stem)) throw std::runtime_error(stem + "_trace.csv: cannot write");
@@ -214,7 +212,7 @@ McTable monte_carlo(const SimScenario& sc, PlannerKind kind, const Args& a, cons
     rs.keep_snapshots = true;
     const std::uint64_t si = a.seed + static_cast<std::uint64_t>(i);
     const SimScenario draw = perturbed(sc, si);
-    *record += recorded(run_closed_loop(draw, kind, si, rs), draw, kind, a, "draw " + std::to_string(i), si);
+    *record += recorded(run_closed_loop(draw, kind, si, rs), draw, kind, a, ro, "draw " + std::to_string(i), si);
   }
   if (a.json_out.enabled) sink->emit(agg);
   if (!a.out_dir.empty()) write_json_file(stem + "_mc.json", agg);

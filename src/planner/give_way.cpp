@@ -67,12 +67,6 @@ int gap_strategy(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, c
   return best;
 }
 
-// The plans giving way judges (the safety layer's stop too: where the line comes before the zone,
-// the stop at the line replaces it).
-bool strategy_plan(PlanStatus s) noexcept {
-  return s == PlanStatus::kEquilibrium || s == PlanStatus::kChecked || s == PlanStatus::kEgoAlone ||
-         s == PlanStatus::kEvade || s == PlanStatus::kYield;
-}
 }  // namespace
 
 void give_way(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const WorldSnapshot& snap,
@@ -92,7 +86,7 @@ void give_way(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const Worl
     }
     return;
   }
-  if (!strategy_plan(r->status)) return;
+  if (!continued_plan(r->status)) return;
   const GiveWayOptions& o = m.spec.give_way;
   const double half_ego = 0.5 * m.spec.ego.vehicle.length, half_user = 0.5 * m.spec.human.vehicle.length;
   const double to_line = m.line_s - (r->ego_s + half_ego);  // the front's distance to the line [m]

@@ -149,6 +149,13 @@ struct PlannerWorkspace::Impl {
 
 namespace planner_detail {
 
+// The plans the next one continues (ContinuityOptions; kept as the last plan) and giving way
+// judges: the strategy plans and the safety layer's stop before the zone.
+inline bool continued_plan(PlanStatus s) noexcept {
+  return s == PlanStatus::kEquilibrium || s == PlanStatus::kChecked || s == PlanStatus::kEgoAlone ||
+         s == PlanStatus::kEvade || s == PlanStatus::kYield;
+}
+
 // What a plan starts from (ContinuityOptions): the last published plan's command at this
 // snapshot's time when it agrees with the measurement, else the measurement (re-anchoring).
 struct Handover {
@@ -259,12 +266,18 @@ int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, c
 // Smallest footprint gap [m] of a published plan (at rest after its last point) to every hypothesis.
 double plan_hypotheses_gap(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w,
                            const PlannedTrajectory& plan) noexcept;
-// Where no strategy passed the safety layer (SafetyOptions::yield): while the ego can still stop
-// with its front rest_margin before the first conflict zone ahead, the planned jerk-limited stop
-// there (stop_before: from the measured (v, a), once braking must begin, going on once under_way)
-// replaces the cycle's plan in r (status kYield, reason kUnsafe; true). Else false, r unchanged.
-bool yield_before_zone(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const EgoPose& measured,
+// Where no strategy passed the safety layer (SafetyOptions::yield): while even the hardest planned
+// stop keeps the front out of the first conflict zone ahead, the planned jerk-limited stop with the
+// front rest_margin before it (stop_before: from ego, the handover's pose and commanded (v, a),
+// once braking must begin, going on once under_way) replaces the cycle's plan in r (status kYield,
+// reason kUnsafe; true). Else false, r unchanged.
+bool yield_before_zone(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, const EgoPose& ego,
                        bool under_way, PlanResult* r) noexcept;
+// Of two candidates for the widest gap when nothing passes: true when (rests, gap) beats the best
+// so far (best < 0: none yet); one not resting in a zone first, then the wider gap.
+inline bool wider_choice(bool rests, double gap, int best, bool best_rests, double best_gap) noexcept {
+  return best < 0 || (best_rests && !rests) || (best_rests == rests && gap > best_gap);
+}
 
 // Time [s] at which a sampled trajectory's driven distance first reaches `distance` [m] (1e300:
 // not within it; passage.cpp).

@@ -148,11 +148,8 @@ void drivable_gate(const PlannerModel::Impl& m, PlannerWorkspace::Impl& w, doubl
   if (!r->has_ego_plan) return;
   r->drivability = check_published(m.spec, r->status, r->ego);
   const PlanStatus st = r->status;
-  // The plans the next one continues (ContinuityOptions): the strategy plans and the safety layer's stop.
-  const bool strategy_plan = st == PlanStatus::kEquilibrium || st == PlanStatus::kChecked ||
-                             st == PlanStatus::kEgoAlone || st == PlanStatus::kEvade || st == PlanStatus::kYield;
   if (r->drivability.drivable()) {
-    if (strategy_plan) {
+    if (continued_plan(st)) {
       w.last = r->ego;
       w.last_curve = w.plan_curve;
       w.have_last = true;

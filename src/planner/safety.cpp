@@ -132,14 +132,20 @@ double players_gap(const Played& played, int k_ego, const int* k_players, int ch
   return gap;
 }
 
+namespace {
+// Smallest footprint gap [m] of the ego's box e at check step t to every hypothesis.
+double step_hypotheses_gap(const PlannerWorkspace::Impl& w, const OrientedBox& e, int t) noexcept {
+  double gap = 1e300;
+  for (int h = 0; h < w.num_hypotheses; ++h)
+    gap = std::min(gap, box_separation(e, w.boxes[static_cast<std::size_t>(w.hypotheses[static_cast<std::size_t>(h)].first_box + t)]));
+  return gap;
+}
+}  // namespace
+
 double hypotheses_gap(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const GameRef& g,
                       int k) noexcept {
   double gap = 1e300;
-  for (int t = 0; t < m.check_steps; ++t) {
-    const OrientedBox e = g.footprint(0, k, t);
-    for (int h = 0; h < w.num_hypotheses; ++h)
-      gap = std::min(gap, box_separation(e, w.boxes[static_cast<std::size_t>(w.hypotheses[static_cast<std::size_t>(h)].first_box + t)]));
-  }
+  for (int t = 0; t < m.check_steps; ++t) gap = std::min(gap, step_hypotheses_gap(w, g.footprint(0, k, t), t));
   return gap;
 }
 
@@ -200,7 +206,7 @@ int safety_check(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, c
     // The strategy keeping the widest gap to every prediction (when none passes), of those not
     // coming to rest in a zone first (resting there is what a committed road user hits).
     const double wide = std::min(hyp, players_gap(played, k, k_players, m.check_steps));
-    if (widest < 0 || (widest_rests && !rests) || (widest_rests == rests && wide > widest_gap)) {
+    if (wider_choice(rests, wide, widest, widest_rests, widest_gap)) {
       widest_gap = wide;
       widest = k;
       widest_rests = rests;
@@ -218,9 +224,7 @@ double plan_hypotheses_gap(const PlannerModel::Impl& m, const PlannerWorkspace::
   double gap = 1e300;
   for (int t = 0; t < m.check_steps; ++t) {
     const TrajectoryPoint& q = plan.points[static_cast<std::size_t>(std::min(t, plan.num_points - 1))];  // at rest after its end
-    const OrientedBox e{q.x, q.y, q.yaw, 0.5 * car.length, 0.5 * car.width};
-    for (int h = 0; h < w.num_hypotheses; ++h)
-      gap = std::min(gap, box_separation(e, w.boxes[static_cast<std::size_t>(w.hypotheses[static_cast<std::size_t>(h)].first_box + t)]));
+    gap = std::min(gap, step_hypotheses_gap(w, OrientedBox{q.x, q.y, q.yaw, 0.5 * car.length, 0.5 * car.width}, t));
   }
   return gap;
 }

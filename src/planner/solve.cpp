@@ -40,7 +40,7 @@ bool evade(const PlannerModel::Impl& m, const PlannerWorkspace::Impl& w, const W
     if (!g.unary_feasible(0, k)) continue;
     const double gap = players_gap(pl, k, k_players, m.check_steps);
     const bool rests = rests_in_zone(m, w, g, k, ego_s);
-    if (best < 0 || (best_rests && !rests) || (best_rests == rests && gap > widest)) {
+    if (wider_choice(rests, gap, best, best_rests, widest)) {
       widest = gap;
       best = k;
       best_rests = rests;
