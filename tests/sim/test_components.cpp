@@ -2,15 +2,20 @@
 // behaves like a driver (slows for the turn, yields when it must, wanders laterally within
 // bounds), and the plan follower tracks a plan.
 #include "gnep_sim/closed_loop.hpp"
+#include "gnep_sim/gnep_planner.hpp"
 #include "gnep_sim/human_driver.hpp"
 #include "gnep_sim/kinematic_car.hpp"
 #include "gnep_sim/plan.hpp"
 #include "gnep_sim/scenario.hpp"
+#include "gnep_sim/setup_cache.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <set>
+#include <string>
 
 using namespace gnep_sim;
 
@@ -140,4 +145,34 @@ TEST_CASE("plan follower tracks a constant-speed lane plan") {
   }
   CHECK(ego.state().v == Approx(6.0).margin(0.1));
   CHECK(std::fabs(f.d) < 0.05);
+}
+
+TEST_CASE("planner cache key: every option the planner reads changes it (no stale model shared)") {
+  // The Monte Carlo shares one PlannerModel per key (setup_cache.cpp): an option left out of the
+  // key would let two specs differing in it share the first one's model.
+  const gnep::PlannerSpec base = planner_spec(paper_case(1, GridSize::kMonteCarlo), GameSolverKind::kPso);
+  const std::vector<std::function<void(gnep::PlannerSpec&)>> changes = {
+      [](gnep::PlannerSpec& s) { s.safety.crawl_speed += 0.5; },
+      [](gnep::PlannerSpec& s) { s.safety.yield = !s.safety.yield; },
+      [](gnep::PlannerSpec& s) { s.safety.check_margin += 0.5; },
+      [](gnep::PlannerSpec& s) { s.follow.enabled = !s.follow.enabled; },
+      [](gnep::PlannerSpec& s) { s.follow.gap += 1.0; },
+      [](gnep::PlannerSpec& s) { s.follow.recover_time += 1.0; },
+      [](gnep::PlannerSpec& s) { s.stop_sign.obey = !s.stop_sign.obey; },
+      [](gnep::PlannerSpec& s) { s.stop_sign.decel += 0.5; },
+      [](gnep::PlannerSpec& s) { s.stop_sign.response += 0.1; },
+      [](gnep::PlannerSpec& s) { s.give_way.obey = !s.give_way.obey; },
+      [](gnep::PlannerSpec& s) { s.give_way.merge_length += 1.0; },
+      [](gnep::PlannerSpec& s) { s.continuity.jerk = !s.continuity.jerk; },
+      [](gnep::PlannerSpec& s) { s.selection.keep_order = !s.selection.keep_order; },
+      [](gnep::PlannerSpec& s) { s.solver.threads = 3 - s.solver.threads; },
+  };
+  std::set<std::string> keys{planner_key(base)};
+  for (std::size_t c = 0; c < changes.size(); ++c) {
+    gnep::PlannerSpec s = base;
+    changes[c](s);
+    CAPTURE(c);
+    CHECK(keys.insert(planner_key(s)).second);
+  }
+  CHECK(planner_key(base) == planner_key(gnep::PlannerSpec(base)));
 }

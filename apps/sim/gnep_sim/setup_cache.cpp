@@ -62,6 +62,7 @@ std::string planner_key(const gnep::PlannerSpec& p) {
   const gnep::SafetyOptions& f = p.safety;
   put(o, f.check_margin); put(o, f.check_horizon); put(o, f.goes_below); put(o, f.braking_below); put(o, f.starting_above);
   put(o, f.wait_decel); put(o, f.rest_speed); put(o, f.rest_margin); put(o, f.zone_lat_margin); put(o, f.reuse_for);
+  put(o, f.crawl_speed); put(o, f.yield);
   const gnep::FallbackOptions& b = p.fallback;
   put(o, b.decel); put(o, b.jerk); put(o, b.jerk_max); put(o, b.lat_accel_max); put(o, b.zone_margin);
   put(o, p.max_objects); put(o, p.max_players); put(o, p.plan_margin); put(o, p.drivable_slack);
@@ -69,6 +70,13 @@ std::string planner_key(const gnep::PlannerSpec& p) {
   const gnep::ContinuityOptions& c = p.continuity;
   put(o, c.enabled); put(o, c.jerk); put(o, c.heading); put(o, c.speed_tol); put(o, c.accel_tol); put(o, c.yaw_tol); put(o, c.offset_tol); put(o, c.heading_min_speed);
   put(o, c.max_age);
+  const gnep::FollowOptions& l = p.follow;
+  put(o, l.enabled); put(o, l.max_lateral); put(o, l.range); put(o, l.gap); put(o, l.response); put(o, l.ego_decel);
+  put(o, l.leader_decel); put(o, l.recover_time);
+  const gnep::StopSignOptions& g = p.stop_sign;
+  put(o, g.obey); put(o, g.rest_speed); put(o, g.rest_time); put(o, g.reach); put(o, g.margin); put(o, g.decel); put(o, g.response);
+  const gnep::GiveWayOptions& w = p.give_way;
+  put(o, w.obey); put(o, w.clear_margin); put(o, w.min_speed); put(o, w.merge_length);
   return o.str();
 }
 
