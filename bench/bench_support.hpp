@@ -37,6 +37,20 @@ inline bool pin_to(int cpu) {
   return sched_setaffinity(0, sizeof set, &set) == 0;
 }
 
+// The calling thread's CPU mask, to be restored by restore_mask (e.g. before making a solver whose
+// worker thread would otherwise inherit a pinned caller's single CPU and run nothing in parallel).
+struct CpuMask {
+  cpu_set_t set;
+  bool ok = false;
+};
+inline CpuMask current_mask() {
+  CpuMask m;
+  CPU_ZERO(&m.set);
+  m.ok = sched_getaffinity(0, sizeof m.set, &m.set) == 0;
+  return m;
+}
+inline bool restore_mask(const CpuMask& m) { return !m.ok || sched_setaffinity(0, sizeof m.set, &m.set) == 0; }
+
 // The calling thread at SCHED_FIFO `priority` (1..99), or back to SCHED_OTHER for 0; false (errno
 // set) if refused (no CAP_SYS_NICE / RLIMIT_RTPRIO).
 inline bool set_fifo_self(int priority) {

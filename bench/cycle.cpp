@@ -291,6 +291,7 @@ std::string run_cycle_bench(const CycleOptions& o, std::FILE* text, json* rows, 
                "solver threads %d; planning thread %s)\n", o.warmup, o.threads, where.c_str());
   std::fprintf(text, "%-26s %4s %-7s %8s | %-33s | %-15s | %-15s | %-15s | %s\n", "recording", "case", "grid", "cycles",
                "plan() ms p50 p99 p99.999 max", "set_states p50 p99", "solve p50 p99", "full sampling", "allocs");
+  const CpuMask unpinned = current_mask();  // every replay's solver made with it (its worker inherits it)
   for (const std::string& file : o.files) {
     std::vector<gnep_sim::SnapshotRun> runs;
     try {
@@ -299,6 +300,9 @@ std::string run_cycle_bench(const CycleOptions& o, std::FILE* text, json* rows, 
       return e.what();
     }
     for (int grid : o.grids) {
+      // The solvers of this (file, grid) made unpinned: made after the last one's --pin, each worker
+      // would inherit that single CPU and run every chunk on the caller (bench/README.md, 2026-12-25).
+      if (!restore_mask(unpinned)) return std::string("sched_setaffinity (unpin): ") + std::strerror(errno);
       std::vector<Replay> replays(runs.size());
       bool check = o.check_recorded;
       long pass_len = 0;
