@@ -179,7 +179,8 @@ int main(int argc, char** argv) {
   app.add_option("--grid", grid, "strategies per agent of the solver rows (N x N)")->capture_default_str()->check(integer_in(2, 1024));
   app.add_option("--seed", seed, "seed of the deadlines")->capture_default_str()->check(seed_value());
   int pin_cpu = -1, rt_priority = 0;
-  app.add_option("--pin", pin_cpu, "pin the calling thread to this CPU (sched_setaffinity)")->check(integer_in(0, 1023));
+  app.add_option("--pin", pin_cpu, "pin the calling thread to this CPU (sched_setaffinity), before any solver is made: a "
+                 "2-thread solver's worker inherits that one CPU and runs every chunk on the caller")->check(integer_in(0, 1023));
   app.add_option("--rt", rt_priority, "the calling thread and the 2-thread solvers' workers at SCHED_FIFO this priority, "
                  "memory locked (mlockall); 0: SCHED_OTHER")->capture_default_str()->check(integer_in(0, 99));
   app.add_option("--rest-us", g_rest_us, "untimed sleep after each call [us] (keeps an --rt run under the kernel's RT "
