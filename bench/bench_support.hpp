@@ -50,6 +50,15 @@ inline CpuMask current_mask() {
   return m;
 }
 inline bool restore_mask(const CpuMask& m) { return !m.ok || sched_setaffinity(0, sizeof m.set, &m.set) == 0; }
+// make() — something that starts a solver's worker thread — on the thread's `unpinned` mask, then
+// the thread back on `cpu` (< 0: not pinned): the worker keeps the mask it was made with.
+template <class Make>
+auto made_unpinned(const CpuMask& unpinned, int cpu, Make&& make) {
+  restore_mask(unpinned);
+  auto made = make();
+  if (cpu >= 0) pin_to(cpu);
+  return made;
+}
 
 // The calling thread at SCHED_FIFO `priority` (1..99), or back to SCHED_OTHER for 0; false (errno
 // set) if refused (no CAP_SYS_NICE / RLIMIT_RTPRIO).

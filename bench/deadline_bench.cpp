@@ -35,6 +35,8 @@ using nlohmann::json;
 double us_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::micro>(b - a).count(); }
 
 long g_rest_us = 0;  // --rest-us: untimed sleep after each timed call
+int g_pin_cpu = -1;  // --pin: the calling thread's CPU (-1: not pinned)
+bench::CpuMask g_unpinned;  // its mask before --pin: every solver is made with it
 
 struct Overruns {
   std::vector<double> late_us;  // return - deadline, over the calls the deadline cut [us]
@@ -59,7 +61,7 @@ Overruns solver_overruns(const gnep::GameModel& model, const gnep::GameData& dat
                          int n, std::mt19937_64& rng) {
   gnep::SolverOptions o = gnep::SolverOptions::of(kind);
   o.threads = threads;
-  auto solver = gnep::Solver::create(model, o);
+  auto solver = bench::made_unpinned(g_unpinned, g_pin_cpu, [&] { return gnep::Solver::create(model, o); });
   Overruns out;
   if (!solver) return out;
   std::vector<double> t;
@@ -92,7 +94,7 @@ Overruns planner_overruns(int threads, int n, std::mt19937_64& rng) {
   Overruns out;
   auto model = gnep::PlannerModel::create(spec);
   if (!model) return out;
-  auto ws = model->create_workspace(1);
+  auto ws = bench::made_unpinned(g_unpinned, g_pin_cpu, [&] { return model->create_workspace(1); });
   gnep::PlanResult result = model->create_result();
   int opp = 0;
   for (int r = 0; r < model->num_routes(); ++r)
@@ -179,14 +181,16 @@ int main(int argc, char** argv) {
   app.add_option("--grid", grid, "strategies per agent of the solver rows (N x N)")->capture_default_str()->check(integer_in(2, 1024));
   app.add_option("--seed", seed, "seed of the deadlines")->capture_default_str()->check(seed_value());
   int pin_cpu = -1, rt_priority = 0;
-  app.add_option("--pin", pin_cpu, "pin the calling thread to this CPU (sched_setaffinity), before any solver is made: a "
-                 "2-thread solver's worker inherits that one CPU and runs every chunk on the caller")->check(integer_in(0, 1023));
+  app.add_option("--pin", pin_cpu, "pin the calling thread to this CPU (sched_setaffinity; the solvers are made "
+                 "unpinned, so a 2-thread solver's worker keeps the process's CPUs)")->check(integer_in(0, 1023));
   app.add_option("--rt", rt_priority, "the calling thread and the 2-thread solvers' workers at SCHED_FIFO this priority, "
                  "memory locked (mlockall); 0: SCHED_OTHER")->capture_default_str()->check(integer_in(0, 99));
   app.add_option("--rest-us", g_rest_us, "untimed sleep after each call [us] (keeps an --rt run under the kernel's RT "
                  "throttling)")->capture_default_str()->check(CLI::Range(0L, 1000000L));
   add_json(app, &json_out, "the rows as JSON");
   if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
+  g_unpinned = bench::current_mask();
+  g_pin_cpu = pin_cpu;
   if (pin_cpu >= 0 && !bench::pin_to(pin_cpu))
     return fail(app, kExitUsage, "--pin " + std::to_string(pin_cpu) + ": sched_setaffinity: " + std::strerror(errno));
   if (rt_priority > 0 && (mlockall(MCL_CURRENT | MCL_FUTURE) != 0 || !bench::set_fifo_self(rt_priority)))

@@ -70,9 +70,8 @@ std::string run_under_load_bench(const UnderLoadOptions& o, std::FILE* text, jso
   *failed = false;
   // The solvers' workers are created with the process's own mask (a thread inherits its
   // creator's), then only the solving thread is pinned.
-  cpu_set_t own;
-  CPU_ZERO(&own);
-  if (sched_getaffinity(0, sizeof own, &own) != 0) return std::string("sched_getaffinity: ") + std::strerror(errno);
+  const CpuMask own = current_mask();
+  if (!own.ok) return std::string("sched_getaffinity: ") + std::strerror(errno);
   const std::string sched = (o.rt_priority > 0 ? "SCHED_FIFO " + std::to_string(o.rt_priority) : std::string("SCHED_OTHER")) +
                             (o.worker_adaptive ? ", worker adaptive" : ", worker in every solve");
   std::fprintf(text, "gnep-bench --under-load: %d solves per row, %d round(s); solving thread on CPU %d, stress loop (forked busy "
@@ -90,7 +89,7 @@ std::string run_under_load_bench(const UnderLoadOptions& o, std::FILE* text, jso
       if (!game) return game.error().message;
       const gnep::GameData data = game->create_data();
       if (!set_fifo_self(0)) return std::string("sched_setscheduler(SCHED_OTHER): ") + std::strerror(errno);
-      if (sched_setaffinity(0, sizeof own, &own) != 0) return std::string("sched_setaffinity: ") + std::strerror(errno);
+      if (!restore_mask(own)) return std::string("sched_setaffinity: ") + std::strerror(errno);
       std::vector<gnep::Solver> solvers;  // [0]: 1 thread, [1]: 2 threads
       for (int t : {1, 2}) {
         gnep::SolverOptions opt = gnep::SolverOptions::of(gnep::SolverKind::kPso);
